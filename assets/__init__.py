@@ -1,0 +1,1 @@
+"""Data files for mazelab: maze YAMLs, the robot URDF and parameters, surface materials."""

@@ -1,0 +1,19 @@
+# The paper's simulated maze (Fig. 4): Sutton's 9x6 Dyna maze at twice the resolution.
+# 18 columns x 12 rows, start on the west edge (row 4, col 0), four goal cells in the
+# north-east corner (rows 0-1, cols 16-17). Walls: cols 4-5 rows 2-7, cols 10-11 rows 8-9,
+# cols 14-15 rows 0-5. The BFS shortest path is 27 moves, as in the paper.
+name: dyna-18x12
+cell_size_in: 6
+map: |
+  ..............##GG
+  ..............##GG
+  ....##........##..
+  ....##........##..
+  S...##........##..
+  ....##........##..
+  ....##............
+  ....##............
+  ..........##......
+  ..........##......
+  ..................
+  ..................

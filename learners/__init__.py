@@ -1,0 +1,1 @@
+"""Tabular reinforcement learners; they know nothing of mazes, robots or I/O."""

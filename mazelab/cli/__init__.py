@@ -1,0 +1,1 @@
+"""The `mazelab` command line; each subcommand lives in its own module."""

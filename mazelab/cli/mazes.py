@@ -1,0 +1,60 @@
+"""`mazelab mazes list|show|validate`: look at and check maze files."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from mazelab.maze import Maze
+from mazelab.maze_graph import shortest_path
+from mazelab.maze_io import bundled_maze_names, load_maze, maze_to_map_rows
+
+
+def register(sub: Any) -> None:
+    """Add the `mazes` command and its actions."""
+    parser = sub.add_parser("mazes", help="list, show and validate mazes")
+    actions = parser.add_subparsers(dest="action", required=True, parser_class=type(parser))
+    p_list = actions.add_parser("list", help="the bundled mazes")
+    p_list.set_defaults(handler=_list)
+    p_show = actions.add_parser("show", help="print a maze with its shortest path")
+    p_show.add_argument("maze", help="bundled name or path to a maze YAML")
+    p_show.set_defaults(handler=_show)
+    p_check = actions.add_parser("validate", help="check a maze file; exit 2 with the error")
+    p_check.add_argument("file", help="path to a maze YAML (or a bundled name)")
+    p_check.set_defaults(handler=_validate)
+
+
+def describe(maze: Maze) -> str:
+    """The map with the shortest path drawn as 'o', then size, obstacles and path length."""
+    path = shortest_path(maze)
+    rows = [list(r) for r in maze_to_map_rows(maze)]
+    for r, c in path[1:-1]:
+        rows[r][c] = "o"
+    rough = sum(1 for o in maze.obstacles if o.surface == "rough")
+    lines = ["".join(r) for r in rows]
+    lines += [
+        f"name: {maze.name}",
+        f"size: {maze.rows} rows x {maze.cols} cols, cell {maze.cell_size_m * 100:.2f} cm",
+        f"obstacles: {len(maze.obstacles)} ({len(maze.obstacles) - rough} smooth, {rough} rough)",
+        f"start: {list(maze.start)}  goals: {[list(g) for g in maze.goals]}",
+        f"shortest path: {len(path) - 1} moves",
+    ]
+    return "\n".join(lines)
+
+
+def _list(args: argparse.Namespace) -> int:
+    for name in bundled_maze_names():
+        maze = load_maze(name)
+        print(f"{name:14s} {maze.rows:3d}x{maze.cols:<3d} {len(maze.obstacles):3d} obstacles")
+    return 0
+
+
+def _show(args: argparse.Namespace) -> int:
+    print(describe(load_maze(args.maze)))
+    return 0
+
+
+def _validate(args: argparse.Namespace) -> int:
+    maze = load_maze(args.file)
+    print(f"{args.file}: ok ({maze.rows}x{maze.cols}, {len(maze.obstacles)} obstacles)")
+    return 0

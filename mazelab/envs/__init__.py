@@ -1,0 +1,16 @@
+"""Gymnasium environments; importing `mazelab` registers them."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+
+GRID_ID = "mazelab/Grid-v0"
+TWIN_ID = "mazelab/Twin-v0"
+
+
+def register_envs() -> None:
+    """Register the mazelab envs with Gymnasium (idempotent)."""
+    if GRID_ID not in gym.registry:
+        gym.register(id=GRID_ID, entry_point="mazelab.envs.grid:GridEnv")
+    if TWIN_ID not in gym.registry:
+        gym.register(id=TWIN_ID, entry_point="twin.env:TwinEnv")

@@ -1,0 +1,50 @@
+"""`mazelab mazes list|show|validate` and the CLI's one-line errors."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+from mazelab.cli.main import main
+
+WriteYaml = Callable[..., Path]
+
+
+def test_list_names_every_bundled_maze(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["mazes", "list"]) == 0
+    out = capsys.readouterr().out
+    for name in ("dyna-18x12", "lab-15x15", "lab-6x6-6", "lab-6x6-12"):
+        assert name in out
+
+
+def test_show_prints_map_and_shortest_path(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["mazes", "show", "dyna-18x12"]) == 0
+    out = capsys.readouterr().out
+    assert "shortest path: 27 moves" in out
+    assert "obstacles: 28" in out
+    assert out.count("o") >= 26
+
+
+def test_validate_bad_file_exits_2_with_one_line(
+    write_yaml: WriteYaml, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = write_yaml("map: |\n  S.G\n  ..\n")
+    assert main(["mazes", "validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "maze.yaml:3: field 'map': row 1 has 2 columns" in err
+    assert "Traceback" not in err
+
+
+def test_validate_good_file(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["mazes", "validate", "lab-6x6-12"]) == 0
+    assert "ok" in capsys.readouterr().out
+
+
+def test_usage_error_is_one_line(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as info:
+        main(["mazes", "frobnicate"])
+    assert info.value.code == 2
+    assert capsys.readouterr().err.count("\n") == 1

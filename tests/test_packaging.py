@@ -1,0 +1,68 @@
+"""The wheel carries the assets: a plain (non-editable) install finds the bundled mazes."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tests.conftest import REPO_ROOT
+
+PROBE = """
+import mazelab, assets
+from mazelab.maze_io import bundled_maze_names, load_maze, resolve_maze_path
+print(mazelab.__file__)
+print(resolve_maze_path("lab-15x15"))
+print(",".join(bundled_maze_names()))
+print(len(load_maze("lab-15x15").obstacles))
+"""
+
+
+@pytest.mark.slow
+def test_assets_load_from_an_installed_wheel(tmp_path: Path) -> None:
+    wheel_dir = tmp_path / "wheel"
+    target = tmp_path / "site"
+    build = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(wheel_dir), "."],
+        cwd=REPO_ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert build.returncode == 0, f"wheel build failed: {build.stderr[-2000:]}"
+    (wheel,) = wheel_dir.glob("mazelab-*.whl")
+    install = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "install",
+            "--no-deps",
+            "-q",
+            "--target",
+            str(target),
+            str(wheel),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert install.returncode == 0, f"install failed: {install.stderr[-2000:]}"
+    env = {**os.environ, "PYTHONPATH": str(target)}
+    probe = subprocess.run(
+        [sys.executable, "-c", PROBE],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert probe.returncode == 0, probe.stderr
+    module_file, maze_file, names, obstacles = probe.stdout.split()
+    assert module_file.startswith(str(target)), f"imported {module_file}, not the installed copy"
+    assert maze_file.startswith(str(target)), f"maze resolved to {maze_file}, not inside the wheel"
+    assert {"dyna-18x12", "lab-15x15", "lab-6x6-6", "lab-6x6-12"} <= set(names.split(","))
+    assert obstacles == "28"

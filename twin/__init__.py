@@ -1,0 +1,1 @@
+"""The PyBullet digital twin: scene, robot, sensors, camera, simulated firmware and link."""
