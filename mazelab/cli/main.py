@@ -8,11 +8,11 @@ import sys
 from collections.abc import Sequence
 from typing import NoReturn
 
-from mazelab.cli import mazes
+from mazelab.cli import mazes, simulate
 from mazelab.errors import MazelabError
 
 EXIT_BAD_INPUT = 2
-_COMMANDS = (mazes,)
+_COMMANDS = (mazes, simulate)
 
 
 class OneLineParser(argparse.ArgumentParser):

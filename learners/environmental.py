@@ -1,0 +1,236 @@
+"""Environmental information (paper §3.1) as a wrapper that works over any learner."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any, Literal, get_args
+
+import numpy as np
+
+from learners.base import Info, Mask, TabularLearner
+
+DeadEndPolicy = Literal["backtrack", "restart"]
+DEAD_END_POLICIES: tuple[DeadEndPolicy, ...] = get_args(DeadEndPolicy)
+
+
+class EnvironmentalInformation:
+    """Wraps a learner with what the robot knows of its surroundings.
+
+    1. A bump costs `bump_penalty` (the reward becomes r − penalty) and the blocked action is
+       remembered, so it is not tried again.
+    2. No immediate step back to the cell just left.
+    3. No cell is entered twice in a trial. When every other neighbour is blocked or visited
+       (a dead end), `restart` gives up the attempt (`gives_up()` turns true) and
+       `backtrack` steps back along the trial's path and continues.
+    Only the behaviour policy is masked; the inner learner's targets use every action.
+    The env's `info` supplies `blocked` (which actions a sensor sees blocked, optional),
+    `next_states` (the state each action leads to, required) and `bumped`.
+    `max_steps_per_trial` caps an attempt (it then gives up too).
+    """
+
+    uses_environment_info = True
+
+    def __init__(
+        self,
+        inner: TabularLearner,
+        *,
+        bump_penalty: float = 100.0,
+        no_back_step: bool = True,
+        no_revisit: bool = True,
+        dead_end: str = "backtrack",
+        max_steps_per_trial: int | None = None,
+    ) -> None:
+        if dead_end not in DEAD_END_POLICIES:
+            raise ValueError(
+                f"dead_end {dead_end!r} is unknown (allowed: {', '.join(DEAD_END_POLICIES)})"
+            )
+        if max_steps_per_trial is not None and max_steps_per_trial < 1:
+            raise ValueError(f"max_steps_per_trial {max_steps_per_trial} (allowed: >= 1 or None)")
+        self.inner = inner
+        self.name = f"env-{inner.name}"
+        self.bump_penalty = float(bump_penalty)
+        self.no_back_step = no_back_step
+        self.no_revisit = no_revisit
+        self.dead_end: DeadEndPolicy = dead_end
+        self.max_steps_per_trial = max_steps_per_trial
+        self.known_blocked: dict[int, set[int]] = {}
+        self._visited: set[int] = set()
+        self._path: list[int] = []
+        self._previous: int | None = None
+        self._steps = 0
+        self._give_up = False
+        self.restarts = 0
+        self.backtracks = 0
+
+    # -- the learner interface, delegated ----------------------------------------------
+    @property
+    def n_states(self) -> int:
+        """Number of states of the inner learner."""
+        return self.inner.n_states
+
+    @property
+    def n_actions(self) -> int:
+        """Number of actions of the inner learner."""
+        return self.inner.n_actions
+
+    def row(self, state: int) -> list[float]:
+        """The inner learner's Q row."""
+        return self.inner.row(state)
+
+    def value(self, state: int) -> float:
+        """The inner learner's V(s)."""
+        return self.inner.value(state)
+
+    def q_table(self) -> np.ndarray:
+        """The inner learner's Q table."""
+        return self.inner.q_table()
+
+    def greedy_action(self, state: int, mask: Mask | None = None) -> int:
+        """The inner learner's greedy action."""
+        return self.inner.greedy_action(state, mask)
+
+    # -- the environmental information -------------------------------------------------
+    def allowed_actions(self, state: int, info: Info) -> list[int]:
+        """Actions not blocked, not stepping straight back and not entering a visited cell."""
+        next_states = _next_states(info)
+        blocked = info.get("blocked")
+        remembered = self.known_blocked.get(state, ())
+        allowed = []
+        for a in range(self.n_actions):
+            if (blocked is not None and blocked[a]) or a in remembered:
+                continue
+            nxt = int(next_states[a])
+            if nxt == state:
+                continue
+            if self.no_back_step and nxt == self._previous:
+                continue
+            if self.no_revisit and nxt in self._visited:
+                continue
+            allowed.append(a)
+        return allowed
+
+    def begin_trial(self, state: int, info: Info | None = None) -> None:
+        """A fresh attempt from `state`: nothing visited but it."""
+        self._visited = {state}
+        self._path = []
+        self._previous = None
+        self._steps = 0
+        self._give_up = False
+        self.inner.begin_trial(state, info)
+        if info is not None:
+            self._check_dead_end(state, info)
+
+    def act(
+        self, state: int, epsilon: float, mask: Mask | None = None, info: Info | None = None
+    ) -> int:
+        """ε-greedy among the allowed actions; at a dead end, the step back (backtrack)."""
+        if info is None:
+            raise ValueError("environmental information needs the env's info (next_states)")
+        allowed = self.allowed_actions(state, info)
+        if mask is not None:
+            allowed = [a for a in allowed if mask[a]]
+        if not allowed:
+            allowed = self._fallback(state, info)
+        allowed_mask = [a in allowed for a in range(self.n_actions)]
+        return self.inner.act(state, epsilon, allowed_mask, info)
+
+    def _fallback(self, state: int, info: Info) -> list[int]:
+        next_states = _next_states(info)
+        if self._path:
+            back = self._path[-1]
+            toward = [a for a in range(self.n_actions) if int(next_states[a]) == back]
+            if toward:
+                self.backtracks += 1
+                return toward
+        blocked = info.get("blocked")
+        remembered = self.known_blocked.get(state, ())
+        free = [
+            a
+            for a in range(self.n_actions)
+            if not (blocked is not None and blocked[a]) and a not in remembered
+        ]
+        return free or list(range(self.n_actions))
+
+    def update(
+        self,
+        state: int,
+        action: int,
+        reward: float,
+        next_state: int,
+        terminated: bool,
+        info: Info | None = None,
+    ) -> None:
+        """Penalise bumps, learn through the inner learner, track the trial's path."""
+        bumped = bool(info.get("bumped", next_state == state)) if info else next_state == state
+        if bumped:
+            reward -= self.bump_penalty
+            self.known_blocked.setdefault(state, set()).add(action)
+        self.inner.update(state, action, reward, next_state, terminated, info)
+        self._steps += 1
+        if not bumped:
+            if self._path and next_state == self._path[-1]:
+                self._path.pop()
+            else:
+                self._path.append(state)
+            self._previous = state
+            self._visited.add(next_state)
+        if terminated:
+            return
+        if self.max_steps_per_trial is not None and self._steps >= self.max_steps_per_trial:
+            self._give_up = True
+        elif info is not None:
+            self._check_dead_end(next_state, info)
+
+    def _check_dead_end(self, state: int, info: Info) -> None:
+        if self.dead_end == "restart" and not self.allowed_actions(state, info):
+            self._give_up = True
+
+    def gives_up(self) -> bool:
+        """True when the attempt should be abandoned (dead end with `restart`, or step cap)."""
+        return self._give_up
+
+    def end_trial(self) -> None:
+        """End the attempt for the inner learner too."""
+        if self._give_up:
+            self.restarts += 1
+        self._give_up = False
+        self.inner.end_trial()
+
+    # -- checkpoints -------------------------------------------------------------------
+    def state_dict(self) -> dict[str, Any]:
+        """The inner learner's state plus the trial's path, visits and remembered bumps."""
+        return {
+            "name": self.name,
+            "inner": self.inner.state_dict(),
+            "known_blocked": [[s, sorted(a)] for s, a in self.known_blocked.items()],
+            "visited": sorted(self._visited),
+            "path": list(self._path),
+            "previous": self._previous,
+            "steps": self._steps,
+            "give_up": self._give_up,
+            "restarts": self.restarts,
+            "backtracks": self.backtracks,
+        }
+
+    def load_state_dict(self, state: Mapping[str, Any]) -> None:
+        """Restore from `state_dict()`."""
+        if state["name"] != self.name:
+            raise ValueError(f"checkpoint is for learner {state['name']!r}, not {self.name!r}")
+        self.inner.load_state_dict(state["inner"])
+        self.known_blocked = {int(s): {int(a) for a in acts} for s, acts in state["known_blocked"]}
+        self._visited = {int(s) for s in state["visited"]}
+        self._path = [int(s) for s in state["path"]]
+        self._previous = None if state["previous"] is None else int(state["previous"])
+        self._steps = int(state["steps"])
+        self._give_up = bool(state["give_up"])
+        self.restarts = int(state["restarts"])
+        self.backtracks = int(state["backtracks"])
+
+
+def _next_states(info: Info) -> Sequence[int]:
+    try:
+        return info["next_states"]  # type: ignore[no-any-return]
+    except KeyError:
+        raise ValueError(
+            "environmental information needs info['next_states'] from the env"
+        ) from None

@@ -1,0 +1,97 @@
+"""`mazelab simulate`: the learner table on the grid over many seeds (the paper's Fig. 5)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from learners.registry import learner_names
+from mazelab.errors import ConfigError
+from mazelab.presets import PRESETS
+from mazelab.progress import Progress
+from mazelab.simulate import RunResult, SimulationConfig, run_simulation, summarize
+from mazelab.simulate_report import format_table, write_outputs
+
+OVERRIDES: dict[str, type] = {
+    "alpha": float,
+    "gamma": float,
+    "lam": float,
+    "q0": float,
+    "delta": float,
+    "planning_steps": int,
+    "trace_threshold": float,
+    "rescale_threshold": float,
+    "drop_threshold": float,
+    "traces": str,
+    "bump_penalty": float,
+    "dead_end": str,
+    "max_steps_per_trial": int,
+    "epsilon_start": float,
+    "epsilon_step": float,
+    "epsilon_floor": float,
+}
+
+
+def add_override_options(parser: argparse.ArgumentParser) -> None:
+    """Learner parameter overrides (--alpha, --lam, ...), applied where a learner takes them."""
+    group = parser.add_argument_group("learner parameters (override the preset)")
+    for name, kind in OVERRIDES.items():
+        group.add_argument(f"--{name.replace('_', '-')}", dest=name, type=kind, default=None)
+
+
+def collect_overrides(args: argparse.Namespace) -> dict[str, Any]:
+    """The overrides given on the command line."""
+    return {k: getattr(args, k) for k in OVERRIDES if getattr(args, k, None) is not None}
+
+
+def parse_learners(text: str) -> tuple[str, ...]:
+    """'all' or a comma-separated list of registered names."""
+    if text == "all":
+        return tuple(learner_names())
+    names = tuple(n.strip() for n in text.split(",") if n.strip())
+    for n in names:
+        if n not in learner_names():
+            raise ConfigError(
+                "--learners", f"unknown learner {n!r}", allowed=", ".join(learner_names())
+            )
+    return names
+
+
+def register(sub: Any) -> None:
+    """Add the `simulate` command."""
+    p = sub.add_parser("simulate", help="learners x seeds on the grid maze (paper Fig. 5)")
+    p.add_argument("--maze", default="dyna-18x12")
+    p.add_argument("--learners", default="all", help="'all' or a comma-separated list")
+    p.add_argument("--seeds", type=int, default=30)
+    p.add_argument("--first-seed", type=int, default=0)
+    p.add_argument("--trials", type=int, default=1000)
+    p.add_argument("--jobs", type=int, default=1, help="worker processes")
+    p.add_argument("--preset", default="paper", choices=sorted(PRESETS))
+    p.add_argument("--out", type=Path, default=Path("runs/simulate"))
+    add_override_options(p)
+    p.set_defaults(handler=_simulate)
+
+
+def _simulate(args: argparse.Namespace) -> int:
+    config = SimulationConfig(
+        maze=args.maze,
+        learners=parse_learners(args.learners),
+        seeds=args.seeds,
+        trials=args.trials,
+        preset=args.preset,
+        overrides=collect_overrides(args),
+        first_seed=args.first_seed,
+    )
+    progress = Progress(len(config.learners) * config.seeds, "simulate")
+
+    def on_result(result: RunResult) -> None:
+        progress.advance(f"{result.learner} seed {result.seed}")
+
+    results = run_simulation(config, jobs=args.jobs, on_result=on_result)
+    progress.close()
+    summary = summarize(config, results)
+    paths = write_outputs(args.out, config, results, summary)
+    print(format_table(summary))
+    print("wrote " + ", ".join(str(p) for p in paths))
+    return 0

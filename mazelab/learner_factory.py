@@ -1,0 +1,28 @@
+"""Build a registered learner, turning bad names and parameters into ConfigError."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from learners.base import Learner
+from learners.registry import UnknownLearnerError, make_learner
+from mazelab.errors import ConfigError
+
+
+def build_learner(
+    name: str,
+    n_states: int,
+    n_actions: int,
+    rng: np.random.Generator,
+    params: Mapping[str, Any] | None = None,
+) -> Learner:
+    """`learners.make_learner`, with one-line ConfigErrors naming the learner field."""
+    try:
+        return make_learner(name, n_states, n_actions, rng, params)
+    except UnknownLearnerError as exc:
+        raise ConfigError("learner", str(exc)) from None
+    except (TypeError, ValueError) as exc:
+        raise ConfigError("learner parameters", f"{name}: {exc}") from None

@@ -1,0 +1,75 @@
+"""Plots written as PNG files (matplotlib, off-screen)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from mazelab.stats import band_ci95
+
+
+def plot_learning_curves(
+    curves: Mapping[str, np.ndarray],
+    path: Path,
+    title: str,
+    *,
+    ylabel: str = "steps per trial",
+    log_y: bool = True,
+) -> Path:
+    """One panel per learner: mean steps per trial with a 95% band (like the paper's Fig. 5).
+
+    `curves[name]` is a (runs, trials) array.
+    """
+    names = list(curves)
+    cols = min(4, len(names))
+    rows = (len(names) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 2.8 * rows), squeeze=False)
+    for ax, name in zip(axes.ravel(), names, strict=False):
+        data = np.asarray(curves[name], dtype=np.float64)
+        mean, half = band_ci95(data)
+        x = np.arange(1, data.shape[1] + 1)
+        ax.fill_between(x, np.maximum(mean - half, 1e-9), mean + half, alpha=0.3, linewidth=0)
+        ax.plot(x, mean, linewidth=1.2)
+        ax.set_title(f"{name} (n={data.shape[0]})", fontsize=9)
+        ax.set_xlabel("trial", fontsize=8)
+        ax.set_ylabel(ylabel, fontsize=8)
+        if log_y:
+            ax.set_yscale("log")
+        ax.grid(True, alpha=0.3)
+        ax.tick_params(labelsize=7)
+    for ax in axes.ravel()[len(names) :]:
+        ax.set_visible(False)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_series(
+    series: Mapping[str, Sequence[float]],
+    path: Path,
+    title: str,
+    xlabel: str,
+    ylabel: str,
+) -> Path:
+    """Several named series on one set of axes."""
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    for name, values in series.items():
+        ax.plot(np.arange(1, len(values) + 1), values, marker="o", markersize=3, label=name)
+    ax.set_title(title, fontsize=10)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    if len(series) > 1:
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

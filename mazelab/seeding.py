@@ -1,0 +1,17 @@
+"""Named, reproducible random streams derived from one run seed."""
+
+from __future__ import annotations
+
+import zlib
+
+import numpy as np
+
+
+def stream_seed(seed: int, name: str) -> np.random.SeedSequence:
+    """The seed sequence of stream `name` under run seed `seed` (stable across processes)."""
+    return np.random.SeedSequence([int(seed), zlib.crc32(name.encode("utf-8"))])
+
+
+def make_rng(seed: int, name: str) -> np.random.Generator:
+    """A PCG64 generator for stream `name` of run `seed`; the same pair gives the same numbers."""
+    return np.random.Generator(np.random.PCG64(stream_seed(seed, name)))

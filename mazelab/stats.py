@@ -1,0 +1,59 @@
+"""Small statistics helpers: mean with a Student-t 95% interval, percentiles."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+# Two-sided 95% Student-t quantiles t(0.975, df) for df = 1..30; beyond, interpolated in 1/df.
+_T975 = [
+    12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+    2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+    2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
+]  # fmt: skip
+_T975_TAIL = [(30, 2.042), (40, 2.021), (60, 2.000), (120, 1.980), (math.inf, 1.960)]
+
+
+def t975(df: int) -> float:
+    """The 97.5% quantile of Student's t with `df` degrees of freedom."""
+    if df < 1:
+        raise ValueError(f"degrees of freedom {df} (allowed: >= 1)")
+    if df <= 30:
+        return _T975[df - 1]
+    for (d0, t0), (d1, t1) in itertools.pairwise(_T975_TAIL):
+        if d0 <= df <= d1:
+            w = (1 / d0 - 1 / df) / (1 / d0 - (0 if math.isinf(d1) else 1 / d1))
+            return t0 + w * (t1 - t0)
+    return 1.960
+
+
+def mean_ci95(values: Sequence[float]) -> tuple[float, float]:
+    """(mean, half-width of the 95% confidence interval of the mean); 0 width for n < 2."""
+    data = np.asarray(values, dtype=np.float64)
+    if data.size == 0:
+        raise ValueError("no values")
+    mean = float(data.mean())
+    if data.size < 2:
+        return mean, 0.0
+    sem = float(data.std(ddof=1)) / math.sqrt(data.size)
+    return mean, t975(int(data.size) - 1) * sem
+
+
+def percentile_of(value: float, values: Sequence[float]) -> float:
+    """Share of `values` (in percent) that lie below `value`, counting ties as half."""
+    data = np.asarray(values, dtype=np.float64)
+    below = float(np.sum(data < value))
+    ties = float(np.sum(data == value))
+    return 100.0 * (below + 0.5 * ties) / data.size
+
+
+def band_ci95(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Column means and 95% half-widths of a (runs, points) array."""
+    mean = curves.mean(axis=0)
+    if curves.shape[0] < 2:
+        return mean, np.zeros_like(mean)
+    sem = curves.std(axis=0, ddof=1) / math.sqrt(curves.shape[0])
+    return mean, t975(curves.shape[0] - 1) * sem
