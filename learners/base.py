@@ -67,28 +67,35 @@ class TabularLearner(ABC):
         self, state: int, epsilon: float, mask: Mask | None = None, info: Info | None = None
     ) -> int:
         """ε-greedy action among the allowed ones; random among tied maxima."""
+        if mask is not None:
+            return self.act_among(state, epsilon, [a for a in range(self.n_actions) if mask[a]])
         row = self.row(state)
-        if mask is None:
-            if self.random.uniform() < epsilon:
-                return self.random.below(self.n_actions)
-            return self._argmax(row, range(self.n_actions))
-        allowed = [a for a in range(self.n_actions) if mask[a]]
+        random = self.random
+        if random.uniform() < epsilon:
+            return random.below(self.n_actions)
+        best = max(row)
+        if row.count(best) == 1:
+            return row.index(best)
+        ties = [a for a, value in enumerate(row) if value == best]
+        return ties[random.below(len(ties))]
+
+    def act_among(self, state: int, epsilon: float, allowed: Sequence[int]) -> int:
+        """ε-greedy among the `allowed` action indices; random among tied maxima."""
         if not allowed:
             raise ValueError(f"the mask allows no action in state {state}")
-        if self.random.uniform() < epsilon:
-            return allowed[self.random.below(len(allowed))]
-        return self._argmax(row, allowed)
+        row = self.row(state)
+        random = self.random
+        if random.uniform() < epsilon:
+            return allowed[random.below(len(allowed))]
+        best = max([row[a] for a in allowed])
+        ties = [a for a in allowed if row[a] == best]
+        if len(ties) == 1:
+            return ties[0]
+        return ties[random.below(len(ties))]
 
     def greedy_action(self, state: int, mask: Mask | None = None) -> int:
         """The greedy action (random among ties), without exploration."""
         return self.act(state, 0.0, mask)
-
-    def _argmax(self, row: list[float], actions: Sequence[int]) -> int:
-        best = max(row[a] for a in actions)
-        ties = [a for a in actions if row[a] == best]
-        if len(ties) == 1:
-            return ties[0]
-        return ties[self.random.below(len(ties))]
 
     # -- learning ----------------------------------------------------------------------
     def begin_trial(self, state: int, info: Info | None = None) -> None:  # noqa: B027 (hook)

@@ -89,9 +89,20 @@ class Dyna(TabularLearner):
         """Direct update, model, predecessor, queue; then up to n planning updates."""
         pair = (state, action)
         self.model[pair] = (next_state, float(reward), bool(terminated))
-        self._q_update(pair)
-        self.predecessors.setdefault(next_state, {})[pair] = None
-        self._push(pair, self._priority(pair))
+        q, row = self.q, self.q[state]
+        target = reward if terminated else reward + self.gamma * max(q[next_state])
+        row[action] += self.alpha * (target - row[action])
+        if next_state == state and not terminated:  # the update moved V(s') too
+            target = reward + self.gamma * max(row)
+        preds = self.predecessors.get(next_state)
+        if preds is None:
+            preds = self.predecessors[next_state] = {}
+        preds[pair] = None
+        priority = abs(target - row[action])
+        if priority >= self.delta:
+            self._push(pair, priority)
+        if not self.queue:
+            return
         for _ in range(self.planning_steps):
             popped = self._pop()
             if popped is None:

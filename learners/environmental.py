@@ -10,6 +10,7 @@ import numpy as np
 from learners.base import Info, Mask, TabularLearner
 
 DeadEndPolicy = Literal["backtrack", "restart"]
+_NOTHING: frozenset[int] = frozenset()
 DEAD_END_POLICIES: tuple[DeadEndPolicy, ...] = get_args(DeadEndPolicy)
 
 
@@ -54,6 +55,7 @@ class EnvironmentalInformation:
         self.dead_end: DeadEndPolicy = dead_end
         self.max_steps_per_trial = max_steps_per_trial
         self.known_blocked: dict[int, set[int]] = {}
+        self._none_blocked = (False,) * inner.n_actions
         self._visited: set[int] = set()
         self._path: list[int] = []
         self._previous: int | None = None
@@ -93,21 +95,19 @@ class EnvironmentalInformation:
     def allowed_actions(self, state: int, info: Info) -> list[int]:
         """Actions not blocked, not stepping straight back and not entering a visited cell."""
         next_states = _next_states(info)
-        blocked = info.get("blocked")
-        remembered = self.known_blocked.get(state, ())
-        allowed = []
-        for a in range(self.n_actions):
-            if (blocked is not None and blocked[a]) or a in remembered:
-                continue
-            nxt = int(next_states[a])
-            if nxt == state:
-                continue
-            if self.no_back_step and nxt == self._previous:
-                continue
-            if self.no_revisit and nxt in self._visited:
-                continue
-            allowed.append(a)
-        return allowed
+        blocked = info.get("blocked") or self._none_blocked
+        remembered = self.known_blocked.get(state, _NOTHING)
+        previous = self._previous if self.no_back_step else None
+        visited = self._visited if self.no_revisit else _NOTHING
+        return [
+            a
+            for a in range(self.n_actions)
+            if not blocked[a]
+            and (nxt := next_states[a]) != state
+            and nxt != previous
+            and nxt not in visited
+            and a not in remembered
+        ]
 
     def begin_trial(self, state: int, info: Info | None = None) -> None:
         """A fresh attempt from `state`: nothing visited but it."""
@@ -131,8 +131,7 @@ class EnvironmentalInformation:
             allowed = [a for a in allowed if mask[a]]
         if not allowed:
             allowed = self._fallback(state, info)
-        allowed_mask = [a in allowed for a in range(self.n_actions)]
-        return self.inner.act(state, epsilon, allowed_mask, info)
+        return self.inner.act_among(state, epsilon, allowed)
 
     def _fallback(self, state: int, info: Info) -> list[int]:
         next_states = _next_states(info)
@@ -178,7 +177,7 @@ class EnvironmentalInformation:
             return
         if self.max_steps_per_trial is not None and self._steps >= self.max_steps_per_trial:
             self._give_up = True
-        elif info is not None:
+        elif self.dead_end == "restart" and info is not None:
             self._check_dead_end(next_state, info)
 
     def _check_dead_end(self, state: int, info: Info) -> None:

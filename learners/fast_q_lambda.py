@@ -53,8 +53,12 @@ class FastQLambda(TabularLearner):
         self.phi_t = 1.0
 
     def _settle_row(self, state: int) -> list[float]:
-        row, lp, dl = self.q[state], self.lp[state], self.dl[state]
-        delta, alpha = self.big_delta, self.alpha
+        row, lp = self.q[state], self.lp[state]
+        if not any(lp):
+            # No live trace: nothing to catch up, and δ only matters once a trace starts,
+            # which `_settle(state, action)` prepares.
+            return row
+        dl, delta, alpha = self.dl[state], self.big_delta, self.alpha
         for a in range(self.n_actions):
             trace = lp[a]
             if trace != 0.0:

@@ -16,13 +16,17 @@ from learners.traces import (
     pairs_to_json,
 )
 
+_RENORMALISE_BELOW = 1e-100
+
 
 class WatkinsQLambda(TabularLearner):
     """δ = r + γ max_b Q(s', b) − Q(s, a); every trace moves Q by α δ e.
 
     The decay (e ← γλ e) or the cut (e ← 0) depends on whether the next action is greedy,
     which is known only when it is chosen: `act` settles it. An action that ties for the
-    maximum counts as greedy.
+    maximum counts as greedy. Traces are stored divided by a shared scale, so a decay is one
+    multiplication; pairs whose trace falls below `trace_threshold` are dropped when next
+    visited by the update loop.
     """
 
     name = "watkins-q-lambda"
@@ -46,6 +50,7 @@ class WatkinsQLambda(TabularLearner):
         self.trace_threshold = float(trace_threshold)
         self.traces_kind: TraceKind = check_trace_kind(traces)
         self.traces: dict[tuple[int, int], float] = {}
+        self.scale = 1.0
         self._decay_pending = False
 
     def act(
@@ -59,19 +64,21 @@ class WatkinsQLambda(TabularLearner):
         return action
 
     def _settle(self, greedy: bool) -> None:
+        """Decay every trace by γλ (one multiplication of the shared scale) or cut them all."""
         self._decay_pending = False
         if not greedy:
             self.traces.clear()
+            self.scale = 1.0
             return
-        phi, threshold, traces = self.phi, self.trace_threshold, self.traces
-        dead = []
-        for key in traces:
-            value = traces[key] * phi
-            traces[key] = value
-            if value < threshold:
-                dead.append(key)
-        for key in dead:
-            del traces[key]
+        self.scale *= self.phi
+        if self.scale < _RENORMALISE_BELOW:
+            scale = self.scale
+            self.traces = {key: value * scale for key, value in self.traces.items()}
+            self.scale = 1.0
+
+    def trace(self, state: int, action: int) -> float:
+        """The eligibility of a pair."""
+        return self.traces.get((state, action), 0.0) * self.scale
 
     def update(
         self,
@@ -89,21 +96,29 @@ class WatkinsQLambda(TabularLearner):
         target = reward if terminated else reward + self.gamma * max(q[next_state])
         delta = target - q[state][action]
         pair = (state, action)
-        traces = self.traces
+        traces, scale = self.traces, self.scale
         if self.traces_kind == "replacing":
             for b in range(self.n_actions):
                 traces.pop((state, b), None)
-            traces[pair] = 1.0
+            traces[pair] = 1.0 / scale
         else:
-            traces[pair] = traces.get(pair, 0.0) + 1.0
-        step = self.alpha * delta
-        for (s, a), trace in traces.items():
-            q[s][a] += step * trace
+            traces[pair] = traces.get(pair, 0.0) + 1.0 / scale
+        step = self.alpha * delta * scale
+        below = self.trace_threshold / scale
+        dead = []
+        for key, stored in traces.items():
+            if stored < below:
+                dead.append(key)
+            else:
+                q[key[0]][key[1]] += step * stored
+        for key in dead:
+            del traces[key]
         self._decay_pending = not terminated
 
     def end_trial(self) -> None:
         """Traces reset at the end of each trial."""
         self.traces.clear()
+        self.scale = 1.0
         self._decay_pending = False
 
     def state_dict(self) -> dict[str, Any]:
@@ -111,6 +126,7 @@ class WatkinsQLambda(TabularLearner):
         return {
             **super().state_dict(),
             "traces": pairs_to_json(self.traces),
+            "scale": self.scale,
             "decay_pending": self._decay_pending,
         }
 
@@ -118,4 +134,5 @@ class WatkinsQLambda(TabularLearner):
         """Restore Q, random stream and traces."""
         super().load_state_dict(state)
         self.traces = pairs_from_json(state["traces"])
+        self.scale = float(state["scale"])
         self._decay_pending = bool(state["decay_pending"])

@@ -58,23 +58,26 @@ def run_trials(
     """
     stats = TrialStats()
     started = time.perf_counter()
-    trial_steps = 0
+    act, update, step, gives_up = learner.act, learner.update, world.step, learner.gives_up
+    epsilon = schedule.value
+    trial_steps = total_steps = bumps = 0
     state, info = world.reset()
     learner.begin_trial(state, info)
     while len(stats.steps_per_trial) < trials:
-        action = learner.act(state, schedule.value, None, info)
-        nxt, reward, terminated, info = world.step(state, action)
-        learner.update(state, action, reward, nxt, terminated, info)
+        action = act(state, epsilon, None, info)
+        nxt, reward, terminated, info = step(state, action)
+        update(state, action, reward, nxt, terminated, info)
         trial_steps += 1
-        stats.total_steps += 1
+        total_steps += 1
         if info["bumped"]:
-            stats.bumps += 1
+            bumps += 1
         state = nxt
-        if terminated or learner.gives_up() or info.get("truncated", False):
+        if terminated or gives_up() or info.get("truncated", False):
             learner.end_trial()
             if terminated and world.succeeded(reward, terminated):
                 stats.steps_per_trial.append(trial_steps)
                 schedule.on_trial_end(success=True)
+                epsilon = schedule.value
                 if on_trial is not None:
                     on_trial(len(stats.steps_per_trial), trial_steps)
                 trial_steps = 0
@@ -82,11 +85,12 @@ def run_trials(
                 stats.gave_up += 1
             state, info = world.reset()
             learner.begin_trial(state, info)
-        if stats.total_steps >= step_limit:
+        if total_steps >= step_limit:
             raise StepLimitExceeded(
-                f"{stats.total_steps} steps without finishing {trials} trials "
+                f"{total_steps} steps without finishing {trials} trials "
                 f"({len(stats.steps_per_trial)} done)"
             )
+    stats.total_steps, stats.bumps = total_steps, bumps
     stats.seconds = time.perf_counter() - started
     return stats
 

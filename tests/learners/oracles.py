@@ -77,3 +77,34 @@ def random_walk_stream(
                 break
         stream.append(trial)
     return stream
+
+
+def full_table_watkins(
+    episodes: list[list[tuple[int, int, float, int, bool, bool]]],
+    n_states: int,
+    n_actions: int,
+    *,
+    alpha: float,
+    gamma: float,
+    lam: float,
+    replacing: bool = False,
+) -> np.ndarray:
+    """Watkins's Q(λ) (Sutton & Barto §12.10) with a full trace table.
+
+    Each step is (s, a, r, s', terminated, next_is_greedy): whether the action taken in s'
+    was greedy decides between decaying and cutting the traces.
+    """
+    q = np.zeros((n_states, n_actions))
+    for episode in episodes:
+        traces = np.zeros_like(q)
+        for s, a, r, s2, terminated, next_is_greedy in episode:
+            target = r if terminated else r + gamma * q[s2].max()
+            delta = target - q[s, a]
+            if replacing:
+                traces[s, :] = 0.0
+                traces[s, a] = 1.0
+            else:
+                traces[s, a] += 1.0
+            q += alpha * delta * traces
+            traces = traces * gamma * lam if next_is_greedy else np.zeros_like(q)
+    return q

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from learners import FastQLambda, PengQLambda, TabularLearner
+from learners import FastQLambda, PengQLambda, TabularLearner, WatkinsQLambda
 from mazelab.envs.grid import GridEnv
-from tests.learners.oracles import full_table_peng, random_walk_stream
+from tests.learners.oracles import full_table_peng, full_table_watkins, random_walk_stream
 
 ALPHA, GAMMA, LAM = 0.5, 0.95, 0.9
 
@@ -99,3 +99,36 @@ def test_rescaling_is_what_keeps_fast_q_lambda_exact() -> None:
         table = never.q_table()
     error = np.abs(table - oracle)
     assert not np.all(error <= 1e-3), "without rescaling the error should show"
+
+
+@pytest.mark.parametrize("traces", ["accumulating", "replacing"])
+def test_watkins_equals_full_table(traces: str) -> None:
+    """Watkins's Q(λ) through its own ε-greedy choices, replayed into a full-table oracle."""
+    env = GridEnv("lab-6x6-12")
+    learner = WatkinsQLambda(36, 4, np.random.default_rng(3), trace_threshold=0.0, traces=traces)
+    start = env.maze.state(env.maze.start)
+    episodes = []
+    for _ in range(40):
+        episode: list[tuple[int, int, float, int, bool, bool]] = []
+        s = start
+        a = learner.act(s, 0.3)
+        for _ in range(500):
+            ((_, s2, r, terminated),) = env.P[s][a]
+            learner.update(s, a, float(r), int(s2), bool(terminated))
+            if terminated:
+                episode.append((s, a, float(r), int(s2), True, False))
+                break
+            row_before = learner.q_table()[s2]
+            a2 = learner.act(int(s2), 0.3)
+            episode.append(
+                (s, a, float(r), int(s2), False, bool(row_before[a2] == row_before.max()))
+            )
+            s, a = int(s2), a2
+        learner.end_trial()
+        episodes.append(episode)
+    oracle = full_table_watkins(
+        episodes, 36, 4, alpha=ALPHA, gamma=GAMMA, lam=LAM, replacing=traces == "replacing"
+    )
+    assert np.max(np.abs(oracle)) > 10
+    error = float(np.max(np.abs(learner.q_table() - oracle)))
+    assert error <= 1e-9, f"Watkins's Q(λ) ({traces}) differs from the full table by {error:.3g}"
