@@ -1,0 +1,90 @@
+"""The overhead camera: composited frames equal full renders; the disc is where it should be."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import pytest
+
+from mazelab.directions import Direction
+from mazelab.maze import INCH_M
+from mazelab.maze_io import load_maze
+from twin.world import TwinConfig, TwinWorld
+
+
+@pytest.fixture(scope="module")
+def quiet_world():  # type: ignore[no-untyped-def]
+    world = TwinWorld(load_maze("lab-15x15"), TwinConfig(seed=0, noise_scale=0.0))
+    yield world
+    world.close()
+
+
+def _window(world: TwinWorld) -> tuple[int, int, int, int]:
+    x, y, _ = world.true_pose()
+    return world.camera.robot_window(
+        x, y, world.params.body_radius_m + 0.006, world.params.height_m
+    )
+
+
+@pytest.mark.parametrize("cell", [(14, 0), (7, 7), (0, 13), (3, 4)])
+def test_composited_frame_equals_a_full_render(
+    quiet_world: TwinWorld, cell: tuple[int, int]
+) -> None:
+    quiet_world.place_robot(cell, Direction.E, offset_m=(0.3 * INCH_M, -0.4 * INCH_M))
+    composite = quiet_world.camera.clean_frame(_window(quiet_world))
+    full = quiet_world.camera.render_full()
+    differing = composite != full
+    count = int(np.count_nonzero(differing))
+    # Off-axis projection can flip the rasterisation of a pixel that sits exactly on a
+    # triangle edge; anything more than a handful would mean a wrong window or matrix.
+    assert count <= 4, f"{count} pixels differ from the full render at {cell}"
+    if count:
+        worst = int(np.max(np.abs(composite.astype(int) - full.astype(int))))
+        assert worst <= 64, f"a pixel differs by {worst} gray levels"
+
+
+def test_frame_is_8_bit_gray_at_the_configured_size(quiet_world: TwinWorld) -> None:
+    frame = quiet_world.camera_frame()
+    assert frame.shape == (480, 512)
+    assert frame.dtype == np.uint8
+
+
+@pytest.mark.parametrize("cell", [(14, 0), (7, 7), (1, 13)])
+def test_disc_appears_where_the_projection_of_the_true_pose_says(
+    quiet_world: TwinWorld, cell: tuple[int, int]
+) -> None:
+    quiet_world.place_robot(cell, Direction.N, offset_m=(0.5 * INCH_M, 0.2 * INCH_M))
+    x, y, _ = quiet_world.true_pose()
+    ((u, v),) = quiet_world.camera.project(np.array([[x, y, quiet_world.params.height_m]]))
+    frame = quiet_world.camera.clean_frame(_window(quiet_world))
+    x0, x1, y0, y1 = _window(quiet_world)
+    white = (frame[y0:y1, x0:x1] >= 200).astype(np.uint8)
+    # the tape lines are 1-2 px wide: an opening removes them and keeps the disc
+    disc = cv2.morphologyEx(white, cv2.MORPH_OPEN, np.ones((5, 5), np.uint8))
+    _, labels = cv2.connectedComponents(disc)
+    label = labels[int(v) - y0, int(u) - x0]
+    assert label > 0, "the projected disc centre is not on a white blob"
+    rows, cols = np.nonzero(labels == label)
+    assert rows.size > 100, "the white disc should cover many pixels"
+    cu, cv = cols.mean() + x0 + 0.5, rows.mean() + y0 + 0.5
+    assert abs(cu - u) < 1.0, f"disc centre u {cu:.2f} vs projection {u:.2f}"
+    assert abs(cv - v) < 1.0, f"disc centre v {cv:.2f} vs projection {v:.2f}"
+
+
+def test_noise_changes_frames_but_not_their_mean() -> None:
+    world = TwinWorld(load_maze("lab-6x6-6"), TwinConfig(seed=1, noise_scale=1.0))
+    try:
+        a, b = world.camera_frame(), world.camera_frame()
+        clean = world.camera.clean_frame(None)
+        assert np.count_nonzero(a != b) > 0.5 * a.size
+        assert abs(float(a.astype(float).mean() - clean.astype(float).mean())) < 0.5
+    finally:
+        world.close()
+
+
+def test_resolution_is_configurable() -> None:
+    world = TwinWorld(load_maze("lab-6x6-6"), TwinConfig(camera_width=256, camera_height=240))
+    try:
+        assert world.camera_frame().shape == (240, 256)
+    finally:
+        world.close()

@@ -1,0 +1,101 @@
+"""The firmware's motion primitives on the physics: 200 random moves, determinism."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mazelab.directions import Direction
+from mazelab.maze_graph import move
+from mazelab.maze_io import load_maze
+from mazelab.robot_types import MoveOutcome
+from twin.firmware import SimulatedFirmware
+from twin.world import RobotIO, TwinConfig, TwinWorld
+
+
+def random_moves(noise_scale: float, seed: int, moves: int = 200) -> tuple[int, dict[str, int]]:
+    """Wrong cells after `moves` random moves (the robot is put back after each miss)."""
+    maze = load_maze("lab-15x15")
+    world = TwinWorld(maze, TwinConfig(seed=seed, noise_scale=noise_scale))
+    firmware = SimulatedFirmware(RobotIO(world), world.params.firmware)
+    rng = np.random.default_rng(seed)
+    cell, wrong, outcomes = maze.start, 0, {o.name: 0 for o in MoveOutcome}
+    try:
+        for _ in range(moves):
+            direction = Direction(int(rng.integers(4)))
+            result = firmware.move(direction)
+            outcomes[result.outcome.name] += 1
+            intended, _ = move(maze, cell, direction)
+            if world.true_cell() != intended:
+                wrong += 1
+                world.place_robot(intended, firmware.heading)
+            cell = intended
+    finally:
+        world.close()
+    return wrong, outcomes
+
+
+@pytest.mark.slow
+def test_noise_free_moves_always_end_in_the_intended_cell() -> None:
+    wrong, outcomes = random_moves(noise_scale=0.0, seed=1)
+    assert wrong == 0, f"{wrong} of 200 noise-free moves ended in the wrong cell ({outcomes})"
+    assert outcomes["BLOCKED"] > 20, "the walk should probe obstacles and borders too"
+
+
+@pytest.mark.slow
+def test_default_noise_moves_mostly_end_in_the_intended_cell() -> None:
+    """With the default noise some moves go wrong (that is what vision correction is for)."""
+    wrong = sum(random_moves(noise_scale=1.0, seed=s)[0] for s in (2, 3))
+    assert wrong <= 30, f"{wrong} of 400 moves ended in the wrong cell"
+
+
+@pytest.mark.slow
+def test_same_seed_same_poses_bit_for_bit() -> None:
+    maze = load_maze("lab-15x15")
+
+    def poses(seed: int) -> list[tuple[float, float, float]]:
+        world = TwinWorld(maze, TwinConfig(seed=seed))
+        firmware = SimulatedFirmware(RobotIO(world), world.params.firmware)
+        rng = np.random.default_rng(0)
+        out = []
+        try:
+            for _ in range(100):
+                firmware.move(Direction(int(rng.integers(4))))
+                out.append(world.true_pose())
+        finally:
+            world.close()
+        return out
+
+    first, second = poses(5), poses(5)
+    assert first == second, "same seed gave different poses"
+    assert poses(6) != first, "a different seed should change the noise"
+
+
+def test_blocked_move_turns_but_does_not_drive() -> None:
+    maze = load_maze("lab-6x6-6")
+    world = TwinWorld(maze, TwinConfig(seed=0, noise_scale=0.0))
+    firmware = SimulatedFirmware(RobotIO(world), world.params.firmware)
+    try:
+        result = firmware.move(Direction.W)  # the west border
+        assert result.outcome is MoveOutcome.BLOCKED
+        assert world.true_cell() == maze.start
+        assert firmware.heading is Direction.W
+        assert result.readings.blocked()[Direction.W]
+    finally:
+        world.close()
+
+
+def test_watchdog_stops_a_command_that_runs_too_long() -> None:
+    import dataclasses
+
+    maze = load_maze("lab-6x6-6")
+    world = TwinWorld(maze, TwinConfig(seed=0, noise_scale=0.0))
+    params = dataclasses.replace(world.params.firmware, move_time_limit_s=0.3)
+    firmware = SimulatedFirmware(RobotIO(world), params)
+    try:
+        result = firmware.move(Direction.N)
+        assert result.outcome is MoveOutcome.TIMEOUT
+        assert result.duration_s <= 0.35
+        assert world.robot._command == [0.0, 0.0], "motors must be off after the watchdog"
+    finally:
+        world.close()

@@ -1,0 +1,100 @@
+"""IR, line and touch sensors against the geometry they should see."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mazelab.directions import Direction
+from mazelab.maze import INCH_M
+from twin.params import load_robot_params
+from twin.world import TwinWorld
+
+READINGS = 500
+
+
+def place_facing_cube(world: TwinWorld, gap_in: float) -> None:
+    """Robot in the middle column facing north with its front IR `gap_in` from the cube."""
+    params = load_robot_params()
+    face_y = world.maze.cell_centre_m((0, 1))[1] - world.maze.cell_size_m / 2
+    centre_y = face_y - gap_in * INCH_M - params.ir.mount_radius_m
+    cell = world.maze.cell_at_m(0.0, centre_y)
+    assert cell is not None
+    cx, cy = world.maze.cell_centre_m(cell)
+    world.place_robot(cell, Direction.N, offset_m=(0.0 - cx, centre_y - cy))
+
+
+def detection_rate(world: TwinWorld) -> float:
+    return float(np.mean([world.read_ir().detected[0] for _ in range(READINGS)]))
+
+
+def test_smooth_cube_two_inches_ahead_is_detected(smooth_world: TwinWorld) -> None:
+    place_facing_cube(smooth_world, 2.0)
+    rate = detection_rate(smooth_world)
+    assert rate >= 0.99, f"smooth cube at 2 in detected in only {rate:.1%} of readings"
+
+
+def test_nothing_is_detected_at_five_inches(smooth_world: TwinWorld) -> None:
+    place_facing_cube(smooth_world, 5.0)
+    assert detection_rate(smooth_world) == 0.0
+
+
+def test_rough_cube_is_missed_more_often_than_smooth(
+    smooth_world: TwinWorld, rough_world: TwinWorld
+) -> None:
+    """Two-proportion z-test at 2.5 inches, fixed seed."""
+    place_facing_cube(smooth_world, 2.5)
+    place_facing_cube(rough_world, 2.5)
+    smooth_miss = 1 - detection_rate(smooth_world)
+    rough_miss = 1 - detection_rate(rough_world)
+    pooled = (smooth_miss + rough_miss) / 2
+    z = (rough_miss - smooth_miss) / math.sqrt(2 * pooled * (1 - pooled) / READINGS)
+    assert z > 3.0, f"rough misses {rough_miss:.1%} vs smooth {smooth_miss:.1%} (z = {z:.1f})"
+
+
+def test_side_and_back_sensors_see_the_borders(smooth_world: TwinWorld) -> None:
+    """In the corridor's middle column the east and west neighbours are free, the borders not."""
+    smooth_world.place_robot((3, 0), Direction.N)
+    reading = smooth_world.read_ir()
+    assert reading.detected[3], "the left (west) sensor should see the border"
+    assert not reading.detected[1], "the right (east) neighbour is free"
+
+
+def test_ir_reading_is_noise_free_when_noise_is_off() -> None:
+    from tests.twin.conftest import probe_maze
+    from twin.world import TwinConfig
+
+    world = TwinWorld(probe_maze(), TwinConfig(noise_scale=0.0))
+    try:
+        place_facing_cube(world, 2.0)
+        assert len({world.read_ir().counts for _ in range(20)}) == 1
+    finally:
+        world.close()
+
+
+def test_line_sensor_sees_a_line_only_when_over_one(smooth_world: TwinWorld) -> None:
+    params = load_robot_params()
+    smooth_world.place_robot((4, 1), Direction.N)
+    assert smooth_world.read_line().detected == (False, False, False), "cell centre: floor only"
+    over = smooth_world.maze.cell_size_m / 2 - params.line.forward_m
+    smooth_world.place_robot((4, 1), Direction.N, offset_m=(0.0, over))
+    reading = smooth_world.read_line()
+    assert reading.detected == (True, True, True), f"over the tape: {reading}"
+    assert min(reading.counts) > params.line.threshold_counts
+
+
+def test_touch_fires_when_driven_into_a_cube(smooth_world: TwinWorld) -> None:
+    smooth_world.place_robot((1, 1), Direction.N)
+    assert not smooth_world.read_touch()
+    smooth_world.robot.set_commands(0.6, 0.6)
+    fired_at = None
+    for tick in range(300):
+        smooth_world.step()
+        if smooth_world.read_touch():
+            fired_at = tick
+            break
+    assert fired_at is not None, "the bumper never closed against the cube"
+    _x, y, _ = smooth_world.true_pose()
+    face_y = smooth_world.maze.cell_centre_m((0, 1))[1] - smooth_world.maze.cell_size_m / 2
+    assert face_y - y < 2.6 * INCH_M, "touch fired before the bumper reached the cube"

@@ -1,0 +1,167 @@
+"""The overhead camera: 10 ft above the maze centre, 8-bit gray, rendered off-screen.
+
+The static scene is rendered once; each frame re-renders only the window around the robot
+through an off-axis projection of the same camera (pixel for pixel what a full render gives,
+a test checks it) and pastes it into a copy of the background. Lens noise comes last.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pybullet as p
+
+from mazelab.maze import INCH_M
+from twin.noise import NoiseStream
+
+CAMERA_HEIGHT_M = 120 * INCH_M  # paper 3.2: "mounted 10 feet above the center of the maze"
+_NOISE_BANK = 8
+_PAD_PX = 3
+_LIGHT_DIRECTION = (0.0, 0.0, 1.0)  # lab lights overhead: flat, even shading, no highlights
+
+
+def to_gray(rgba: np.ndarray) -> np.ndarray:
+    """RGB(A) uint8 → 8-bit luma (ITU-R 601 weights, integer arithmetic)."""
+    rgb = rgba[..., :3].astype(np.uint16)
+    return ((77 * rgb[..., 0] + 150 * rgb[..., 1] + 29 * rgb[..., 2]) >> 8).astype(np.uint8)
+
+
+class OverheadCamera:
+    """A fixed camera looking straight down with north at the top of the image."""
+
+    def __init__(
+        self,
+        client: int,
+        floor_side_m: float,
+        *,
+        width: int = 512,
+        height: int = 480,
+        height_m: float = CAMERA_HEIGHT_M,
+        noise: NoiseStream | None = None,
+        noise_counts: float = 0.0,
+        renderer: int = p.ER_TINY_RENDERER,
+    ) -> None:
+        if width < 16 or height < 16:
+            raise ValueError(f"camera resolution {width}x{height} is too small (allowed: >= 16)")
+        self.client = client
+        self.width, self.height = width, height
+        self.height_m = height_m
+        self.renderer = renderer
+        half = floor_side_m / 2 * 1.04
+        aspect = width / height
+        # the vertical field of view fits the floor top to bottom (or side to side if portrait)
+        self.fov_deg = math.degrees(2 * math.atan(half / (height_m * min(1.0, aspect))))
+        self.view = p.computeViewMatrix([0, 0, height_m], [0, 0, 0], [0, 1, 0])
+        self.near_m, self.far_m = height_m - 0.5, height_m + 0.05
+        self.projection = p.computeProjectionMatrixFOV(
+            self.fov_deg, aspect, self.near_m, self.far_m
+        )
+        self._view_np = np.array(self.view).reshape(4, 4).T
+        self._proj_np = np.array(self.projection).reshape(4, 4).T
+        self._background: np.ndarray | None = None
+        self._noise_bank: np.ndarray | None = None
+        self._noise = noise
+        if noise is not None and noise_counts > 0:
+            bank = noise.rng.normal(0.0, noise_counts, (_NOISE_BANK, height + 16, width + 16))
+            self._noise_bank = np.round(bank).astype(np.int16)
+        self.renders = 0
+
+    # -- geometry ----------------------------------------------------------------------
+    def project(self, points_m: np.ndarray) -> np.ndarray:
+        """World points (N, 3) [m] → image coordinates (N, 2): u right, v down, pixel units.
+
+        Pixel (row i, col j) covers u ∈ [j, j+1), v ∈ [i, i+1).
+        """
+        pts = np.atleast_2d(np.asarray(points_m, dtype=np.float64))
+        homo = np.hstack([pts, np.ones((pts.shape[0], 1))])
+        clip = (self._proj_np @ self._view_np @ homo.T).T
+        ndc = clip[:, :3] / clip[:, 3:4]
+        u = (ndc[:, 0] + 1) / 2 * self.width
+        v = (1 - ndc[:, 1]) / 2 * self.height
+        return np.stack([u, v], axis=1)
+
+    def _window_projection(self, x0: int, x1: int, y0: int, y1: int) -> tuple[float, ...]:
+        xl, xr = 2 * x0 / self.width - 1, 2 * x1 / self.width - 1
+        yb, yt = 1 - 2 * y1 / self.height, 1 - 2 * y0 / self.height
+        cx, sx = (xl + xr) / 2, (xr - xl) / 2
+        cy, sy = (yb + yt) / 2, (yt - yb) / 2
+        m = self._proj_np.copy()
+        m[0] = (self._proj_np[0] - cx * self._proj_np[3]) / sx
+        m[1] = (self._proj_np[1] - cy * self._proj_np[3]) / sy
+        return tuple(float(v) for v in m.T.ravel())
+
+    # -- rendering ---------------------------------------------------------------------
+    def _render(self, width: int, height: int, projection: tuple[float, ...]) -> np.ndarray:
+        self.renders += 1
+        _, _, rgba, _, _ = p.getCameraImage(
+            width,
+            height,
+            self.view,
+            projection,
+            shadow=0,
+            lightDirection=_LIGHT_DIRECTION,
+            lightAmbientCoeff=0.6,
+            lightDiffuseCoeff=0.4,
+            lightSpecularCoeff=0.0,
+            renderer=self.renderer,
+            flags=p.ER_NO_SEGMENTATION_MASK,
+            physicsClientId=self.client,
+        )
+        return to_gray(np.reshape(np.asarray(rgba, dtype=np.uint8), (height, width, 4)))
+
+    def render_full(self) -> np.ndarray:
+        """A whole-frame render of the scene as it is now, without noise."""
+        return self._render(self.width, self.height, self.projection)
+
+    def capture_background(self) -> None:
+        """Render the static scene once (call before the robot is added)."""
+        self._background = self.render_full()
+
+    def robot_window(
+        self, x_m: float, y_m: float, radius_m: float, height_m: float
+    ) -> tuple[int, int, int, int]:
+        """The pixel box (x0, x1, y0, y1) that contains a robot-sized cylinder at (x, y)."""
+        corners = np.array(
+            [
+                (x_m + dx, y_m + dy, z)
+                for dx in (-radius_m, radius_m)
+                for dy in (-radius_m, radius_m)
+                for z in (0.0, height_m)
+            ]
+        )
+        uv = self.project(corners)
+        x0 = max(0, math.floor(uv[:, 0].min()) - _PAD_PX)
+        x1 = min(self.width, math.ceil(uv[:, 0].max()) + _PAD_PX)
+        y0 = max(0, math.floor(uv[:, 1].min()) - _PAD_PX)
+        y1 = min(self.height, math.ceil(uv[:, 1].max()) + _PAD_PX)
+        # TinyRenderer shades odd-width images differently from the full frame: keep it even.
+        if (x1 - x0) % 2:
+            x1, x0 = (x1 + 1, x0) if x1 < self.width else (x1, x0 - 1)
+        if (y1 - y0) % 2:
+            y1, y0 = (y1 + 1, y0) if y1 < self.height else (y1, y0 - 1)
+        return x0, x1, y0, y1
+
+    def clean_frame(self, robot_window: tuple[int, int, int, int] | None) -> np.ndarray:
+        """The background with the window around the robot re-rendered, without noise."""
+        if self._background is None:
+            raise RuntimeError("capture_background() must run before frames are taken")
+        frame = self._background.copy()
+        if robot_window is not None:
+            x0, x1, y0, y1 = robot_window
+            if x1 > x0 and y1 > y0:
+                frame[y0:y1, x0:x1] = self._render(
+                    x1 - x0, y1 - y0, self._window_projection(x0, x1, y0, y1)
+                )
+        return frame
+
+    def add_noise(self, frame: np.ndarray) -> np.ndarray:
+        """Lens and sensor noise: one of a seeded bank of Gaussian frames, shifted at random."""
+        if self._noise_bank is None or self._noise is None:
+            return frame
+        k = int(self._noise.uniform() * _NOISE_BANK)
+        dy = int(self._noise.uniform() * 16)
+        dx = int(self._noise.uniform() * 16)
+        noise = self._noise_bank[k, dy : dy + self.height, dx : dx + self.width]
+        noisy: np.ndarray = np.clip(frame.astype(np.int16) + noise, 0, 255).astype(np.uint8)
+        return noisy

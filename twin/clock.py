@@ -1,0 +1,31 @@
+"""The twin's virtual clock: simulated time advances only with physics steps."""
+
+from __future__ import annotations
+
+
+class VirtualClock:
+    """Simulated seconds since the twin started; `advance` is the only way time moves."""
+
+    def __init__(self) -> None:
+        self._ticks = 0
+        self._tick_s = 0.0
+        self._offset_s = 0.0
+
+    def configure(self, tick_s: float) -> None:
+        """Set the length of one tick [s]."""
+        self._offset_s = self.now_s
+        self._ticks = 0
+        self._tick_s = tick_s
+
+    @property
+    def now_s(self) -> float:
+        """Simulated time [s] (ticks are counted, so it does not drift)."""
+        return self._offset_s + self._ticks * self._tick_s
+
+    def tick(self) -> None:
+        """Advance one tick."""
+        self._ticks += 1
+
+    def advance_s(self, seconds: float) -> None:
+        """Advance by a span that is not a physics step (link airtime, waiting)."""
+        self._offset_s += seconds

@@ -1,0 +1,137 @@
+"""`mazelab/Twin-v0`: one step is one firmware move of the PyBullet twin."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import asdict
+from typing import Any, SupportsFloat
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from mazelab.directions import Direction
+from mazelab.envs.grid import GOAL_REWARD
+from mazelab.errors import ConfigError
+from mazelab.maze import Maze, Surface
+from mazelab.maze_io import load_maze
+from mazelab.robot_types import MoveOutcome, Readings
+from twin.firmware import SimulatedFirmware
+from twin.world import RobotIO, TwinConfig, TwinWorld
+
+
+def readings_dict(readings: Readings) -> dict[str, Any]:
+    """Readings as plain Python values (heading as its letter)."""
+    data = asdict(readings)
+    data["heading"] = readings.heading.name
+    return data
+
+
+class TwinEnv(gym.Env[np.int64, np.int64]):
+    """The maze on the twin: the observation is the cell under the robot's true centre.
+
+    An action is a MOVE in Direction order; the firmware turns, checks its IR, drives one
+    cell by counting tape lines, and may end blocked (IR), bumped (touch) or timed out.
+    `info` has the outcome, the readings, the true pose, `blocked` as the IR sees it
+    (N, E, S, W), `next_states` and `bumped` (blocked or bumped).
+    """
+
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 2}  # noqa: RUF012
+
+    def __init__(
+        self,
+        maze: Maze | str | os.PathLike[str] = "lab-15x15",
+        *,
+        seed: int = 0,
+        noise_scale: float = 1.0,
+        roughness_scale: float = 1.0,
+        surface: Surface | None = None,
+        drift: float = 0.0,
+        bump_penalty: float = 0.0,
+        max_steps: int | None = None,
+        camera_width: int = 512,
+        camera_height: int = 480,
+        gui: bool = False,
+        render_mode: str | None = None,
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ConfigError("render_mode", repr(render_mode), allowed="rgb_array")
+        self.maze = maze if isinstance(maze, Maze) else load_maze(maze)
+        self.config = TwinConfig(
+            seed=seed, noise_scale=noise_scale, roughness_scale=roughness_scale, surface=surface,
+            drift=drift, camera_width=camera_width, camera_height=camera_height, gui=gui,
+        )  # fmt: skip
+        self.world = TwinWorld(self.maze, self.config)
+        self.firmware = SimulatedFirmware(RobotIO(self.world), self.world.params.firmware)
+        self.bump_penalty = float(bump_penalty)
+        self.max_steps = max_steps
+        self.render_mode = render_mode
+        self.observation_space = spaces.Discrete(self.maze.n_cells)
+        self.action_space = spaces.Discrete(len(Direction))
+        self._steps = 0
+        self._readings: Readings | None = None
+
+    def _observation(self) -> np.int64:
+        cell = self.world.true_cell() or self.maze.start
+        return np.int64(self.maze.state(cell))
+
+    def _info(self, outcome: MoveOutcome | None, readings: Readings) -> dict[str, Any]:
+        cell = self.world.true_cell() or self.maze.start
+        next_states = tuple(
+            self.maze.state(d.step(cell))
+            if self.maze.in_bounds(d.step(cell))
+            else self.maze.state(cell)
+            for d in Direction
+        )
+        blocked = tuple(
+            b or n == self.maze.state(cell)
+            for b, n in zip(readings.blocked(), next_states, strict=True)
+        )
+        return {
+            "cell": cell,
+            "outcome": None if outcome is None else outcome.name,
+            "bumped": outcome in (MoveOutcome.BLOCKED, MoveOutcome.BUMPED),
+            "readings": readings_dict(readings),
+            "blocked": blocked,
+            "action_mask": np.array([0 if b else 1 for b in blocked], dtype=np.int8),
+            "next_states": next_states,
+            "true_pose": tuple(float(v) for v in self.world.true_pose()),
+            "sim_time_s": self.world.clock.now_s,
+        }
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.int64, dict[str, Any]]:
+        """The robot back on the start cell facing north; `seed` re-seeds every noise stream."""
+        super().reset(seed=seed)
+        self.world.reset(seed)
+        self.firmware = SimulatedFirmware(RobotIO(self.world), self.world.params.firmware)
+        self._steps = 0
+        self._readings = self.firmware.sense()
+        return self._observation(), self._info(None, self._readings)
+
+    def step(
+        self, action: np.int64 | int
+    ) -> tuple[np.int64, SupportsFloat, bool, bool, dict[str, Any]]:
+        """One firmware MOVE (0 N, 1 E, 2 S, 3 W)."""
+        if not self.action_space.contains(np.int64(action)):
+            raise ValueError(f"action {action!r} is not in Discrete(4)")
+        result = self.firmware.move(Direction(int(action)))
+        self._readings = result.readings
+        self._steps += 1
+        info = self._info(result.outcome, result.readings)
+        terminated = info["cell"] in self.maze.goal_cells
+        reward = GOAL_REWARD if terminated else (-self.bump_penalty if info["bumped"] else 0.0)
+        truncated = not terminated and self.max_steps is not None and self._steps >= self.max_steps
+        return self._observation(), reward, terminated, truncated, info
+
+    def render(self) -> np.ndarray | None:
+        """The overhead camera's frame as an RGB image."""
+        if self.render_mode != "rgb_array":
+            return None
+        frame = self.world.camera_frame()
+        return np.repeat(frame[:, :, None], 3, axis=2)
+
+    def close(self) -> None:
+        """Release the PyBullet client."""
+        self.world.close()

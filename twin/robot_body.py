@@ -1,0 +1,121 @@
+"""The robot's body in PyBullet: URDF, two servo-driven wheels, its true pose."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pybullet as p
+
+from twin.params import ROBOT_URDF, RobotParams, asset_path
+
+WHEELS = ("left_wheel_joint", "right_wheel_joint")
+CASTERS = ("rear_caster", "front_caster")
+BUMPER = "bumper"
+
+
+class RobotBody:
+    """The URDF robot in one client; servos as velocity motors with a torque limit.
+
+    `gains` are the two servos' speed gains (1 = nominal); their mismatch makes the robot
+    veer, as two hand-modified hobby servos do.
+    """
+
+    def __init__(
+        self, client: int, params: RobotParams, x_m: float, y_m: float, yaw_rad: float
+    ) -> None:
+        self.client = client
+        self.params = params
+        self.body_id = int(
+            p.loadURDF(
+                str(asset_path(ROBOT_URDF)),
+                basePosition=[x_m, y_m, 0.0005],
+                baseOrientation=p.getQuaternionFromEuler([0, 0, yaw_rad]),
+                physicsClientId=client,
+            )
+        )
+        links = {}
+        for j in range(p.getNumJoints(self.body_id, physicsClientId=client)):
+            info = p.getJointInfo(self.body_id, j, physicsClientId=client)
+            links[info[1].decode()] = j
+            links[info[12].decode()] = j
+        self.wheel_joints = [links[name] for name in WHEELS]
+        self.bumper_link = links[BUMPER]
+        for name in CASTERS:
+            p.changeDynamics(
+                self.body_id, links[name], lateralFriction=0.0, rollingFriction=0.0,
+                spinningFriction=0.0, physicsClientId=client,
+            )  # fmt: skip
+        for joint in self.wheel_joints:
+            p.changeDynamics(
+                self.body_id, joint, lateralFriction=params.wheel_friction, physicsClientId=client
+            )
+        # PyBullet places and reports the base by its centre of mass, not the URDF frame.
+        self.com_offset_m = tuple(p.getDynamicsInfo(self.body_id, -1, physicsClientId=client)[3])
+        self.gains = np.ones(2)
+        self._command = [0.0, 0.0]
+        self._speed = [0.0, 0.0]  # the servos' actual speed commands, ramping to `_command`
+        self._ramp_step = min(2.0, params.time_step_s / max(params.servo_ramp_s, 1e-9))
+        self._apply()
+
+    def set_commands(self, left: float, right: float) -> None:
+        """Servo commands in [-1, 1] (1 = full speed forward); the servos ramp to them."""
+        self._command = [max(-1.0, min(1.0, left)), max(-1.0, min(1.0, right))]
+
+    def advance(self) -> None:
+        """Ramp the servos' speeds one physics step toward their commands."""
+        changed = False
+        step = self._ramp_step
+        for i in (0, 1):
+            gap = self._command[i] - self._speed[i]
+            if gap != 0.0:
+                self._speed[i] = (
+                    self._command[i]
+                    if abs(gap) <= step
+                    else self._speed[i] + (step if gap > 0 else -step)
+                )
+                changed = True
+        if changed:
+            self._apply()
+
+    def _apply(self) -> None:
+        omega = self.params.servo_speed_rad_per_s
+        targets = [self._speed[0] * omega * self.gains[0], self._speed[1] * omega * self.gains[1]]
+        torque = self.params.servo_torque_n_m
+        p.setJointMotorControlArray(
+            self.body_id,
+            self.wheel_joints,
+            p.VELOCITY_CONTROL,
+            targetVelocities=targets,
+            forces=[torque, torque],
+            physicsClientId=self.client,
+        )
+
+    def pose(self) -> tuple[float, float, float]:
+        """The true (x [m], y [m], yaw [rad]) — for the camera and the evaluation only."""
+        (x, y, _), orn = p.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client)
+        yaw = math.atan2(
+            2 * (orn[3] * orn[2] + orn[0] * orn[1]), 1 - 2 * (orn[1] * orn[1] + orn[2] * orn[2])
+        )
+        return x, y, yaw
+
+    def place(self, x_m: float, y_m: float, yaw_rad: float) -> None:
+        """Put the robot at rest at a pose (a lab assistant lifting it)."""
+        c, s = math.cos(yaw_rad), math.sin(yaw_rad)
+        ox, oy, oz = self.com_offset_m
+        p.resetBasePositionAndOrientation(
+            self.body_id,
+            [x_m + c * ox - s * oy, y_m + s * ox + c * oy, 0.0005 + oz],
+            p.getQuaternionFromEuler([0, 0, yaw_rad]),
+            physicsClientId=self.client,
+        )
+        p.resetBaseVelocity(self.body_id, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
+        for joint in self.wheel_joints:
+            p.resetJointState(self.body_id, joint, 0.0, 0.0, physicsClientId=self.client)
+        self.stop_now()
+
+    def stop_now(self) -> None:
+        """Commands and servo speeds to zero at once (a reset, not a motion)."""
+        self._command = [0.0, 0.0]
+        self._speed = [0.0, 0.0]
+        self._apply()

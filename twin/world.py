@@ -1,0 +1,249 @@
+"""The twin's world: one PyBullet client with the maze, the robot, its sensors and camera."""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as p
+
+from mazelab.directions import Cell, Direction
+from mazelab.errors import ConfigError, DeviceError
+from mazelab.maze import SURFACES, Maze, Surface
+from mazelab.seeding import make_rng
+from twin.camera import OverheadCamera
+from twin.clock import VirtualClock
+from twin.noise import NoiseStream
+from twin.params import RobotParams, load_robot_params, load_surfaces
+from twin.robot_body import RobotBody
+from twin.scene import Scene, build_scene
+from twin.sensors.ir import IrReading, IrSensors
+from twin.sensors.line import LineReading, LineSensor
+from twin.sensors.touch import TouchSensor
+
+log = logging.getLogger(__name__)
+SETTLE_STEPS = 20
+
+
+@dataclass(frozen=True)
+class TwinConfig:
+    """How the twin is built: seed, noise, surfaces, drift, camera, display."""
+
+    seed: int = 0
+    noise_scale: float = 1.0
+    roughness_scale: float = 1.0
+    surface: Surface | None = None
+    drift: float = 0.0
+    camera_width: int = 512
+    camera_height: int = 480
+    gui: bool = False
+
+    def __post_init__(self) -> None:
+        if self.noise_scale < 0:
+            raise ConfigError(
+                "noise_scale", f"{self.noise_scale}", allowed=">= 0 (0 turns noise off)"
+            )
+        if self.roughness_scale < 0:
+            raise ConfigError("roughness_scale", f"{self.roughness_scale}", allowed=">= 0")
+        if self.surface is not None and self.surface not in SURFACES:
+            raise ConfigError("surface", f"{self.surface!r}", allowed=", ".join(SURFACES))
+        if not -0.5 < self.drift < 0.5:
+            raise ConfigError(
+                "drift", f"{self.drift}", allowed="-0.5 < drift < 0.5 (servo gain difference)"
+            )
+
+
+class TwinWorld:
+    """Physics, scene, robot body, sensors and camera of one twin; its own client id.
+
+    Only the camera and the evaluation read the true pose; the firmware gets `RobotIO`.
+    """
+
+    def __init__(self, maze: Maze, config: TwinConfig | None = None) -> None:
+        self.config = config or TwinConfig()
+        self.maze = maze if self.config.surface is None else maze.with_surfaces(self.config.surface)
+        self.params: RobotParams = load_robot_params()
+        self.clock = VirtualClock()
+        self.clock.configure(self.params.time_step_s)
+        self.client = self._connect(self.config.gui)
+        p.setGravity(0, 0, -9.81, physicsClientId=self.client)
+        p.setPhysicsEngineParameter(
+            fixedTimeStep=self.params.time_step_s,
+            numSolverIterations=self.params.solver_iterations,
+            deterministicOverlappingPairs=1,
+            physicsClientId=self.client,
+        )
+        self.scene: Scene = build_scene(self.client, self.maze)
+        self._seed_streams(self.config.seed)
+        self.camera = OverheadCamera(
+            self.client,
+            self.scene.floor_side_m,
+            width=self.config.camera_width,
+            height=self.config.camera_height,
+            noise=self.camera_noise,
+            noise_counts=self.params.camera_noise_counts * self.config.noise_scale,
+        )
+        self.camera.capture_background()
+        x, y = maze.cell_centre_m(maze.start)
+        self.robot = RobotBody(self.client, self.params, x, y, Direction.N.yaw_rad)
+        self.touch = TouchSensor(
+            self.client, self.robot.body_id, self.robot.bumper_link, self.scene.floor_id,
+            self.params.touch_threshold_n,
+        )  # fmt: skip
+        self._build_sensors()
+        for _ in range(SETTLE_STEPS):
+            p.stepSimulation(physicsClientId=self.client)
+        self._initial_state = p.saveState(physicsClientId=self.client)
+        self.steps = 0
+
+    @staticmethod
+    def _connect(gui: bool) -> int:
+        if not gui:
+            return int(p.connect(p.DIRECT))
+        client = int(p.connect(p.GUI))
+        if client < 0:
+            raise DeviceError("--gui: PyBullet could not open a window (no display?); run headless")
+        return client
+
+    def _seed_streams(self, seed: int) -> None:
+        self.servo_rng = make_rng(seed, "twin/servo")
+        self.ir_noise = NoiseStream(make_rng(seed, "twin/ir"))
+        self.line_noise = NoiseStream(make_rng(seed, "twin/line"))
+        self.camera_noise = NoiseStream(make_rng(seed, "twin/camera"))
+        scale = self.config.noise_scale * self.params.servo_mismatch
+        mismatch = self.servo_rng.normal(0.0, 1.0, 2) * scale
+        drift = self.config.drift / 2
+        self.base_gains = np.array([1 + mismatch[0] + drift, 1 + mismatch[1] - drift])
+
+    def _build_sensors(self) -> None:
+        self.ir = IrSensors(
+            self.client,
+            self.robot.body_id,
+            self.params.ir,
+            load_surfaces(),
+            self.scene.surface_of_body,
+            self.ir_noise,
+            self.config.noise_scale,
+            self.config.roughness_scale,
+        )
+        assert self.scene.pattern is not None
+        self.line = LineSensor(
+            self.params.line, self.scene.pattern, self.line_noise, self.config.noise_scale
+        )
+        self.robot.gains = self.base_gains.copy()
+
+    def reset(self, seed: int | None = None) -> None:
+        """Back to the state right after construction (robot at rest on the start cell)."""
+        p.restoreState(self._initial_state, physicsClientId=self.client)
+        self._seed_streams(self.config.seed if seed is None else seed)
+        self.camera._noise = self.camera_noise
+        self._build_sensors()
+        self.robot.stop_now()
+        self.clock = VirtualClock()
+        self.clock.configure(self.params.time_step_s)
+        self.steps = 0
+
+    # -- physics -----------------------------------------------------------------------
+    def step(self) -> None:
+        """One physics step (one firmware control period) on the virtual clock."""
+        self.robot.advance()
+        p.stepSimulation(physicsClientId=self.client)
+        self.clock.tick()
+        self.steps += 1
+
+    def jitter_servos(self) -> None:
+        """New per-primitive servo speed gains (supply and load vary between motions)."""
+        scale = self.config.noise_scale * self.params.servo_jitter
+        if scale > 0:
+            self.robot.gains = self.base_gains * (1 + self.servo_rng.normal(0.0, scale, 2))
+
+    # -- sensing (physics of the sensors; the firmware reads these through RobotIO) -----
+    def read_ir(self) -> IrReading:
+        """The four IR sensors at the robot's current pose."""
+        return self.ir.read(*self.robot.pose())
+
+    def read_line(self) -> LineReading:
+        """The three line-sensor pairs at the robot's current pose."""
+        return self.line.read(*self.robot.pose())
+
+    def read_touch(self) -> bool:
+        """The bumper switch."""
+        return self.touch.read()
+
+    # -- the evaluation's view -----------------------------------------------------------
+    def true_pose(self) -> tuple[float, float, float]:
+        """The robot's true (x [m], y [m], yaw [rad])."""
+        return self.robot.pose()
+
+    def true_cell(self) -> Cell | None:
+        """The cell under the robot's centre, or None if it is off the grid."""
+        x, y, _ = self.robot.pose()
+        return self.maze.cell_at_m(x, y)
+
+    def camera_frame(self) -> np.ndarray:
+        """One overhead frame (uint8, height × width) with lens noise."""
+        x, y, _ = self.robot.pose()
+        window = self.camera.robot_window(
+            x, y, self.params.body_radius_m + 0.006, self.params.height_m
+        )
+        return self.camera.add_noise(self.camera.clean_frame(window))
+
+    def place_robot(
+        self,
+        cell: Cell,
+        heading: Direction = Direction.N,
+        offset_m: tuple[float, float] = (0.0, 0.0),
+        yaw_error_rad: float = 0.0,
+    ) -> None:
+        """Lift the robot onto a cell (tests, lab set-up); then let it settle."""
+        x, y = self.maze.cell_centre_m(cell)
+        self.robot.place(x + offset_m[0], y + offset_m[1], heading.yaw_rad + yaw_error_rad)
+        for _ in range(5):
+            self.step()
+
+    def close(self) -> None:
+        """Disconnect the client."""
+        if self.client >= 0:
+            p.disconnect(physicsClientId=self.client)
+            self.client = -1
+
+
+class RobotIO:
+    """What the firmware can touch: motors, sensors and its clock — never the true pose."""
+
+    def __init__(self, world: TwinWorld) -> None:
+        self._world = world
+
+    @property
+    def tick_s(self) -> float:
+        """Length of one control period [s]."""
+        return self._world.params.time_step_s
+
+    def now_s(self) -> float:
+        """The firmware's clock [s]."""
+        return self._world.clock.now_s
+
+    def set_wheels(self, left: float, right: float) -> None:
+        """Servo commands in [-1, 1]."""
+        self._world.robot.set_commands(left, right)
+
+    def tick(self) -> None:
+        """Wait one control period."""
+        self._world.step()
+
+    def begin_motion(self) -> None:
+        """A new motion primitive starts (the servos' speeds vary a little each time)."""
+        self._world.jitter_servos()
+
+    def ir(self) -> IrReading:
+        """Read the IR sensors."""
+        return self._world.read_ir()
+
+    def line(self) -> LineReading:
+        """Read the line sensor."""
+        return self._world.read_line()
+
+    def touch(self) -> bool:
+        """Read the touch switch."""
+        return self._world.read_touch()
