@@ -28,7 +28,7 @@ def _turn_error(params: FirmwareParams, quarters: int) -> float:
             start = direction.turned(-quarters)
             world.place_robot((3, 3), start)
             firmware = SimulatedFirmware(RobotIO(world), params, heading=start)
-            firmware._turn_to(direction)
+            firmware.turn(direction)
             errors.append(math.remainder(world.true_pose()[2] - direction.yaw_rad, 2 * math.pi))
         return sum(errors) / len(errors)
     finally:

@@ -9,7 +9,9 @@ lines happen here as in the lab.
 from __future__ import annotations
 
 import logging
+from collections.abc import Generator
 from dataclasses import dataclass
+from typing import TypeVar
 
 from mazelab.directions import Direction
 from mazelab.robot_types import MoveOutcome, MoveResult, Readings
@@ -34,6 +36,23 @@ class FirmwareCounters:
 
 class _Watchdog(Exception):
     """A command ran past its time limit."""
+
+
+Steps = Generator[None, None, MoveOutcome]
+"""A motion primitive: yields after every control tick, returns how it ended."""
+
+
+T = TypeVar("T")
+
+
+def run_to_end(steps: Generator[None, None, T]) -> T:
+    """Drive a generator of control ticks to its end and return its result."""
+    while True:
+        try:
+            next(steps)
+        except StopIteration as done:
+            result: T = done.value
+            return result
 
 
 class SimulatedFirmware:
@@ -63,16 +82,29 @@ class SimulatedFirmware:
 
     def move(self, direction: Direction) -> MoveResult:
         """Turn to `direction`, check the front IR, drive one cell; report how it ended."""
+        return run_to_end(self.move_steps(direction))
+
+    def turn(self, direction: Direction) -> None:
+        """Only turn in place to face `direction` (the user-interface mode's turn)."""
+        self._deadline_s = self.io.now_s() + self.params.move_time_limit_s
+        try:
+            run_to_end(self._turn_to(direction))
+        except _Watchdog:
+            self.stop()
+        self._deadline_s = float("inf")
+
+    def move_steps(self, direction: Direction) -> Generator[None, None, MoveResult]:
+        """`move` as a generator that yields after every control tick (for the link server)."""
         started = self.io.now_s()
         self._deadline_s = started + self.params.move_time_limit_s
         self.counters.moves += 1
         try:
-            self._turn_to(direction)
+            yield from self._turn_to(direction)
             if self.io.ir().detected[0]:
                 outcome = MoveOutcome.BLOCKED
                 self.counters.blocked += 1
             else:
-                outcome = self._drive_one_cell()
+                outcome = yield from self._drive_one_cell()
         except _Watchdog:
             self.stop()
             outcome = MoveOutcome.TIMEOUT
@@ -82,17 +114,18 @@ class SimulatedFirmware:
         return MoveResult(outcome, self.sense(), self.io.now_s() - started)
 
     # -- primitives ----------------------------------------------------------------------
-    def _tick(self) -> None:
+    def _tick(self) -> Generator[None, None, None]:
         self.io.tick()
         if self.io.now_s() > self._deadline_s:
             raise _Watchdog
+        yield
 
-    def _settle(self) -> None:
+    def _settle(self) -> Generator[None, None, None]:
         self.stop()
         for _ in range(self.params.settle_ticks):
-            self._tick()
+            yield from self._tick()
 
-    def _turn_to(self, direction: Direction) -> None:
+    def _turn_to(self, direction: Direction) -> Generator[None, None, None]:
         quarters = (int(direction) - int(self.heading)) % 4
         if quarters == 0:
             return
@@ -105,11 +138,11 @@ class SimulatedFirmware:
             self.params.turn_time_half_s if turns == 2 else self.params.turn_time_per_quarter_s
         )
         for _ in range(round(seconds / self.io.tick_s)):
-            self._tick()
+            yield from self._tick()
         self.heading = direction
-        self._settle()
+        yield from self._settle()
 
-    def _drive_one_cell(self) -> MoveOutcome:
+    def _drive_one_cell(self) -> Steps:
         """Drive to the tape, square up on it, drive on to the next cell centre."""
         prm = self.params
         self.io.begin_motion()
@@ -124,16 +157,16 @@ class SimulatedFirmware:
         remaining_ticks: int | None = None
         fast_ticks = round(prm.approach_fast_m / prm.drive_speed_m_per_s / self.io.tick_s)
         while True:
-            self._tick()
+            yield from self._tick()
             progress += (left_cmd + right_cmd) / 2
             if self.io.touch():
                 self.counters.bumped += 1
-                self._back_off(progress)
+                yield from self._back_off(progress)
                 return MoveOutcome.BUMPED
             if remaining_ticks is not None:
                 remaining_ticks -= 1
                 if remaining_ticks <= 0:
-                    self._settle()
+                    yield from self._settle()
                     return MoveOutcome.MOVED
                 continue
             now = self.io.now_s()
@@ -167,9 +200,9 @@ class SimulatedFirmware:
                 left_cmd = right_cmd = prm.creep_command
                 self.io.set_wheels(left_cmd, right_cmd)
 
-    def _back_off(self, progress: float) -> None:
+    def _back_off(self, progress: float) -> Generator[None, None, None]:
         u = self.params.drive_command
         self.io.set_wheels(-u, -u)
         for _ in range(max(0, round(progress / u))):
-            self._tick()
-        self._settle()
+            yield from self._tick()
+        yield from self._settle()
