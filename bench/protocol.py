@@ -106,7 +106,8 @@ def main() -> None:
         base = base or rate
         print(
             f"byte loss {loss:4.0%}: {rate:5.1f} moves per minute of link time "
-            f"({per_move:.2f} s a move, motion included), x{rate / base:.2f} of loss-free; {counters}"
+            f"({per_move:.2f} s a move, motion included), x{rate / base:.2f} of loss-free; "
+            f"{counters}"
         )
     print("target: >= 0.80 of the loss-free rate at 5% loss")
 
