@@ -7,12 +7,12 @@ import argparse
 import time
 
 import numpy as np
-import pybullet as p
 
 from bench.common import best_of, machine
 from mazelab.directions import Direction
 from mazelab.maze import INCH_M
 from mazelab.maze_io import load_maze
+from twin._pybullet import p
 from twin.firmware import SimulatedFirmware
 from twin.world import RobotIO, TwinConfig, TwinWorld
 

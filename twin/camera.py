@@ -10,9 +10,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pybullet as p
 
 from mazelab.maze import INCH_M
+from twin._pybullet import p
 from twin.noise import NoiseStream
 
 CAMERA_HEIGHT_M = 120 * INCH_M  # paper 3.2: "mounted 10 feet above the center of the maze"

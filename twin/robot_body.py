@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pybullet as p
 
+from twin._pybullet import p
 from twin.params import ROBOT_URDF, RobotParams, asset_path
 
 WHEELS = ("left_wheel_joint", "right_wheel_joint")

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import pybullet as p
-
 from mazelab.maze import INCH_M, Maze
+from twin._pybullet import p
 from twin.floor_pattern import TAPE_WIDTH_M, FloorPattern
 
 PLYWOOD_SIDE_M = 96 * INCH_M  # two 4×8 ft sheets make an 8-foot square

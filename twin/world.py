@@ -6,12 +6,12 @@ import logging
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as p
 
 from mazelab.directions import Cell, Direction
 from mazelab.errors import ConfigError, DeviceError
 from mazelab.maze import SURFACES, Maze, Surface
 from mazelab.seeding import make_rng
+from twin._pybullet import p
 from twin.camera import OverheadCamera
 from twin.clock import VirtualClock
 from twin.noise import NoiseStream

@@ -4,15 +4,16 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import sys
 from collections.abc import Sequence
 from typing import NoReturn
 
-from mazelab.cli import mazes, simulate
+from mazelab.cli import mazes, robot, simulate, twin_serve
 from mazelab.errors import MazelabError
 
 EXIT_BAD_INPUT = 2
-_COMMANDS = (mazes, simulate)
+_COMMANDS = (mazes, simulate, robot, twin_serve)
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -45,6 +46,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
     try:
         return int(args.handler(args) or 0)
+    except BrokenPipeError:  # output piped into `head` and friends: stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except MazelabError as exc:
         if args.debug:
             raise

@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import math
 
-import pybullet as p
-
 from mazelab.directions import Direction
 from mazelab.maze import INCH_M
 from mazelab.maze_io import load_maze
+from twin._pybullet import p
 from twin.params import load_robot_params
 from twin.world import TwinConfig, TwinWorld
 

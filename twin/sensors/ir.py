@@ -6,8 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import pybullet as p
-
+from twin._pybullet import p
 from twin.noise import NoiseStream
 from twin.params import IrParams, SurfaceParams
 

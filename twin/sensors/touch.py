@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import pybullet as p
+from twin._pybullet import p
 
 
 class TouchSensor:

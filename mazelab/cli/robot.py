@@ -1,0 +1,69 @@
+"""`mazelab robot --port PORT hello|sense|move DIR|stop`: the lab's link check."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from mazelab.directions import Direction
+from mazelab.errors import ConfigError
+from mazelab.robot import RetryPolicy, RobotClient
+
+
+def register(sub: Any) -> None:
+    """Add `robot`."""
+    p = sub.add_parser("robot", help="talk to a robot over a serial port")
+    p.add_argument("--port", required=True, help="device path or pyserial URL")
+    p.add_argument("--baud", type=int, default=300)
+    p.add_argument("--retries", type=int, default=3, help="silent timeouts before giving up")
+    p.add_argument("command", choices=["hello", "sense", "move", "stop", "status"])
+    p.add_argument("direction", nargs="?", help="N, E, S or W (for move)")
+    p.set_defaults(handler=_robot)
+
+
+def _robot(args: argparse.Namespace) -> int:
+    from hardware.serial_link import SerialLink
+
+    if args.command == "move" and args.direction is None:
+        raise ConfigError("direction", "missing for move", allowed="N, E, S, W")
+    direction = None
+    if args.direction is not None:
+        try:
+            direction = Direction.parse(args.direction)
+        except ValueError as exc:
+            raise ConfigError("direction", str(exc)) from None
+    link = SerialLink(args.port, args.baud)
+    try:
+        client = RobotClient(link, RetryPolicy(retries=args.retries))
+        hello = client.hello()
+        print(
+            f"robot: firmware {hello.firmware}, protocol {hello.version}, "
+            f"boot id {hello.boot_id:04x}"
+        )
+        if args.command == "sense":
+            r = client.sense()
+            print(f"heading {r.heading.name}; IR front/right/back/left {r.ir_counts}")
+            print(f"IR detected {r.ir_detected}")
+            print(
+                f"line left/middle/right {r.line_counts} detected {r.line_detected}; "
+                f"touch {r.touch}"
+            )
+            print("blocked N/E/S/W", r.blocked())
+        elif args.command == "move":
+            assert direction is not None
+            result = client.move(direction)
+            print(
+                f"move {direction.name}: {result.outcome.name} in {result.duration_s:.2f} s; "
+                f"heading {result.readings.heading.name}"
+            )
+        elif args.command == "stop":
+            client.stop()
+            print("stopped")
+        elif args.command == "status":
+            s = client.status()
+            print(f"busy {s.busy}, last command {s.last_command_id}, moves since boot {s.moves}")
+        stats = client.stats.as_dict()
+        print("link:", ", ".join(f"{k} {v:g}" for k, v in stats.items()))
+    finally:
+        link.close()
+    return 0

@@ -1,0 +1,49 @@
+"""`mazelab twin serve --pty`: a twin robot behind a pseudo-terminal."""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import signal
+import sys
+from typing import Any
+
+from mazelab.errors import ConfigError
+from mazelab.maze_io import load_maze
+
+
+def register(sub: Any) -> None:
+    """Add `twin serve`."""
+    twin = sub.add_parser("twin", help="the digital twin as a stand-alone robot")
+    actions = twin.add_subparsers(dest="action", required=True, parser_class=type(twin))
+    serve = actions.add_parser("serve", help="serve a twin robot on a serial device")
+    serve.add_argument("--pty", action="store_true", help="on a new pseudo-terminal (required)")
+    serve.add_argument("--maze", default="lab-15x15")
+    serve.add_argument("--seed", type=int, default=0)
+    serve.add_argument("--speed", type=float, default=1.0, help="times faster than real time")
+    serve.add_argument("--baud", type=int, default=300)
+    serve.add_argument("--noise-scale", type=float, default=1.0)
+    serve.set_defaults(handler=_serve)
+
+
+def _serve(args: argparse.Namespace) -> int:
+    if not args.pty:
+        raise ConfigError("--pty", "missing", allowed="--pty (the only transport so far)")
+    if args.speed <= 0:
+        raise ConfigError("--speed", f"{args.speed}", allowed="> 0")
+    from twin.pty_server import PtyServer
+    from twin.world import TwinConfig
+
+    server = PtyServer(
+        load_maze(args.maze), TwinConfig(seed=args.seed, noise_scale=args.noise_scale),
+        speed=args.speed, baud=args.baud,
+    )  # fmt: skip
+    signal.signal(signal.SIGTERM, lambda *_: server.stop())
+    print(
+        f"twin robot on {server.device} (maze {args.maze}, {args.baud} baud, speed x{args.speed:g})"
+    )
+    print("connect with: mazelab robot --port", server.device, "hello    (Ctrl-C stops)")
+    sys.stdout.flush()
+    with contextlib.suppress(KeyboardInterrupt):
+        server.serve()
+    return 0

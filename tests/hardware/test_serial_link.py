@@ -1,0 +1,126 @@
+"""The pyserial link: URL handlers, real ptys through `mazelab twin serve`, clear errors."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+
+import pytest
+
+from hardware.serial_link import SerialLink
+from mazelab.cli.main import main
+from mazelab.directions import Direction
+from mazelab.errors import DeviceError, LinkDown
+from mazelab.protocol import Frame, FrameParser, MsgType, encode, make_flags
+from mazelab.robot import RetryPolicy, RobotClient
+from mazelab.robot_types import MoveOutcome
+
+
+def test_loop_url_round_trips_bytes() -> None:
+    link = SerialLink("loop://", 300)
+    try:
+        frame = encode(Frame(make_flags(), 9, MsgType.SENSE, b""))
+        link.write(frame)
+        got = b""
+        deadline = time.monotonic() + 2
+        while len(got) < len(frame) and time.monotonic() < deadline:
+            got += link.read(0.2)
+        assert FrameParser().feed(got) == [Frame(0, 9, MsgType.SENSE, b"")]
+    finally:
+        link.close()
+
+
+def test_missing_port_is_one_clear_line() -> None:
+    with pytest.raises(
+        DeviceError, match=r"field '--port': serial port /dev/ttyNOPE0 does not exist"
+    ):
+        SerialLink("/dev/ttyNOPE0")
+
+
+def test_busy_port_is_named(served: str) -> None:
+    first = SerialLink(served)
+    try:
+        with pytest.raises(DeviceError, match="is busy"):
+            SerialLink(served)
+    finally:
+        first.close()
+
+
+def test_no_permission_is_named(tmp_path: pytest.TempPathFactory) -> None:
+    if os.geteuid() == 0:
+        pytest.skip("root opens anything")
+    path = tmp_path / "locked"  # type: ignore[operator]
+    path.write_text("")
+    path.chmod(0)
+    with pytest.raises(DeviceError, match="no permission"):
+        SerialLink(str(path))
+
+
+def test_silent_loopback_raises_link_down_quickly() -> None:
+    link = SerialLink("loop://", 300)
+    try:
+        client = RobotClient(link, RetryPolicy(retries=1))
+        with pytest.raises(LinkDown, match="robot does not answer"):
+            client.hello()
+    finally:
+        link.close()
+
+
+@pytest.fixture
+def served() -> Iterator[str]:
+    """`mazelab twin serve --pty` in a subprocess; yields its device path."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "mazelab", "twin", "serve", "--pty", "--maze", "lab-6x6-6",
+         "--speed", "20", "--noise-scale", "0"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        assert proc.stdout is not None
+        line = proc.stdout.readline()
+        assert line.startswith("twin robot on /dev/"), f"unexpected banner {line!r}"
+        yield line.split()[3]
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
+
+
+@pytest.mark.slow
+def test_real_serial_path_to_the_served_twin(served: str) -> None:
+    link = SerialLink(served, 300)
+    try:
+        client = RobotClient(link)
+        hello = client.hello()
+        assert hello.firmware == "mazelab-twin"
+        assert client.sense().blocked() == (False, False, True, True)
+        assert client.move(Direction.N).outcome is MoveOutcome.MOVED
+        assert client.move(Direction.W).outcome is MoveOutcome.BLOCKED
+        assert client.stats.crc_errors == 0
+    finally:
+        link.close()
+
+
+@pytest.mark.slow
+def test_robot_cli_against_the_served_twin(served: str, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["robot", "--port", served, "move", "N"]) == 0
+    out = capsys.readouterr().out
+    assert "firmware mazelab-twin" in out
+    assert "move N: MOVED" in out
+    assert "retries" in out
+
+
+def test_robot_cli_without_an_answer_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["robot", "--port", "/dev/ttyNOPE0", "hello"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "does not exist" in err
+
+
+def test_robot_cli_when_nothing_answers_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
+    """loop:// hears only its own requests: a robot that does not answer."""
+    assert main(["robot", "--port", "loop://", "--baud", "9600", "--retries", "1", "hello"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "robot does not answer" in err

@@ -1,0 +1,104 @@
+"""A twin robot behind a pseudo-terminal, paced to real time (or X times faster).
+
+The host opens the slave device like any serial port; bytes leave at the configured baud
+rate (scaled by the speed), the robot's moves take their simulated time (scaled likewise).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import select
+import threading
+import time
+import tty
+from collections import deque
+
+from mazelab.maze import Maze
+from mazelab.protocol import airtime_s
+from twin.link_factory import TwinRobot, twin_robot
+from twin.sim_link import GAP_BYTES
+from twin.world import TwinConfig
+
+log = logging.getLogger(__name__)
+
+
+class PtyServer:
+    """Serves one twin robot on a pty until `stop()`."""
+
+    def __init__(
+        self, maze: Maze, config: TwinConfig | None = None, *, speed: float = 1.0, baud: int = 300
+    ) -> None:
+        if speed <= 0:
+            raise ValueError(f"speed {speed} (allowed: > 0)")
+        self.speed = speed
+        self.baud = baud
+        self.robot: TwinRobot = twin_robot(maze, config, baud=baud)
+        self.master, slave = os.openpty()
+        tty.setraw(slave)
+        self.device = os.ttyname(slave)
+        self._slave = slave
+        self._stop = threading.Event()
+        self._outgoing: deque[tuple[float, int]] = deque()
+        self._free_at = 0.0
+
+    def stop(self) -> None:
+        """Ask the serving loop to end."""
+        self._stop.set()
+
+    def _virtual_now(self, start_wall: float) -> float:
+        return (time.monotonic() - start_wall) * self.speed
+
+    def _queue(self, data: bytes, now_v: float) -> None:
+        t = max(now_v, self._free_at)
+        byte_s = airtime_s(1, self.baud)
+        for byte in data:
+            t += byte_s
+            self._outgoing.append((t, byte))
+        self._free_at = t
+
+    def serve(self) -> None:
+        """Run until stopped: read the host's bytes, run the robot, write replies on time."""
+        world, server = self.robot.world, self.robot.server
+        clock = world.clock
+        tick_s = world.params.time_step_s
+        gap_v = GAP_BYTES * airtime_s(1, self.baud)
+        start_wall = time.monotonic()
+        last_rx_v: float | None = None
+        try:
+            while not self._stop.is_set():
+                now_v = self._virtual_now(start_wall)
+                while server.busy and clock.now_s + tick_s <= now_v:
+                    self._queue(server.tick(), clock.now_s)
+                if not server.busy and clock.now_s < now_v:
+                    clock.advance_s(now_v - clock.now_s)
+                if last_rx_v is not None and now_v - last_rx_v >= gap_v:
+                    last_rx_v = None
+                    self._queue(server.flush(), clock.now_s)
+                out = bytearray()
+                while self._outgoing and self._outgoing[0][0] <= now_v:
+                    out.append(self._outgoing.popleft()[1])
+                if out:
+                    os.write(self.master, bytes(out))
+                wait_v = tick_s if server.busy else gap_v / 3
+                if self._outgoing:
+                    wait_v = min(wait_v, max(0.0, self._outgoing[0][0] - now_v))
+                ready, _, _ = select.select([self.master], [], [], wait_v / self.speed)
+                if ready:
+                    try:
+                        data = os.read(self.master, 256)
+                    except OSError:  # the host closed the slave end
+                        data = b""
+                    if data:
+                        last_rx_v = self._virtual_now(start_wall)
+                        self._queue(server.receive(data), max(clock.now_s, last_rx_v))
+        finally:
+            self.close()
+
+    def close(self) -> None:
+        """Release the pty and the twin."""
+        for fd in (self.master, self._slave):
+            with contextlib.suppress(OSError):
+                os.close(fd)
+        self.robot.close()
