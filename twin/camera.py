@@ -69,16 +69,19 @@ class OverheadCamera:
 
     # -- geometry ----------------------------------------------------------------------
     def project(self, points_m: np.ndarray) -> np.ndarray:
-        """World points (N, 3) [m] → image coordinates (N, 2): u right, v down, pixel units.
+        """World points (N, 3) [m] → image coordinates (N, 2) as OpenCV counts them: u right,
+        v down, pixel centres at integers.
 
-        Pixel (row i, col j) covers u ∈ [j, j+1), v ∈ [i, i+1).
+        Measured on TinyRenderer (`tests/twin/test_camera.py`): the pixel in column j is lit by
+        what projects to u = j, the pixel in row i by what projects one row lower than the
+        plain NDC mapping gives, hence the −1 on v.
         """
         pts = np.atleast_2d(np.asarray(points_m, dtype=np.float64))
         homo = np.hstack([pts, np.ones((pts.shape[0], 1))])
         clip = (self._proj_np @ self._view_np @ homo.T).T
         ndc = clip[:, :3] / clip[:, 3:4]
         u = (ndc[:, 0] + 1) / 2 * self.width
-        v = (1 - ndc[:, 1]) / 2 * self.height
+        v = (1 - ndc[:, 1]) / 2 * self.height - 1.0
         return np.stack([u, v], axis=1)
 
     def _window_projection(self, x0: int, x1: int, y0: int, y1: int) -> tuple[float, ...]:
@@ -132,9 +135,9 @@ class OverheadCamera:
         )
         uv = self.project(corners)
         x0 = max(0, math.floor(uv[:, 0].min()) - _PAD_PX)
-        x1 = min(self.width, math.ceil(uv[:, 0].max()) + _PAD_PX)
+        x1 = min(self.width, math.ceil(uv[:, 0].max()) + 1 + _PAD_PX)
         y0 = max(0, math.floor(uv[:, 1].min()) - _PAD_PX)
-        y1 = min(self.height, math.ceil(uv[:, 1].max()) + _PAD_PX)
+        y1 = min(self.height, math.ceil(uv[:, 1].max()) + 1 + _PAD_PX)
         # TinyRenderer shades odd-width images differently from the full frame: keep it even.
         if (x1 - x0) % 2:
             x1, x0 = (x1 + 1, x0) if x1 < self.width else (x1, x0 - 1)

@@ -19,6 +19,7 @@ FLOOR_RGBA = (0.04, 0.04, 0.04, 1.0)
 TAPE_RGBA = (1.0, 1.0, 1.0, 1.0)
 BORDER_RGBA = (0.62, 0.55, 0.45, 1.0)
 CUBE_RGBA = (0.07, 0.07, 0.07, 1.0)
+ROOM_FLOOR_RGBA = (0.25, 0.25, 0.25, 1.0)  # the lab's floor around the plywood
 
 
 @dataclass
@@ -54,6 +55,15 @@ def build_scene(client: int, maze: Maze) -> Scene:
     )
     scene = Scene(floor_id=floor_id, floor_side_m=side, pattern=FloorPattern.for_maze(maze))
     scene.surface_of_body[floor_id] = "floor"
+    room = p.createVisualShape(
+        p.GEOM_BOX,
+        halfExtents=[3 * side, 3 * side, 0.001],
+        rgbaColor=ROOM_FLOOR_RGBA,
+        physicsClientId=client,
+    )
+    p.createMultiBody(
+        0, -1, room, basePosition=[0, 0, -PLYWOOD_THICKNESS_M - 0.002], physicsClientId=client
+    )
     _add_tape(client, maze)
     _add_borders(client, maze, scene)
     _add_cubes(client, maze, scene)

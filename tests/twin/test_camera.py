@@ -66,9 +66,9 @@ def test_disc_appears_where_the_projection_of_the_true_pose_says(
     assert label > 0, "the projected disc centre is not on a white blob"
     rows, cols = np.nonzero(labels == label)
     assert rows.size > 100, "the white disc should cover many pixels"
-    cu, cv = cols.mean() + x0 + 0.5, rows.mean() + y0 + 0.5
-    assert abs(cu - u) < 1.0, f"disc centre u {cu:.2f} vs projection {u:.2f}"
-    assert abs(cv - v) < 1.0, f"disc centre v {cv:.2f} vs projection {v:.2f}"
+    cu, cv = cols.mean() + x0, rows.mean() + y0
+    assert abs(cu - u) < 0.5, f"disc centre u {cu:.2f} vs projection {u:.2f}"
+    assert abs(cv - v) < 0.5, f"disc centre v {cv:.2f} vs projection {v:.2f}"
 
 
 def test_noise_changes_frames_but_not_their_mean() -> None:
@@ -88,3 +88,32 @@ def test_resolution_is_configurable() -> None:
         assert world.camera_frame().shape == (240, 256)
     finally:
         world.close()
+
+
+def test_projection_matches_where_the_renderer_draws() -> None:
+    """A flat white rectangle: the lit pixels are exactly those whose centres project inside."""
+    from twin._pybullet import p
+    from twin.camera import OverheadCamera
+
+    client = p.connect(p.DIRECT)
+    try:
+        floor = p.createVisualShape(
+            p.GEOM_BOX, halfExtents=[2, 2, 0.01], rgbaColor=[0, 0, 0, 1], physicsClientId=client
+        )
+        p.createMultiBody(0, -1, floor, basePosition=[0, 0, -0.01], physicsClientId=client)
+        square = p.createVisualShape(
+            p.GEOM_BOX,
+            halfExtents=[0.4, 0.3, 0.001],
+            rgbaColor=[1, 1, 1, 1],
+            physicsClientId=client,
+        )
+        p.createMultiBody(0, -1, square, basePosition=[-0.1, 0.1, 0.0], physicsClientId=client)
+        camera = OverheadCamera(client, 2.5)
+        frame = camera.render_full()
+        (u0, v0), (u1, v1) = camera.project(np.array([[-0.5, 0.4, 0.001], [0.3, -0.2, 0.001]]))
+        cols = np.nonzero(frame[220] > 128)[0]
+        rows = np.nonzero(frame[:, 240] > 128)[0]
+        assert (cols.min(), cols.max()) == (int(np.ceil(u0)), int(np.floor(u1)))
+        assert (rows.min(), rows.max()) == (int(np.ceil(v0)), int(np.floor(v1)))
+    finally:
+        p.disconnect(client)

@@ -1,0 +1,45 @@
+"""Draw what vision sees: the fitted grid, cell labels, the detected disc."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from mazelab.vision.types import Calibration, Detection
+
+GRID_COLOUR = (0, 200, 255)
+DISC_COLOUR = (60, 60, 255)
+TEXT_COLOUR = (120, 255, 120)
+
+
+def annotate(
+    frame: np.ndarray, calibration: Calibration, detections: dict[str, Detection]
+) -> np.ndarray:
+    """A BGR copy of the frame with the grid, every cell's (row, col) and each detection."""
+    image = cv2.cvtColor(frame, cv2.COLOR_GRAY2BGR)
+    for k in range(calibration.cols + 1):
+        a, b = calibration.to_image(k, 0), calibration.to_image(k, calibration.rows)
+        cv2.line(image, _pt(a), _pt(b), GRID_COLOUR, 1, cv2.LINE_AA)
+    for j in range(calibration.rows + 1):
+        a, b = calibration.to_image(0, j), calibration.to_image(calibration.cols, j)
+        cv2.line(image, _pt(a), _pt(b), GRID_COLOUR, 1, cv2.LINE_AA)
+    scale = max(0.22, calibration.pixels_per_cell() / 95)
+    for r in range(calibration.rows):
+        for c in range(calibration.cols):
+            u, v = calibration.to_image(c + 0.08, r + 0.35)
+            cv2.putText(
+                image, f"{r},{c}", _pt((u, v)), cv2.FONT_HERSHEY_PLAIN, scale, TEXT_COLOUR, 1
+            )
+    radius = round(calibration.disc_radius_px())
+    for i, (name, det) in enumerate(detections.items()):
+        if not det.found:
+            continue
+        cv2.circle(image, _pt((det.u, det.v)), radius + 2 * i, DISC_COLOUR, 1, cv2.LINE_AA)
+        cv2.drawMarker(image, _pt((det.u, det.v)), DISC_COLOUR, cv2.MARKER_CROSS, 6, 1)
+        label = f"{name}: {det.cell} ({det.confidence:.2f})"
+        cv2.putText(image, label, (8, 16 + 14 * i), cv2.FONT_HERSHEY_PLAIN, 1.0, DISC_COLOUR, 1)
+    return image
+
+
+def _pt(p: tuple[float, float]) -> tuple[int, int]:
+    return round(p[0]), round(p[1])

@@ -1,0 +1,61 @@
+"""Camera sources: one small interface (`grab`, `close`) and a recorder for any of them."""
+
+from __future__ import annotations
+
+import logging
+import os
+from pathlib import Path
+from typing import Protocol
+
+import cv2
+import numpy as np
+
+from mazelab.errors import DeviceError
+
+log = logging.getLogger(__name__)
+
+
+class Camera(Protocol):
+    """Something that gives 8-bit gray frames of the maze."""
+
+    def grab(self) -> np.ndarray:
+        """The next frame (uint8, height × width)."""
+
+    def close(self) -> None:
+        """Release the device."""
+
+
+class RecordingCamera:
+    """Wraps a camera and writes every grabbed frame to a video file (cv2.VideoWriter)."""
+
+    def __init__(self, source: Camera, path: str | os.PathLike[str], fps: float = 5.0) -> None:
+        self.source = source
+        self.path = Path(path)
+        fourcc = "mp4v" if self.path.suffix.lower() == ".mp4" else "MJPG"
+        self._fourcc = cv2.VideoWriter.fourcc(*fourcc)
+        self._fps = fps
+        self._writer: cv2.VideoWriter | None = None
+        self.frames = 0
+
+    def grab(self) -> np.ndarray:
+        """Grab from the source, record, return."""
+        frame = self.source.grab()
+        if self._writer is None:
+            height, width = frame.shape[:2]
+            self._writer = cv2.VideoWriter(
+                str(self.path), self._fourcc, self._fps, (width, height), isColor=False
+            )
+            if not self._writer.isOpened():
+                raise DeviceError(
+                    f"field '--record': cannot write video {self.path} (allowed: .mp4 or .avi)"
+                )
+        self._writer.write(frame)
+        self.frames += 1
+        return frame
+
+    def close(self) -> None:
+        """Finish the file and close the source."""
+        if self._writer is not None:
+            self._writer.release()
+            log.info("recorded %d frames to %s", self.frames, self.path)
+        self.source.close()

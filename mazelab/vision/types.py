@@ -1,0 +1,131 @@
+"""What vision reports: a detection, and the image-to-maze calibration it needs."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from mazelab.directions import Cell
+from mazelab.maze import INCH_M
+
+CAMERA_HEIGHT_M = 120 * INCH_M  # paper 3.2: 10 feet above the centre of the maze
+DISC_HEIGHT_M = 6 * INCH_M  # the white disc on top of the 6-inch robot
+DISC_DIAMETER_M = 4 * INCH_M
+
+
+@dataclass(frozen=True)
+class Detection:
+    """The robot's disc in one frame: image position (OpenCV pixels), maze cell, confidence."""
+
+    found: bool
+    u: float = math.nan
+    v: float = math.nan
+    cell: Cell | None = None
+    confidence: float = 0.0
+
+    @classmethod
+    def not_found(cls) -> Detection:
+        """No robot in the frame."""
+        return cls(False)
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """Image ↔ maze-floor mapping found from the image itself.
+
+    Floor coordinates are in cells: x east from the west edge, y south from the north edge.
+    `floor_to_image` is a 3×3 homography; pixels follow OpenCV (pixel centres at integers).
+    The disc sits `disc_height_m` above the floor, seen from `camera_height_m`: its floor
+    position is pulled toward the camera's nadir by (H − h) / H.
+    """
+
+    rows: int
+    cols: int
+    cell_size_m: float
+    floor_to_image: np.ndarray
+    image_size: tuple[int, int]  # (width, height)
+    camera_height_m: float = CAMERA_HEIGHT_M
+    disc_height_m: float = DISC_HEIGHT_M
+    rms_px: float = 0.0
+    points: int = 0
+
+    @property
+    def image_to_floor(self) -> np.ndarray:
+        """The inverse homography."""
+        inverse: np.ndarray = np.linalg.inv(self.floor_to_image)
+        return inverse
+
+    def to_image(self, x: float, y: float) -> tuple[float, float]:
+        """Floor point (cells) → image pixel."""
+        p = self.floor_to_image @ np.array([x, y, 1.0])
+        return float(p[0] / p[2]), float(p[1] / p[2])
+
+    def to_floor(self, u: float, v: float) -> tuple[float, float]:
+        """Image pixel → floor point (cells), for something lying on the floor."""
+        p = self.image_to_floor @ np.array([u, v, 1.0])
+        return float(p[0] / p[2]), float(p[1] / p[2])
+
+    def nadir(self) -> tuple[float, float]:
+        """The floor point under the camera, taken where the image centre looks."""
+        width, height = self.image_size
+        return self.to_floor((width - 1) / 2, (height - 1) / 2)
+
+    def disc_floor_point(self, u: float, v: float) -> tuple[float, float]:
+        """Where on the floor (cells) a disc seen at (u, v) stands, parallax removed."""
+        x, y = self.to_floor(u, v)
+        nx, ny = self.nadir()
+        k = (self.camera_height_m - self.disc_height_m) / self.camera_height_m
+        return nx + (x - nx) * k, ny + (y - ny) * k
+
+    def cell_of_disc(self, u: float, v: float) -> Cell | None:
+        """The maze cell under a disc seen at (u, v), or None outside the grid."""
+        x, y = self.disc_floor_point(u, v)
+        row, col = math.floor(y), math.floor(x)
+        if 0 <= row < self.rows and 0 <= col < self.cols:
+            return (row, col)
+        return None
+
+    def search_region(self) -> tuple[int, int, int, int]:
+        """(x0, x1, y0, y1): where a disc on the grid can appear (the grid, widened for
+        parallax and half a cell)."""
+        k = self.camera_height_m / (self.camera_height_m - self.disc_height_m)
+        nx, ny = self.nadir()
+        corners = [
+            (-0.5, -0.5),
+            (self.cols + 0.5, -0.5),
+            (self.cols + 0.5, self.rows + 0.5),
+            (-0.5, self.rows + 0.5),
+        ]
+        pts = [self.to_image(nx + (x - nx) * k, ny + (y - ny) * k) for x, y in corners]
+        width, height = self.image_size
+        xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+        return (
+            max(0, math.floor(min(xs))),
+            min(width, math.ceil(max(xs)) + 1),
+            max(0, math.floor(min(ys))),
+            min(height, math.ceil(max(ys)) + 1),
+        )
+
+    def pixels_per_cell(self) -> float:
+        """Mean side of a cell in pixels near the middle of the grid."""
+        cx, cy = self.cols / 2, self.rows / 2
+        a, b, c = self.to_image(cx, cy), self.to_image(cx + 1, cy), self.to_image(cx, cy + 1)
+        return (math.dist(a, b) + math.dist(a, c)) / 2
+
+    def disc_radius_px(self) -> float:
+        """Expected radius of the disc in the image."""
+        scale = self.camera_height_m / (self.camera_height_m - self.disc_height_m)
+        return self.pixels_per_cell() * DISC_DIAMETER_M / 2 / self.cell_size_m * scale
+
+
+def white_threshold(frame: np.ndarray, share: float = 0.8) -> float:
+    """A gray level between the floor (median) and the whites (99.5th percentile), read off
+    the histogram of every other pixel of every other row."""
+    counts = np.bincount(frame[::2, ::2].ravel(), minlength=256)
+    cumulative = np.cumsum(counts)
+    total = float(cumulative[-1])
+    floor = float(np.searchsorted(cumulative, 0.5 * total))
+    white = float(np.searchsorted(cumulative, 0.995 * total))
+    return floor + share * max(white - floor, 1.0)
