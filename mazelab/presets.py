@@ -80,6 +80,24 @@ PRESETS: dict[str, Preset] = {
 }
 
 
+PRESETS["lab"] = Preset(
+    "lab",
+    "for robot runs of 25 trials, where ε = 0.9 would mean thousands of random moves a trial "
+    "(hours at 300 baud): optimistic initial values (Q0 = 100) do the exploring, greedily "
+    "(ε = 0), with α = 1 since a cell move is deterministic; the paper gives no lab parameters",
+    epsilon={"start": 0.0, "step": 0.0, "floor": 0.0},
+    common={"alpha": 1.0, "q0": 100.0},
+    per_learner={
+        "q-lambda": {"traces": "replacing", "lam": 0.5},
+        "watkins-q-lambda": {"traces": "replacing", "lam": 0.5},
+        "fast-q-lambda": {"traces": "replacing", "lam": 0.5},
+        "dyna": {"delta": 1.0},
+        "env-q": {"q0": 0.0, **_PAPER_EPSILON},
+        "env-dyna": {"q0": 0.0, "delta": 1.0, "planning_steps": 50, **_PAPER_EPSILON},
+    },
+)
+
+
 def get_preset(name: str) -> Preset:
     """A preset by name, or a ConfigError listing the presets."""
     try:

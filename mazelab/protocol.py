@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 from enum import IntEnum
-from typing import Literal
+from typing import Any, Literal
 
 from mazelab.crc16 import crc16
 from mazelab.directions import Direction
@@ -203,6 +203,23 @@ class FrameParser:
         self.stats.frames += 1
         self._residue.clear()
         return _frame_of(raw)
+
+    def state_dict(self) -> dict[str, Any]:
+        """The parser's state, JSON-ready (for checkpoints)."""
+        s = self.stats
+        return {
+            "buffer": list(self._buffer),
+            "need": self._need,
+            "residue": list(self._residue),
+            "stats": [s.frames, s.repaired, s.crc_errors, s.length_errors, s.discarded_bytes],
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Inverse of `state_dict`."""
+        self._buffer = bytearray(state["buffer"])
+        self._need = int(state["need"])
+        self._residue = bytearray(state["residue"])
+        self.stats = ParserStats(*(int(v) for v in state["stats"]))
 
     def flush(self) -> list[Frame]:
         """The line went quiet: try to repair the trailing burst, then start afresh."""

@@ -13,6 +13,7 @@ import functools
 import logging
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from mazelab.directions import Direction
 from mazelab.errors import LinkDown, ProtocolError
@@ -231,6 +232,28 @@ class RobotClient:
         self.stats.crc_errors += self._parser.stats.crc_errors - before[0]
         self.stats.repaired += self._parser.stats.repaired - before[1]
         return frames
+
+    def state_dict(self) -> dict[str, Any]:
+        """Sequence number, parser, statistics and what the robot told us (for checkpoints)."""
+        return {
+            "seq": self._seq,
+            "parser": self._parser.state_dict(),
+            "stats": self.stats.as_dict(),
+            "boot_id": self.boot_id,
+            "firmware": self.firmware,
+            "heading": None if self.heading is None else int(self.heading),
+            "down": self._down,
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Inverse of `state_dict`."""
+        self._seq = int(state["seq"])
+        self._parser.load_state_dict(state["parser"])
+        self.stats = LinkStats(**state["stats"])
+        self.boot_id = state["boot_id"]
+        self.firmware = state["firmware"]
+        self.heading = None if state["heading"] is None else Direction(state["heading"])
+        self._down = state["down"]
 
     @property
     def is_down(self) -> bool:

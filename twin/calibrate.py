@@ -54,21 +54,31 @@ def _overshoot(params: FirmwareParams) -> float:
         world.close()
 
 
+def _fractional_turn(params: FirmwareParams, quarters: int, tick_s: float) -> float:
+    """The turn time, to a fraction of a tick: the yaw error is measured at whole tick counts
+    around the current value and the zero crossing interpolated (the firmware spreads the
+    fraction over successive turns)."""
+    field = "turn_time_half_s" if quarters == 2 else "turn_time_per_quarter_s"
+    base = math.floor(getattr(params, field) / tick_s)
+    errors = {}
+    for n in range(base - 3, base + 5):
+        errors[n] = _turn_error(dataclasses.replace(params, **{field: n * tick_s}), quarters)  # type: ignore[arg-type]
+    for n in range(base - 3, base + 4):
+        a, b = errors[n], errors[n + 1]
+        if a > 0 >= b or a >= 0 > b:  # more ticks turn further: the error falls through zero
+            return (n + a / (a - b)) * tick_s
+    best = min(errors, key=lambda n: abs(errors[n]))
+    return best * tick_s
+
+
 def calibrate(params: FirmwareParams, rounds: int = 4) -> FirmwareParams:
     """The quarter- and half-turn tick counts with the smallest yaw error, then the drive speed
     that makes a move end on the next cell centre."""
     tick_s = load_robot_params().time_step_s
-    base = round(params.turn_time_per_quarter_s / tick_s)
-    quarter = [
-        dataclasses.replace(params, turn_time_per_quarter_s=n * tick_s)
-        for n in range(base - 4, base + 5)
-    ]
-    params = min(quarter, key=lambda c: abs(_turn_error(c, 1)))
-    base = round(params.turn_time_half_s / tick_s)
-    half = [
-        dataclasses.replace(params, turn_time_half_s=n * tick_s) for n in range(base - 4, base + 5)
-    ]
-    params = min(half, key=lambda c: abs(_turn_error(c, 2)))
+    params = dataclasses.replace(
+        params, turn_time_per_quarter_s=_fractional_turn(params, 1, tick_s)
+    )
+    params = dataclasses.replace(params, turn_time_half_s=_fractional_turn(params, 2, tick_s))
     for _ in range(rounds):
         overshoot = _overshoot(params)
         params = dataclasses.replace(
@@ -84,8 +94,8 @@ def main() -> None:
     """Print the calibrated constants and the residual errors."""
     start = load_robot_params().firmware
     tuned = calibrate(start)
-    print(f"turn_time_per_quarter_s: {tuned.turn_time_per_quarter_s:.3f}")
-    print(f"turn_time_half_s: {tuned.turn_time_half_s:.3f}")
+    print(f"turn_time_per_quarter_s: {tuned.turn_time_per_quarter_s:.4f}")
+    print(f"turn_time_half_s: {tuned.turn_time_half_s:.4f}")
     print(f"drive_speed_in_per_s: {tuned.drive_speed_m_per_s / INCH_M:.3f}")
     print(
         f"residual: quarter turn {math.degrees(_turn_error(tuned, 1)):+.2f} deg, "

@@ -66,6 +66,7 @@ class SimulatedFirmware:
         self.heading = heading
         self.counters = FirmwareCounters()
         self._deadline_s = float("inf")
+        self._turn_carry = {1: 0.0, 2: 0.0}
 
     # -- commands ------------------------------------------------------------------------
     def sense(self) -> Readings:
@@ -137,7 +138,12 @@ class SimulatedFirmware:
         seconds = (
             self.params.turn_time_half_s if turns == 2 else self.params.turn_time_per_quarter_s
         )
-        for _ in range(round(seconds / self.io.tick_s)):
+        # error diffusion: the fraction of a tick left over is carried to the next turn, so
+        # timed turns have no bias however many there are in a row
+        exact = seconds / self.io.tick_s + self._turn_carry[turns]
+        ticks = round(exact)
+        self._turn_carry[turns] = exact - ticks
+        for _ in range(ticks):
             yield from self._tick()
         self.heading = direction
         yield from self._settle()

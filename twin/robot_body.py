@@ -12,6 +12,7 @@ from twin.params import ROBOT_URDF, RobotParams, asset_path
 WHEELS = ("left_wheel_joint", "right_wheel_joint")
 CASTERS = ("rear_caster", "front_caster")
 BUMPER = "bumper"
+BODY_FRICTION = 0.1
 
 
 class RobotBody:
@@ -49,6 +50,11 @@ class RobotBody:
         for joint in self.wheel_joints:
             p.changeDynamics(
                 self.body_id, joint, lateralFriction=params.wheel_friction, physicsClientId=client
+            )
+        # smooth plastic body and bumper: scraping a cube or a border slides, it does not grip
+        for link in (-1, self.bumper_link):
+            p.changeDynamics(
+                self.body_id, link, lateralFriction=BODY_FRICTION, physicsClientId=client
             )
         # PyBullet places and reports the base by its centre of mass, not the URDF frame.
         self.com_offset_m = tuple(p.getDynamicsInfo(self.body_id, -1, physicsClientId=client)[3])
@@ -97,7 +103,11 @@ class RobotBody:
         yaw = math.atan2(
             2 * (orn[3] * orn[2] + orn[0] * orn[1]), 1 - 2 * (orn[1] * orn[1] + orn[2] * orn[2])
         )
-        return x, y, yaw
+        # PyBullet reports the centre of mass; the robot's centre (the disc, the axle) is
+        # the URDF frame, offset from it
+        ox, oy, _ = self.com_offset_m
+        c, s = math.cos(yaw), math.sin(yaw)
+        return x - (c * ox - s * oy), y - (s * ox + c * oy), yaw
 
     def place(self, x_m: float, y_m: float, yaw_rad: float) -> None:
         """Put the robot at rest at a pose (a lab assistant lifting it)."""

@@ -4,6 +4,7 @@ and seeded faults (dropped bytes, bit flips, duplicated frames, delays, noise, d
 from __future__ import annotations
 
 import logging
+import time
 from collections import deque
 from dataclasses import dataclass, field
 from typing import Literal
@@ -101,6 +102,7 @@ class SimulatedLink:
         self.gap_s = GAP_BYTES * airtime_s(1, baud)
         self._dead = False
         self.closed = False
+        self.robot_wall_s = 0.0  # wall time spent simulating the line and the robot
 
     # -- Link ----------------------------------------------------------------------------
     def now_s(self) -> float:
@@ -113,6 +115,13 @@ class SimulatedLink:
 
     def read(self, timeout_s: float) -> bytes:
         """Run the world until host-bound bytes arrive or `timeout_s` passes."""
+        started = time.perf_counter()
+        try:
+            return self._read(timeout_s)
+        finally:
+            self.robot_wall_s += time.perf_counter() - started
+
+    def _read(self, timeout_s: float) -> bytes:
         deadline = self.now_s() + max(0.0, timeout_s)
         clock = self.world.clock
         tick_s = self.world.params.time_step_s

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -96,6 +97,8 @@ class TwinWorld:
             p.stepSimulation(physicsClientId=self.client)
         self._initial_state = p.saveState(physicsClientId=self.client)
         self.steps = 0
+        self.physics_wall_s = 0.0
+        self.render_wall_s = 0.0
 
     @staticmethod
     def _connect(gui: bool) -> int:
@@ -147,10 +150,12 @@ class TwinWorld:
     # -- physics -----------------------------------------------------------------------
     def step(self) -> None:
         """One physics step (one firmware control period) on the virtual clock."""
+        started = time.perf_counter()
         self.robot.advance()
         p.stepSimulation(physicsClientId=self.client)
         self.clock.tick()
         self.steps += 1
+        self.physics_wall_s += time.perf_counter() - started
 
     def jitter_servos(self) -> None:
         """New per-primitive servo speed gains (supply and load vary between motions)."""

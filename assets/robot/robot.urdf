@@ -10,9 +10,10 @@
   <material name="wheel_grey"><color rgba="0.25 0.25 0.25 1"/></material>
 
   <link name="base_link">
-    <!-- chassis, Handy Board and servos: 0.55 kg, centre of mass low and at the axle -->
+    <!-- chassis, Handy Board and servos: 0.55 kg, centre of mass low and 0.4 in behind the
+         axle, so the robot always rests on its rear caster -->
     <inertial>
-      <origin xyz="0 0 0.04" rpy="0 0 0"/>
+      <origin xyz="-0.01 0 0.04" rpy="0 0 0"/>
       <mass value="0.55"/>
       <inertia ixx="0.0011" ixy="0" ixz="0" iyy="0.0011" iyz="0" izz="0.0009"/>
     </inertial>

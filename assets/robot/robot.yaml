@@ -41,19 +41,19 @@ physics:
   wheel_friction: 1.0
 firmware:                   # calibration constants of the motion primitives
   drive_command: 1.0        # servo command while driving (1 = full speed)
-  turn_command: 1.0         # servo command while turning in place
+  turn_command: 0.7         # servo command while turning in place (slower turns slip less)
   square_command: 0.3       # the moving wheel's command while squaring up on a line
   creep_command: 0.3        # both wheels while creeping up to the line
   approach_fast_in: 0.7     # full speed for this far from the cell centre, then creep
-  turn_time_per_quarter_s: 0.51  # measured on the twin with noise off (python -m twin.calibrate)
-  turn_time_half_s: 1.01         # measured likewise (one ramp up and down, not two)
-  drive_speed_in_per_s: 6.04     # measured likewise; used to time the last stretch
+  turn_time_per_quarter_s: 0.7257  # measured on the twin with noise off (python -m twin.calibrate)
+  turn_time_half_s: 1.4423         # measured likewise (one ramp up and down, not two)
+  drive_speed_in_per_s: 6.24     # measured likewise; used to time the last stretch
   line_to_centre_in: 4.75   # from the line under the front sensors to the next cell centre
   debounce_ticks: 2         # consecutive readings that make a line
   to_line_limit_s: 2.0      # no line by then: stop and report a timeout
   settle_ticks: 7           # motors off, wait for the robot to come to rest (> servo ramp)
   move_time_limit_s: 5.0    # watchdog: any command running longer stops the motors
 noise:                      # standard deviations at noise scale 1
-  servo_mismatch: 0.02      # fixed per robot: each servo's speed gain
+  servo_mismatch: 0.005     # fixed per robot: each servo's speed gain left after trimming (0.5 %)
   servo_jitter: 0.01        # drawn per motion primitive
   camera_counts: 2.0        # gray levels of lens and sensor noise

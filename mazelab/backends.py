@@ -1,0 +1,119 @@
+"""Backends by name: what the interface loop talks to. The only place where the core
+reaches into `twin/` and `hardware/`, and only when asked (imports are lazy)."""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import partial
+from pathlib import Path
+from typing import Any
+
+from mazelab.link import Link
+from mazelab.maze import Maze
+from mazelab.run_config import RunConfig
+from mazelab.vision.camera import Camera, RecordingCamera
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class Backend:
+    """A link to a robot and a camera over its maze; `twin` is set for the twin (evaluation)."""
+
+    name: str
+    link: Link
+    camera: Camera
+    twin: Any = None
+    snapshot: Callable[[Path], dict[str, Any]] | None = None  # the twin's exact state
+    restore: Callable[[dict[str, Any], Path], None] | None = None
+
+    def close(self) -> None:
+        """Release camera, link and simulator."""
+        self.camera.close()
+        self.link.close()
+        if self.twin is not None:
+            self.twin.close()
+
+
+class PacedLink:
+    """Wraps the twin's link so that its virtual clock does not run ahead of the wall clock."""
+
+    def __init__(self, inner: Any, speed: float = 1.0) -> None:
+        self.inner = inner
+        self.baud = inner.baud
+        self.speed = speed
+        self._virtual0 = inner.now_s()
+        self._wall0 = time.monotonic()
+
+    def write(self, data: bytes) -> None:
+        """Send."""
+        self.inner.write(data)
+
+    def read(self, timeout_s: float) -> bytes:
+        """Read, then sleep until wall time has caught up with simulated time."""
+        data: bytes = self.inner.read(timeout_s)
+        ahead = (self.inner.now_s() - self._virtual0) / self.speed - (
+            time.monotonic() - self._wall0
+        )
+        if ahead > 0:
+            time.sleep(ahead)
+        return data
+
+    def now_s(self) -> float:
+        """The virtual clock."""
+        now: float = self.inner.now_s()
+        return now
+
+    def close(self) -> None:
+        """Close the inner link."""
+        self.inner.close()
+
+
+def open_backend(config: RunConfig, maze: Maze) -> Backend:
+    """The twin (in-process link, virtual clock) or the real robot (serial port, camera)."""
+    if config.backend == "twin":
+        from twin.camera_source import TwinCamera
+        from twin.link_factory import twin_robot
+        from twin.sim_link import LinkFaults
+        from twin.snapshot import restore, snapshot
+        from twin.world import TwinConfig
+
+        twin_config = TwinConfig(
+            seed=config.seed,
+            noise_scale=config.noise_scale,
+            roughness_scale=config.roughness_scale,
+            surface=config.surface,  # type: ignore[arg-type]
+            drift=config.drift,
+            gui=config.gui,
+        )
+        robot = twin_robot(
+            maze, twin_config, baud=config.baud, faults=LinkFaults(drop_byte=config.byte_loss)
+        )
+        link: Link = PacedLink(robot.link) if config.realtime else robot.link
+        camera: Camera = TwinCamera(robot.world)
+        backend = Backend(
+            "twin",
+            link,
+            camera,
+            twin=robot,
+            snapshot=partial(snapshot, robot),
+            restore=partial(restore, robot),
+        )
+    else:
+        from hardware.camera import OpenCVCamera, parse_camera
+        from hardware.serial_link import SerialLink
+
+        assert config.port is not None
+        serial_link = SerialLink(config.port, config.baud)
+        try:
+            camera = OpenCVCamera(parse_camera(config.camera))
+        except Exception:
+            serial_link.close()
+            raise
+        backend = Backend("real", serial_link, camera)
+    if config.record:
+        backend.camera = RecordingCamera(backend.camera, config.record)
+    return backend

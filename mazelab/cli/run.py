@@ -1,0 +1,101 @@
+"""`mazelab run`: the learning loop on the twin (default) or the real robot."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+from pathlib import Path
+from typing import Any
+
+from mazelab.cli.simulate import OVERRIDES, add_override_options, collect_overrides
+from mazelab.loop_state import LoopState
+from mazelab.presets import PRESETS
+from mazelab.progress import Progress
+from mazelab.run_config import BACKENDS, DETECTORS, RunConfig
+
+
+def register(sub: Any) -> None:
+    """Add `run`."""
+    p = sub.add_parser("run", help="learn the maze on the twin or the real robot")
+    p.add_argument("--maze", default="lab-15x15")
+    p.add_argument("--learner", default="q")
+    p.add_argument("--trials", type=int, default=25)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--preset", default="lab", choices=sorted(PRESETS))
+    p.add_argument("--backend", default="twin", choices=BACKENDS)
+    p.add_argument(
+        "--out", type=Path, default=None, help="run folder (default runs/<time>-<maze>-<learner>)"
+    )
+    p.add_argument("--resume", type=Path, default=None, metavar="DIR", help="continue a run folder")
+    p.add_argument("--realtime", action="store_true", help="twin: pace to wall time")
+    p.add_argument("--gui", action="store_true", help="twin: PyBullet's window (needs a display)")
+    p.add_argument("--port", help="real: serial port or pyserial URL")
+    p.add_argument("--baud", type=int, default=300)
+    p.add_argument("--camera", default="0", help="real: device index, URL or video file")
+    p.add_argument("--detector", default="blob", choices=DETECTORS)
+    p.add_argument("--record", help="record the camera to FILE.mp4")
+    p.add_argument("--noise-scale", type=float, default=1.0)
+    p.add_argument("--roughness-scale", type=float, default=1.0)
+    p.add_argument(
+        "--surface", choices=["smooth", "rough"], help="twin: every obstacle this surface"
+    )
+    p.add_argument("--drift", type=float, default=0.0, help="twin: servo gain difference")
+    p.add_argument("--byte-loss", type=float, default=0.0, help="twin: link byte loss")
+    p.add_argument("--checkpoint-every", type=int, default=50)
+    p.add_argument("--no-fsync", action="store_true", help="do not fsync the step log")
+    add_override_options(p)
+    p.set_defaults(handler=_run)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from mazelab.run import resume_run, start_run
+
+    bar: Progress | None = None
+
+    def progress(state: LoopState, trials: int) -> None:
+        nonlocal bar
+        if bar is None:
+            bar = Progress(trials, "run")
+        bar.done = state.trial
+        bar.draw(
+            f"trial {state.trial + 1}, {state.steps_in_trial} actions in it, "
+            f"{state.total_actions} in all"
+        )
+
+    if args.resume is not None:
+        folder = args.resume
+        summary = resume_run(folder, progress)
+    else:
+        config = _config_from_args(args)
+        folder, summary = start_run(config, args.out, progress)
+    if bar is not None:
+        bar.close()
+    print(_format(summary))
+    print(f"run folder: {folder} (summary.json, steps.jsonl, actions.png, path.png, timing.png)")
+    return 0
+
+
+def _config_from_args(args: argparse.Namespace) -> RunConfig:
+    """The options that are RunConfig fields, by name, plus learner overrides and fsync."""
+    names = {f.name for f in dataclasses.fields(RunConfig)} - set(OVERRIDES)
+    values = {k: v for k, v in vars(args).items() if k in names}
+    return RunConfig(**values, overrides=collect_overrides(args), fsync=not args.no_fsync)
+
+
+def _format(summary: dict[str, Any]) -> str:
+    actions = summary["actions_per_trial"]
+    path = summary["final_path_length"]
+    lines = [
+        f"{summary['maze']} on the {summary['backend']}, {summary['learner']} "
+        f"({summary['preset']}), {summary['trials']} trials, seed {summary['seed']}",
+        f"actions per trial: {json.dumps(actions)}",
+        f"total actions {summary['total_actions']}, final greedy path "
+        f"{'loops' if path is None else path} (shortest {summary['shortest_path']})",
+        f"corrections {summary['corrections']}, bumps {summary['bumps']} "
+        f"({summary['blocked']} IR, {summary['touches']} touch), timeouts {summary['timeouts']}, "
+        f"link retries {summary['link']['retries']}, CRC errors {summary['link']['crc_errors']}",
+        f"simulated {summary['sim_seconds']:.0f} s in {summary['wall_seconds']:.1f} s wall; host "
+        f"{summary['host_ms_per_step']:.2f} ms per step",
+    ]
+    return "\n".join(lines)

@@ -1,0 +1,92 @@
+"""The interface loop's own state: where the learner thinks the robot is, what it has learned
+of the maze, the counters; JSON-ready for checkpoints."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from mazelab.directions import Cell
+
+COUNTERS = (
+    "corrections",
+    "bumps",
+    "blocked",
+    "touches",
+    "timeouts",
+    "return_moves",
+    "gave_up",
+    "recentres",
+)
+PHASES = ("sense", "vision", "learner", "link", "motion", "correction", "return")
+
+
+@dataclass
+class LoopState:
+    """Everything the loop carries from step to step."""
+
+    cell: Cell
+    trial: int = 0
+    steps_in_trial: int = 0
+    total_actions: int = 0
+    actions_per_trial: list[int] = field(default_factory=list)
+    known_free: set[Cell] = field(default_factory=set)
+    known_blocked: dict[Cell, set[int]] = field(default_factory=dict)
+    corrections: int = 0
+    bumps: int = 0
+    blocked: int = 0
+    touches: int = 0
+    timeouts: int = 0
+    return_moves: int = 0
+    gave_up: int = 0
+    recentres: int = 0
+    heading_offset: int = 0  # quarter turns the robot's real heading is ahead of its belief
+    heading_fixes: int = 0
+    pending_move: tuple[Cell, int] | None = None  # last MOVED (from cell, physical direction)
+    refusals: dict[tuple[Cell, int], int] = field(default_factory=dict)
+    phase_sim_s: dict[str, float] = field(default_factory=lambda: dict.fromkeys(PHASES, 0.0))
+    phase_wall_s: dict[str, float] = field(default_factory=lambda: dict.fromkeys(PHASES, 0.0))
+
+    def state_dict(self) -> dict[str, Any]:
+        """JSON-ready copy."""
+        return {
+            "cell": list(self.cell),
+            "trial": self.trial,
+            "steps_in_trial": self.steps_in_trial,
+            "total_actions": self.total_actions,
+            "actions_per_trial": list(self.actions_per_trial),
+            "known_free": sorted([list(c) for c in self.known_free]),
+            "known_blocked": [[list(c), sorted(d)] for c, d in sorted(self.known_blocked.items())],
+            "counters": [getattr(self, name) for name in COUNTERS],
+            "heading": [self.heading_offset, self.heading_fixes],
+            "pending_move": None
+            if self.pending_move is None
+            else [list(self.pending_move[0]), self.pending_move[1]],
+            "refusals": [[list(c), d, n] for (c, d), n in sorted(self.refusals.items())],
+            "phase_sim_s": dict(self.phase_sim_s),
+            "phase_wall_s": dict(self.phase_wall_s),
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> LoopState:
+        """Inverse of `state_dict`."""
+        state = cls(cell=(int(data["cell"][0]), int(data["cell"][1])))
+        state.trial = int(data["trial"])
+        state.steps_in_trial = int(data["steps_in_trial"])
+        state.total_actions = int(data["total_actions"])
+        state.actions_per_trial = [int(v) for v in data["actions_per_trial"]]
+        state.known_free = {(int(r), int(c)) for r, c in data["known_free"]}
+        state.known_blocked = {
+            (int(c[0]), int(c[1])): {int(d) for d in ds} for c, ds in data["known_blocked"]
+        }
+        for name, value in zip(COUNTERS, data["counters"], strict=True):
+            setattr(state, name, int(value))
+        state.heading_offset, state.heading_fixes = (int(v) for v in data["heading"])
+        pending = data["pending_move"]
+        state.pending_move = (
+            None if pending is None else ((int(pending[0][0]), int(pending[0][1])), int(pending[1]))
+        )
+        state.refusals = {((int(c[0]), int(c[1])), int(d)): int(n) for c, d, n in data["refusals"]}
+        state.phase_sim_s = {k: float(v) for k, v in data["phase_sim_s"].items()}
+        state.phase_wall_s = {k: float(v) for k, v in data["phase_wall_s"].items()}
+        return state

@@ -1,0 +1,296 @@
+"""`mazelab run`: build the loop from a RunConfig, keep the run folder, resume, summarise."""
+
+from __future__ import annotations
+
+import json
+import logging
+import shutil
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from learners.schedule import EpsilonSchedule
+from mazelab.backends import Backend, open_backend
+from mazelab.errors import ConfigError, MazelabError
+from mazelab.learner_factory import build_learner
+from mazelab.loop import InterfaceLoop
+from mazelab.loop_state import PHASES, LoopState
+from mazelab.maze_graph import shortest_path_length
+from mazelab.maze_io import load_maze
+from mazelab.presets import get_preset
+from mazelab.robot import RobotClient
+from mazelab.run_config import RunConfig
+from mazelab.run_report import final_path, write_plots
+from mazelab.runlog import (
+    CHECKPOINT,
+    CONFIG,
+    STEPS,
+    SUMMARY,
+    StepLog,
+    new_run_dir,
+    write_json_atomic,
+)
+from mazelab.seeding import make_rng
+from mazelab.vision.calibrate import calibrate_for_maze
+from mazelab.vision.detect_blob import detect_blob
+from mazelab.vision.detect_paper import detect_paper
+
+log = logging.getLogger(__name__)
+Progress = Callable[[LoopState, int], None]
+
+
+class Run:
+    """One run: its folder, backend, client, learner and loop."""
+
+    def __init__(self, config: RunConfig, folder: Path, resume: bool = False) -> None:
+        self.config = config
+        self.folder = folder
+        self.maze = load_maze(config.maze)
+        preset = get_preset(config.preset)
+        params = preset.params_for(
+            config.learner,
+            {k: v for k, v in config.overrides.items() if not k.startswith("epsilon_")},
+        )
+        eps = preset.epsilon_for(config.learner, config.overrides)
+        self.schedule = EpsilonSchedule(eps["start"], eps["step"], eps["floor"])
+        self.learner = build_learner(
+            config.learner, self.maze.n_cells, 4, make_rng(config.seed, "learner"), params
+        )
+        self.learner_params = params
+        self.backend: Backend = open_backend(config, self.maze)
+        self.client = RobotClient(self.backend.link)
+        self.steps_log: StepLog | None = None
+        self.loop: InterfaceLoop | None = None
+        self.resume = resume
+        self.started_wall = time.perf_counter()
+
+    # -- set-up ---------------------------------------------------------------------------
+    def start(self) -> None:
+        """Calibrate, greet the robot, then create (or reopen) the run folder."""
+        frame = self.backend.camera.grab()
+        calibration = calibrate_for_maze(frame, self.maze)
+        detector = detect_blob if self.config.detector == "blob" else detect_paper
+        self.loop = InterfaceLoop(
+            self.maze,
+            self.client,
+            self.backend.camera,
+            calibration,
+            detector,
+            self.learner,
+            self.schedule,
+            max_steps_per_trial=self.config.max_steps_per_trial,
+            max_corrections=self.config.max_corrections,
+            record=self._record,
+        )
+        checkpoint = self.folder / CHECKPOINT
+        if self.resume and checkpoint.exists():
+            self._restore(checkpoint)
+        else:
+            if self.resume:  # crashed before its first checkpoint: start over, log and all
+                StepLog.truncate(self.folder / STEPS, 0)
+            self.loop.initialise()
+            self.loop.begin_trial()
+        if not self.resume:
+            self.folder.mkdir(parents=True)
+            self.config.write(self.folder / CONFIG)
+        self.steps_log = StepLog(self.folder / STEPS, fsync=self.config.fsync)
+        self.steps_log.records = len(StepLog.read(self.folder / STEPS))
+
+    def _record(self, record: dict[str, Any]) -> None:
+        if self.steps_log is not None:
+            self.steps_log.append(record)
+
+    # -- checkpoints ----------------------------------------------------------------------
+    def checkpoint(self) -> None:
+        """checkpoint.json (and the twin's physics beside it), atomically."""
+        assert self.loop is not None
+        assert self.steps_log is not None
+        data: dict[str, Any] = {
+            "records": self.steps_log.records,
+            "loop": self.loop.state.state_dict(),
+            "learner": self.learner.state_dict(),
+            "schedule": self.schedule.state_dict(),
+            "client": self.client.state_dict(),
+            "readings": None,
+        }
+        old = None
+        if self.backend.snapshot is not None:
+            bullet = self.folder / f"twin-{self.steps_log.records:08d}.bullet"
+            data["twin"] = self.backend.snapshot(bullet)
+            data["twin_bullet"] = bullet.name
+            previous = self.folder / CHECKPOINT
+            if previous.exists():
+                old = _read_json(previous).get("twin_bullet")
+        write_json_atomic(self.folder / CHECKPOINT, data)
+        if old and old != data.get("twin_bullet"):
+            (self.folder / old).unlink(missing_ok=True)
+
+    def _restore(self, path: Path) -> None:
+        assert self.loop is not None
+        data = _read_json(path)
+        self.learner.load_state_dict(data["learner"])
+        self.schedule.load_state_dict(data["schedule"])
+        self.loop.state = LoopState.from_dict(data["loop"])
+        self.client.load_state_dict(data["client"])
+        if self.backend.restore is not None:
+            self.backend.restore(data["twin"], self.folder / data["twin_bullet"])
+        else:  # the real robot is wherever it is: greet it and bring it to the learner's cell
+            self.client.hello()
+            self.loop.bring_to(self.loop.state.cell)
+        self.loop.readings = self.client.sense() if self.backend.restore is None else None
+        StepLog.truncate(self.folder / STEPS, int(data["records"]))
+        log.info(
+            "resumed at trial %d, %d actions",
+            self.loop.state.trial + 1,
+            self.loop.state.total_actions,
+        )
+
+    # -- running --------------------------------------------------------------------------
+    def run(self, progress: Progress | None = None) -> dict[str, Any]:
+        """All trials; returns the summary (also written to summary.json, with the plots)."""
+        assert self.loop is not None
+        st = self.loop.state
+        since = 0
+        while st.trial < self.config.trials:
+            ended = self.loop.step()
+            since += 1
+            if progress is not None:
+                progress(st, self.config.trials)
+            if ended or since >= self.config.checkpoint_every:
+                self.checkpoint()
+                since = 0
+        return self.finish()
+
+    def finish(self) -> dict[str, Any]:
+        """The learner's greedy path, the summary and the plots."""
+        assert self.loop is not None
+        st = self.loop.state
+        path = final_path(self.learner, self.maze, st)
+        shortest = shortest_path_length(self.maze)
+        link = self.client.stats.as_dict()
+        wall = time.perf_counter() - self.started_wall
+        twin = self.backend.twin
+        physics = twin.world.physics_wall_s if twin is not None else 0.0
+        render = twin.world.render_wall_s if twin is not None else 0.0
+        robot_side = twin.link.robot_wall_s if twin is not None else 0.0
+        steps = max(st.total_actions, 1)
+        summary: dict[str, Any] = {
+            "maze": self.config.maze,
+            "learner": self.config.learner,
+            "learner_params": self.learner_params,
+            "preset": self.config.preset,
+            "backend": self.config.backend,
+            "seed": self.config.seed,
+            "trials": st.trial,
+            "actions_per_trial": st.actions_per_trial,
+            "total_actions": st.total_actions,
+            "final_path_length": None if path is None else len(path) - 1,
+            "final_path": None if path is None else [list(c) for c in path],
+            "shortest_path": shortest,
+            "corrections": st.corrections,
+            "recentres": st.recentres,
+            "heading_fixes": st.heading_fixes,
+            "bumps": st.bumps,
+            "blocked": st.blocked,
+            "touches": st.touches,
+            "timeouts": st.timeouts,
+            "return_moves": st.return_moves,
+            "gave_up": st.gave_up,
+            "link": {
+                "frames": link["frames_sent"] + link["frames_received"],
+                "retries": link["retries"],
+                "crc_errors": link["crc_errors"],
+                **link,
+            },
+            "timing": {
+                "sim_s_per_step": {k: st.phase_sim_s[k] / steps for k in PHASES},
+                "wall_s_per_step": {k: st.phase_wall_s[k] / steps for k in PHASES},
+            },
+            "sim_seconds": self.backend.link.now_s(),
+            "wall_seconds": wall,
+            "host_ms_per_step": 1e3 * (wall - robot_side - render) / steps,
+            "twin_robot_wall_seconds": robot_side,
+            "physics_wall_seconds": physics,
+            "render_wall_seconds": render,
+        }
+        if twin is not None:
+            summary["true_cell_at_end"] = list(twin.world.true_cell() or ())
+        write_plots(self.folder, self.maze, summary, st)
+        write_json_atomic(self.folder / SUMMARY, _plain(summary))
+        return summary
+
+    def close(self) -> None:
+        """Close the log and the backend."""
+        if self.steps_log is not None:
+            self.steps_log.close()
+        self.backend.close()
+
+
+def _read_json(path: Path) -> dict[str, Any]:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise ConfigError("checkpoint", f"cannot read: {exc}", source=str(path)) from None
+    if not isinstance(data, dict):
+        raise ConfigError("checkpoint", "expected an object", source=str(path))
+    return data
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, np.floating):
+        return float(value)
+    return value
+
+
+def start_run(
+    config: RunConfig, out: Path | None, progress: Progress | None = None
+) -> tuple[Path, dict[str, Any]]:
+    """A new run; the folder appears only once the robot and camera are up."""
+    folder = (
+        out
+        if out is not None
+        else new_run_dir(Path("runs"), config.name or f"{config.maze}-{config.learner}")
+    )
+    if folder.exists() and any(folder.iterdir()):
+        raise ConfigError(
+            "--out", f"{folder} is not empty", allowed="a new folder, or --resume to continue it"
+        )
+    if folder.exists():
+        folder.rmdir()
+    run = Run(config, folder)
+    try:
+        run.start()
+        summary = run.run(progress)
+    except BaseException:
+        run.close()
+        if folder.exists() and not (folder / CHECKPOINT).exists():
+            shutil.rmtree(folder)  # nothing worth resuming: leave no half run behind
+        raise
+    run.close()
+    return folder, summary
+
+
+def resume_run(folder: Path, progress: Progress | None = None) -> dict[str, Any]:
+    """Continue a run from its checkpoint (from the start if it has none)."""
+    if not (folder / CONFIG).exists():
+        raise ConfigError("--resume", f"{folder} has no {CONFIG}", allowed="a run folder")
+    if (folder / SUMMARY).exists():
+        raise ConfigError("--resume", f"{folder} is already complete ({SUMMARY} exists)")
+    config = RunConfig.read(folder / CONFIG)
+    run = Run(config, folder, resume=True)
+    try:
+        run.start()
+        return run.run(progress)
+    except MazelabError:
+        raise
+    finally:
+        run.close()

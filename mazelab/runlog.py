@@ -1,0 +1,101 @@
+"""The run folder: config, a step log that survives crashes, atomic checkpoints, summary."""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+from typing import Any
+
+from mazelab.errors import ConfigError
+
+CONFIG = "config.yaml"
+STEPS = "steps.jsonl"
+CHECKPOINT = "checkpoint.json"
+SUMMARY = "summary.json"
+
+
+def new_run_dir(parent: Path, name: str) -> Path:
+    """parent/<timestamp>-<name>, not yet created."""
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    path = parent / f"{stamp}-{name}"
+    k = 1
+    while path.exists():
+        k += 1
+        path = parent / f"{stamp}-{name}-{k}"
+    return path
+
+
+def write_json_atomic(path: Path, data: Any) -> None:
+    """Write a temporary file beside `path`, fsync it, rename it over `path`, fsync the folder."""
+    tmp = path.with_name(path.name + ".tmp")
+    with tmp.open("w", encoding="utf-8") as handle:
+        json.dump(data, handle)
+        handle.flush()
+        os.fsync(handle.fileno())
+    os.replace(tmp, path)
+    _fsync_dir(path.parent)
+
+
+def _fsync_dir(folder: Path) -> None:
+    fd = os.open(folder, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+class StepLog:
+    """steps.jsonl: one JSON object a line, flushed (and fsynced) as it is written."""
+
+    def __init__(self, path: Path, fsync: bool = True) -> None:
+        self.path = path
+        self.fsync = fsync
+        self._handle = path.open("a", encoding="utf-8")
+        self.records = 0
+
+    def append(self, record: dict[str, Any]) -> None:
+        """Write one record and make it durable."""
+        self._handle.write(json.dumps(record, separators=(",", ":")) + "\n")
+        self._handle.flush()
+        if self.fsync:
+            os.fsync(self._handle.fileno())
+        self.records += 1
+
+    def close(self) -> None:
+        """Close the file."""
+        self._handle.close()
+
+    @staticmethod
+    def read(path: Path) -> list[dict[str, Any]]:
+        """All records; a torn last line (a crash mid-write) is dropped, any other bad line is
+        an error naming the file and the line."""
+        if not path.exists():
+            return []
+        lines = path.read_text(encoding="utf-8").split("\n")
+        complete = lines[:-1]  # text after the last newline is a torn write (or empty)
+        records = []
+        for number, line in enumerate(complete, start=1):
+            try:
+                record = json.loads(line)
+            except json.JSONDecodeError:
+                raise ConfigError(
+                    "steps", f"line {number} is not valid JSON", source=str(path)
+                ) from None
+            if not isinstance(record, dict):
+                raise ConfigError("steps", f"line {number} is not an object", source=str(path))
+            records.append(record)
+        return records
+
+    @staticmethod
+    def truncate(path: Path, records: int) -> None:
+        """Keep the first `records` lines (what the checkpoint covers), atomically."""
+        kept = StepLog.read(path)[:records]
+        tmp = path.with_name(path.name + ".tmp")
+        with tmp.open("w", encoding="utf-8") as handle:
+            for record in kept:
+                handle.write(json.dumps(record, separators=(",", ":")) + "\n")
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
