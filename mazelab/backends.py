@@ -87,6 +87,7 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
             roughness_scale=config.roughness_scale,
             surface=config.surface,  # type: ignore[arg-type]
             drift=config.drift,
+            line_miss=config.line_miss,
             gui=config.gui,
         )
         robot = twin_robot(

@@ -39,10 +39,15 @@ log = logging.getLogger(__name__)
 Detector = Callable[[Any, Calibration], Detection]
 LOOK_ATTEMPTS = 3
 RECENTRE_CELLS = 0.07  # 0.42 in of a 6-in cell: beyond this the robot drives out and back
+SKIP_LINE_CELLS = 0.15  # this far toward a side, the line sensors are at its tape already
 
 
 class CorrectionError(MazelabError):
     """Vision and the learner could not be brought to agree."""
+
+
+class UnconfirmedCellError(CorrectionError):
+    """The robot claimed a move into a cell it cannot be brought to (an obstacle, say)."""
 
 
 class InterfaceLoop:
@@ -76,6 +81,7 @@ class InterfaceLoop:
         self.state = LoopState(cell=maze.start, known_free={maze.start})
         self.readings: Readings | None = None
         self.last_detection: Detection | None = None
+        self.fresh_look = False  # no command since last_detection was taken
 
     # -- timing ---------------------------------------------------------------------------
     def _timed(self, phase: str, action: Callable[[], Any]) -> Any:
@@ -100,13 +106,49 @@ class InterfaceLoop:
 
     # -- vision and correction ----------------------------------------------------------
     def look(self) -> Cell | None:
-        """The cell the camera sees the robot in (a few frames if it is not found at once)."""
+        """The cell the camera sees the robot in (a few frames if it is not found at once).
+        No command since the last look: the robot has not moved, that look still holds.
+        Every cell the camera sees the robot in is known to be free."""
+        if self.fresh_look and self.last_detection is not None:
+            return self.last_detection.cell
         for _ in range(LOOK_ATTEMPTS):
             detection = self.detector(self.camera.grab(), self.calibration)
             if detection.found and detection.cell is not None:
                 self.last_detection = detection
+                self.fresh_look = True
+                self.state.known_free.add(detection.cell)
                 return detection.cell
         return None
+
+    def vision_state_dict(self) -> dict[str, Any]:
+        """The last look and the tracker's window (a resumed run looks where this one would)."""
+        det = self.last_detection
+        return {
+            "last": None
+            if det is None
+            else [det.u, det.v, None if det.cell is None else list(det.cell), det.confidence],
+            "fresh": self.fresh_look,
+            "tracker": getattr(self.detector, "last", None),
+        }
+
+    def load_vision_state_dict(self, data: dict[str, Any]) -> None:
+        """Inverse of `vision_state_dict`."""
+        last = data["last"]
+        self.last_detection = (
+            None
+            if last is None
+            else Detection(
+                True,
+                float(last[0]),
+                float(last[1]),
+                None if last[2] is None else (int(last[2][0]), int(last[2][1])),
+                float(last[3]),
+            )
+        )
+        self.fresh_look = bool(data["fresh"])
+        if hasattr(self.detector, "last"):
+            tracker = data["tracker"]
+            self.detector.last = None if tracker is None else (float(tracker[0]), float(tracker[1]))
 
     def offset_in_cell(self) -> tuple[float, float]:
         """How far (in cells, east and south) the last seen disc is from its cell's centre."""
@@ -119,27 +161,43 @@ class InterfaceLoop:
     def recentre(self, cell: Cell) -> None:
         """Out to a known-free neighbour and back across the tape, for each axis on which the
         robot stands off its cell centre by more than RECENTRE_CELLS: crossing the tape is
-        what resets the firmware's position along the axis it drives."""
+        what resets the firmware's position along the axis it drives. It leaves on the side
+        away from the offset where it can; toward it only while its line sensors are still
+        short of the tape (else the drive would skip a line)."""
         dx, dy = self.offset_in_cell()
-        for off, axis in ((dx, (Direction.E, Direction.W)), (dy, (Direction.S, Direction.N))):
+        for off, (east_or_south, west_or_north) in (
+            (dx, (Direction.E, Direction.W)),
+            (dy, (Direction.S, Direction.N)),
+        ):
             if abs(off) < RECENTRE_CELLS:
                 continue
-            out = next((d for d in axis if d.step(cell) in self.state.known_free), None)
+            away, toward = (
+                (west_or_north, east_or_south) if off > 0 else (east_or_south, west_or_north)
+            )
+            options = [away] + ([toward] if abs(off) < SKIP_LINE_CELLS else [])
+            out = next((d for d in options if d.step(cell) in self.state.known_free), None)
             if out is None:
                 continue
-            self.record(
-                {"kind": "recentre", "cell": list(cell), "offset": round(off, 3), "via": out.name}
-            )
+            self.record({"kind": "recentre_needed", "cell": list(cell), "offset": round(off, 3)})
             self.state.recentres += 1
-            self._timed("correction", partial(self._drive, cell, out))
-            self._timed("correction", partial(self._drive, out.step(cell), out.opposite))
+            self._timed("correction", partial(self._drive, cell, out, "recentre"))
+            self._timed(
+                "correction", partial(self._drive, out.step(cell), out.opposite, "recentre")
+            )
             self.bring_to(cell, recentre=False)
-            dx, dy = self.offset_in_cell()
+
+    def _offset_toward(self, direction: Direction) -> float:
+        """How far (cells) the last seen disc stands from its cell centre toward `direction`."""
+        dx, dy = self.offset_in_cell()
+        dr, dc = direction.delta
+        return dx * dc + dy * dr
 
     def bring_to(self, target: Cell, recentre: bool = True) -> int:
         """Command the robot until vision sees it on `target`, near its centre; returns the
-        corrections made."""
+        corrections made. A move the robot refuses twice is routed around (or, with no way
+        round, the robot steps aside to a known-free cell and tries again)."""
         made = 0
+        refused: dict[tuple[Cell, Direction], int] = {}
         while True:
             seen = self._timed("vision", self.look)
             self._check_heading(seen)
@@ -152,47 +210,68 @@ class InterfaceLoop:
                     f"the robot cannot be brought to cell {list(target)}: the camera sees it in "
                     f"{'no cell' if seen is None else list(seen)} after {made} corrections"
                 )
-            if seen is None:
-                made += 1
-                continue
-            direction = self._route(seen, target)
-            self.record(
-                {
-                    "kind": "correction",
-                    "seen": list(seen),
-                    "target": list(target),
-                    "move": direction.name,
-                }
-            )
-            result = self._timed("correction", partial(self._drive, seen, direction))
-            self.state.corrections += 1
             made += 1
-            if result.outcome is MoveOutcome.MOVED:
-                self.state.known_free.add(direction.step(seen))
+            if seen is None:
+                continue
+            avoid = {edge for edge, n in refused.items() if n >= 2}
+            direction = self._route(seen, target, avoid)
+            if self._offset_toward(direction) > SKIP_LINE_CELLS:
+                back = direction.opposite
+                if back.step(seen) in self.state.known_free:  # out the far side and in again
+                    self.state.recentres += 1
+                    self._timed("correction", partial(self._drive, seen, back, "recentre"))
+                    self._timed(
+                        "correction",
+                        partial(self._drive, back.step(seen), direction, "recentre"),
+                    )
+                    continue
+            result = self._timed(
+                "correction", partial(self._drive, seen, direction, "correction", target)
+            )
+            self.state.corrections += 1
+            if result.outcome is not MoveOutcome.MOVED:
+                refused[(seen, direction)] = refused.get((seen, direction), 0) + 1
+                if (
+                    target not in self.state.known_free
+                    and direction.step(seen) == target
+                    and refused[(seen, direction)] >= 2
+                ):
+                    raise UnconfirmedCellError(
+                        f"cell {list(target)} refuses the robot and the camera has never "
+                        "seen it there"
+                    )
 
     # -- heading --------------------------------------------------------------------------
-    def _drive(self, cell: Cell, physical: Direction) -> MoveResult:
+    def _drive(
+        self,
+        cell: Cell,
+        physical: Direction,
+        purpose: str | None = None,
+        target: Cell | None = None,
+    ) -> MoveResult:
         """MOVE so that the robot goes `physical` on the floor, whatever its own heading
-        belief is off by; remember the move so the next look can check where it went."""
+        belief is off by; remember the move so the next look can check where it went. With a
+        `purpose` (correction, recentre, return) the command is logged before and after."""
         st = self.state
         command = Direction((int(physical) - st.heading_offset) % 4)
+        if purpose is not None:
+            intent: dict[str, Any] = {"kind": purpose, "cell": list(cell), "move": physical.name}
+            if target is not None:
+                intent["target"] = list(target)
+            self.record(intent)
+        clean_start = self._near_centre(0.2)
+        self.fresh_look = False
         result = self.client.move(command)
-        st.pending_move = (cell, int(physical)) if result.outcome is MoveOutcome.MOVED else None
-        key = (cell, int(physical))
-        if (
-            result.outcome in (MoveOutcome.BLOCKED, MoveOutcome.BUMPED)
-            and physical.step(cell) in st.known_free
-        ):
-            # refused a move into a cell it has stood in: its heading is probably off
-            st.refusals[key] = st.refusals.get(key, 0) + 1
-            if st.refusals[key] >= 2:
-                st.refusals.pop(key)
-                st.heading_offset = (st.heading_offset + 1) % 4
-                st.heading_fixes += 1
-                self.record({"kind": "heading", "reason": "refused", "offset": st.heading_offset})
-        elif result.outcome is MoveOutcome.MOVED:
-            st.refusals.pop(key, None)
+        if purpose is not None:
+            self.record({"kind": f"{purpose}_result", "outcome": result.outcome.name})
+        moved = result.outcome is MoveOutcome.MOVED
+        st.pending_move = (cell, int(physical)) if moved and clean_start else None
         return result
+
+    def _near_centre(self, cells: float) -> bool:
+        """Whether the last seen disc was within `cells` of its cell's centre on both axes."""
+        dx, dy = self.offset_in_cell()
+        return self.last_detection is not None and abs(dx) <= cells and abs(dy) <= cells
 
     def _check_heading(self, seen: Cell | None) -> None:
         """If the last move went another way than asked, the robot's heading belief is off by
@@ -202,6 +281,8 @@ class InterfaceLoop:
             return
         start, asked = st.pending_move
         st.pending_move = None
+        if not self._near_centre(0.25):  # not a clean one-cell move: no evidence either way
+            return
         for went in Direction:
             if went.step(start) == seen and int(went) != asked:
                 st.heading_offset = (st.heading_offset + int(went) - asked) % 4
@@ -220,8 +301,12 @@ class InterfaceLoop:
             out[(d + k) % 4] = believed[d]
         return (out[0], out[1], out[2], out[3])
 
-    def _route(self, start: Cell, target: Cell) -> Direction:
-        """First move of a shortest route over known-free cells (else straight toward it)."""
+    def _route(
+        self, start: Cell, target: Cell, avoid: set[tuple[Cell, Direction]] | None = None
+    ) -> Direction:
+        """First move of a shortest route over known-free cells that uses no `avoid` edge;
+        with no such route, a step to a known-free neighbour (else straight toward it)."""
+        avoid = avoid or set()
         allowed = self.state.known_free | {target}
         previous: dict[Cell, tuple[Cell, Direction]] = {}
         queue = deque([start])
@@ -234,10 +319,13 @@ class InterfaceLoop:
                 return previous[cell][1]
             for d in Direction:
                 nxt = d.step(cell)
-                if nxt in allowed and nxt not in seen:
+                if nxt in allowed and nxt not in seen and (cell, d) not in avoid:
                     seen.add(nxt)
                     previous[nxt] = (cell, d)
                     queue.append(nxt)
+        for d in Direction:
+            if d.step(start) in self.state.known_free and (start, d) not in avoid:
+                return d
         dr, dc = target[0] - start[0], target[1] - start[1]
         if abs(dr) >= abs(dc):
             return Direction.S if dr > 0 else Direction.N
@@ -287,9 +375,7 @@ class InterfaceLoop:
             }
         )
         result = self._move(st.cell, direction)
-        nxt = direction.step(st.cell) if result.outcome is MoveOutcome.MOVED else st.cell
-        if not self.maze.in_bounds(nxt):
-            nxt = st.cell
+        nxt = self._verified_next(st.cell, direction, result)
         bumped = result.outcome in (MoveOutcome.BLOCKED, MoveOutcome.BUMPED)
         st.bumps += bumped
         st.blocked += result.outcome is MoveOutcome.BLOCKED
@@ -297,8 +383,6 @@ class InterfaceLoop:
         st.timeouts += result.outcome is MoveOutcome.TIMEOUT
         if bumped:
             st.known_blocked.setdefault(st.cell, set()).add(int(direction))
-        if result.outcome is MoveOutcome.MOVED:
-            st.known_free.add(nxt)
         terminated = nxt in self.maze.goal_cells
         reward = GOAL_REWARD if terminated else 0.0
         info_after = self.env_info(nxt, result.readings, bumped)
@@ -339,6 +423,20 @@ class InterfaceLoop:
             return terminated
         return False
 
+    def _verified_next(self, cell: Cell, direction: Direction, result: MoveResult) -> Cell:
+        """The cell the learner moves to: where the move was meant to go if it reported
+        MOVED, the camera agrees or the robot can be corrected there; else where it was."""
+        claimed = direction.step(cell)
+        if result.outcome is not MoveOutcome.MOVED or not self.maze.in_bounds(claimed):
+            return cell
+        try:
+            self.bring_to(claimed, recentre=False)  # the next step's look recentres
+        except UnconfirmedCellError as exc:
+            log.info("move %s from %s not taken: %s", direction.name, list(cell), exc)
+            self.record({"kind": "unconfirmed", "cell": list(claimed)})
+            return cell
+        return claimed
+
     def _move(self, cell: Cell, direction: Direction) -> MoveResult:
         """MOVE, its time split into the link's airtime and the robot's motion."""
         sim0, wall0 = self.link.now_s(), time.perf_counter()
@@ -368,25 +466,25 @@ class InterfaceLoop:
             walkable = (st.known_free - avoid) | {st.cell, self.maze.start}
             dist = _bfs_over(walkable, self.maze.start, (self.maze.rows, self.maze.cols))
             direction = descend(dist, st.cell)
+            if direction is None and avoid:  # the only ways back were refused: try them again
+                avoid.clear()
+                continue
             if direction is None:
                 raise CorrectionError(f"no known way back from {list(st.cell)} to the start")
-            result = self._drive(st.cell, direction)
+            result = self._drive(st.cell, direction, "return")
             st.return_moves += 1
-            self.record(
-                {
-                    "kind": "return",
-                    "cell": list(st.cell),
-                    "move": direction.name,
-                    "outcome": result.outcome.name,
-                }
-            )
+            claimed = direction.step(st.cell)
             if result.outcome is MoveOutcome.MOVED:
-                st.cell = direction.step(st.cell)
-            else:  # a sensor said no: try again; after six refusals go round
-                key = (st.cell, int(direction))
-                failures[key] = failures.get(key, 0) + 1
-                if failures[key] >= 6:
-                    avoid.add(direction.step(st.cell))
+                try:
+                    self.bring_to(claimed)
+                    st.cell = claimed
+                    continue
+                except UnconfirmedCellError:
+                    pass
+            key = (st.cell, int(direction))  # refused: try again; after six refusals go round
+            failures[key] = failures.get(key, 0) + 1
+            if failures[key] >= 6:
+                avoid.add(claimed)
             self.bring_to(st.cell)
         self.readings = self.client.sense()
 

@@ -43,7 +43,6 @@ class LoopState:
     heading_offset: int = 0  # quarter turns the robot's real heading is ahead of its belief
     heading_fixes: int = 0
     pending_move: tuple[Cell, int] | None = None  # last MOVED (from cell, physical direction)
-    refusals: dict[tuple[Cell, int], int] = field(default_factory=dict)
     phase_sim_s: dict[str, float] = field(default_factory=lambda: dict.fromkeys(PHASES, 0.0))
     phase_wall_s: dict[str, float] = field(default_factory=lambda: dict.fromkeys(PHASES, 0.0))
 
@@ -62,7 +61,6 @@ class LoopState:
             "pending_move": None
             if self.pending_move is None
             else [list(self.pending_move[0]), self.pending_move[1]],
-            "refusals": [[list(c), d, n] for (c, d), n in sorted(self.refusals.items())],
             "phase_sim_s": dict(self.phase_sim_s),
             "phase_wall_s": dict(self.phase_wall_s),
         }
@@ -86,7 +84,6 @@ class LoopState:
         state.pending_move = (
             None if pending is None else ((int(pending[0][0]), int(pending[0][1])), int(pending[1]))
         )
-        state.refusals = {((int(c[0]), int(c[1])), int(d)): int(n) for c, d, n in data["refusals"]}
         state.phase_sim_s = {k: float(v) for k, v in data["phase_sim_s"].items()}
         state.phase_wall_s = {k: float(v) for k, v in data["phase_wall_s"].items()}
         return state

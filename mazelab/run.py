@@ -35,8 +35,8 @@ from mazelab.runlog import (
 )
 from mazelab.seeding import make_rng
 from mazelab.vision.calibrate import calibrate_for_maze
-from mazelab.vision.detect_blob import detect_blob
 from mazelab.vision.detect_paper import detect_paper
+from mazelab.vision.track import TrackingDetector
 
 log = logging.getLogger(__name__)
 Progress = Callable[[LoopState, int], None]
@@ -66,13 +66,16 @@ class Run:
         self.loop: InterfaceLoop | None = None
         self.resume = resume
         self.started_wall = time.perf_counter()
+        self.session_steps = 0  # steps run by this process (a resumed run counts its own)
+        self.loop_wall_s = self.loop_robot_wall_s = self.loop_render_wall_s = 0.0
+        self.snapshot_wall_s = 0.0
 
     # -- set-up ---------------------------------------------------------------------------
     def start(self) -> None:
         """Calibrate, greet the robot, then create (or reopen) the run folder."""
         frame = self.backend.camera.grab()
         calibration = calibrate_for_maze(frame, self.maze)
-        detector = detect_blob if self.config.detector == "blob" else detect_paper
+        detector = TrackingDetector() if self.config.detector == "blob" else detect_paper
         self.loop = InterfaceLoop(
             self.maze,
             self.client,
@@ -114,12 +117,15 @@ class Run:
             "learner": self.learner.state_dict(),
             "schedule": self.schedule.state_dict(),
             "client": self.client.state_dict(),
+            "vision": self.loop.vision_state_dict(),
             "readings": None,
         }
         old = None
         if self.backend.snapshot is not None:
             bullet = self.folder / f"twin-{self.steps_log.records:08d}.bullet"
+            started = time.perf_counter()
             data["twin"] = self.backend.snapshot(bullet)
+            self.snapshot_wall_s += time.perf_counter() - started
             data["twin_bullet"] = bullet.name
             previous = self.folder / CHECKPOINT
             if previous.exists():
@@ -134,10 +140,12 @@ class Run:
         self.learner.load_state_dict(data["learner"])
         self.schedule.load_state_dict(data["schedule"])
         self.loop.state = LoopState.from_dict(data["loop"])
+        self.loop.load_vision_state_dict(data["vision"])
         self.client.load_state_dict(data["client"])
         if self.backend.restore is not None:
             self.backend.restore(data["twin"], self.folder / data["twin_bullet"])
         else:  # the real robot is wherever it is: greet it and bring it to the learner's cell
+            self.loop.fresh_look = False
             self.client.hello()
             self.loop.bring_to(self.loop.state.cell)
         self.loop.readings = self.client.sense() if self.backend.restore is None else None
@@ -154,15 +162,33 @@ class Run:
         assert self.loop is not None
         st = self.loop.state
         since = 0
+        robot0, render0, started = (
+            self._robot_side_wall_s(),
+            self._render_wall_s(),
+            time.perf_counter(),
+        )
         while st.trial < self.config.trials:
             ended = self.loop.step()
             since += 1
+            self.session_steps += 1
             if progress is not None:
                 progress(st, self.config.trials)
             if ended or since >= self.config.checkpoint_every:
                 self.checkpoint()
                 since = 0
+        self.loop_wall_s += time.perf_counter() - started
+        self.loop_robot_wall_s += self._robot_side_wall_s() - robot0
+        self.loop_render_wall_s += self._render_wall_s() - render0
         return self.finish()
+
+    def _robot_side_wall_s(self) -> float:
+        """Wall time the twin spent being the robot (line, firmware, physics, snapshots)."""
+        twin = self.backend.twin
+        return 0.0 if twin is None else float(twin.link.robot_wall_s) + self.snapshot_wall_s
+
+    def _render_wall_s(self) -> float:
+        twin = self.backend.twin
+        return 0.0 if twin is None else float(twin.world.render_wall_s)
 
     def finish(self) -> dict[str, Any]:
         """The learner's greedy path, the summary and the plots."""
@@ -211,7 +237,9 @@ class Run:
             },
             "sim_seconds": self.backend.link.now_s(),
             "wall_seconds": wall,
-            "host_ms_per_step": 1e3 * (wall - robot_side - render) / steps,
+            "host_ms_per_step": 1e3
+            * (self.loop_wall_s - self.loop_robot_wall_s - self.loop_render_wall_s)
+            / max(self.session_steps, 1),
             "twin_robot_wall_seconds": robot_side,
             "physics_wall_seconds": physics,
             "render_wall_seconds": render,

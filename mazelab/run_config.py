@@ -35,6 +35,7 @@ class RunConfig:
     roughness_scale: float = 1.0
     surface: str | None = None
     drift: float = 0.0
+    line_miss: float = 0.0
     byte_loss: float = 0.0
     realtime: bool = False
     gui: bool = False

@@ -41,6 +41,12 @@ def snapshot(robot: TwinRobot, bullet_path: Path) -> dict[str, Any]:
         "servo_rng": copy.deepcopy(world.servo_rng.bit_generator.state),
         "ir": world.ir_noise.state_dict(),
         "line": world.line_noise.state_dict(),
+        "line_miss": [
+            world.line_miss_draws.state_dict(),
+            world.line.crossing,
+            world.line.blind,
+            world.line.missed,
+        ],
         "camera": world.camera_noise.state_dict(),
         "firmware": {
             "heading": int(robot.firmware.heading),
@@ -85,6 +91,8 @@ def restore(robot: TwinRobot, state: dict[str, Any], bullet_path: Path) -> None:
     world.servo_rng.bit_generator.state = copy.deepcopy(state["servo_rng"])
     world.ir_noise.load_state_dict(state["ir"])
     world.line_noise.load_state_dict(state["line"])
+    draws, world.line.crossing, world.line.blind, world.line.missed = state["line_miss"]
+    world.line_miss_draws.load_state_dict(draws)
     world.camera_noise.load_state_dict(state["camera"])
     robot.firmware.heading = Direction(state["firmware"]["heading"])
     carry = state["firmware"]["turn_carry"]

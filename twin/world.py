@@ -36,6 +36,7 @@ class TwinConfig:
     roughness_scale: float = 1.0
     surface: Surface | None = None
     drift: float = 0.0
+    line_miss: float = 0.0
     camera_width: int = 512
     camera_height: int = 480
     gui: bool = False
@@ -49,6 +50,10 @@ class TwinConfig:
             raise ConfigError("roughness_scale", f"{self.roughness_scale}", allowed=">= 0")
         if self.surface is not None and self.surface not in SURFACES:
             raise ConfigError("surface", f"{self.surface!r}", allowed=", ".join(SURFACES))
+        if not 0.0 <= self.line_miss <= 1.0:
+            raise ConfigError(
+                "line_miss", f"{self.line_miss}", allowed="a probability 0..1 per tape crossing"
+            )
         if not -0.5 < self.drift < 0.5:
             raise ConfigError(
                 "drift", f"{self.drift}", allowed="-0.5 < drift < 0.5 (servo gain difference)"
@@ -113,6 +118,7 @@ class TwinWorld:
         self.servo_rng = make_rng(seed, "twin/servo")
         self.ir_noise = NoiseStream(make_rng(seed, "twin/ir"))
         self.line_noise = NoiseStream(make_rng(seed, "twin/line"))
+        self.line_miss_draws = NoiseStream(make_rng(seed, "twin/line-miss"))
         self.camera_noise = NoiseStream(make_rng(seed, "twin/camera"))
         scale = self.config.noise_scale * self.params.servo_mismatch
         mismatch = self.servo_rng.normal(0.0, 1.0, 2) * scale
@@ -132,7 +138,12 @@ class TwinWorld:
         )
         assert self.scene.pattern is not None
         self.line = LineSensor(
-            self.params.line, self.scene.pattern, self.line_noise, self.config.noise_scale
+            self.params.line,
+            self.scene.pattern,
+            self.line_noise,
+            self.config.noise_scale,
+            self.config.line_miss,
+            self.line_miss_draws,
         )
         self.robot.gains = self.base_gains.copy()
 
@@ -188,11 +199,14 @@ class TwinWorld:
 
     def camera_frame(self) -> np.ndarray:
         """One overhead frame (uint8, height × width) with lens noise."""
+        started = time.perf_counter()
         x, y, _ = self.robot.pose()
         window = self.camera.robot_window(
             x, y, self.params.body_radius_m + 0.006, self.params.height_m
         )
-        return self.camera.add_noise(self.camera.clean_frame(window))
+        frame = self.camera.add_noise(self.camera.clean_frame(window))
+        self.render_wall_s += time.perf_counter() - started
+        return frame
 
     def place_robot(
         self,

@@ -41,6 +41,12 @@ def register(sub: Any) -> None:
         "--surface", choices=["smooth", "rough"], help="twin: every obstacle this surface"
     )
     p.add_argument("--drift", type=float, default=0.0, help="twin: servo gain difference")
+    p.add_argument(
+        "--line-miss",
+        type=float,
+        default=0.0,
+        help="twin: chance that a tape crossing goes unseen (the robot loses count)",
+    )
     p.add_argument("--byte-loss", type=float, default=0.0, help="twin: link byte loss")
     p.add_argument("--checkpoint-every", type=int, default=50)
     p.add_argument("--no-fsync", action="store_true", help="do not fsync the step log")

@@ -13,8 +13,13 @@ MIN_AREA_SHARE = 0.35  # a disc half hidden still counts, with a low confidence
 MAX_AREA_SHARE = 1.8
 
 
-def detect_blob(frame: np.ndarray, calibration: Calibration) -> Detection:
-    """The disc: bright, round, of the size the camera height predicts.
+def detect_blob(
+    frame: np.ndarray,
+    calibration: Calibration,
+    region: tuple[int, int, int, int] | None = None,
+) -> Detection:
+    """The disc: bright, round, of the size the camera height predicts, looked for in
+    `region` (x0, x1, y0, y1; default the whole grid).
 
     An opening with a kernel wider than the tape removes the grid lines, which the disc can
     touch; the blobs left are labelled at half resolution, and the one whose area and fill
@@ -23,9 +28,9 @@ def detect_blob(frame: np.ndarray, calibration: Calibration) -> Detection:
     """
     radius = calibration.disc_radius_px()
     expected_area = math.pi * radius * radius
-    x0, x1, y0, y1 = calibration.search_region()
-    region = frame[y0:y1, x0:x1]
-    mask = (region >= white_threshold(frame)).astype(np.uint8)
+    x0, x1, y0, y1 = calibration.search_region() if region is None else region
+    pixels = frame[y0:y1, x0:x1]
+    mask = (pixels >= white_threshold(frame if region is None else pixels)).astype(np.uint8)
     size = max(3, int(radius * 0.4)) | 1
     kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (size, size))
     opened = cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel)
@@ -50,7 +55,7 @@ def detect_blob(frame: np.ndarray, calibration: Calibration) -> Detection:
     bx, by = 2 * stats[label, cv2.CC_STAT_LEFT] - 2, 2 * stats[label, cv2.CC_STAT_TOP] - 2
     bw, bh = 2 * stats[label, cv2.CC_STAT_WIDTH] + 4, 2 * stats[label, cv2.CC_STAT_HEIGHT] + 4
     bx, by = max(0, bx), max(0, by)
-    window = opened[by : by + bh, bx : bx + bw] * region[by : by + bh, bx : bx + bw].astype(
+    window = opened[by : by + bh, bx : bx + bw] * pixels[by : by + bh, bx : bx + bw].astype(
         np.float64
     )
     total = float(window.sum())

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -51,9 +52,9 @@ class Calibration:
     rms_px: float = 0.0
     points: int = 0
 
-    @property
+    @functools.cached_property
     def image_to_floor(self) -> np.ndarray:
-        """The inverse homography."""
+        """The inverse homography (computed once)."""
         inverse: np.ndarray = np.linalg.inv(self.floor_to_image)
         return inverse
 

@@ -19,7 +19,13 @@ class LineReading:
 
 
 class LineSensor:
-    """Reads the floor pattern under each pair's spot (rays cannot see paint)."""
+    """Reads the floor pattern under each pair's spot (rays cannot see paint).
+
+    With `miss_rate` > 0 a tape crossing goes unseen with that probability (dust on the tape
+    or a flickering emitter): from the moment a spot first reaches the tape until every spot
+    has left it, the pairs read bare floor. The firmware then loses count of the cells — the
+    drift the camera has to catch.
+    """
 
     def __init__(
         self,
@@ -27,11 +33,18 @@ class LineSensor:
         pattern: FloorPattern,
         noise: NoiseStream,
         noise_scale: float = 1.0,
+        miss_rate: float = 0.0,
+        miss_draws: NoiseStream | None = None,
     ) -> None:
         self.params = params
         self.pattern = pattern
         self.noise = noise
         self.noise_scale = noise_scale
+        self.miss_rate = miss_rate
+        self.miss_draws = miss_draws
+        self.crossing = False  # a spot is on tape
+        self.blind = False  # ... and this crossing goes unseen
+        self.missed = 0
         self.offsets = (
             (params.forward_m, params.spacing_m),
             (params.forward_m, 0.0),
@@ -44,10 +57,15 @@ class LineSensor:
         c, s = math.cos(yaw_rad), math.sin(yaw_rad)
         counts, detected = [], []
         sigma = prm.noise_counts * self.noise_scale
-        for forward, left in self.offsets:
-            sx = x_m + c * forward - s * left
-            sy = y_m + s * forward + c * left
-            white = self.pattern.white_fraction(sx, sy, prm.spot_radius_m)
+        whites = [
+            self.pattern.white_fraction(
+                x_m + c * forward - s * left, y_m + s * forward + c * left, prm.spot_radius_m
+            )
+            for forward, left in self.offsets
+        ]
+        if self.miss_rate > 0:
+            whites = self._maybe_blind(whites)
+        for white in whites:
             value = prm.black_counts + (prm.white_counts - prm.black_counts) * white
             if sigma > 0:
                 value += sigma * self.noise.normal()
@@ -57,3 +75,14 @@ class LineSensor:
         return LineReading(
             (counts[0], counts[1], counts[2]), (detected[0], detected[1], detected[2])
         )
+
+    def _maybe_blind(self, whites: list[float]) -> list[float]:
+        on_tape = any(w > 0.0 for w in whites)
+        if on_tape and not self.crossing:
+            assert self.miss_draws is not None
+            self.blind = self.miss_draws.uniform() < self.miss_rate
+            self.missed += self.blind
+        self.crossing = on_tape
+        if not on_tape:
+            self.blind = False
+        return [0.0, 0.0, 0.0] if self.blind else whites
