@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import urllib.request
 
 import cv2
 import numpy as np
@@ -52,3 +53,45 @@ class OpenCVCamera:
 def parse_camera(text: str) -> int | str:
     """'0' → device 0; anything else is a URL or a file path."""
     return int(text) if text.isdigit() else text
+
+
+SNAPSHOT_PREFIX = "snapshot:"
+
+
+class SnapshotCamera:
+    """A camera's still-image URL (`snapshot:http://host/frame.png`): one fresh frame per
+    `grab`, fetched over HTTP and decoded with OpenCV (what many IP cameras offer, and what
+    `mazelab twin serve --camera-port` serves)."""
+
+    def __init__(self, url: str, size: tuple[int, int] = FRAME_SIZE, timeout_s: float = 5.0):
+        self.url = url
+        self.size = size
+        self.timeout_s = timeout_s
+        self.grab()  # fail now, in one line, if nothing answers
+
+    def grab(self) -> np.ndarray:
+        """Fetch and decode one frame; DeviceError when the URL does not give an image."""
+        try:
+            with urllib.request.urlopen(self.url, timeout=self.timeout_s) as reply:
+                data = reply.read()
+        except (OSError, ValueError) as exc:
+            raise DeviceError(
+                f"field '--camera': snapshot URL {self.url!r} does not answer ({exc})"
+            ) from None
+        image = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_GRAYSCALE)
+        if image is None:
+            raise DeviceError(f"field '--camera': {self.url!r} did not return an image")
+        if (image.shape[1], image.shape[0]) != self.size:
+            image = cv2.resize(image, self.size, interpolation=cv2.INTER_AREA)
+        out: np.ndarray = image.astype(np.uint8)
+        return out
+
+    def close(self) -> None:
+        """Nothing held between frames."""
+
+
+def open_camera(text: str) -> OpenCVCamera | SnapshotCamera:
+    """`--camera` as given: `snapshot:URL`, a device index, a stream URL or a video file."""
+    if text.startswith(SNAPSHOT_PREFIX):
+        return SnapshotCamera(text[len(SNAPSHOT_PREFIX) :])
+    return OpenCVCamera(parse_camera(text))

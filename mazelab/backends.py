@@ -104,13 +104,13 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
             restore=partial(restore, robot),
         )
     else:
-        from hardware.camera import OpenCVCamera, parse_camera
+        from hardware.camera import open_camera
         from hardware.serial_link import SerialLink
 
         assert config.port is not None
         serial_link = SerialLink(config.port, config.baud)
         try:
-            camera = OpenCVCamera(parse_camera(config.camera))
+            camera = open_camera(config.camera)
         except Exception:
             serial_link.close()
             raise

@@ -162,8 +162,8 @@ class InterfaceLoop:
         """Out to a known-free neighbour and back across the tape, for each axis on which the
         robot stands off its cell centre by more than RECENTRE_CELLS: crossing the tape is
         what resets the firmware's position along the axis it drives. It leaves on the side
-        away from the offset where it can; toward it only while its line sensors are still
-        short of the tape (else the drive would skip a line)."""
+        away from the offset where it can (toward it, the line sensors may already be past
+        the tape and the drive overshoots a cell, which the correction then undoes)."""
         dx, dy = self.offset_in_cell()
         for off, (east_or_south, west_or_north) in (
             (dx, (Direction.E, Direction.W)),
@@ -174,8 +174,7 @@ class InterfaceLoop:
             away, toward = (
                 (west_or_north, east_or_south) if off > 0 else (east_or_south, west_or_north)
             )
-            options = [away] + ([toward] if abs(off) < SKIP_LINE_CELLS else [])
-            out = next((d for d in options if d.step(cell) in self.state.known_free), None)
+            out = next((d for d in (away, toward) if d.step(cell) in self.state.known_free), None)
             if out is None:
                 continue
             self.record({"kind": "recentre_needed", "cell": list(cell), "offset": round(off, 3)})

@@ -37,6 +37,7 @@ from mazelab.seeding import make_rng
 from mazelab.vision.calibrate import calibrate_for_maze
 from mazelab.vision.detect_paper import detect_paper
 from mazelab.vision.track import TrackingDetector
+from mazelab.waits import TimedCamera, TimedLink
 
 log = logging.getLogger(__name__)
 Progress = Callable[[LoopState, int], None]
@@ -61,25 +62,27 @@ class Run:
         )
         self.learner_params = params
         self.backend: Backend = open_backend(config, self.maze)
-        self.client = RobotClient(self.backend.link)
+        self.link = TimedLink(self.backend.link)
+        self.camera = TimedCamera(self.backend.camera)
+        self.client = RobotClient(self.link)
         self.steps_log: StepLog | None = None
         self.loop: InterfaceLoop | None = None
         self.resume = resume
         self.started_wall = time.perf_counter()
         self.session_steps = 0  # steps run by this process (a resumed run counts its own)
-        self.loop_wall_s = self.loop_robot_wall_s = self.loop_render_wall_s = 0.0
+        self.loop_wall_s = self.loop_waited_s = 0.0
         self.snapshot_wall_s = 0.0
 
     # -- set-up ---------------------------------------------------------------------------
     def start(self) -> None:
         """Calibrate, greet the robot, then create (or reopen) the run folder."""
-        frame = self.backend.camera.grab()
+        frame = self.camera.grab()
         calibration = calibrate_for_maze(frame, self.maze)
         detector = TrackingDetector() if self.config.detector == "blob" else detect_paper
         self.loop = InterfaceLoop(
             self.maze,
             self.client,
-            self.backend.camera,
+            self.camera,
             calibration,
             detector,
             self.learner,
@@ -162,11 +165,7 @@ class Run:
         assert self.loop is not None
         st = self.loop.state
         since = 0
-        robot0, render0, started = (
-            self._robot_side_wall_s(),
-            self._render_wall_s(),
-            time.perf_counter(),
-        )
+        waited0, started = self._waited_s(), time.perf_counter()
         while st.trial < self.config.trials:
             ended = self.loop.step()
             since += 1
@@ -177,18 +176,13 @@ class Run:
                 self.checkpoint()
                 since = 0
         self.loop_wall_s += time.perf_counter() - started
-        self.loop_robot_wall_s += self._robot_side_wall_s() - robot0
-        self.loop_render_wall_s += self._render_wall_s() - render0
+        self.loop_waited_s += self._waited_s() - waited0
         return self.finish()
 
-    def _robot_side_wall_s(self) -> float:
-        """Wall time the twin spent being the robot (line, firmware, physics, snapshots)."""
-        twin = self.backend.twin
-        return 0.0 if twin is None else float(twin.link.robot_wall_s) + self.snapshot_wall_s
-
-    def _render_wall_s(self) -> float:
-        twin = self.backend.twin
-        return 0.0 if twin is None else float(twin.world.render_wall_s)
+    def _waited_s(self) -> float:
+        """Wall time spent waiting on the robot (the twin: simulating it), on the camera (the
+        twin: rendering) and saving the twin's physics."""
+        return self.link.waited_s + self.camera.waited_s + self.snapshot_wall_s
 
     def finish(self) -> dict[str, Any]:
         """The learner's greedy path, the summary and the plots."""
@@ -201,7 +195,6 @@ class Run:
         twin = self.backend.twin
         physics = twin.world.physics_wall_s if twin is not None else 0.0
         render = twin.world.render_wall_s if twin is not None else 0.0
-        robot_side = twin.link.robot_wall_s if twin is not None else 0.0
         steps = max(st.total_actions, 1)
         summary: dict[str, Any] = {
             "maze": self.config.maze,
@@ -235,12 +228,14 @@ class Run:
                 "sim_s_per_step": {k: st.phase_sim_s[k] / steps for k in PHASES},
                 "wall_s_per_step": {k: st.phase_wall_s[k] / steps for k in PHASES},
             },
-            "sim_seconds": self.backend.link.now_s(),
+            "robot_seconds": sum(st.phase_sim_s.values()),
+            "sim_seconds": self.backend.link.now_s() if twin is not None else None,
             "wall_seconds": wall,
             "host_ms_per_step": 1e3
-            * (self.loop_wall_s - self.loop_robot_wall_s - self.loop_render_wall_s)
+            * (self.loop_wall_s - self.loop_waited_s)
             / max(self.session_steps, 1),
-            "twin_robot_wall_seconds": robot_side,
+            "waited_robot_seconds": self.link.waited_s,
+            "waited_camera_seconds": self.camera.waited_s,
             "physics_wall_seconds": physics,
             "render_wall_seconds": render,
         }

@@ -46,8 +46,14 @@ def _fsync_dir(folder: Path) -> None:
         os.close(fd)
 
 
+COMMAND_INTENTS = frozenset({"intent", "correction", "recentre", "return"})
+"""Record kinds written just before a command goes to the robot."""
+
+
 class StepLog:
-    """steps.jsonl: one JSON object a line, flushed (and fsynced) as it is written."""
+    """steps.jsonl: one JSON object a line, flushed as it is written; fsynced before every
+    command (a command's intent record, and with it the previous command's result, is on
+    disk before the command leaves) and on close."""
 
     def __init__(self, path: Path, fsync: bool = True) -> None:
         self.path = path
@@ -56,15 +62,17 @@ class StepLog:
         self.records = 0
 
     def append(self, record: dict[str, Any]) -> None:
-        """Write one record and make it durable."""
+        """Write one record; make the log durable if a command follows it."""
         self._handle.write(json.dumps(record, separators=(",", ":")) + "\n")
         self._handle.flush()
-        if self.fsync:
+        if self.fsync and record.get("kind") in COMMAND_INTENTS:
             os.fsync(self._handle.fileno())
         self.records += 1
 
     def close(self) -> None:
-        """Close the file."""
+        """Make everything durable and close the file."""
+        if self.fsync and not self._handle.closed:
+            os.fsync(self._handle.fileno())
         self._handle.close()
 
     @staticmethod

@@ -9,11 +9,15 @@ from __future__ import annotations
 import contextlib
 import logging
 import os
+import queue
 import select
 import threading
 import time
 import tty
 from collections import deque
+from dataclasses import dataclass, field
+
+import cv2
 
 from mazelab.maze import Maze
 from mazelab.protocol import airtime_s
@@ -22,6 +26,12 @@ from twin.sim_link import GAP_BYTES
 from twin.world import TwinConfig
 
 log = logging.getLogger(__name__)
+
+
+@dataclass
+class _FrameRequest:
+    done: threading.Event = field(default_factory=threading.Event)
+    png: bytes | None = None
 
 
 class PtyServer:
@@ -42,6 +52,29 @@ class PtyServer:
         self._stop = threading.Event()
         self._outgoing: deque[tuple[float, int]] = deque()
         self._free_at = 0.0
+        self._frame_requests: queue.Queue[_FrameRequest] = queue.Queue()
+        self._wake_r, self._wake_w = os.pipe()
+
+    def render_png(self, timeout_s: float = 10.0) -> bytes:
+        """A camera frame as PNG, rendered by the serving loop (call from any thread)."""
+        request = _FrameRequest()
+        self._frame_requests.put(request)
+        os.write(self._wake_w, b"f")
+        if not request.done.wait(timeout_s) or request.png is None:
+            raise TimeoutError("the twin did not render a frame")
+        return request.png
+
+    def _serve_frames(self) -> None:
+        with contextlib.suppress(OSError):
+            os.read(self._wake_r, 256)
+        while True:
+            try:
+                request = self._frame_requests.get_nowait()
+            except queue.Empty:
+                return
+            ok, png = cv2.imencode(".png", self.robot.world.camera_frame())
+            request.png = png.tobytes() if ok else None
+            request.done.set()
 
     def stop(self) -> None:
         """Ask the serving loop to end."""
@@ -84,8 +117,12 @@ class PtyServer:
                 wait_v = tick_s if server.busy else gap_v / 3
                 if self._outgoing:
                     wait_v = min(wait_v, max(0.0, self._outgoing[0][0] - now_v))
-                ready, _, _ = select.select([self.master], [], [], wait_v / self.speed)
-                if ready:
+                ready, _, _ = select.select(
+                    [self.master, self._wake_r], [], [], wait_v / self.speed
+                )
+                if self._wake_r in ready:
+                    self._serve_frames()
+                if self.master in ready:
                     try:
                         data = os.read(self.master, 256)
                     except OSError:  # the host closed the slave end
@@ -98,7 +135,7 @@ class PtyServer:
 
     def close(self) -> None:
         """Release the pty and the twin."""
-        for fd in (self.master, self._slave):
+        for fd in (self.master, self._slave, self._wake_r, self._wake_w):
             with contextlib.suppress(OSError):
                 os.close(fd)
         self.robot.close()

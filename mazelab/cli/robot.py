@@ -7,6 +7,7 @@ from typing import Any
 
 from mazelab.directions import Direction
 from mazelab.errors import ConfigError
+from mazelab.manual import format_readings
 from mazelab.robot import RetryPolicy, RobotClient
 
 
@@ -41,14 +42,7 @@ def _robot(args: argparse.Namespace) -> int:
             f"boot id {hello.boot_id:04x}"
         )
         if args.command == "sense":
-            r = client.sense()
-            print(f"heading {r.heading.name}; IR front/right/back/left {r.ir_counts}")
-            print(f"IR detected {r.ir_detected}")
-            print(
-                f"line left/middle/right {r.line_counts} detected {r.line_detected}; "
-                f"touch {r.touch}"
-            )
-            print("blocked N/E/S/W", r.blocked())
+            print(format_readings(client.sense()))
         elif args.command == "move":
             assert direction is not None
             result = client.move(direction)

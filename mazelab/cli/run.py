@@ -65,7 +65,7 @@ def _run(args: argparse.Namespace) -> int:
             bar = Progress(trials, "run")
         bar.done = state.trial
         bar.draw(
-            f"trial {state.trial + 1}, {state.steps_in_trial} actions in it, "
+            f"trial {min(state.trial + 1, trials)}, {state.steps_in_trial} actions in it, "
             f"{state.total_actions} in all"
         )
 
@@ -82,6 +82,9 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+_BACKEND_NAMES = {"twin": "twin", "real": "real robot"}
+
+
 def _config_from_args(args: argparse.Namespace) -> RunConfig:
     """The options that are RunConfig fields, by name, plus learner overrides and fsync."""
     names = {f.name for f in dataclasses.fields(RunConfig)} - set(OVERRIDES)
@@ -93,7 +96,7 @@ def _format(summary: dict[str, Any]) -> str:
     actions = summary["actions_per_trial"]
     path = summary["final_path_length"]
     lines = [
-        f"{summary['maze']} on the {summary['backend']}, {summary['learner']} "
+        f"{summary['maze']} on the {_BACKEND_NAMES[summary['backend']]}, {summary['learner']} "
         f"({summary['preset']}), {summary['trials']} trials, seed {summary['seed']}",
         f"actions per trial: {json.dumps(actions)}",
         f"total actions {summary['total_actions']}, final greedy path "
@@ -101,7 +104,7 @@ def _format(summary: dict[str, Any]) -> str:
         f"corrections {summary['corrections']}, bumps {summary['bumps']} "
         f"({summary['blocked']} IR, {summary['touches']} touch), timeouts {summary['timeouts']}, "
         f"link retries {summary['link']['retries']}, CRC errors {summary['link']['crc_errors']}",
-        f"simulated {summary['sim_seconds']:.0f} s in {summary['wall_seconds']:.1f} s wall; host "
-        f"{summary['host_ms_per_step']:.2f} ms per step",
+        f"robot time {summary['robot_seconds']:.0f} s in {summary['wall_seconds']:.1f} s wall; "
+        f"host {summary['host_ms_per_step']:.2f} ms per step",
     ]
     return "\n".join(lines)

@@ -23,6 +23,12 @@ def register(sub: Any) -> None:
     serve.add_argument("--speed", type=float, default=1.0, help="times faster than real time")
     serve.add_argument("--baud", type=int, default=300)
     serve.add_argument("--noise-scale", type=float, default=1.0)
+    serve.add_argument(
+        "--camera-port",
+        type=int,
+        default=None,
+        help="also serve the overhead camera at http://127.0.0.1:PORT/frame.png (0: any port)",
+    )
     serve.set_defaults(handler=_serve)
 
 
@@ -42,8 +48,19 @@ def _serve(args: argparse.Namespace) -> int:
     print(
         f"twin robot on {server.device} (maze {args.maze}, {args.baud} baud, speed x{args.speed:g})"
     )
+    camera = None
+    if args.camera_port is not None:
+        from twin.camera_server import CameraHttpServer
+
+        camera = CameraHttpServer(server.render_png, args.camera_port)
+        camera.start()
+        print(f"camera on snapshot:{camera.url}")
     print("connect with: mazelab robot --port", server.device, "hello    (Ctrl-C stops)")
     sys.stdout.flush()
-    with contextlib.suppress(KeyboardInterrupt):
-        server.serve()
+    try:
+        with contextlib.suppress(KeyboardInterrupt):
+            server.serve()
+    finally:
+        if camera is not None:
+            camera.close()
     return 0

@@ -42,9 +42,9 @@ def _check(args: argparse.Namespace) -> int:
         world = TwinWorld(maze, TwinConfig(seed=args.seed))
         camera = TwinCamera(world)
     else:
-        from hardware.camera import OpenCVCamera, parse_camera
+        from hardware.camera import open_camera
 
-        camera = OpenCVCamera(parse_camera(args.camera))
+        camera = open_camera(args.camera)
     try:
         frame = camera.grab()
     finally:

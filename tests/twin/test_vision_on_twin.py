@@ -3,7 +3,7 @@ both detectors against the true pose, robustness, camera sources and recording."
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import cv2
@@ -19,11 +19,17 @@ from mazelab.vision.calibrate import CalibrationError, calibrate_for_maze
 from mazelab.vision.camera import RecordingCamera
 from mazelab.vision.detect_blob import detect_blob
 from mazelab.vision.detect_paper import detect_paper
-from mazelab.vision.types import Calibration
+from mazelab.vision.track import TrackingDetector
+from mazelab.vision.types import Calibration, Detection
 from twin.camera_source import TwinCamera
 from twin.world import TwinConfig, TwinWorld
 
-DETECTORS = {"paper": detect_paper, "blob": detect_blob}
+Detector = Callable[[np.ndarray, Calibration], Detection]
+DETECTORS: dict[str, Detector] = {
+    "paper": detect_paper,
+    "blob": detect_blob,
+    "tracking": TrackingDetector(),  # window round the last pose, whole grid when it misses
+}
 
 
 @pytest.fixture(scope="module")
@@ -187,3 +193,18 @@ def test_vision_check_writes_an_annotated_png(
     image = cv2.imread(str(tmp_path / "vision-check.png"))
     assert image is not None
     assert image.shape == (480, 512, 3)
+
+
+def test_tracking_searches_the_whole_grid_only_when_the_window_misses(
+    world: TwinWorld, calibration: Calibration
+) -> None:
+    tracker = TrackingDetector()
+    path = [(r, 0) for r in range(14, 9, -1) if world.maze.is_free((r, 0))]
+    for cell in path:
+        world.place_robot(cell)
+        found = tracker(world.camera_frame(), calibration)
+        assert found.cell == cell == detect_blob(world.camera_frame(), calibration).cell, cell
+    assert tracker.full_searches == 1, "every look after the first should hit the window"
+    world.place_robot((0, 14) if world.maze.is_free((0, 14)) else world.maze.goals[0])
+    assert tracker(world.camera_frame(), calibration).found
+    assert tracker.full_searches == 2, "a jump across the maze falls back to the whole grid"

@@ -1,0 +1,59 @@
+"""`mazelab manual`: drive the robot by hand, read its sensors, see the camera's view."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from mazelab.run_config import BACKENDS, RunConfig
+
+
+def register(sub: Any) -> None:
+    """Add `manual`."""
+    p = sub.add_parser(
+        "manual", help="drive the robot N/E/S/W, read sensors, see the vision position"
+    )
+    p.add_argument("--backend", default="twin", choices=BACKENDS)
+    p.add_argument("--maze", default="lab-15x15")
+    p.add_argument("--seed", type=int, default=0, help="twin: its noise seed")
+    p.add_argument("--port", help="real: serial port or pyserial URL")
+    p.add_argument("--baud", type=int, default=300)
+    p.add_argument("--camera", default="0", help="real: device index, snapshot:URL, URL or file")
+    p.add_argument("--noise-scale", type=float, default=1.0)
+    p.set_defaults(handler=_manual)
+
+
+def _manual(args: argparse.Namespace) -> int:
+    from mazelab.backends import open_backend
+    from mazelab.manual import ManualSession
+    from mazelab.maze_io import load_maze
+
+    config = RunConfig(
+        maze=args.maze,
+        backend=args.backend,
+        seed=args.seed,
+        port=args.port,
+        baud=args.baud,
+        camera=args.camera,
+        noise_scale=args.noise_scale,
+    )
+    maze = load_maze(config.maze)
+    session = ManualSession(open_backend(config, maze), maze)
+    interactive = sys.stdin.isatty()
+    try:
+        print(session.greeting)
+        print(session.where())
+        while True:
+            if interactive:
+                print("manual> ", end="", flush=True)
+            line = sys.stdin.readline()
+            if not line:
+                break
+            answer = session.execute(line)
+            if answer is None:
+                break
+            print(answer, flush=True)
+    finally:
+        session.close()
+    return 0
