@@ -11,6 +11,7 @@ from functools import partial
 from pathlib import Path
 from typing import Any
 
+from mazelab.directions import Cell
 from mazelab.link import Link
 from mazelab.maze import Maze
 from mazelab.run_config import RunConfig
@@ -29,6 +30,7 @@ class Backend:
     twin: Any = None
     snapshot: Callable[[Path], dict[str, Any]] | None = None  # the twin's exact state
     restore: Callable[[dict[str, Any], Path], None] | None = None
+    place: Callable[[Cell], None] | None = None  # lift the robot onto a cell (the twin's hand)
 
     def close(self) -> None:
         """Release camera, link and simulator."""
@@ -102,6 +104,7 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
             twin=robot,
             snapshot=partial(snapshot, robot),
             restore=partial(restore, robot),
+            place=lambda cell: robot.world.place_robot(cell, robot.firmware.heading),
         )
     else:
         from hardware.camera import open_camera

@@ -66,6 +66,8 @@ class InterfaceLoop:
         max_steps_per_trial: int = 20_000,
         max_corrections: int = 12,
         record: Callable[[dict[str, Any]], None] | None = None,
+        place: Callable[[Cell], None] | None = None,
+        max_interventions: int = 0,
     ) -> None:
         self.maze = maze
         self.client = client
@@ -77,6 +79,8 @@ class InterfaceLoop:
         self.schedule = schedule
         self.max_steps_per_trial = max_steps_per_trial
         self.max_corrections = max_corrections
+        self.place = place  # a lab assistant's hand: lifts the robot onto a cell
+        self.max_interventions = max_interventions if place is not None else 0
         self.record = record or (lambda _: None)
         self.state = LoopState(cell=maze.start, known_free={maze.start})
         self.readings: Readings | None = None
@@ -119,6 +123,27 @@ class InterfaceLoop:
                 self.state.known_free.add(detection.cell)
                 return detection.cell
         return None
+
+    def _intervene(self, target: Cell, seen: Cell | None) -> bool:
+        """Corrections ran out: if a hand is allowed, lift the robot onto `target` facing the
+        way it believes it faces (counted and logged); False if none is left."""
+        st = self.state
+        if self.place is None or st.interventions >= self.max_interventions:
+            return False
+        st.interventions += 1
+        st.heading_offset = 0
+        st.pending_move = None
+        self.record(
+            {
+                "kind": "intervention",
+                "cell": list(target),
+                "seen": None if seen is None else list(seen),
+            }
+        )
+        log.warning("corrections ran out: the robot is placed on %s by hand", list(target))
+        self.place(target)
+        self.fresh_look = False
+        return True
 
     def vision_state_dict(self) -> dict[str, Any]:
         """The last look and the tracker's window (a resumed run looks where this one would)."""
@@ -204,6 +229,9 @@ class InterfaceLoop:
                 if recentre:
                     self.recentre(target)
                 return made
+            if made >= self.max_corrections and self._intervene(target, seen):
+                made = 0
+                continue
             if made >= self.max_corrections:
                 raise CorrectionError(
                     f"the robot cannot be brought to cell {list(target)}: the camera sees it in "

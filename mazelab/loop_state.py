@@ -17,6 +17,7 @@ COUNTERS = (
     "return_moves",
     "gave_up",
     "recentres",
+    "interventions",
 )
 PHASES = ("sense", "vision", "learner", "link", "motion", "correction", "return")
 
@@ -40,6 +41,7 @@ class LoopState:
     return_moves: int = 0
     gave_up: int = 0
     recentres: int = 0
+    interventions: int = 0
     heading_offset: int = 0  # quarter turns the robot's real heading is ahead of its belief
     heading_fixes: int = 0
     pending_move: tuple[Cell, int] | None = None  # last MOVED (from cell, physical direction)

@@ -90,6 +90,8 @@ class Run:
             max_steps_per_trial=self.config.max_steps_per_trial,
             max_corrections=self.config.max_corrections,
             record=self._record,
+            place=self.backend.place,
+            max_interventions=self.config.interventions,
         )
         checkpoint = self.folder / CHECKPOINT
         if self.resume and checkpoint.exists():
@@ -211,6 +213,7 @@ class Run:
             "shortest_path": shortest,
             "corrections": st.corrections,
             "recentres": st.recentres,
+            "interventions": st.interventions,
             "heading_fixes": st.heading_fixes,
             "bumps": st.bumps,
             "blocked": st.blocked,

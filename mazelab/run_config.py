@@ -48,6 +48,7 @@ class RunConfig:
     record: str | None = None
     max_steps_per_trial: int = 20_000
     max_corrections: int = 12
+    interventions: int = 3
     checkpoint_every: int = 50
     fsync: bool = True
 
@@ -74,6 +75,8 @@ class RunConfig:
             )
         if not 0.0 <= self.byte_loss <= 1.0:
             raise ConfigError("byte_loss", f"{self.byte_loss}", allowed="a probability 0..1")
+        if self.interventions < 0:
+            raise ConfigError("interventions", f"{self.interventions}", allowed=">= 0")
         if self.checkpoint_every < 1:
             raise ConfigError("checkpoint_every", f"{self.checkpoint_every}", allowed=">= 1")
 

@@ -47,6 +47,7 @@ class TwinEnv(gym.Env[np.int64, np.int64]):
         roughness_scale: float = 1.0,
         surface: Surface | None = None,
         drift: float = 0.0,
+        line_miss: float = 0.0,
         bump_penalty: float = 0.0,
         max_steps: int | None = None,
         camera_width: int = 512,
@@ -59,7 +60,8 @@ class TwinEnv(gym.Env[np.int64, np.int64]):
         self.maze = maze if isinstance(maze, Maze) else load_maze(maze)
         self.config = TwinConfig(
             seed=seed, noise_scale=noise_scale, roughness_scale=roughness_scale, surface=surface,
-            drift=drift, camera_width=camera_width, camera_height=camera_height, gui=gui,
+            drift=drift, line_miss=line_miss, camera_width=camera_width,
+            camera_height=camera_height, gui=gui,
         )  # fmt: skip
         self.world = TwinWorld(self.maze, self.config)
         self.firmware = SimulatedFirmware(RobotIO(self.world), self.world.params.firmware)

@@ -24,16 +24,17 @@
 #define TICK_MS 10
 #define IR_THRESHOLD 60
 #define LINE_THRESHOLD 125
-#define TURN_QUARTER_TICKS 51
-#define TURN_HALF_TICKS 101
-#define APPROACH_FAST_TICKS 12
-#define LINE_TO_CENTRE_TICKS 79
+#define TURN_QUARTER_TICKS 73
+#define TURN_HALF_TICKS 144
+#define APPROACH_FAST_TICKS 11
+#define LINE_TO_CENTRE_TICKS 76
 #define TO_LINE_LIMIT_TICKS 200
 #define SQUARE_LIMIT_TICKS 60
 #define SETTLE_TICKS 7
 #define DEBOUNCE_TICKS 2
 #define MOVE_LIMIT_TICKS 500
 #define DRIVE 100
+#define TURN 70
 #define CREEP 30
 #define GAP_MS 100
 
@@ -217,9 +218,9 @@ int turn_to(int direction)
         ticks = TURN_HALF_TICKS;
     }
     if (quarters == 3) {
-        set_wheels(-DRIVE, DRIVE);
+        set_wheels(-TURN, TURN);
     } else {
-        set_wheels(DRIVE, -DRIVE);
+        set_wheels(TURN, -TURN);
     }
     for (i = 0; i < ticks; i++) {
         if (!tick()) {

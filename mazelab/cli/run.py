@@ -48,6 +48,12 @@ def register(sub: Any) -> None:
         help="twin: chance that a tape crossing goes unseen (the robot loses count)",
     )
     p.add_argument("--byte-loss", type=float, default=0.0, help="twin: link byte loss")
+    p.add_argument(
+        "--interventions",
+        type=int,
+        default=3,
+        help="twin: times a lab assistant may lift the robot back when corrections run out",
+    )
     p.add_argument("--checkpoint-every", type=int, default=50)
     p.add_argument("--no-fsync", action="store_true", help="do not fsync the step log")
     add_override_options(p)
@@ -101,7 +107,8 @@ def _format(summary: dict[str, Any]) -> str:
         f"actions per trial: {json.dumps(actions)}",
         f"total actions {summary['total_actions']}, final greedy path "
         f"{'loops' if path is None else path} (shortest {summary['shortest_path']})",
-        f"corrections {summary['corrections']}, bumps {summary['bumps']} "
+        f"corrections {summary['corrections']}, interventions {summary['interventions']}, "
+        f"bumps {summary['bumps']} "
         f"({summary['blocked']} IR, {summary['touches']} touch), timeouts {summary['timeouts']}, "
         f"link retries {summary['link']['retries']}, CRC errors {summary['link']['crc_errors']}",
         f"robot time {summary['robot_seconds']:.0f} s in {summary['wall_seconds']:.1f} s wall; "

@@ -17,6 +17,7 @@ import cv2
 import numpy as np
 import pytest
 
+from mazelab.loop import CorrectionError
 from mazelab.maze_graph import shortest_path_length
 from mazelab.maze_io import load_maze
 from mazelab.run import start_run
@@ -194,3 +195,20 @@ def test_resume_after_sigkill_equals_the_uninterrupted_run(
     q_resumed = json.loads((killed / "checkpoint.json").read_text())["learner"]
     assert q_resumed == q_whole, "the Q table after resuming differs"
     assert StepLog.read(killed / "steps.jsonl") == StepLog.read(tmp_path / "whole" / "steps.jsonl")
+
+
+@pytest.mark.slow
+def test_when_corrections_run_out_the_lab_hand_places_the_robot_and_says_so(
+    tmp_path: Path,
+) -> None:
+    # seed 0 with 2 % missed lines wedges the robot in the east corridor once
+    config = RunConfig(maze="lab-6x6-6", trials=25, seed=0, line_miss=0.02, fsync=False)
+    folder, summary = start_run(config, tmp_path / "run")
+    placed = [r for r in StepLog.read(folder / "steps.jsonl") if r["kind"] == "intervention"]
+    assert summary["interventions"] == len(placed) >= 1
+    assert summary["final_path_length"] == 12
+    strict = RunConfig(**{**config.as_dict(), "interventions": 0})
+    with pytest.raises(CorrectionError, match="cannot be brought to cell"):
+        start_run(strict, tmp_path / "strict")
+    assert (tmp_path / "strict" / "checkpoint.json").exists(), "kept for --resume"
+    assert not (tmp_path / "strict" / "summary.json").exists()

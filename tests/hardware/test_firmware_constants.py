@@ -1,0 +1,39 @@
+"""The Handy Board firmware's calibration constants match the twin's robot.yaml."""
+
+from __future__ import annotations
+
+import re
+
+from tests.conftest import REPO_ROOT
+from twin.firmware import SQUARE_LIMIT_S
+from twin.params import load_robot_params
+
+
+def _defines() -> dict[str, int]:
+    text = (REPO_ROOT / "hardware" / "firmware" / "maze_robot.c").read_text(encoding="utf-8")
+    return {m[1]: int(m[2]) for m in re.finditer(r"#define (\w+) (-?\d+)\b", text)}
+
+
+def test_c_constants_equal_the_yaml_calibration() -> None:
+    prm = load_robot_params()
+    fw, dt = prm.firmware, prm.time_step_s
+    expected = {
+        "TICK_MS": round(dt * 1000),
+        "IR_THRESHOLD": round(prm.ir.threshold_counts),
+        "LINE_THRESHOLD": round(prm.line.threshold_counts),
+        "TURN_QUARTER_TICKS": round(fw.turn_time_per_quarter_s / dt),
+        "TURN_HALF_TICKS": round(fw.turn_time_half_s / dt),
+        "APPROACH_FAST_TICKS": round(fw.approach_fast_m / fw.drive_speed_m_per_s / dt),
+        "LINE_TO_CENTRE_TICKS": round(fw.line_to_centre_m / fw.drive_speed_m_per_s / dt),
+        "TO_LINE_LIMIT_TICKS": round(fw.to_line_limit_s / dt),
+        "SQUARE_LIMIT_TICKS": round(SQUARE_LIMIT_S / dt),
+        "SETTLE_TICKS": fw.settle_ticks,
+        "DEBOUNCE_TICKS": fw.debounce_ticks,
+        "MOVE_LIMIT_TICKS": round(fw.move_time_limit_s / dt),
+        "DRIVE": round(100 * fw.drive_command),
+        "TURN": round(100 * fw.turn_command),
+        "CREEP": round(100 * fw.creep_command),
+    }
+    defines = _defines()
+    wrong = {k: (defines.get(k), v) for k, v in expected.items() if defines.get(k) != v}
+    assert not wrong, f"maze_robot.c (got, expected from robot.yaml): {wrong}"
