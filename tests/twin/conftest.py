@@ -6,13 +6,8 @@ from collections.abc import Iterator
 
 import pytest
 
-from mazelab.maze import Maze, Obstacle
+from twin.ir_probe import probe_maze
 from twin.world import TwinConfig, TwinWorld
-
-
-def probe_maze(surface: str = "smooth") -> Maze:
-    """A 7x3 corridor with one cube at the north end of the middle column."""
-    return Maze(7, 3, (6, 1), ((6, 0),), (Obstacle((0, 1), surface),))  # type: ignore[arg-type]
 
 
 @pytest.fixture

@@ -4,29 +4,17 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from mazelab.directions import Direction
 from mazelab.maze import INCH_M
+from twin.ir_probe import front_detection_rate, place_facing_cube
 from twin.params import load_robot_params
 from twin.world import TwinWorld
 
 READINGS = 500
 
 
-def place_facing_cube(world: TwinWorld, gap_in: float) -> None:
-    """Robot in the middle column facing north with its front IR `gap_in` from the cube."""
-    params = load_robot_params()
-    face_y = world.maze.cell_centre_m((0, 1))[1] - world.maze.cell_size_m / 2
-    centre_y = face_y - gap_in * INCH_M - params.ir.mount_radius_m
-    cell = world.maze.cell_at_m(0.0, centre_y)
-    assert cell is not None
-    cx, cy = world.maze.cell_centre_m(cell)
-    world.place_robot(cell, Direction.N, offset_m=(0.0 - cx, centre_y - cy))
-
-
 def detection_rate(world: TwinWorld) -> float:
-    return float(np.mean([world.read_ir().detected[0] for _ in range(READINGS)]))
+    return front_detection_rate(world, READINGS)
 
 
 def test_smooth_cube_two_inches_ahead_is_detected(smooth_world: TwinWorld) -> None:
@@ -62,7 +50,7 @@ def test_side_and_back_sensors_see_the_borders(smooth_world: TwinWorld) -> None:
 
 
 def test_ir_reading_is_noise_free_when_noise_is_off() -> None:
-    from tests.twin.conftest import probe_maze
+    from twin.ir_probe import probe_maze
     from twin.world import TwinConfig
 
     world = TwinWorld(probe_maze(), TwinConfig(noise_scale=0.0))

@@ -1,0 +1,81 @@
+"""`mazelab study surfaces`: rough against smooth obstacles, over learners and seeds."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from mazelab.cli.simulate import parse_learners
+from mazelab.errors import ConfigError
+from mazelab.progress import Progress
+
+
+def register(sub: Any) -> None:
+    """Add `study surfaces`."""
+    study = sub.add_parser("study", help="many twin runs compared with statistics")
+    kinds = study.add_subparsers(dest="kind", required=True, parser_class=type(study))
+    p = kinds.add_parser("surfaces", help="smooth, rough and mixed obstacles; roughness scale")
+    p.add_argument("--maze", default="lab-6x6-6")
+    p.add_argument("--surfaces", default="smooth,rough,mixed")
+    p.add_argument("--roughness-scales", default="1", help="comma-separated, for rough cubes")
+    p.add_argument("--learners", default="q")
+    p.add_argument("--seeds", type=int, default=5)
+    p.add_argument("--first-seed", type=int, default=0)
+    p.add_argument("--trials", type=int, default=25)
+    p.add_argument("--preset", default="lab")
+    p.add_argument("--noise-scale", type=float, default=1.0)
+    p.add_argument("--probe-readings", type=int, default=200, help="IR readings per distance")
+    p.add_argument("--jobs", type=int, default=1, help="worker processes (or Ray CPUs)")
+    p.add_argument("--ray", default=None, help="'local', 'auto' or a cluster address")
+    p.add_argument("--retry-failed", action="store_true", help="rerun runs that failed")
+    p.add_argument("--out", type=Path, required=True)
+    p.set_defaults(handler=_surfaces)
+
+
+def _floats(text: str, option: str) -> tuple[float, ...]:
+    try:
+        return tuple(float(v) for v in text.split(",") if v.strip())
+    except ValueError:
+        raise ConfigError(option, f"{text!r}", allowed="comma-separated numbers") from None
+
+
+def _surfaces(args: argparse.Namespace) -> int:
+    from mazelab.study.executors import Executor, LocalPool, RayExecutor
+    from mazelab.study.plan import StudySpec
+    from mazelab.study.run_study import run_study
+
+    spec = StudySpec(
+        maze=args.maze,
+        surfaces=tuple(s.strip() for s in args.surfaces.split(",") if s.strip()),
+        roughness_scales=_floats(args.roughness_scales, "--roughness-scales"),
+        learners=parse_learners(args.learners),
+        seeds=args.seeds,
+        first_seed=args.first_seed,
+        trials=args.trials,
+        preset=args.preset,
+        noise_scale=args.noise_scale,
+        probe_readings=args.probe_readings,
+    )
+    executor: Executor = (
+        LocalPool(args.jobs) if args.ray is None else RayExecutor(args.ray, args.jobs)
+    )
+    bar: Progress | None = None
+
+    def progress(done: int, running: int, failed: int, total: int) -> None:
+        nonlocal bar
+        if bar is None:
+            bar = Progress(total, "study")
+        bar.done = done
+        bar.draw(f"{done} done, {running} running, {failed} failed")
+
+    summary = run_study(spec, args.out, executor, progress, args.retry_failed)
+    if bar is not None:
+        bar.close()
+    print((args.out / "report.md").read_text(encoding="utf-8"))
+    print(
+        f"{summary['runs']} runs ({summary['failed']} failed, {summary['resumed_finished']} "
+        f"finished before); wrote {args.out}/runs.csv, summary.json, detection.png, "
+        "learning.png, report.md"
+    )
+    return 0

@@ -1,0 +1,90 @@
+"""Executors for a list of independent runs: a local process pool, or Ray (local or a
+cluster). The same seed gives the same record whichever runs it."""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from typing import Any, Protocol
+
+from mazelab.errors import ConfigError
+from mazelab.study.plan import RunSpec
+from mazelab.study.worker import execute
+
+log = logging.getLogger(__name__)
+Record = dict[str, Any]
+
+
+class Executor(Protocol):
+    """Runs specs and yields their records as they finish."""
+
+    name: str
+    running: int
+
+    def run(self, specs: Sequence[RunSpec]) -> Iterator[Record]:
+        """Each spec's record, in completion order."""
+
+
+class LocalPool:
+    """`jobs` worker processes (spawned: each builds its own PyBullet clients); jobs = 1
+    runs in this process."""
+
+    def __init__(self, jobs: int, work: Callable[[RunSpec], Record] = execute) -> None:
+        if jobs < 1:
+            raise ConfigError("--jobs", f"{jobs}", allowed=">= 1")
+        self.jobs = jobs
+        self.work = work
+        self.name = f"local pool of {jobs}"
+        self.running = 0
+
+    def run(self, specs: Sequence[RunSpec]) -> Iterator[Record]:
+        """Run them, at most `jobs` at a time."""
+        if self.jobs == 1:
+            for spec in specs:
+                self.running = 1
+                yield self.work(spec)
+            self.running = 0
+            return
+        context = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=self.jobs, mp_context=context) as pool:
+            pending: set[Future[Record]] = {pool.submit(self.work, spec) for spec in specs}
+            while pending:
+                self.running = min(self.jobs, len(pending))
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for future in done:
+                    yield future.result()
+        self.running = 0
+
+
+class RayExecutor:
+    """Ray tasks, one per run: `address` "local" starts a local cluster of `jobs` CPUs,
+    "auto" or "ray://host:port" joins a running one (`pip install 'mazelab[cluster]'`)."""
+
+    def __init__(self, address: str, jobs: int, work: Callable[[RunSpec], Record] = execute):
+        try:
+            import ray
+        except ImportError:
+            raise ConfigError(
+                "--ray", "Ray is not installed", allowed="pip install 'mazelab[cluster]'"
+            ) from None
+        self.ray = ray
+        if not ray.is_initialized():
+            if address == "local":
+                ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
+            else:
+                ray.init(address=address, log_to_driver=False)
+        self.remote = ray.remote(num_cpus=1)(work)
+        self.name = f"Ray at {address}"
+        self.running = 0
+
+    def run(self, specs: Sequence[RunSpec]) -> Iterator[Record]:
+        """Submit every run; yield records as tasks finish."""
+        pending = [self.remote.remote(spec) for spec in specs]
+        while pending:
+            self.running = len(pending)
+            done, pending = self.ray.wait(pending, num_returns=1)
+            for ref in done:
+                yield self.ray.get(ref)
+        self.running = 0

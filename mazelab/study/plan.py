@@ -1,0 +1,143 @@
+"""What a study runs: settings (surface, roughness scale) × learners × seeds, each an
+independent run with its own folder."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from learners.registry import learner_names
+from mazelab.errors import ConfigError
+from mazelab.maze import Maze, Obstacle
+from mazelab.maze_io import load_maze, save_maze
+
+SURFACE_SETTINGS = ("smooth", "rough", "mixed")
+
+
+@dataclass(frozen=True)
+class Setting:
+    """An obstacle surface (`mixed`: rough and smooth cubes in a checkerboard) and the
+    roughness scale of the rough ones."""
+
+    surface: str
+    roughness_scale: float = 1.0
+
+    @property
+    def key(self) -> str:
+        """A short name, also the folder name."""
+        if self.surface == "smooth" or self.roughness_scale == 1.0:
+            return self.surface
+        return f"{self.surface}-x{self.roughness_scale:g}"
+
+    def maze(self, base: Maze) -> Maze:
+        """`base` with this setting's surfaces."""
+        if self.surface == "mixed":
+            return base.replace_obstacles(
+                Obstacle(o.cell, "rough" if sum(o.cell) % 2 else "smooth") for o in base.obstacles
+            )
+        return base.with_surfaces(self.surface)  # type: ignore[arg-type]
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of a study: everything a worker needs, plain data (picklable, JSON-able)."""
+
+    study_dir: str
+    maze: str  # the setting's maze file
+    setting: str
+    surface: str
+    roughness_scale: float
+    learner: str
+    seed: int
+    trials: int
+    preset: str = "lab"
+    noise_scale: float = 1.0
+    probe_readings: int = 200
+
+    @property
+    def key(self) -> str:
+        """Unique within the study; the run's folder name."""
+        return f"{self.setting}-{self.learner}-s{self.seed}"
+
+    @property
+    def folder(self) -> Path:
+        """Where the run keeps its files."""
+        return Path(self.study_dir) / "runs" / self.key
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """A surfaces study."""
+
+    maze: str = "lab-6x6-6"
+    surfaces: tuple[str, ...] = SURFACE_SETTINGS
+    roughness_scales: tuple[float, ...] = (1.0,)
+    learners: tuple[str, ...] = ("q",)
+    seeds: int = 5
+    first_seed: int = 0
+    trials: int = 25
+    preset: str = "lab"
+    noise_scale: float = 1.0
+    probe_readings: int = 200
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for surface in self.surfaces:
+            if surface not in SURFACE_SETTINGS:
+                raise ConfigError(
+                    "--surfaces",
+                    f"unknown surface {surface!r}",
+                    allowed=", ".join(SURFACE_SETTINGS),
+                )
+        for name in self.learners:
+            if name not in learner_names():
+                raise ConfigError(
+                    "--learners", f"unknown learner {name!r}", allowed=", ".join(learner_names())
+                )
+        if self.seeds < 1 or self.trials < 1:
+            raise ConfigError("--seeds/--trials", f"{self.seeds}/{self.trials}", allowed=">= 1")
+        if any(scale < 0 for scale in self.roughness_scales):
+            raise ConfigError("--roughness-scales", f"{self.roughness_scales}", allowed=">= 0")
+
+    def settings(self) -> list[Setting]:
+        """Every surface at every roughness scale (smooth needs none)."""
+        out: list[Setting] = []
+        for surface in self.surfaces:
+            scales = (1.0,) if surface == "smooth" else self.roughness_scales
+            out += [Setting(surface, float(scale)) for scale in scales]
+        return out
+
+    def as_dict(self) -> dict[str, Any]:
+        """Plain data for study.json."""
+        return dataclasses.asdict(self)
+
+
+def plan_runs(spec: StudySpec, study_dir: Path) -> list[RunSpec]:
+    """Write each setting's maze into the study folder and list the runs, in a fixed order."""
+    base = load_maze(spec.maze)
+    mazes_dir = study_dir / "mazes"
+    mazes_dir.mkdir(parents=True, exist_ok=True)
+    runs = []
+    for setting in spec.settings():
+        path = mazes_dir / f"{setting.key}.yaml"
+        save_maze(setting.maze(base), path, comment=f"{spec.maze}, surfaces: {setting.key}")
+        for learner in spec.learners:
+            for seed in range(spec.first_seed, spec.first_seed + spec.seeds):
+                runs.append(
+                    RunSpec(
+                        study_dir=str(study_dir),
+                        maze=str(path),
+                        setting=setting.key,
+                        surface=setting.surface,
+                        roughness_scale=setting.roughness_scale,
+                        learner=learner,
+                        seed=seed,
+                        trials=spec.trials,
+                        preset=spec.preset,
+                        noise_scale=spec.noise_scale,
+                        probe_readings=spec.probe_readings,
+                    )
+                )
+    return runs

@@ -1,0 +1,178 @@
+"""A study's plots and its short markdown report: what differs between surfaces, and how
+sure we are (95% intervals; Welch intervals for differences)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from mazelab.plots import plot_learning_curves
+from mazelab.study.aggregate import Record, difference_ci95, flat
+
+COMPARED = (
+    ("total_actions", "total actions", "{:,.0f}"),
+    ("corrections", "vision corrections", "{:.1f}"),
+    ("bumps", "refused moves (IR or touch)", "{:.1f}"),
+    ("touches", "touch activations", "{:.1f}"),
+    ("settle_trial", "trial where the path settles", "{:.1f}"),
+    ("ir_false_negative_rate", "IR false-negative rate in the run", "{:.3f}"),
+    ("ir_false_positive_rate", "IR false-positive rate in the run", "{:.3f}"),
+)
+
+
+def plot_detection(groups: dict[str, Any], path: Path) -> Path:
+    """Detection probability against distance, one line (with its 95% band) per surface."""
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    drawn: set[str] = set()
+    for entry in groups.values():
+        for surface, curve in entry.get("detection", {}).items():
+            label = surface if surface == "smooth" else f"{surface} ({entry['setting']})"
+            if label in drawn:
+                continue
+            drawn.add(label)
+            x = np.asarray(curve["distances_in"])
+            mean, half = np.asarray(curve["mean"]), np.asarray(curve["ci95"])
+            ax.fill_between(x, np.clip(mean - half, 0, 1), np.clip(mean + half, 0, 1), alpha=0.2)
+            ax.plot(x, mean, marker="o", markersize=3, label=label)
+    ax.axvline(3.0, color="grey", linestyle="--", linewidth=1, label="rated range (3 in)")
+    ax.set_xlabel("distance from the front IR to the cube face [in]")
+    ax.set_ylabel("detection probability")
+    ax.set_ylim(-0.02, 1.02)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("front IR detection against distance (mean over seeds, 95% band)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_learning(records: Sequence[Record], path: Path, title: str) -> Path:
+    """Actions per trial, a panel per setting and learner, mean with a 95% band."""
+    curves: dict[str, list[list[int]]] = {}
+    for record in records:
+        if record["status"] == "ok":
+            spec = record["spec"]
+            name = f"{spec['setting']} / {spec['learner']}"
+            curves.setdefault(name, []).append(record["result"]["actions_per_trial"])
+    arrays = {name: np.asarray(c, dtype=np.float64) for name, c in curves.items()}
+    return plot_learning_curves(arrays, path, title, ylabel="actions per trial")
+
+
+def _fmt(stat: dict[str, Any], pattern: str) -> str:
+    if stat["mean"] is None:
+        return "–"
+    return f"{pattern.format(stat['mean'])} ± {pattern.format(stat['ci95'])}"
+
+
+def markdown(study: dict[str, Any], groups: dict[str, Any], records: Sequence[Record]) -> str:
+    """The report: set-up, a table per setting, detection at each distance, the differences."""
+    lines = [
+        f"# Surfaces study on {study['maze']}",
+        "",
+        f"{study['seeds']} seeds × learners {', '.join(study['learners'])} × settings "
+        f"{', '.join(sorted({e['setting'] for e in groups.values()}))}; {study['trials']} "
+        f"trials a run, preset `{study['preset']}`, executor: {study['executor']}. "
+        "Intervals are 95% (Student t over seeds).",
+        "",
+        "| setting / learner | runs ok (failed) | " + " | ".join(c[1] for c in COMPARED) + " |",
+        "|---|---|" + "---|" * len(COMPARED),
+    ]
+    for name, entry in groups.items():
+        cells = [_fmt(entry[m], f) for m, _, f in COMPARED]
+        ok = entry["runs"] - entry["failed"]
+        lines.append(f"| {name} | {ok} ({entry['failed']}) | " + " | ".join(cells) + " |")
+    lines += ["", "Front-IR detection probability (probe runs, 95% interval over seeds):", ""]
+    lines += _detection_table(groups)
+    lines += ["", "## What differs from smooth cubes", ""]
+    lines += _differences(records)
+    failed = [r for r in records if r["status"] != "ok"]
+    if failed:
+        lines += ["", "## Failed runs", ""]
+        lines += [f"- `{r['key']}`: {r['error']}" for r in failed]
+    return "\n".join(lines) + "\n"
+
+
+def _detection_table(groups: dict[str, Any]) -> list[str]:
+    seen: dict[str, dict[str, Any]] = {}
+    for entry in groups.values():
+        for surface, curve in entry.get("detection", {}).items():
+            label = surface if surface == "smooth" else f"{surface} ({entry['setting']})"
+            seen.setdefault(label, curve)
+    if not seen:
+        return ["(no successful runs)"]
+    distances = next(iter(seen.values()))["distances_in"]
+    rows = [
+        "| surface | " + " | ".join(f"{d:g} in" for d in distances) + " | FN next cell | FP |",
+        "|---|" + "---|" * (len(distances) + 2),
+    ]
+    for label, curve in seen.items():
+        cells = [f"{m:.2f} ± {h:.2f}" for m, h in zip(curve["mean"], curve["ci95"], strict=True)]
+        fn, fp = curve["false_negative"], curve["false_positive"]
+        rows.append(
+            f"| {label} | " + " | ".join(cells) + f" | {_fmt(fn, '{:.3f}')} | "
+            f"{_fmt(fp, '{:.3f}')} |"
+        )
+    return rows
+
+
+def _differences(records: Sequence[Record]) -> list[str]:
+    by: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for record in records:
+        if record["status"] == "ok":
+            row = flat(record)
+            by.setdefault((row["setting"], row["learner"]), []).append(row)
+    out = []
+    for (setting, learner), rows in sorted(by.items()):
+        base = by.get(("smooth", learner))
+        if setting == "smooth" or base is None:
+            continue
+        for metric, label, pattern in COMPARED:
+            a = [float(r[metric]) for r in base if r[metric] is not None]
+            b = [float(r[metric]) for r in rows if r[metric] is not None]
+            diff = difference_ci95(a, b)
+            if diff is None:
+                continue
+            d, half = diff
+            verdict = "clear" if abs(d) > half else "not distinguishable with these seeds"
+            out.append(
+                f"- {setting} vs smooth, {learner}, {label}: {pattern.format(d)} "
+                f"(± {pattern.format(half)}) — {verdict}"
+            )
+    out += _detection_differences(records)
+    return out or ["(needs at least two successful runs per setting)"]
+
+
+def _detection_differences(records: Sequence[Record], at_in: float = 2.5) -> list[str]:
+    """Per-seed detection rate at `at_in` inches, each setting's rough cubes against smooth."""
+    rates: dict[str, list[float]] = {}
+    for record in records:
+        if record["status"] != "ok":
+            continue
+        detection = record["result"]["detection"]
+        for surface in ("smooth", "rough"):
+            if surface in detection:
+                k = detection[f"{surface}_distances_in"].index(at_in)
+                label = "smooth" if surface == "smooth" else record["spec"]["setting"]
+                rates.setdefault(label, []).append(detection[surface][k])
+    out = []
+    for label, values in sorted(rates.items()):
+        if label == "smooth" or "smooth" not in rates:
+            continue
+        diff = difference_ci95(rates["smooth"], values)
+        if diff is not None:
+            d, half = diff
+            verdict = "clear" if abs(d) > half else "not distinguishable with these seeds"
+            out.append(
+                f"- {label} (rough cubes) vs smooth, IR detection at {at_in:g} in: "
+                f"{np.mean(values):.2f} against {np.mean(rates['smooth']):.2f}, difference "
+                f"{d:+.2f} (± {half:.2f}) — {verdict}"
+            )
+    return out

@@ -1,0 +1,99 @@
+"""Run a study: plan, skip what is finished, execute the rest, aggregate, report."""
+
+from __future__ import annotations
+
+import json
+import logging
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from mazelab.errors import ConfigError
+from mazelab.runlog import write_json_atomic
+from mazelab.study.aggregate import Record, group_stats, write_csv
+from mazelab.study.executors import Executor
+from mazelab.study.plan import RunSpec, StudySpec, plan_runs
+from mazelab.study.report import markdown, plot_detection, plot_learning
+from mazelab.study.worker import RESULT
+
+log = logging.getLogger(__name__)
+STUDY = "study.json"
+Progress = Callable[[int, int, int, int], None]  # done, running, failed, total
+
+
+def run_study(
+    spec: StudySpec,
+    folder: Path,
+    executor: Executor,
+    progress: Progress | None = None,
+    retry_failed: bool = False,
+) -> dict[str, Any]:
+    """Every run of `spec` into `folder` (finished ones are kept: an interrupted study
+    resumes); writes runs.csv, summary.json, detection.png, learning.png, report.md."""
+    _claim(folder, spec)
+    specs = plan_runs(spec, folder)
+    records: dict[str, Record] = {}
+    todo: list[RunSpec] = []
+    for run in specs:
+        previous = _finished(run, retry_failed)
+        if previous is None:
+            todo.append(run)
+        else:
+            records[run.key] = previous
+    log.info("%d runs, %d finished before, %d to run", len(specs), len(records), len(todo))
+    failed = sum(r["status"] != "ok" for r in records.values())
+    if progress is not None:
+        progress(len(records), 0, failed, len(specs))
+    for record in executor.run(todo):
+        records[record["key"]] = record
+        failed += record["status"] != "ok"
+        if progress is not None:
+            progress(len(records), executor.running, failed, len(specs))
+    ordered = [records[run.key] for run in specs]
+    return _report(spec, folder, ordered, executor.name, skipped=len(specs) - len(todo))
+
+
+def _claim(folder: Path, spec: StudySpec) -> None:
+    """study.json names what the folder holds; a different study there is an error."""
+    path = folder / STUDY
+    wanted = spec.as_dict()
+    if path.exists():
+        held = json.loads(path.read_text(encoding="utf-8"))
+        if held != json.loads(json.dumps(wanted)):
+            raise ConfigError(
+                "--out", f"{folder} holds another study ({STUDY} differs)",
+                allowed="the same options to resume it, or a new folder",
+            )  # fmt: skip
+        return
+    folder.mkdir(parents=True, exist_ok=True)
+    write_json_atomic(path, wanted)
+
+
+def _finished(run: RunSpec, retry_failed: bool) -> Record | None:
+    path = run.folder / RESULT
+    if not path.exists():
+        return None
+    record: Record = json.loads(path.read_text(encoding="utf-8"))
+    if record["status"] != "ok" and retry_failed:
+        return None
+    return record
+
+
+def _report(
+    spec: StudySpec, folder: Path, records: list[Record], executor: str, skipped: int
+) -> dict[str, Any]:
+    groups = group_stats(records)
+    study = {**spec.as_dict(), "executor": executor}
+    summary = {
+        "study": study,
+        "runs": len(records),
+        "failed": sum(r["status"] != "ok" for r in records),
+        "resumed_finished": skipped,
+        "groups": groups,
+    }
+    write_csv(records, folder / "runs.csv")
+    write_json_atomic(folder / "summary.json", summary)
+    plot_detection(groups, folder / "detection.png")
+    plot_learning(records, folder / "learning.png", f"{spec.maze}: actions per trial")
+    (folder / "report.md").write_text(markdown(study, groups, records), encoding="utf-8")
+    return summary

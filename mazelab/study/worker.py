@@ -1,0 +1,142 @@
+"""One study run, as a worker executes it: the learning run (resumed if it was cut short),
+the IR characterisation of its surfaces, and a result record written beside it."""
+
+from __future__ import annotations
+
+import json
+import logging
+import shutil
+import time
+from typing import Any
+
+from mazelab.directions import Direction
+from mazelab.maze import Maze
+from mazelab.maze_io import load_maze
+from mazelab.run import resume_run, start_run
+from mazelab.run_config import RunConfig
+from mazelab.runlog import CHECKPOINT, SUMMARY, StepLog, write_json_atomic
+from mazelab.study.plan import RunSpec
+from twin.ir_probe import detection_curve
+
+log = logging.getLogger(__name__)
+RESULT = "result.json"
+
+
+def execute(spec: RunSpec) -> dict[str, Any]:
+    """Run `spec` (or pick up where it stopped) and return its result record; failures are
+    a record with the error, never an exception."""
+    started = time.perf_counter()
+    try:
+        summary = _learning_run(spec)
+        curves = _curves(spec)
+        ir = ir_errors(StepLog.read(spec.folder / "run" / "steps.jsonl"), load_maze(spec.maze))
+        record: dict[str, Any] = {
+            "key": spec.key,
+            "status": "ok",
+            "result": _result(summary, curves, ir),
+            "run_wall_seconds": summary["wall_seconds"],
+        }
+    except Exception as exc:  # a failed run is reported with its error, not lost
+        log.warning("run %s failed: %s", spec.key, exc)
+        record = {"key": spec.key, "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
+    record["spec"] = vars(spec).copy()
+    record["wall_seconds"] = time.perf_counter() - started
+    write_json_atomic(spec.folder / RESULT, record)
+    return record
+
+
+def _learning_run(spec: RunSpec) -> dict[str, Any]:
+    folder = spec.folder / "run"
+    if (folder / SUMMARY).exists():
+        data: dict[str, Any] = json.loads((folder / SUMMARY).read_text(encoding="utf-8"))
+        return data
+    if (folder / CHECKPOINT).exists():
+        return resume_run(folder)
+    if folder.exists():  # cut short before its first checkpoint: start it again
+        shutil.rmtree(folder)
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    config = RunConfig(
+        maze=spec.maze, learner=spec.learner, trials=spec.trials, seed=spec.seed,
+        preset=spec.preset, noise_scale=spec.noise_scale,
+        roughness_scale=spec.roughness_scale, fsync=False,
+    )  # fmt: skip
+    return start_run(config, folder)[1]
+
+
+def _curves(spec: RunSpec) -> dict[str, list[float]]:
+    """Front-IR detection against distance for each surface the setting has."""
+    surfaces = ("smooth", "rough") if spec.surface == "mixed" else (spec.surface,)
+    out: dict[str, list[float]] = {}
+    for surface in surfaces:
+        curve = detection_curve(
+            surface,  # type: ignore[arg-type]
+            spec.roughness_scale,
+            seed=spec.seed,
+            readings=spec.probe_readings,
+            noise_scale=spec.noise_scale,
+        )
+        out[surface] = list(curve.rates)
+        out[f"{surface}_distances_in"] = list(curve.distances_in)
+        out[f"{surface}_false_negative"] = [curve.false_negative]
+        out[f"{surface}_false_positive"] = [curve.false_positive]
+    return out
+
+
+def ir_errors(records: list[dict[str, Any]], maze: Maze) -> dict[str, float]:
+    """IR verdicts of the learning moves against the true maze: a false positive is BLOCKED
+    toward a free cell, a false negative anything else toward a wall or cube."""
+    fp = fn = free = blocked = 0
+    pending: dict[str, Any] | None = None
+    for record in records:
+        if record["kind"] == "intent":
+            pending = record
+        elif record["kind"] == "result" and pending is not None:
+            cell = (int(pending["cell"][0]), int(pending["cell"][1]))
+            target = Direction[pending["move"]].step(cell)
+            truly_blocked = not maze.in_bounds(target) or not maze.is_free(target)
+            said_blocked = record["outcome"] == "BLOCKED"
+            blocked += truly_blocked
+            free += not truly_blocked
+            fp += said_blocked and not truly_blocked
+            fn += truly_blocked and not said_blocked
+            pending = None
+    return {
+        "moves_toward_free": free,
+        "moves_toward_blocked": blocked,
+        "false_positives": fp,
+        "false_negatives": fn,
+        "false_positive_rate": fp / free if free else 0.0,
+        "false_negative_rate": fn / blocked if blocked else 0.0,
+    }
+
+
+def settle_trial(actions: list[int], final_path: int | None) -> int | None:
+    """The first trial (1-based) from which every trial took the final greedy path's length;
+    None if the path never settled."""
+    if final_path is None or not actions or actions[-1] != final_path:
+        return None
+    t = len(actions)
+    while t > 1 and actions[t - 2] == final_path:
+        t -= 1
+    return t
+
+
+def _result(
+    summary: dict[str, Any], curves: dict[str, list[float]], ir: dict[str, float]
+) -> dict[str, Any]:
+    """What the study compares (deterministic: no wall times)."""
+    return {
+        "total_actions": summary["total_actions"],
+        "actions_per_trial": summary["actions_per_trial"],
+        "final_path_length": summary["final_path_length"],
+        "shortest_path": summary["shortest_path"],
+        "settle_trial": settle_trial(summary["actions_per_trial"], summary["final_path_length"]),
+        "corrections": summary["corrections"],
+        "interventions": summary["interventions"],
+        "bumps": summary["bumps"],
+        "blocked": summary["blocked"],
+        "touches": summary["touches"],
+        "timeouts": summary["timeouts"],
+        "ir": ir,
+        "detection": curves,
+    }
