@@ -9,11 +9,21 @@ import sys
 from collections.abc import Sequence
 from typing import NoReturn
 
-from mazelab.cli import manual, mazes, robot, run, simulate, study, twin_serve, vision
+from mazelab.cli import (
+    manual,
+    mazes,
+    reproduce,
+    robot,
+    run,
+    simulate,
+    study,
+    twin_serve,
+    vision,
+)
 from mazelab.errors import MazelabError
 
 EXIT_BAD_INPUT = 2
-_COMMANDS = (run, manual, simulate, study, mazes, robot, twin_serve, vision)
+_COMMANDS = (run, manual, simulate, study, reproduce, mazes, robot, twin_serve, vision)
 
 
 class OneLineParser(argparse.ArgumentParser):

@@ -64,7 +64,10 @@ def _learning_run(spec: RunSpec) -> dict[str, Any]:
 
 
 def _curves(spec: RunSpec) -> dict[str, list[float]]:
-    """Front-IR detection against distance for each surface the setting has."""
+    """Front-IR detection against distance for each surface the setting has (none when
+    `probe_readings` is 0)."""
+    if spec.probe_readings <= 0:
+        return {}
     surfaces = ("smooth", "rough") if spec.surface == "mixed" else (spec.surface,)
     out: dict[str, list[float]] = {}
     for surface in surfaces:

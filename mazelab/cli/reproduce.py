@@ -1,0 +1,43 @@
+"""`mazelab reproduce`: the paper's Fig. 5 on the grid and Figs. 7–12 on the twin."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+
+def register(sub: Any) -> None:
+    """Add `reproduce`."""
+    p = sub.add_parser("reproduce", help="the paper's experiments, over many seeds")
+    p.add_argument("--grid-seeds", type=int, default=30)
+    p.add_argument("--grid-trials", type=int, default=1000)
+    p.add_argument("--twin-seeds", type=int, default=3)
+    p.add_argument("--twin-trials", type=int, default=25)
+    p.add_argument("--mazes", default="lab-15x15,lab-6x6-6,lab-6x6-12")
+    p.add_argument("--jobs", type=int, default=1)
+    p.add_argument("--ray", default=None, help="'local', 'auto' or a cluster address")
+    p.add_argument("--out", type=Path, default=Path("runs/reproduce"))
+    p.set_defaults(handler=_reproduce)
+
+
+def _reproduce(args: argparse.Namespace) -> int:
+    from mazelab.reproduce import ReproduceSpec, reproduce
+    from mazelab.study.executors import Executor, LocalPool, RayExecutor
+
+    spec = ReproduceSpec(
+        grid_seeds=args.grid_seeds,
+        grid_trials=args.grid_trials,
+        twin_seeds=args.twin_seeds,
+        twin_trials=args.twin_trials,
+        mazes=tuple(m.strip() for m in args.mazes.split(",") if m.strip()),
+        grid_jobs=args.jobs,
+    )
+    executor: Executor = (
+        LocalPool(args.jobs) if args.ray is None else RayExecutor(args.ray, args.jobs)
+    )
+    reproduce(spec, args.out, executor, lambda note: print(note, file=sys.stderr, flush=True))
+    print((args.out / "report.md").read_text(encoding="utf-8"))
+    print(f"wrote {args.out}/report.md, summary.json, grid/, twin/ and the figures")
+    return 0
