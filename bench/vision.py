@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -15,6 +16,8 @@ from mazelab.maze_io import load_maze
 from mazelab.vision.calibrate import calibrate_for_maze
 from mazelab.vision.detect_blob import detect_blob
 from mazelab.vision.detect_paper import detect_paper
+from mazelab.vision.track import TrackingDetector
+from mazelab.vision.types import Calibration, Detection
 from twin.world import TwinConfig, TwinWorld
 
 PAPER_S_PER_IMAGE = 0.10
@@ -49,6 +52,7 @@ def main() -> None:
         margins.append(maze.cell_size_m / 2 - max(abs(x - cx), abs(y - cy)))
         truths.append(truth)
         frames.append(world.camera_frame())
+    walk = _walk_frames(world, rng, poses)
     world.close()
     print(
         f"calibration from one 512x480 frame: {calibrate_ms:.1f} ms, {calibration.points} crossings"
@@ -66,6 +70,34 @@ def main() -> None:
             f"{sum(near)}/{len(near)} nearer"
         )
     print("targets: robust <= 1 ms, paper scan <= 2 ms, both 100% at >= 1 in from a border")
+    tracker = TrackingDetector()
+    walk_frames, walk_truths = zip(*walk, strict=True)
+    detectors: dict[str, Callable[[np.ndarray, Calibration], Detection]] = {
+        "blob, whole grid": detect_blob,
+        "blob, tracking": tracker,
+    }
+    for name, detector in detectors.items():
+        started = time.perf_counter()
+        found = [detector(frame, calibration) for frame in walk_frames]
+        ms = 1e3 * (time.perf_counter() - started) / len(walk_frames)
+        right = sum(d.cell == t for d, t in zip(found, walk_truths, strict=True))
+        print(f"{name:16s} on a {len(walk_frames)}-move walk: {ms:.3f} ms a frame, right "
+              f"{right}/{len(walk_frames)}")  # fmt: skip
+    print(f"tracking fell back to the whole grid {tracker.full_searches} time(s)")
+
+
+def _walk_frames(
+    world: TwinWorld, rng: np.random.Generator, moves: int
+) -> list[tuple[np.ndarray, tuple[int, int]]]:
+    """Frames of a random walk of one-cell moves (as the loop sees them), centred poses."""
+    maze = world.maze
+    cell, out = maze.start, []
+    for _ in range(moves):
+        options = [d.step(cell) for d in Direction if maze.is_free(d.step(cell))]
+        cell = options[int(rng.integers(len(options)))]
+        world.place_robot(cell, Direction.N)
+        out.append((world.camera_frame(), cell))
+    return out
 
 
 if __name__ == "__main__":

@@ -24,6 +24,7 @@ COMPARED = (
     ("settle_trial", "trial where the path settles", "{:.1f}"),
     ("ir_false_negative_rate", "IR false-negative rate in the run", "{:.3f}"),
     ("ir_false_positive_rate", "IR false-positive rate in the run", "{:.3f}"),
+    ("run_wall_seconds", "wall seconds a run", "{:.1f}"),
 )
 
 
@@ -141,13 +142,19 @@ def _differences(records: Sequence[Record]) -> list[str]:
             if diff is None:
                 continue
             d, half = diff
-            verdict = "clear" if abs(d) > half else "not distinguishable with these seeds"
+            verdict = _verdict(d, half)
             out.append(
                 f"- {setting} vs smooth, {learner}, {label}: {pattern.format(d)} "
                 f"(± {pattern.format(half)}) — {verdict}"
             )
     out += _detection_differences(records)
     return out or ["(needs at least two successful runs per setting)"]
+
+
+def _verdict(diff: float, half: float) -> str:
+    if diff == 0 and half == 0:
+        return "identical in every run"
+    return "clear" if abs(diff) > half else "not distinguishable with these seeds"
 
 
 def _detection_differences(records: Sequence[Record], at_in: float = 2.5) -> list[str]:
@@ -169,7 +176,7 @@ def _detection_differences(records: Sequence[Record], at_in: float = 2.5) -> lis
         diff = difference_ci95(rates["smooth"], values)
         if diff is not None:
             d, half = diff
-            verdict = "clear" if abs(d) > half else "not distinguishable with these seeds"
+            verdict = _verdict(d, half)
             out.append(
                 f"- {label} (rough cubes) vs smooth, IR detection at {at_in:g} in: "
                 f"{np.mean(values):.2f} against {np.mean(rates['smooth']):.2f}, difference "
