@@ -87,6 +87,8 @@ class TabularLearner(ABC):
         random = self.random
         if random.uniform() < epsilon:
             return allowed[random.below(len(allowed))]
+        if len(allowed) == 1:
+            return allowed[0]
         best = max([row[a] for a in allowed])
         ties = [a for a in allowed if row[a] == best]
         if len(ties) == 1:

@@ -56,6 +56,9 @@ class EnvironmentalInformation:
         self.max_steps_per_trial = max_steps_per_trial
         self.known_blocked: dict[int, set[int]] = {}
         self._none_blocked = (False,) * inner.n_actions
+        self._actions = range(inner.n_actions)
+        self._act_among = inner.act_among
+        self._inner_update = inner.update
         self._visited: set[int] = set()
         self._path: list[int] = []
         self._previous: int | None = None
@@ -97,16 +100,16 @@ class EnvironmentalInformation:
         next_states = _next_states(info)
         blocked = info.get("blocked") or self._none_blocked
         remembered = self.known_blocked.get(state, _NOTHING)
-        previous = self._previous if self.no_back_step else None
-        visited = self._visited if self.no_revisit else _NOTHING
+        if self.no_revisit:  # the visited cells include this one and the previous one
+            excluded = self._visited
+        elif self.no_back_step:
+            excluded = {state, self._previous}
+        else:
+            excluded = {state}
         return [
             a
-            for a in range(self.n_actions)
-            if not blocked[a]
-            and (nxt := next_states[a]) != state
-            and nxt != previous
-            and nxt not in visited
-            and a not in remembered
+            for a in self._actions
+            if not blocked[a] and next_states[a] not in excluded and a not in remembered
         ]
 
     def begin_trial(self, state: int, info: Info | None = None) -> None:
@@ -131,7 +134,7 @@ class EnvironmentalInformation:
             allowed = [a for a in allowed if mask[a]]
         if not allowed:
             allowed = self._fallback(state, info)
-        return self.inner.act_among(state, epsilon, allowed)
+        return self._act_among(state, epsilon, allowed)
 
     def _fallback(self, state: int, info: Info) -> list[int]:
         next_states = _next_states(info)
@@ -164,18 +167,20 @@ class EnvironmentalInformation:
         if bumped:
             reward -= self.bump_penalty
             self.known_blocked.setdefault(state, set()).add(action)
-        self.inner.update(state, action, reward, next_state, terminated, info)
+        self._inner_update(state, action, reward, next_state, terminated, info)
         self._steps += 1
         if not bumped:
-            if self._path and next_state == self._path[-1]:
-                self._path.pop()
+            path = self._path
+            if path and next_state == path[-1]:
+                path.pop()
             else:
-                self._path.append(state)
+                path.append(state)
             self._previous = state
             self._visited.add(next_state)
         if terminated:
             return
-        if self.max_steps_per_trial is not None and self._steps >= self.max_steps_per_trial:
+        cap = self.max_steps_per_trial
+        if cap is not None and self._steps >= cap:
             self._give_up = True
         elif self.dead_end == "restart" and info is not None:
             self._check_dead_end(next_state, info)
