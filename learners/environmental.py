@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Container, Mapping, Sequence
 from typing import Any, Literal, get_args
 
 import numpy as np
@@ -100,6 +100,7 @@ class EnvironmentalInformation:
         next_states = _next_states(info)
         blocked = info.get("blocked") or self._none_blocked
         remembered = self.known_blocked.get(state, _NOTHING)
+        excluded: Container[int | None]
         if self.no_revisit:  # the visited cells include this one and the previous one
             excluded = self._visited
         elif self.no_back_step:
