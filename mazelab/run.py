@@ -122,7 +122,7 @@ class Run:
             "learner": self.learner.state_dict(),
             "schedule": self.schedule.state_dict(),
             "client": self.client.state_dict(),
-            "vision": self.loop.vision_state_dict(),
+            "vision": self.loop.corrector.vision_state_dict(),
             "readings": None,
         }
         old = None
@@ -145,14 +145,14 @@ class Run:
         self.learner.load_state_dict(data["learner"])
         self.schedule.load_state_dict(data["schedule"])
         self.loop.state = LoopState.from_dict(data["loop"])
-        self.loop.load_vision_state_dict(data["vision"])
+        self.loop.corrector.load_vision_state_dict(data["vision"])
         self.client.load_state_dict(data["client"])
         if self.backend.restore is not None:
             self.backend.restore(data["twin"], self.folder / data["twin_bullet"])
         else:  # the real robot is wherever it is: greet it and bring it to the learner's cell
-            self.loop.fresh_look = False
+            self.loop.corrector.fresh_look = False
             self.client.hello()
-            self.loop.bring_to(self.loop.state.cell)
+            self.loop.corrector.bring_to(self.loop.state.cell)
         self.loop.readings = self.client.sense() if self.backend.restore is None else None
         StepLog.truncate(self.folder / STEPS, int(data["records"]))
         log.info(

@@ -17,7 +17,7 @@ import cv2
 import numpy as np
 import pytest
 
-from mazelab.loop import CorrectionError
+from mazelab.correction import CorrectionError
 from mazelab.maze_graph import shortest_path_length
 from mazelab.maze_io import load_maze
 from mazelab.run import start_run

@@ -1,0 +1,58 @@
+"""Routes over the cells the camera has seen the robot in: BFS first steps and distance fields."""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Set
+
+import numpy as np
+
+from mazelab.directions import Cell, Direction
+
+Edge = tuple[Cell, Direction]
+
+
+def first_step(
+    start: Cell, target: Cell, free: Set[Cell], avoid: Set[Edge] = frozenset()
+) -> Direction:
+    """First move of a shortest route from `start` to `target` over `free` cells (and the
+    target) that uses no `avoid` edge; with no such route, a step to a free neighbour, else
+    straight toward the target."""
+    allowed = set(free) | {target}
+    previous: dict[Cell, Edge] = {}
+    queue = deque([start])
+    seen = {start}
+    while queue:
+        cell = queue.popleft()
+        if cell == target:
+            while previous[cell][0] != start:
+                cell = previous[cell][0]
+            return previous[cell][1]
+        for d in Direction:
+            nxt = d.step(cell)
+            if nxt in allowed and nxt not in seen and (cell, d) not in avoid:
+                seen.add(nxt)
+                previous[nxt] = (cell, d)
+                queue.append(nxt)
+    for d in Direction:
+        if d.step(start) in free and (start, d) not in avoid:
+            return d
+    dr, dc = target[0] - start[0], target[1] - start[1]
+    if abs(dr) >= abs(dc):
+        return Direction.S if dr > 0 else Direction.N
+    return Direction.E if dc > 0 else Direction.W
+
+
+def distance_over(cells: Set[Cell], target: Cell, shape: tuple[int, int]) -> np.ndarray:
+    """BFS distances to `target` walking only on `cells`; −1 elsewhere."""
+    dist = np.full(shape, -1, dtype=np.int64)
+    dist[target] = 0
+    queue = deque([target])
+    while queue:
+        cell = queue.popleft()
+        for d in Direction:
+            nxt = d.step(cell)
+            if nxt in cells and dist[nxt] == -1:
+                dist[nxt] = dist[cell] + 1
+                queue.append(nxt)
+    return dist
