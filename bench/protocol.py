@@ -10,17 +10,19 @@ import numpy as np
 from bench.common import machine
 from mazelab.directions import Direction
 from mazelab.maze_io import load_maze
-from mazelab.protocol import (
-    Frame,
+from mazelab.messages import (
     MoveReply,
-    MsgType,
-    airtime_s,
-    encode,
     encode_move_reply,
     encode_readings,
     hello_payload,
-    make_flags,
     move_payload,
+)
+from mazelab.protocol import (
+    Frame,
+    MsgType,
+    airtime_s,
+    encode,
+    make_flags,
 )
 from mazelab.robot import RobotClient
 from mazelab.robot_types import MoveOutcome

@@ -18,6 +18,17 @@ from typing import Any
 from mazelab.directions import Direction
 from mazelab.errors import LinkDown, ProtocolError
 from mazelab.link import Link, LinkStats
+from mazelab.messages import (
+    HelloReply,
+    MoveReply,
+    StatusReply,
+    decode_hello_reply,
+    decode_move_reply,
+    decode_readings,
+    decode_status_reply,
+    hello_payload,
+    move_payload,
+)
 from mazelab.protocol import (
     MAX_FRAME_BYTES,
     PROTOCOL_VERSION,
@@ -25,19 +36,10 @@ from mazelab.protocol import (
     ErrorCode,
     Frame,
     FrameParser,
-    HelloReply,
-    MoveReply,
     MsgType,
-    StatusReply,
     airtime_s,
-    decode_hello_reply,
-    decode_move_reply,
-    decode_readings,
-    decode_status_reply,
     encode,
-    hello_payload,
     make_flags,
-    move_payload,
 )
 from mazelab.robot_types import MoveResult, Readings
 

@@ -14,6 +14,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from mazelab.directions import Direction
+from mazelab.messages import (
+    HelloReply,
+    MoveReply,
+    StatusReply,
+    decode_move_request,
+    encode_hello_reply,
+    encode_move_reply,
+    encode_readings,
+    encode_status_reply,
+)
 from mazelab.protocol import (
     PROTOCOL_VERSION,
     SOURCE_HOST,
@@ -21,16 +31,8 @@ from mazelab.protocol import (
     ErrorCode,
     Frame,
     FrameParser,
-    HelloReply,
-    MoveReply,
     MsgType,
-    StatusReply,
-    decode_move_request,
     encode,
-    encode_hello_reply,
-    encode_move_reply,
-    encode_readings,
-    encode_status_reply,
     make_flags,
 )
 from mazelab.robot_types import MoveResult

@@ -12,6 +12,11 @@ from hypothesis import strategies as st
 from mazelab.crc16 import crc16
 from mazelab.directions import Direction
 from mazelab.frame_repair import repair_single_erasure
+from mazelab.messages import (
+    decode_move_reply,
+    decode_move_request,
+    decode_readings,
+)
 from mazelab.protocol import (
     MAX_FRAME_BYTES,
     MAX_LEN,
@@ -21,9 +26,6 @@ from mazelab.protocol import (
     FrameParser,
     MsgType,
     Role,
-    decode_move_reply,
-    decode_move_request,
-    decode_readings,
     encode,
     make_flags,
 )

@@ -10,14 +10,16 @@ import pytest
 from mazelab.directions import Direction
 from mazelab.errors import LinkDown
 from mazelab.maze_io import load_maze
+from mazelab.messages import (
+    hello_payload,
+    move_payload,
+)
 from mazelab.protocol import (
     Frame,
     FrameParser,
     MsgType,
     encode,
-    hello_payload,
     make_flags,
-    move_payload,
 )
 from mazelab.robot import RobotClient
 from mazelab.robot_types import MoveOutcome
