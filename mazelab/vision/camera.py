@@ -26,7 +26,11 @@ class Camera(Protocol):
 
 
 class RecordingCamera:
-    """Wraps a camera and writes every grabbed frame to a video file (cv2.VideoWriter)."""
+    """Wraps a camera and writes every grabbed frame to a video file (cv2.VideoWriter).
+
+    An existing file is never written over: the video goes to the first free name of
+    FILE-2.mp4, FILE-3.mp4, ... (so a resumed run keeps the first part's recording).
+    """
 
     def __init__(self, source: Camera, path: str | os.PathLike[str], fps: float = 5.0) -> None:
         self.source = source
@@ -41,6 +45,7 @@ class RecordingCamera:
         """Grab from the source, record, return."""
         frame = self.source.grab()
         if self._writer is None:
+            self.path = free_path(self.path)
             height, width = frame.shape[:2]
             self._writer = cv2.VideoWriter(
                 str(self.path), self._fourcc, self._fps, (width, height), isColor=False
@@ -59,3 +64,14 @@ class RecordingCamera:
             self._writer.release()
             log.info("recorded %d frames to %s", self.frames, self.path)
         self.source.close()
+
+
+def free_path(path: Path) -> Path:
+    """`path` if nothing is there, else the first of PATH-2, PATH-3, ... that is free."""
+    if not path.exists():
+        return path
+    number = 2
+    while (candidate := path.with_name(f"{path.stem}-{number}{path.suffix}")).exists():
+        number += 1
+    log.info("%s exists: recording to %s", path, candidate)
+    return candidate

@@ -212,3 +212,19 @@ def test_when_corrections_run_out_the_lab_hand_places_the_robot_and_says_so(
         start_run(strict, tmp_path / "strict")
     assert (tmp_path / "strict" / "checkpoint.json").exists(), "kept for --resume"
     assert not (tmp_path / "strict" / "summary.json").exists()
+
+
+@pytest.mark.slow
+def test_record_writes_the_camera_frames_of_the_run(tmp_path: Path) -> None:
+    video = tmp_path / "run.avi"
+    config = RunConfig(maze="lab-6x6-6", trials=2, seed=0, fsync=False, record=str(video))
+    _, summary = start_run(config, tmp_path / "run")
+    capture = cv2.VideoCapture(str(video))
+    frames = int(capture.get(cv2.CAP_PROP_FRAME_COUNT))
+    ok, first = capture.read()
+    capture.release()
+    assert ok, f"{video} cannot be read back"
+    assert frames >= summary["total_actions"], (
+        f"{frames} frames for {summary['total_actions']} actions: a look per step expected"
+    )
+    assert first.shape[:2] == (480, 512), f"frame shape {first.shape}"

@@ -208,3 +208,20 @@ def test_tracking_searches_the_whole_grid_only_when_the_window_misses(
     world.place_robot((0, 14) if world.maze.is_free((0, 14)) else world.maze.goals[0])
     assert tracker(world.camera_frame(), calibration).found
     assert tracker.full_searches == 2, "a jump across the maze falls back to the whole grid"
+
+
+def test_a_second_recording_never_writes_over_the_first(tmp_path: Path, world: TwinWorld) -> None:
+    path = tmp_path / "run.mp4"
+    paths = []
+    for frames in (3, 2):
+        recorder = RecordingCamera(TwinCamera(world), path, fps=5)
+        for _ in range(frames):
+            recorder.grab()
+        recorder.close()
+        paths.append(recorder.path)
+    assert paths == [path, tmp_path / "run-2.mp4"], f"recorded to {paths}"
+    for video, frames in ((path, 3), (tmp_path / "run-2.mp4", 2)):
+        capture = cv2.VideoCapture(str(video))
+        count = int(capture.get(cv2.CAP_PROP_FRAME_COUNT))
+        capture.release()
+        assert count == frames, f"{video.name} holds {count} frames, expected {frames}"
