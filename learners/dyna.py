@@ -21,6 +21,8 @@ class Dyna(TabularLearner):
     the pair is queued with priority p. Then up to `planning_steps` times: pop the
     highest-priority pair, update it from the model, and queue each predecessor of its
     state whose priority reaches δ (a queued pair keeps the higher priority).
+    As in the paper, p is the error left after the direct update: with α = 1 it is zero, and
+    only self-loops (bumps) start planning.
     """
 
     name = "dyna"

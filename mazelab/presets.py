@@ -17,6 +17,8 @@ PAPER_RESULTS: dict[str, dict[str, int]] = {
     "env-q": {"final_path": 28, "total_steps": 45368},
 }
 """The paper's single runs (§4.1, dyna-18x12, 1000 trials)."""
+PAPER_SETTING = ("dyna-18x12", 1000)
+"""The maze and number of trials of those runs: only there are they comparable."""
 
 
 @dataclass(frozen=True)
@@ -84,7 +86,10 @@ PRESETS["lab"] = Preset(
     "lab",
     "for robot runs of 25 trials, where ε = 0.9 would mean thousands of random moves a trial "
     "(hours at 300 baud): optimistic initial values (Q0 = 100) do the exploring, greedily "
-    "(ε = 0), with α = 1 since a cell move is deterministic; the paper gives no lab parameters",
+    "(ε = 0), with α = 1 since a cell move is deterministic; the paper gives no lab parameters. "
+    "DYNA with environmental information keeps α = 0.5: DYNA queues a real step by the error "
+    "left after its direct update, which α = 1 makes zero, and the mask leaves no bumps to "
+    "plan from, so with α = 1 it would never plan",
     epsilon={"start": 0.0, "step": 0.0, "floor": 0.0},
     common={"alpha": 1.0, "q0": 100.0},
     per_learner={
@@ -93,7 +98,13 @@ PRESETS["lab"] = Preset(
         "fast-q-lambda": {"traces": "replacing", "lam": 0.5},
         "dyna": {"delta": 1.0},
         "env-q": {"q0": 0.0, **_PAPER_EPSILON},
-        "env-dyna": {"q0": 0.0, "delta": 1.0, "planning_steps": 50, **_PAPER_EPSILON},
+        "env-dyna": {
+            "q0": 0.0,
+            "alpha": 0.5,
+            "delta": 1.0,
+            "planning_steps": 50,
+            **_PAPER_EPSILON,
+        },
     },
 )
 

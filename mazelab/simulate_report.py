@@ -57,10 +57,11 @@ def write_outputs(
 
 def format_table(summary: dict[str, Any]) -> str:
     """The summary as a fixed-width table, with the paper's figure where it has one."""
+    with_paper = any("paper" in e for e in summary["learners"].values())
     head = (
         f"{'learner':18s} {'total steps':>19s} {'above floor':>11s} {'path med':>8s} "
-        f"{'optimal':>7s} {'s/run':>6s} {'paper':>7s} {'paper pct':>9s}"
-    )
+        f"{'optimal':>7s} {'s/run':>6s}"
+    ) + (f" {'paper':>7s} {'paper pct':>9s}" if with_paper else "")
     lines = [
         f"maze {summary['maze']}: shortest path {summary['shortest_path']}, "
         f"{summary['seeds']} seeds x {summary['trials']} trials, preset {summary['preset']}, "
@@ -78,7 +79,7 @@ def format_table(summary: dict[str, Any]) -> str:
             f"{name:18s} {e['total_steps_mean']:>10,.0f} ± {e['total_steps_ci95']:>6,.0f} "
             f"{e['steps_above_floor_mean']:>11,.0f} "
             f"{'loops' if median is None else f'{median:g}':>8s} "
-            f"{e['optimal_path_fraction']:>7.0%} {e['seconds_per_run_mean']:>6.2f} "
-            f"{paper_steps:>7s} {paper_pct:>9s}"
+            f"{e['optimal_path_fraction']:>7.0%} {e['seconds_per_run_mean']:>6.2f}"
+            + (f" {paper_steps:>7s} {paper_pct:>9s}" if with_paper else "")
         )
     return "\n".join(lines)

@@ -8,11 +8,15 @@ from pathlib import Path
 
 import pytest
 
+from learners import Dyna, EpsilonSchedule, make_learner
 from mazelab.cli.main import main
 from mazelab.exploration_floor import expected_steps_to_goal
 from mazelab.fast_grid import FastGrid
 from mazelab.maze_io import load_maze
-from mazelab.simulate import SimulationConfig, run_one, run_simulation
+from mazelab.presets import get_preset
+from mazelab.seeding import make_rng
+from mazelab.simulate import SimulationConfig, run_one, run_simulation, summarize
+from mazelab.training import run_trials
 
 REQUIRED = {
     "total_steps_mean",
@@ -126,3 +130,32 @@ def test_bad_input_is_one_line(
     assert message in err
     assert err.count("\n") == 1
     assert not (tmp_path / "x").exists(), "nothing is written on bad input"
+
+
+@pytest.mark.parametrize("preset", ["paper", "tuned", "lab"])
+def test_every_dyna_learner_plans_under_every_preset(preset: str) -> None:
+    world = FastGrid(load_maze("lab-6x6-6"))
+    chosen = get_preset(preset)
+    for name in ("dyna", "env-dyna"):
+        learner = make_learner(name, world.n_states, 4, make_rng(0, "learner"),
+                               chosen.params_for(name))  # fmt: skip
+        eps = chosen.epsilon_for(name)
+        run_trials(learner, world, EpsilonSchedule(eps["start"], eps["step"], eps["floor"]), 10)
+        dyna = getattr(learner, "inner", learner)
+        assert isinstance(dyna, Dyna)
+        assert dyna.planning_updates > 0, f"{name} under preset {preset!r} never planned"
+
+
+@pytest.mark.parametrize(
+    ("maze", "trials", "compared"),
+    [("dyna-18x12", 1000, True), ("dyna-18x12", 50, False), ("lab-6x6-6", 1000, False)],
+)
+def test_paper_figures_only_beside_the_papers_own_setting(
+    maze: str, trials: int, compared: bool
+) -> None:
+    config = SimulationConfig(maze=maze, learners=("q", "dyna"), seeds=1, trials=trials)
+    summary = summarize(config, run_simulation(config))
+    has_paper = {name: "paper" in entry for name, entry in summary["learners"].items()}
+    assert has_paper == {"q": compared, "dyna": compared}, (
+        f"{maze} with {trials} trials: paper figures on {has_paper}"
+    )
