@@ -19,6 +19,7 @@ import numpy as np
 
 from mazelab.maze_graph import shortest_path_length
 from mazelab.maze_io import load_maze
+from mazelab.presets import PAPER_SETTING
 from mazelab.runlog import write_json_atomic
 from mazelab.simulate import SimulationConfig, run_simulation, summarize
 from mazelab.simulate_report import format_table, write_outputs
@@ -170,6 +171,15 @@ def _report(spec: ReproduceSpec, grid_table: str, twin: dict[str, Any], figures:
         grid_table,
         "```",
         "",
+        *(
+            []
+            if spec.grid_trials == PAPER_SETTING[1]
+            else [
+                f"The paper's single runs ({PAPER_SETTING[1]} trials) are set beside ours only "
+                f"at --grid-trials {PAPER_SETTING[1]}.",
+                "",
+            ]
+        ),
         f"## Figs. 7–12: the lab mazes on the twin, {spec.twin_seeds} seeds × {spec.twin_trials} "
         "trials, preset `lab`",
         "",

@@ -18,7 +18,8 @@ def test_reproduce_writes_the_grid_table_the_twin_figures_and_a_report(
             "--twin-trials", "2", "--mazes", "lab-6x6-6", "--out", str(tmp_path)]  # fmt: skip
     assert main(argv) == 0
     report = (tmp_path / "report.md").read_text()
-    assert "80156" in report, "the paper's Fig. 5 figure for Q sits beside ours"
+    assert "80156" not in report, "40 trials are not the paper's 1000: no side-by-side"
+    assert "set beside ours only at --grid-trials 1000" in report
     assert "| lab-6x6-6/q | 1 (0) |" in report
     assert (tmp_path / "fig10.png").stat().st_size > 0, "Q vs Q(λ) on the 6x6 maze"
     assert not (tmp_path / "fig7.png").exists(), "lab-15x15 was not asked for"
