@@ -158,9 +158,18 @@ def _timing(folder: Path, summary: dict[str, Any]) -> Path:
     fig, axes = plt.subplots(1, 2, figsize=(8.4, 3.2))
     x = np.arange(len(PHASES))
     axes[0].bar(x, [sim[p] for p in PHASES], color="#4a7ab0")
-    axes[0].set_title("simulated (robot) seconds per step", fontsize=9)
+    twin = summary.get("backend") == "twin"
+    axes[0].set_title(
+        "robot seconds per step (the twin's virtual clock)" if twin else "seconds per step",
+        fontsize=9,
+    )
     axes[1].bar(x, [1e3 * wall[p] for p in PHASES], color="#b0704a")
-    axes[1].set_title("host wall milliseconds per step", fontsize=9)
+    axes[1].set_title(
+        "wall milliseconds per step (simulating the robot included)"
+        if twin
+        else "host wall milliseconds per step",
+        fontsize=9,
+    )
     for ax in axes:
         ax.set_xticks(x, PHASES, rotation=30, fontsize=8)
         ax.grid(True, axis="y", alpha=0.3)
