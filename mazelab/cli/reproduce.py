@@ -7,6 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from mazelab.cli.lists import add_list_option, list_items
+
 
 def register(sub: Any) -> None:
     """Add `reproduce`."""
@@ -15,7 +17,7 @@ def register(sub: Any) -> None:
     p.add_argument("--grid-trials", type=int, default=1000)
     p.add_argument("--twin-seeds", type=int, default=3)
     p.add_argument("--twin-trials", type=int, default=25)
-    p.add_argument("--mazes", default="lab-15x15,lab-6x6-6,lab-6x6-12")
+    add_list_option(p, "--mazes", "lab-15x15,lab-6x6-6,lab-6x6-12", "lab mazes for the twin")
     p.add_argument("--jobs", type=int, default=1)
     p.add_argument("--ray", default=None, help="'local', 'auto' or a cluster address")
     p.add_argument("--out", type=Path, default=Path("runs/reproduce"))
@@ -31,7 +33,7 @@ def _reproduce(args: argparse.Namespace) -> int:
         grid_trials=args.grid_trials,
         twin_seeds=args.twin_seeds,
         twin_trials=args.twin_trials,
-        mazes=tuple(m.strip() for m in args.mazes.split(",") if m.strip()),
+        mazes=list_items(args.mazes),
         grid_jobs=args.jobs,
     )
     executor: Executor = (

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from learners.registry import learner_names
+from mazelab.cli.lists import add_list_option, list_items
 from mazelab.errors import ConfigError
 from mazelab.presets import PRESETS
 from mazelab.progress import Progress
@@ -45,11 +47,11 @@ def collect_overrides(args: argparse.Namespace) -> dict[str, Any]:
     return {k: getattr(args, k) for k in OVERRIDES if getattr(args, k, None) is not None}
 
 
-def parse_learners(text: str) -> tuple[str, ...]:
-    """'all' or a comma-separated list of registered names."""
-    if text == "all":
+def parse_learners(values: str | Sequence[str]) -> tuple[str, ...]:
+    """'all' or registered names, separated by commas or spaces."""
+    names = list_items(values)
+    if names == ("all",):
         return tuple(learner_names())
-    names = tuple(n.strip() for n in text.split(",") if n.strip())
     for n in names:
         if n not in learner_names():
             raise ConfigError(
@@ -62,7 +64,7 @@ def register(sub: Any) -> None:
     """Add the `simulate` command."""
     p = sub.add_parser("simulate", help="learners x seeds on the grid maze (paper Fig. 5)")
     p.add_argument("--maze", default="dyna-18x12")
-    p.add_argument("--learners", default="all", help="'all' or a comma-separated list")
+    add_list_option(p, "--learners", "all", "'all' or learner names (commas or spaces)")
     p.add_argument("--seeds", type=int, default=30)
     p.add_argument("--first-seed", type=int, default=0)
     p.add_argument("--trials", type=int, default=1000)

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from mazelab.cli.lists import add_list_option, list_items
 from mazelab.cli.simulate import parse_learners
 from mazelab.errors import ConfigError
 from mazelab.progress import Progress
@@ -17,9 +18,9 @@ def register(sub: Any) -> None:
     kinds = study.add_subparsers(dest="kind", required=True, parser_class=type(study))
     p = kinds.add_parser("surfaces", help="smooth, rough and mixed obstacles; roughness scale")
     p.add_argument("--maze", default="lab-6x6-6")
-    p.add_argument("--surfaces", default="smooth,rough,mixed")
-    p.add_argument("--roughness-scales", default="1", help="comma-separated, for rough cubes")
-    p.add_argument("--learners", default="q")
+    add_list_option(p, "--surfaces", "smooth,rough,mixed", "smooth, rough, mixed")
+    add_list_option(p, "--roughness-scales", "1", "roughness scales for rough cubes")
+    add_list_option(p, "--learners", "q", "learner names")
     p.add_argument("--seeds", type=int, default=5)
     p.add_argument("--first-seed", type=int, default=0)
     p.add_argument("--trials", type=int, default=25)
@@ -33,11 +34,11 @@ def register(sub: Any) -> None:
     p.set_defaults(handler=_surfaces)
 
 
-def _floats(text: str, option: str) -> tuple[float, ...]:
+def _floats(values: list[str], option: str) -> tuple[float, ...]:
     try:
-        return tuple(float(v) for v in text.split(",") if v.strip())
+        return tuple(float(v) for v in list_items(values))
     except ValueError:
-        raise ConfigError(option, f"{text!r}", allowed="comma-separated numbers") from None
+        raise ConfigError(option, f"{' '.join(values)!r}", allowed="numbers") from None
 
 
 def _surfaces(args: argparse.Namespace) -> int:
@@ -47,7 +48,7 @@ def _surfaces(args: argparse.Namespace) -> int:
 
     spec = StudySpec(
         maze=args.maze,
-        surfaces=tuple(s.strip() for s in args.surfaces.split(",") if s.strip()),
+        surfaces=list_items(args.surfaces),
         roughness_scales=_floats(args.roughness_scales, "--roughness-scales"),
         learners=parse_learners(args.learners),
         seeds=args.seeds,

@@ -1,0 +1,19 @@
+"""List options that take `a,b,c`, `a b c` or both (`--surfaces smooth,rough mixed`)."""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+
+
+def add_list_option(
+    parser: argparse.ArgumentParser, flag: str, default: str, description: str
+) -> None:
+    """An option whose values are split on commas and spaces; `default` is comma-separated."""
+    parser.add_argument(flag, nargs="+", default=[default], metavar="ITEM", help=description)
+
+
+def list_items(values: str | Sequence[str]) -> tuple[str, ...]:
+    """The items of a list option, in order, empty ones dropped."""
+    parts = [values] if isinstance(values, str) else list(values)
+    return tuple(item.strip() for part in parts for item in part.split(",") if item.strip())
