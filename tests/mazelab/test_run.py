@@ -108,6 +108,21 @@ def test_missed_lines_are_corrected_logged_and_the_run_still_converges(tmp_path:
     assert summary["final_path_length"] == 12
 
 
+@pytest.mark.slow
+def test_servo_drift_is_corrected_by_vision_and_the_run_still_converges(tmp_path: Path) -> None:
+    # a 1 % gain difference between the servos: the robot arcs off its cells
+    config = RunConfig(maze="lab-6x6-6", trials=25, seed=0, drift=0.01, fsync=False)
+    folder, summary = start_run(config, tmp_path / "run")
+    records = StepLog.read(folder / "steps.jsonl")
+    corrections = [r for r in records if r["kind"] == "correction"]
+    recentres = [r for r in records if r["kind"] == "recentre_needed"]
+    assert summary["corrections"] == len(corrections) > 0, "drift should need corrections"
+    assert recentres, "the camera should see the robot off its cell centres"
+    assert all(r["kind"] == "correction_result" for r in _following(records, "correction"))
+    assert summary["interventions"] == 0, "1 % drift needs no hand"
+    assert summary["final_path_length"] == 12
+
+
 def _following(records: list[dict[str, Any]], kind: str) -> list[dict[str, Any]]:
     return [records[i + 1] for i, r in enumerate(records) if r["kind"] == kind]
 
