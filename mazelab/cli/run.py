@@ -106,7 +106,12 @@ def _format(summary: dict[str, Any]) -> str:
         f"({summary['preset']}), {summary['trials']} trials, seed {summary['seed']}",
         f"actions per trial: {json.dumps(actions)}",
         f"total actions {summary['total_actions']}, final greedy path "
-        f"{'loops' if path is None else path} (shortest {summary['shortest_path']})",
+        + (
+            f"not settled: it loops (shortest {summary['shortest_path']}; more trials or "
+            "another learner, see the README's lab-preset table)"
+            if path is None
+            else f"{path} (shortest {summary['shortest_path']})"
+        ),
         f"corrections {summary['corrections']}, interventions {summary['interventions']}, "
         f"bumps {summary['bumps']} "
         f"({summary['blocked']} IR, {summary['touches']} touch), timeouts {summary['timeouts']}, "
