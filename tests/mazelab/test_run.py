@@ -96,31 +96,33 @@ def test_lab_run_converges_and_every_file_parses(tmp_path: Path) -> None:
         assert image.shape[0] > 100, plot
 
 
+def _converged_with_logged_corrections(
+    config: RunConfig, folder: Path
+) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """Run `config`; check every correction is logged with its result and the run converged."""
+    folder, summary = start_run(config, folder)
+    records = StepLog.read(folder / "steps.jsonl")
+    corrections = [r for r in records if r["kind"] == "correction"]
+    assert summary["corrections"] == len(corrections) > 0, "the fault should need corrections"
+    assert all(r["kind"] == "correction_result" for r in _following(records, "correction"))
+    assert summary["final_path_length"] == 12, "the run should still converge"
+    return summary, records
+
+
 @pytest.mark.slow
 def test_missed_lines_are_corrected_logged_and_the_run_still_converges(tmp_path: Path) -> None:
     config = RunConfig(maze="lab-6x6-6", trials=25, seed=2, line_miss=0.02, fsync=False)
-    folder, summary = start_run(config, tmp_path / "run")
-    records = StepLog.read(folder / "steps.jsonl")
-    corrections = [r for r in records if r["kind"] == "correction"]
+    summary, _ = _converged_with_logged_corrections(config, tmp_path / "run")
     assert summary["timeouts"] > 0, "2 % missed tape crossings should leave the robot short"
-    assert summary["corrections"] == len(corrections) > 0
-    assert all(r["kind"] == "correction_result" for r in _following(records, "correction"))
-    assert summary["final_path_length"] == 12
 
 
 @pytest.mark.slow
 def test_servo_drift_is_corrected_by_vision_and_the_run_still_converges(tmp_path: Path) -> None:
     # a 1 % gain difference between the servos: the robot arcs off its cells
     config = RunConfig(maze="lab-6x6-6", trials=25, seed=0, drift=0.01, fsync=False)
-    folder, summary = start_run(config, tmp_path / "run")
-    records = StepLog.read(folder / "steps.jsonl")
-    corrections = [r for r in records if r["kind"] == "correction"]
-    recentres = [r for r in records if r["kind"] == "recentre_needed"]
-    assert summary["corrections"] == len(corrections) > 0, "drift should need corrections"
-    assert recentres, "the camera should see the robot off its cell centres"
-    assert all(r["kind"] == "correction_result" for r in _following(records, "correction"))
+    summary, records = _converged_with_logged_corrections(config, tmp_path / "run")
+    assert any(r["kind"] == "recentre_needed" for r in records), "seen off its cell centres"
     assert summary["interventions"] == 0, "1 % drift needs no hand"
-    assert summary["final_path_length"] == 12
 
 
 def _following(records: list[dict[str, Any]], kind: str) -> list[dict[str, Any]]:
