@@ -20,7 +20,7 @@ from mazelab.vision.types import CAMERA_HEIGHT_M, DISC_HEIGHT_M, Calibration
 
 log = logging.getLogger(__name__)
 TOPHAT_KERNEL_PX = 5  # wider than tape (1-2 px at 512x480), narrower than a 2x4 border
-MIN_CROSSINGS = 12
+MIN_CROSSINGS = 12  # or every inner crossing of a small maze (its outer tape is under the borders)
 MIN_PIECE_PX = 20  # bright specks smaller than this are noise, not tape
 
 
@@ -184,7 +184,7 @@ def calibrate(
         half = max(2.0, cell_px * 0.2)
         for _ in range(3):
             floor_pts, image_pts = _fit_grid(weights, homography, rows, cols, half, level)
-            if len(floor_pts) < MIN_CROSSINGS:
+            if len(floor_pts) < min(MIN_CROSSINGS, max(4, (rows - 1) * (cols - 1))):
                 break
             fitted, inliers = cv2.findHomography(
                 np.array(floor_pts, np.float64), np.array(image_pts, np.float64), cv2.RANSAC, 1.5

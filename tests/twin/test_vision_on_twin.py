@@ -13,7 +13,7 @@ import pytest
 from hardware.camera import OpenCVCamera
 from mazelab.directions import Direction
 from mazelab.errors import DeviceError
-from mazelab.maze import INCH_M
+from mazelab.maze import INCH_M, Maze
 from mazelab.maze_io import load_maze
 from mazelab.vision.calibrate import CalibrationError, calibrate_for_maze
 from mazelab.vision.camera import RecordingCamera
@@ -44,9 +44,19 @@ def calibration(world: TwinWorld) -> Calibration:
     return calibrate_for_maze(world.camera_frame(), world.maze)
 
 
-@pytest.mark.parametrize("name", ["lab-15x15", "lab-6x6-6", "lab-6x6-12", "dyna-18x12"])
-def test_calibration_recovers_cell_centres_within_one_pixel(name: str) -> None:
-    maze = load_maze(name)
+TINY_MAZE = """\
+name: tiny-4x4
+cell_size_in: 6
+map: |
+  ...G
+  .#..
+  ..#.
+  S...
+"""
+
+
+def _worst_centre_error_px(maze: Maze) -> float:
+    """Calibrate from a twin frame; the largest cell-centre error against the true projection."""
     w = TwinWorld(maze, TwinConfig(seed=1))
     try:
         cal = calibrate_for_maze(w.camera_frame(), maze)
@@ -57,9 +67,23 @@ def test_calibration_recovers_cell_centres_within_one_pixel(name: str) -> None:
                 ((u, v),) = w.camera.project(np.array([[x, y, 0.0]]))
                 pu, pv = cal.to_image(c + 0.5, r + 0.5)
                 worst = max(worst, float(np.hypot(pu - u, pv - v)))
-        assert worst < 1.0, f"{name}: a cell centre is {worst:.2f} px from the true projection"
+        return worst
     finally:
         w.close()
+
+
+@pytest.mark.parametrize("name", ["lab-15x15", "lab-6x6-6", "lab-6x6-12", "dyna-18x12"])
+def test_calibration_recovers_cell_centres_within_one_pixel(name: str) -> None:
+    worst = _worst_centre_error_px(load_maze(name))
+    assert worst < 1.0, f"{name}: a cell centre is {worst:.2f} px from the true projection"
+
+
+def test_a_small_maze_calibrates_from_its_inner_crossings(tmp_path: Path) -> None:
+    # a 4x4 maze shows only its 9 inner crossings: the borders stand on its outer tape
+    path = tmp_path / "tiny.yaml"
+    path.write_text(TINY_MAZE)
+    worst = _worst_centre_error_px(load_maze(path))
+    assert worst < 1.0, f"4x4: a cell centre is {worst:.2f} px from the true projection"
 
 
 def test_calibration_needs_a_grid() -> None:
