@@ -57,8 +57,6 @@ class EnvironmentalInformation:
         self.known_blocked: dict[int, set[int]] = {}
         self._none_blocked = (False,) * inner.n_actions
         self._actions = range(inner.n_actions)
-        self._act_among = inner.act_among
-        self._inner_update = inner.update
         self._visited: set[int] = set()
         self._path: list[int] = []
         self._previous: int | None = None
@@ -135,7 +133,7 @@ class EnvironmentalInformation:
             allowed = [a for a in allowed if mask[a]]
         if not allowed:
             allowed = self._fallback(state, info)
-        return self._act_among(state, epsilon, allowed)
+        return self.inner.act_among(state, epsilon, allowed)
 
     def _fallback(self, state: int, info: Info) -> list[int]:
         next_states = _next_states(info)
@@ -168,7 +166,7 @@ class EnvironmentalInformation:
         if bumped:
             reward -= self.bump_penalty
             self.known_blocked.setdefault(state, set()).add(action)
-        self._inner_update(state, action, reward, next_state, terminated, info)
+        self.inner.update(state, action, reward, next_state, terminated, info)
         self._steps += 1
         if not bumped:
             path = self._path

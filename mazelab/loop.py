@@ -34,7 +34,6 @@ from mazelab.vision.camera import Camera
 from mazelab.vision.types import Calibration
 
 log = logging.getLogger(__name__)
-__all__ = ["CorrectionError", "InterfaceLoop", "UnconfirmedCellError"]
 
 
 class InterfaceLoop:

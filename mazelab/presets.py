@@ -21,6 +21,11 @@ PAPER_SETTING = ("dyna-18x12", 1000)
 """The maze and number of trials of those runs: only there are they comparable."""
 
 
+def paper_comparable(maze_name: str, trials: int) -> bool:
+    """Whether a run on `maze_name` with `trials` trials can stand beside the paper's runs."""
+    return (maze_name, trials) == PAPER_SETTING
+
+
 @dataclass(frozen=True)
 class Preset:
     """An ε schedule and per-learner parameters (applied where a learner takes them)."""

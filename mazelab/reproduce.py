@@ -19,7 +19,7 @@ import numpy as np
 
 from mazelab.maze_graph import shortest_path_length
 from mazelab.maze_io import load_maze
-from mazelab.presets import PAPER_SETTING
+from mazelab.presets import PAPER_SETTING, paper_comparable
 from mazelab.runlog import write_json_atomic
 from mazelab.simulate import SimulationConfig, run_simulation, summarize
 from mazelab.simulate_report import format_table, write_outputs
@@ -68,7 +68,7 @@ def reproduce(
     out.mkdir(parents=True, exist_ok=True)
     progress("grid: Fig. 5")
     grid_config = SimulationConfig(
-        maze="dyna-18x12", seeds=spec.grid_seeds, trials=spec.grid_trials, preset="paper"
+        maze=PAPER_SETTING[0], seeds=spec.grid_seeds, trials=spec.grid_trials, preset="paper"
     )
     grid_results = run_simulation(grid_config, jobs=spec.grid_jobs)
     grid_summary = summarize(grid_config, grid_results)
@@ -173,7 +173,7 @@ def _report(spec: ReproduceSpec, grid_table: str, twin: dict[str, Any], figures:
         "",
         *(
             []
-            if spec.grid_trials == PAPER_SETTING[1]
+            if paper_comparable(PAPER_SETTING[0], spec.grid_trials)
             else [
                 f"The paper's single runs ({PAPER_SETTING[1]} trials) are set beside ours only "
                 f"at --grid-trials {PAPER_SETTING[1]}.",

@@ -20,7 +20,7 @@ from mazelab.learner_factory import build_learner
 from mazelab.maze import Maze
 from mazelab.maze_graph import shortest_path_length
 from mazelab.maze_io import load_maze
-from mazelab.presets import PAPER_RESULTS, PAPER_SETTING, get_preset
+from mazelab.presets import PAPER_RESULTS, get_preset, paper_comparable
 from mazelab.seeding import make_rng
 from mazelab.stats import mean_ci95, percentile_of
 from mazelab.training import greedy_path_length, run_trials
@@ -175,7 +175,7 @@ def summarize(config: SimulationConfig, results: Sequence[RunResult]) -> dict[st
             "seconds_per_run_mean": float(np.mean([r.seconds for r in runs])),
             "bumps_mean": float(np.mean([r.bumps for r in runs])),
         }
-        paper = PAPER_RESULTS.get(name) if _paper_setting(maze, config.trials) else None
+        paper = PAPER_RESULTS.get(name) if paper_comparable(maze.name, config.trials) else None
         if paper is not None:
             entry["paper"] = {
                 **paper,
@@ -185,11 +185,6 @@ def summarize(config: SimulationConfig, results: Sequence[RunResult]) -> dict[st
         summary["learners"][name] = entry
     summary["learner_params"] = {n: config.learner_params(n) for n in config.learners}
     return summary
-
-
-def _paper_setting(maze: Maze, trials: int) -> bool:
-    """Whether the paper's single runs are comparable: its maze and its number of trials."""
-    return maze.name == PAPER_SETTING[0] and trials == PAPER_SETTING[1]
 
 
 def _finite_or_none(value: float) -> float | None:

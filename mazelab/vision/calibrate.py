@@ -178,13 +178,14 @@ def calibrate(
     best: tuple[np.ndarray, list[tuple[int, int]], list[tuple[float, float]], np.ndarray] | None = (
         None
     )
+    needed = min(MIN_CROSSINGS, max(4, (rows - 1) * (cols - 1)))
     for corners in _corner_guesses(mask):
         homography = cv2.getPerspectiveTransform(floor_corners, corners.astype(np.float32))
         cell_px = float(np.linalg.norm(corners[1] - corners[0])) / cols
         half = max(2.0, cell_px * 0.2)
         for _ in range(3):
             floor_pts, image_pts = _fit_grid(weights, homography, rows, cols, half, level)
-            if len(floor_pts) < min(MIN_CROSSINGS, max(4, (rows - 1) * (cols - 1))):
+            if len(floor_pts) < needed:
                 break
             fitted, inliers = cv2.findHomography(
                 np.array(floor_pts, np.float64), np.array(image_pts, np.float64), cv2.RANSAC, 1.5
