@@ -10,11 +10,11 @@ import numpy as np
 
 from bench.common import best_of, machine
 from learners import EpsilonSchedule, FastQLambda, PengQLambda, learner_names, make_learner
-from mazelab.fast_grid import FastGrid
-from mazelab.maze_io import load_maze
+from mazelab.maze.io import load_maze
 from mazelab.seeding import make_rng
-from mazelab.simulate import SimulationConfig, run_simulation
-from mazelab.training import run_trials
+from mazelab.simulation.fast_grid import FastGrid
+from mazelab.simulation.simulate import SimulationConfig, run_simulation
+from mazelab.simulation.training import run_trials
 
 MAZE = "dyna-18x12"
 Transition = tuple[int, int, float, int, bool]

@@ -9,23 +9,23 @@ import numpy as np
 
 from bench.common import machine
 from mazelab.directions import Direction
-from mazelab.maze_io import load_maze
-from mazelab.messages import (
-    MoveReply,
-    encode_move_reply,
-    encode_readings,
-    hello_payload,
-    move_payload,
-)
-from mazelab.protocol import (
+from mazelab.link.client import RobotClient
+from mazelab.link.frames import (
     Frame,
     MsgType,
     airtime_s,
     encode,
     make_flags,
 )
-from mazelab.robot import RobotClient
-from mazelab.robot_types import MoveOutcome
+from mazelab.link.messages import (
+    MoveReply,
+    encode_move_reply,
+    encode_readings,
+    hello_payload,
+    move_payload,
+)
+from mazelab.link.results import MoveOutcome
+from mazelab.maze.io import load_maze
 from twin.link_factory import twin_robot
 from twin.sim_link import LinkFaults
 from twin.world import TwinConfig
@@ -38,7 +38,7 @@ def exchange_sizes() -> None:
     sense = len(encode(Frame(make_flags(), 0, MsgType.SENSE, b"")))
     robot = TwinConfig()
     del robot
-    from mazelab.robot_types import Readings
+    from mazelab.link.results import Readings
 
     readings = Readings((0, 0, 0, 0), (False,) * 4, (0, 0, 0), (False,) * 3, False, Direction.N)
     sense_reply = len(

@@ -11,9 +11,9 @@ from pathlib import Path
 from typing import Any
 
 from bench.common import machine
-from mazelab.run import start_run
-from mazelab.run_config import RunConfig
-from mazelab.simulate import SimulationConfig, run_one
+from mazelab.runs.config import RunConfig
+from mazelab.runs.run import start_run
+from mazelab.simulation.simulate import SimulationConfig, run_one
 
 WALL_TARGET_S = 60.0
 HOST_TARGET_MS = 1.0

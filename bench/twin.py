@@ -10,8 +10,8 @@ import numpy as np
 
 from bench.common import best_of, machine
 from mazelab.directions import Direction
-from mazelab.maze import INCH_M
-from mazelab.maze_io import load_maze
+from mazelab.maze.io import load_maze
+from mazelab.maze.model import INCH_M
 from twin._pybullet import p
 from twin.firmware import SimulatedFirmware
 from twin.world import RobotIO, TwinConfig, TwinWorld

@@ -11,8 +11,8 @@ import numpy as np
 
 from bench.common import machine
 from mazelab.directions import Direction
-from mazelab.maze import INCH_M
-from mazelab.maze_io import load_maze
+from mazelab.maze.io import load_maze
+from mazelab.maze.model import INCH_M
 from mazelab.vision.calibrate import calibrate_for_maze
 from mazelab.vision.detect_blob import detect_blob
 from mazelab.vision.detect_paper import detect_paper

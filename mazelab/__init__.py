@@ -5,8 +5,8 @@ from __future__ import annotations
 from mazelab.directions import Cell, Direction
 from mazelab.envs import register_envs
 from mazelab.errors import ConfigError, LinkDown, MazeError, MazelabError
-from mazelab.maze import Maze, Obstacle
-from mazelab.maze_io import load_maze
+from mazelab.maze.io import load_maze
+from mazelab.maze.model import Maze, Obstacle
 
 __all__ = [
     "Cell",

@@ -13,7 +13,7 @@ from tests.conftest import REPO_ROOT
 
 PROBE = """
 import mazelab, assets
-from mazelab.maze_io import bundled_maze_names, load_maze, resolve_maze_path
+from mazelab.maze.io import bundled_maze_names, load_maze, resolve_maze_path
 print(mazelab.__file__)
 print(resolve_maze_path("lab-15x15"))
 print(",".join(bundled_maze_names()))

@@ -11,7 +11,7 @@ import dataclasses
 import math
 
 from mazelab.directions import Direction
-from mazelab.maze import INCH_M, Maze
+from mazelab.maze.model import INCH_M, Maze
 from twin.firmware import SimulatedFirmware
 from twin.params import FirmwareParams, load_robot_params
 from twin.world import RobotIO, TwinConfig, TwinWorld

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from mazelab.maze import INCH_M
+from mazelab.maze.model import INCH_M
 from twin._pybullet import p
 from twin.noise import NoiseStream
 

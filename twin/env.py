@@ -13,9 +13,9 @@ from gymnasium import spaces
 from mazelab.directions import Direction
 from mazelab.envs.grid import GOAL_REWARD
 from mazelab.errors import ConfigError
-from mazelab.maze import Maze, Surface
-from mazelab.maze_io import load_maze
-from mazelab.robot_types import MoveOutcome, Readings
+from mazelab.link.results import MoveOutcome, Readings
+from mazelab.maze.io import load_maze
+from mazelab.maze.model import Maze, Surface
 from twin.firmware import SimulatedFirmware
 from twin.world import RobotIO, TwinConfig, TwinWorld
 

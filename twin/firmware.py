@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import TypeVar
 
 from mazelab.directions import Direction
-from mazelab.robot_types import MoveOutcome, MoveResult, Readings
+from mazelab.link.results import MoveOutcome, MoveResult, Readings
 from twin.params import FirmwareParams
 from twin.world import RobotIO
 

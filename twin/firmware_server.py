@@ -14,17 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mazelab.directions import Direction
-from mazelab.messages import (
-    HelloReply,
-    MoveReply,
-    StatusReply,
-    decode_move_request,
-    encode_hello_reply,
-    encode_move_reply,
-    encode_readings,
-    encode_status_reply,
-)
-from mazelab.protocol import (
+from mazelab.link.frames import (
     PROTOCOL_VERSION,
     SOURCE_HOST,
     SOURCE_ROBOT,
@@ -35,7 +25,17 @@ from mazelab.protocol import (
     encode,
     make_flags,
 )
-from mazelab.robot_types import MoveResult
+from mazelab.link.messages import (
+    HelloReply,
+    MoveReply,
+    StatusReply,
+    decode_move_request,
+    encode_hello_reply,
+    encode_move_reply,
+    encode_readings,
+    encode_status_reply,
+)
+from mazelab.link.results import MoveResult
 from twin.firmware import FIRMWARE_NAME, SimulatedFirmware
 
 log = logging.getLogger(__name__)

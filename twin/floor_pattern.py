@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from mazelab.maze import INCH_M, Maze
+from mazelab.maze.model import INCH_M, Maze
 
 TAPE_WIDTH_M = 0.25 * INCH_M
 

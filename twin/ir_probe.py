@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mazelab.directions import Direction
-from mazelab.maze import INCH_M, Maze, Obstacle, Surface
+from mazelab.maze.model import INCH_M, Maze, Obstacle, Surface
 from twin.world import TwinConfig, TwinWorld
 
 PROBE_DISTANCES_IN = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from mazelab.maze import Maze
+from mazelab.maze.model import Maze
 from mazelab.seeding import make_rng
 from twin.firmware import SimulatedFirmware
 from twin.firmware_server import FirmwareServer

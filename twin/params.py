@@ -12,7 +12,7 @@ from typing import Any
 import yaml
 
 from mazelab.errors import ConfigError
-from mazelab.maze import INCH_M
+from mazelab.maze.model import INCH_M
 
 ROBOT_URDF = "robot/robot.urdf"
 

@@ -19,8 +19,8 @@ from dataclasses import dataclass, field
 
 import cv2
 
-from mazelab.maze import Maze
-from mazelab.protocol import airtime_s
+from mazelab.link.frames import airtime_s
+from mazelab.maze.model import Maze
 from twin.link_factory import TwinRobot, twin_robot
 from twin.sim_link import GAP_BYTES
 from twin.world import TwinConfig

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from mazelab.maze import INCH_M, Maze
+from mazelab.maze.model import INCH_M, Maze
 from twin._pybullet import p
 from twin.floor_pattern import TAPE_WIDTH_M, FloorPattern
 

@@ -12,7 +12,7 @@ from typing import Literal
 import numpy as np
 
 from mazelab.errors import ConfigError
-from mazelab.protocol import airtime_s
+from mazelab.link.frames import airtime_s
 from twin.firmware_server import FirmwareServer
 from twin.world import TwinWorld
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from mazelab.directions import Cell, Direction
 from mazelab.errors import ConfigError, DeviceError
-from mazelab.maze import SURFACES, Maze, Surface
+from mazelab.maze.model import SURFACES, Maze, Surface
 from mazelab.seeding import make_rng
 from twin._pybullet import p
 from twin.camera import OverheadCamera

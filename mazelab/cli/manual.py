@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from mazelab.run_config import BACKENDS, RunConfig
+from mazelab.runs.config import BACKENDS, RunConfig
 
 
 def register(sub: Any) -> None:
@@ -25,9 +25,9 @@ def register(sub: Any) -> None:
 
 
 def _manual(args: argparse.Namespace) -> int:
-    from mazelab.backends import open_backend
-    from mazelab.manual import ManualSession
-    from mazelab.maze_io import load_maze
+    from mazelab.interface.backends import open_backend
+    from mazelab.interface.manual import ManualSession
+    from mazelab.maze.io import load_maze
 
     config = RunConfig(
         maze=args.maze,

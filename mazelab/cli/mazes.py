@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from mazelab.maze import Maze
-from mazelab.maze_graph import shortest_path
-from mazelab.maze_io import bundled_maze_names, load_maze, maze_to_map_rows
+from mazelab.maze.graph import shortest_path
+from mazelab.maze.io import bundled_maze_names, load_maze, maze_to_map_rows
+from mazelab.maze.model import Maze
 
 
 def register(sub: Any) -> None:

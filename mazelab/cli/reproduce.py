@@ -25,8 +25,8 @@ def register(sub: Any) -> None:
 
 
 def _reproduce(args: argparse.Namespace) -> int:
-    from mazelab.reproduce import ReproduceSpec, reproduce
     from mazelab.study.executors import Executor, LocalPool, RayExecutor
+    from mazelab.study.reproduce import ReproduceSpec, reproduce
 
     spec = ReproduceSpec(
         grid_seeds=args.grid_seeds,

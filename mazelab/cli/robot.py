@@ -7,8 +7,9 @@ from typing import Any
 
 from mazelab.directions import Direction
 from mazelab.errors import ConfigError
-from mazelab.manual import format_readings
-from mazelab.robot import RetryPolicy, RobotClient
+from mazelab.interface.backends import serial_link
+from mazelab.interface.manual import format_readings
+from mazelab.link.client import RetryPolicy, RobotClient
 
 
 def register(sub: Any) -> None:
@@ -23,8 +24,6 @@ def register(sub: Any) -> None:
 
 
 def _robot(args: argparse.Namespace) -> int:
-    from hardware.serial_link import SerialLink
-
     if args.command == "move" and args.direction is None:
         raise ConfigError("direction", "missing for move", allowed="N, E, S, W")
     direction = None
@@ -33,7 +32,7 @@ def _robot(args: argparse.Namespace) -> int:
             direction = Direction.parse(args.direction)
         except ValueError as exc:
             raise ConfigError("direction", str(exc)) from None
-    link = SerialLink(args.port, args.baud)
+    link = serial_link(args.port, args.baud)
     try:
         client = RobotClient(link, RetryPolicy(retries=args.retries))
         hello = client.hello()

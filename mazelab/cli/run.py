@@ -9,10 +9,10 @@ from pathlib import Path
 from typing import Any
 
 from mazelab.cli.simulate import OVERRIDES, add_override_options, collect_overrides
-from mazelab.loop_state import LoopState
-from mazelab.presets import PRESETS
+from mazelab.interface.state import LoopState
 from mazelab.progress import Progress
-from mazelab.run_config import BACKENDS, DETECTORS, RunConfig
+from mazelab.runs.config import BACKENDS, DETECTORS, RunConfig
+from mazelab.simulation.presets import PRESETS
 
 
 def register(sub: Any) -> None:
@@ -61,7 +61,7 @@ def register(sub: Any) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from mazelab.run import resume_run, start_run
+    from mazelab.runs.run import resume_run, start_run
 
     bar: Progress | None = None
 

@@ -10,10 +10,10 @@ from typing import Any
 from learners.registry import learner_names
 from mazelab.cli.lists import add_list_option, list_items
 from mazelab.errors import ConfigError
-from mazelab.presets import PRESETS
 from mazelab.progress import Progress
-from mazelab.simulate import RunResult, SimulationConfig, run_simulation, summarize
-from mazelab.simulate_report import format_table, write_outputs
+from mazelab.simulation.presets import PRESETS
+from mazelab.simulation.report import format_table, write_outputs
+from mazelab.simulation.simulate import RunResult, SimulationConfig, run_simulation, summarize
 
 OVERRIDES: dict[str, type] = {
     "alpha": float,

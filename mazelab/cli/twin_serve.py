@@ -9,7 +9,8 @@ import sys
 from typing import Any
 
 from mazelab.errors import ConfigError
-from mazelab.maze_io import load_maze
+from mazelab.interface.backends import camera_http_server, twin_pty_server
+from mazelab.maze.io import load_maze
 
 
 def register(sub: Any) -> None:
@@ -37,22 +38,16 @@ def _serve(args: argparse.Namespace) -> int:
         raise ConfigError("--pty", "missing", allowed="--pty (the only transport so far)")
     if args.speed <= 0:
         raise ConfigError("--speed", f"{args.speed}", allowed="> 0")
-    from twin.pty_server import PtyServer
-    from twin.world import TwinConfig
-
-    server = PtyServer(
-        load_maze(args.maze), TwinConfig(seed=args.seed, noise_scale=args.noise_scale),
-        speed=args.speed, baud=args.baud,
-    )  # fmt: skip
+    server = twin_pty_server(
+        load_maze(args.maze), args.seed, args.noise_scale, speed=args.speed, baud=args.baud
+    )
     signal.signal(signal.SIGTERM, lambda *_: server.stop())
     print(
         f"twin robot on {server.device} (maze {args.maze}, {args.baud} baud, speed x{args.speed:g})"
     )
     camera = None
     if args.camera_port is not None:
-        from twin.camera_server import CameraHttpServer
-
-        camera = CameraHttpServer(server.render_png, args.camera_port)
+        camera = camera_http_server(server.render_png, args.camera_port)
         camera.start()
         print(f"camera on snapshot:{camera.url}")
     print("connect with: mazelab robot --port", server.device, "hello    (Ctrl-C stops)")

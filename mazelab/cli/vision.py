@@ -6,10 +6,9 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-import cv2
-
-from mazelab.errors import ConfigError, DeviceError
-from mazelab.maze_io import load_maze
+from mazelab.errors import ConfigError
+from mazelab.interface.backends import lab_camera, twin_camera, twin_world
+from mazelab.maze.io import load_maze
 
 
 def register(sub: Any) -> None:
@@ -28,7 +27,7 @@ def register(sub: Any) -> None:
 
 
 def _check(args: argparse.Namespace) -> int:
-    from mazelab.vision.annotate import annotate
+    from mazelab.vision.annotate import annotate, write_image
     from mazelab.vision.calibrate import calibrate_for_maze
     from mazelab.vision.detect_blob import detect_blob
     from mazelab.vision.detect_paper import detect_paper
@@ -36,15 +35,10 @@ def _check(args: argparse.Namespace) -> int:
     maze = load_maze(args.maze)
     camera: Any
     if args.backend == "twin":
-        from twin.camera_source import TwinCamera
-        from twin.world import TwinConfig, TwinWorld
-
-        world = TwinWorld(maze, TwinConfig(seed=args.seed))
-        camera = TwinCamera(world)
+        world = twin_world(maze, args.seed)
+        camera = twin_camera(world)
     else:
-        from hardware.camera import open_camera
-
-        camera = open_camera(args.camera)
+        camera = lab_camera(args.camera)
     try:
         frame = camera.grab()
     finally:
@@ -56,8 +50,7 @@ def _check(args: argparse.Namespace) -> int:
     }
     args.out.mkdir(parents=True, exist_ok=True)
     path = args.out / "vision-check.png"
-    if not cv2.imwrite(str(path), annotate(frame, calibration, detections)):
-        raise DeviceError(f"field '--out': cannot write {path}")
+    write_image(path, annotate(frame, calibration, detections))
     print(
         f"calibration: {calibration.points} tape crossings, rms {calibration.rms_px:.2f} px, "
         f"{calibration.pixels_per_cell():.1f} px a cell"

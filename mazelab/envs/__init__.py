@@ -1,4 +1,10 @@
-"""Gymnasium environments; importing `mazelab` registers them."""
+"""Gymnasium environments; importing `mazelab` registers them.
+
+Owns `mazelab/Grid-v0` (`grid`: the maze as a toy-text env with a precomputed transition table,
+ansi and rgb_array renders) and the registration of `mazelab/Twin-v0`, whose entry point lives in
+`twin/` and is imported by Gymnasium only when the twin env is made. Imports gymnasium, numpy
+and `mazelab.maze`.
+"""
 
 from __future__ import annotations
 

@@ -11,9 +11,9 @@ from gymnasium import spaces
 
 from mazelab.directions import Cell, Direction
 from mazelab.errors import ConfigError
-from mazelab.maze import Maze
-from mazelab.maze_graph import blocked_flags, move
-from mazelab.maze_io import load_maze, maze_to_map_rows
+from mazelab.maze.graph import blocked_flags, move
+from mazelab.maze.io import load_maze, maze_to_map_rows
+from mazelab.maze.model import Maze
 
 GOAL_REWARD = 100.0
 Transition = tuple[float, int, float, bool]

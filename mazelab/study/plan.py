@@ -10,8 +10,8 @@ from typing import Any
 
 from learners.registry import learner_names
 from mazelab.errors import ConfigError
-from mazelab.maze import Maze, Obstacle
-from mazelab.maze_io import load_maze, save_maze
+from mazelab.maze.io import load_maze, save_maze
+from mazelab.maze.model import Maze, Obstacle
 
 SURFACE_SETTINGS = ("smooth", "rough", "mixed")
 

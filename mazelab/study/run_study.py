@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from mazelab.errors import ConfigError
-from mazelab.runlog import write_json_atomic
+from mazelab.runs.folder import write_json_atomic
 from mazelab.study.aggregate import Record, group_stats, write_csv
 from mazelab.study.executors import Executor
 from mazelab.study.plan import RunSpec, StudySpec, plan_runs

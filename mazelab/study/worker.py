@@ -10,13 +10,13 @@ import time
 from typing import Any
 
 from mazelab.directions import Direction
-from mazelab.maze import Maze
-from mazelab.maze_io import load_maze
-from mazelab.run import resume_run, start_run
-from mazelab.run_config import RunConfig
-from mazelab.runlog import CHECKPOINT, SUMMARY, StepLog, write_json_atomic
+from mazelab.interface.backends import ir_detection_curve
+from mazelab.maze.io import load_maze
+from mazelab.maze.model import Maze
+from mazelab.runs.config import RunConfig
+from mazelab.runs.folder import CHECKPOINT, SUMMARY, StepLog, write_json_atomic
+from mazelab.runs.run import resume_run, start_run
 from mazelab.study.plan import RunSpec
-from twin.ir_probe import detection_curve
 
 log = logging.getLogger(__name__)
 RESULT = "result.json"
@@ -71,8 +71,8 @@ def _curves(spec: RunSpec) -> dict[str, list[float]]:
     surfaces = ("smooth", "rough") if spec.surface == "mixed" else (spec.surface,)
     out: dict[str, list[float]] = {}
     for surface in surfaces:
-        curve = detection_curve(
-            surface,  # type: ignore[arg-type]
+        curve = ir_detection_curve(
+            surface,
             spec.roughness_scale,
             seed=spec.seed,
             readings=spec.probe_readings,

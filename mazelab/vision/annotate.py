@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import cv2
 import numpy as np
 
+from mazelab.errors import DeviceError
 from mazelab.vision.types import Calibration, Detection
 
 GRID_COLOUR = (0, 200, 255)
@@ -43,3 +46,9 @@ def annotate(
 
 def _pt(p: tuple[float, float]) -> tuple[int, int]:
     return round(p[0]), round(p[1])
+
+
+def write_image(path: Path, image: np.ndarray) -> None:
+    """Write `image` as a PNG (or whatever `path`'s suffix names); DeviceError if it cannot."""
+    if not cv2.imwrite(str(path), image):
+        raise DeviceError(f"field '--out': cannot write {path}")

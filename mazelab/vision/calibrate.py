@@ -15,7 +15,7 @@ import cv2
 import numpy as np
 
 from mazelab.errors import MazelabError
-from mazelab.maze import Maze
+from mazelab.maze.model import Maze
 from mazelab.vision.types import CAMERA_HEIGHT_M, DISC_HEIGHT_M, Calibration
 
 log = logging.getLogger(__name__)

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mazelab.directions import Cell
-from mazelab.maze import INCH_M
+from mazelab.maze.model import INCH_M
 
 CAMERA_HEIGHT_M = 120 * INCH_M  # paper 3.2: 10 feet above the centre of the maze
 DISC_HEIGHT_M = 6 * INCH_M  # the white disc on top of the 6-inch robot

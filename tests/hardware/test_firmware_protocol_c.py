@@ -10,9 +10,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mazelab.protocol import Frame, FrameParser, encode
+from mazelab.link.frames import Frame, FrameParser, encode
 from tests.conftest import REPO_ROOT
-from tests.mazelab.test_protocol import vectors
+from tests.mazelab.link.test_protocol import vectors
 
 GCC = shutil.which("gcc") or shutil.which("cc") or "gcc"
 HAVE_CC = shutil.which(GCC) is not None

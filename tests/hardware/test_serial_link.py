@@ -14,9 +14,9 @@ from hardware.serial_link import SerialLink
 from mazelab.cli.main import main
 from mazelab.directions import Direction
 from mazelab.errors import DeviceError, LinkDown
-from mazelab.protocol import Frame, FrameParser, MsgType, encode, make_flags
-from mazelab.robot import RetryPolicy, RobotClient
-from mazelab.robot_types import MoveOutcome
+from mazelab.link.client import RetryPolicy, RobotClient
+from mazelab.link.frames import Frame, FrameParser, MsgType, encode, make_flags
+from mazelab.link.results import MoveOutcome
 
 
 def test_loop_url_round_trips_bytes() -> None:

@@ -6,9 +6,9 @@ import gymnasium as gym
 import pytest
 
 from learners import EpsilonSchedule, learner_names, make_learner
-from mazelab.gym_world import GymWorld
 from mazelab.seeding import make_rng
-from mazelab.training import greedy_rollout, run_trials
+from mazelab.simulation.gym_world import GymWorld
+from mazelab.simulation.training import greedy_rollout, run_trials
 
 PENG_FAMILY = ("q-lambda", "fast-q-lambda")
 CLIFF_OPTIMAL = -13.0

@@ -18,12 +18,12 @@ from learners import (
 )
 from learners.base import Learner
 from mazelab.envs.grid import GridEnv
-from mazelab.fast_grid import FastGrid
-from mazelab.maze_graph import shortest_path_length
-from mazelab.maze_io import load_maze
-from mazelab.presets import get_preset
+from mazelab.maze.graph import shortest_path_length
+from mazelab.maze.io import load_maze
 from mazelab.seeding import make_rng
-from mazelab.training import greedy_path_length, run_trials
+from mazelab.simulation.fast_grid import FastGrid
+from mazelab.simulation.presets import get_preset
+from mazelab.simulation.training import greedy_path_length, run_trials
 from tests.learners.oracles import q_star
 
 

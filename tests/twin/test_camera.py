@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from mazelab.directions import Direction
-from mazelab.maze import INCH_M
-from mazelab.maze_io import load_maze
+from mazelab.maze.io import load_maze
+from mazelab.maze.model import INCH_M
 from twin.world import TwinConfig, TwinWorld
 
 

@@ -40,7 +40,7 @@ def test_step_reports_outcome_readings_and_true_pose() -> None:
 
 def test_reaching_the_goal_terminates_with_100() -> None:
     from mazelab.directions import Direction
-    from mazelab.maze_graph import shortest_path
+    from mazelab.maze.graph import shortest_path
 
     env = gym.make("mazelab/Twin-v0", maze="lab-6x6-6", noise_scale=0.0)
     try:

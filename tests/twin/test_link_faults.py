@@ -9,20 +9,20 @@ import pytest
 
 from mazelab.directions import Direction
 from mazelab.errors import LinkDown
-from mazelab.maze_io import load_maze
-from mazelab.messages import (
-    hello_payload,
-    move_payload,
-)
-from mazelab.protocol import (
+from mazelab.link.client import RobotClient
+from mazelab.link.frames import (
     Frame,
     FrameParser,
     MsgType,
     encode,
     make_flags,
 )
-from mazelab.robot import RobotClient
-from mazelab.robot_types import MoveOutcome
+from mazelab.link.messages import (
+    hello_payload,
+    move_payload,
+)
+from mazelab.link.results import MoveOutcome
+from mazelab.maze.io import load_maze
 from twin.link_factory import TwinRobot, twin_robot
 from twin.sim_link import LinkFaults, OneShot
 from twin.world import TwinConfig

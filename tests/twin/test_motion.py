@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from mazelab.directions import Direction
-from mazelab.maze_graph import move
-from mazelab.maze_io import load_maze
-from mazelab.robot_types import MoveOutcome
+from mazelab.link.results import MoveOutcome
+from mazelab.maze.graph import move
+from mazelab.maze.io import load_maze
 from twin.firmware import SimulatedFirmware
 from twin.world import RobotIO, TwinConfig, TwinWorld
 

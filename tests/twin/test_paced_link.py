@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import time
 
-from mazelab.backends import PacedLink
 from mazelab.directions import Direction
-from mazelab.maze_io import load_maze
-from mazelab.robot import RobotClient
-from mazelab.robot_types import MoveOutcome
+from mazelab.interface.backends import PacedLink
+from mazelab.link.client import RobotClient
+from mazelab.link.results import MoveOutcome
+from mazelab.maze.io import load_maze
 from twin.link_factory import twin_robot
 
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 
 from mazelab.directions import Direction
-from mazelab.maze import INCH_M
-from mazelab.maze_io import load_maze
+from mazelab.maze.io import load_maze
+from mazelab.maze.model import INCH_M
 from twin._pybullet import p
 from twin.params import load_robot_params
 from twin.world import TwinConfig, TwinWorld

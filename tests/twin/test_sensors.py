@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from mazelab.directions import Direction
-from mazelab.maze import INCH_M
+from mazelab.maze.model import INCH_M
 from twin.ir_probe import front_detection_rate, place_facing_cube
 from twin.params import load_robot_params
 from twin.world import TwinWorld

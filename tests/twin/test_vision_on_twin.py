@@ -13,8 +13,8 @@ import pytest
 from hardware.camera import OpenCVCamera
 from mazelab.directions import Direction
 from mazelab.errors import DeviceError
-from mazelab.maze import INCH_M, Maze
-from mazelab.maze_io import load_maze
+from mazelab.maze.io import load_maze
+from mazelab.maze.model import INCH_M, Maze
 from mazelab.vision.calibrate import CalibrationError, calibrate_for_maze
 from mazelab.vision.camera import RecordingCamera
 from mazelab.vision.detect_blob import detect_blob

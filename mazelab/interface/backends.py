@@ -1,0 +1,187 @@
+"""Backends by name: what the interface loop talks to. The only place where the core
+reaches into `twin/` and `hardware/`, and only when asked (imports are lazy)."""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import partial
+from pathlib import Path
+from typing import Any
+
+from mazelab.directions import Cell
+from mazelab.link.port import Link
+from mazelab.maze.model import Maze
+from mazelab.runs.config import RunConfig
+from mazelab.vision.camera import Camera, RecordingCamera
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class Backend:
+    """A link to a robot and a camera over its maze; `twin` is set for the twin (evaluation)."""
+
+    name: str
+    link: Link
+    camera: Camera
+    twin: Any = None
+    snapshot: Callable[[Path], dict[str, Any]] | None = None  # the twin's exact state
+    restore: Callable[[dict[str, Any], Path], None] | None = None
+    place: Callable[[Cell], None] | None = None  # lift the robot onto a cell (the twin's hand)
+
+    def close(self) -> None:
+        """Release camera, link and simulator."""
+        self.camera.close()
+        self.link.close()
+        if self.twin is not None:
+            self.twin.close()
+
+
+class PacedLink:
+    """Wraps the twin's link so that its virtual clock does not run ahead of the wall clock."""
+
+    def __init__(self, inner: Any, speed: float = 1.0) -> None:
+        self.inner = inner
+        self.baud = inner.baud
+        self.speed = speed
+        self._virtual0 = inner.now_s()
+        self._wall0 = time.monotonic()
+
+    def write(self, data: bytes) -> None:
+        """Send."""
+        self.inner.write(data)
+
+    def read(self, timeout_s: float) -> bytes:
+        """Read, then sleep until wall time has caught up with simulated time."""
+        data: bytes = self.inner.read(timeout_s)
+        ahead = (self.inner.now_s() - self._virtual0) / self.speed - (
+            time.monotonic() - self._wall0
+        )
+        if ahead > 0:
+            time.sleep(ahead)
+        return data
+
+    def now_s(self) -> float:
+        """The virtual clock."""
+        now: float = self.inner.now_s()
+        return now
+
+    def close(self) -> None:
+        """Close the inner link."""
+        self.inner.close()
+
+
+def open_backend(config: RunConfig, maze: Maze) -> Backend:
+    """The twin (in-process link, virtual clock) or the real robot (serial port, camera)."""
+    if config.backend == "twin":
+        from twin.camera_source import TwinCamera
+        from twin.link_factory import twin_robot
+        from twin.sim_link import LinkFaults
+        from twin.snapshot import restore, snapshot
+        from twin.world import TwinConfig
+
+        twin_config = TwinConfig(
+            seed=config.seed,
+            noise_scale=config.noise_scale,
+            roughness_scale=config.roughness_scale,
+            surface=config.surface,  # type: ignore[arg-type]
+            drift=config.drift,
+            line_miss=config.line_miss,
+            gui=config.gui,
+        )
+        robot = twin_robot(
+            maze, twin_config, baud=config.baud, faults=LinkFaults(drop_byte=config.byte_loss)
+        )
+        link: Link = PacedLink(robot.link) if config.realtime else robot.link
+        camera: Camera = TwinCamera(robot.world)
+        backend = Backend(
+            "twin",
+            link,
+            camera,
+            twin=robot,
+            snapshot=partial(snapshot, robot),
+            restore=partial(restore, robot),
+            place=lambda cell: robot.world.place_robot(cell, robot.firmware.heading),
+        )
+    else:
+        from hardware.camera import open_camera
+        from hardware.serial_link import SerialLink
+
+        assert config.port is not None
+        serial_link = SerialLink(config.port, config.baud)
+        try:
+            camera = open_camera(config.camera)
+        except Exception:
+            serial_link.close()
+            raise
+        backend = Backend("real", serial_link, camera)
+    if config.record:
+        backend.camera = RecordingCamera(backend.camera, config.record)
+    return backend
+
+
+# -- the adapters' other parts, by name, for the CLI and the studies -------------------------
+# Each imports its adapter only when called, so the core never loads pybullet or pyserial
+# unless a command asks for the twin or the lab.
+
+
+def serial_link(port: str, baud: int) -> Link:
+    """The real robot's serial port (a device path or a pyserial URL)."""
+    from hardware.serial_link import SerialLink
+
+    return SerialLink(port, baud)
+
+
+def lab_camera(spec: str) -> Camera:
+    """The lab's camera: a device index, a URL, `snapshot:URL` or a video file."""
+    from hardware.camera import open_camera
+
+    return open_camera(spec)
+
+
+def twin_world(maze: Maze, seed: int) -> Any:
+    """A twin scene with the robot at the start (the caller closes it)."""
+    from twin.world import TwinConfig, TwinWorld
+
+    return TwinWorld(maze, TwinConfig(seed=seed))
+
+
+def twin_camera(world: Any) -> Camera:
+    """The twin's overhead camera over `world`."""
+    from twin.camera_source import TwinCamera
+
+    return TwinCamera(world)
+
+
+def twin_pty_server(maze: Maze, seed: int, noise_scale: float, speed: float, baud: int) -> Any:
+    """A twin robot behind a new pseudo-terminal (`.device`, `.serve()`, `.stop()`)."""
+    from twin.pty_server import PtyServer
+    from twin.world import TwinConfig
+
+    return PtyServer(maze, TwinConfig(seed=seed, noise_scale=noise_scale), speed=speed, baud=baud)
+
+
+def camera_http_server(render_png: Callable[[], bytes], port: int) -> Any:
+    """Serve `render_png()` at http://127.0.0.1:PORT/frame.png (`.start()`, `.url`, `.close()`)."""
+    from twin.camera_server import CameraHttpServer
+
+    return CameraHttpServer(render_png, port)
+
+
+def ir_detection_curve(
+    surface: str, roughness_scale: float, *, seed: int, readings: int, noise_scale: float
+) -> Any:
+    """The twin's front-IR detection curve for one surface (`.rates`, `.distances_in`,
+    `.false_negative`, `.false_positive`), measured on a fresh probe twin."""
+    from twin.ir_probe import detection_curve
+
+    return detection_curve(
+        surface,  # type: ignore[arg-type]
+        roughness_scale,
+        seed=seed,
+        readings=readings,
+        noise_scale=noise_scale,
+    )

@@ -1,0 +1,295 @@
+"""Vision checks and corrections (paper §3.2): which cell the camera sees the robot in, and
+the moves that bring it to the cell the learner believes it is in.
+
+A correction routes over cells the camera has seen the robot in, around moves refused twice;
+a robot standing past a line's reach backs out the far side first; one standing off its cell
+centre drives out and back across the tape on that axis. When corrections run out, a lab
+assistant's hand (the twin only) may lift the robot where it belongs.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable
+from functools import partial
+from typing import Any
+
+from mazelab.directions import Cell, Direction
+from mazelab.errors import MazelabError
+from mazelab.interface.routes import first_step
+from mazelab.interface.state import LoopState
+from mazelab.link.client import RobotClient
+from mazelab.link.port import Link
+from mazelab.link.results import MoveOutcome, MoveResult, Readings
+from mazelab.vision.camera import Camera
+from mazelab.vision.types import Calibration, Detection
+
+log = logging.getLogger(__name__)
+Detector = Callable[[Any, Calibration], Detection]
+LOOK_ATTEMPTS = 3
+RECENTRE_CELLS = 0.07  # 0.42 in of a 6-in cell: beyond this the robot drives out and back
+SKIP_LINE_CELLS = 0.15  # this far toward a side, the line sensors are at its tape already
+
+
+class CorrectionError(MazelabError):
+    """Vision and the learner could not be brought to agree."""
+
+
+class UnconfirmedCellError(CorrectionError):
+    """The robot claimed a move into a cell it cannot be brought to (an obstacle, say)."""
+
+
+class Corrector:
+    """Sees the robot through one camera and commands it, over one client, onto a cell."""
+
+    def __init__(
+        self,
+        client: RobotClient,
+        camera: Camera,
+        calibration: Calibration,
+        detector: Detector,
+        state: LoopState,
+        *,
+        max_corrections: int = 12,
+        record: Callable[[dict[str, Any]], None] | None = None,
+        place: Callable[[Cell], None] | None = None,
+        max_interventions: int = 0,
+    ) -> None:
+        self.client = client
+        self.link: Link = client.link
+        self.camera = camera
+        self.calibration = calibration
+        self.detector = detector
+        self.state = state
+        self.max_corrections = max_corrections
+        self.record = record or (lambda _: None)
+        self.place = place  # a lab assistant's hand: lifts the robot onto a cell
+        self.max_interventions = max_interventions if place is not None else 0
+        self.last_detection: Detection | None = None
+        self.fresh_look = False  # no command since last_detection was taken
+
+    def timed(self, phase: str, action: Callable[[], Any]) -> Any:
+        """Run `action`, adding its simulated and wall time to `phase`."""
+        sim0, wall0 = self.link.now_s(), time.perf_counter()
+        result = action()
+        self.state.phase_sim_s[phase] += self.link.now_s() - sim0
+        self.state.phase_wall_s[phase] += time.perf_counter() - wall0
+        return result
+
+    def look(self) -> Cell | None:
+        """The cell the camera sees the robot in (a few frames if it is not found at once).
+        No command since the last look: the robot has not moved, that look still holds.
+        Every cell the camera sees the robot in is known to be free."""
+        if self.fresh_look and self.last_detection is not None:
+            return self.last_detection.cell
+        for _ in range(LOOK_ATTEMPTS):
+            detection = self.detector(self.camera.grab(), self.calibration)
+            if detection.found and detection.cell is not None:
+                self.last_detection = detection
+                self.fresh_look = True
+                self.state.known_free.add(detection.cell)
+                return detection.cell
+        return None
+
+    def _intervene(self, target: Cell, seen: Cell | None) -> bool:
+        """Corrections ran out: if a hand is allowed, lift the robot onto `target` facing the
+        way it believes it faces (counted and logged); False if none is left."""
+        st = self.state
+        if self.place is None or st.interventions >= self.max_interventions:
+            return False
+        st.interventions += 1
+        st.heading_offset = 0
+        st.pending_move = None
+        self.record(
+            {
+                "kind": "intervention",
+                "cell": list(target),
+                "seen": None if seen is None else list(seen),
+            }
+        )
+        log.warning("corrections ran out: the robot is placed on %s by hand", list(target))
+        self.place(target)
+        self.fresh_look = False
+        return True
+
+    def vision_state_dict(self) -> dict[str, Any]:
+        """The last look and the tracker's window (a resumed run looks where this one would)."""
+        det = self.last_detection
+        return {
+            "last": None
+            if det is None
+            else [det.u, det.v, None if det.cell is None else list(det.cell), det.confidence],
+            "fresh": self.fresh_look,
+            "tracker": getattr(self.detector, "last", None),
+        }
+
+    def load_vision_state_dict(self, data: dict[str, Any]) -> None:
+        """Inverse of `vision_state_dict`."""
+        last = data["last"]
+        self.last_detection = (
+            None
+            if last is None
+            else Detection(
+                True,
+                float(last[0]),
+                float(last[1]),
+                None if last[2] is None else (int(last[2][0]), int(last[2][1])),
+                float(last[3]),
+            )
+        )
+        self.fresh_look = bool(data["fresh"])
+        if hasattr(self.detector, "last"):
+            tracker = data["tracker"]
+            self.detector.last = None if tracker is None else (float(tracker[0]), float(tracker[1]))
+
+    def offset_in_cell(self) -> tuple[float, float]:
+        """How far (in cells, east and south) the last seen disc is from its cell's centre."""
+        det = self.last_detection
+        if det is None or det.cell is None:
+            return 0.0, 0.0
+        x, y = self.calibration.disc_floor_point(det.u, det.v)
+        return x - (det.cell[1] + 0.5), y - (det.cell[0] + 0.5)
+
+    def recentre(self, cell: Cell) -> None:
+        """Out to a known-free neighbour and back across the tape, for each axis on which the
+        robot stands off its cell centre by more than RECENTRE_CELLS: crossing the tape is
+        what resets the firmware's position along the axis it drives. It leaves on the side
+        away from the offset where it can (toward it, the line sensors may already be past
+        the tape and the drive overshoots a cell, which the correction then undoes)."""
+        dx, dy = self.offset_in_cell()
+        for off, (east_or_south, west_or_north) in (
+            (dx, (Direction.E, Direction.W)),
+            (dy, (Direction.S, Direction.N)),
+        ):
+            if abs(off) < RECENTRE_CELLS:
+                continue
+            away, toward = (
+                (west_or_north, east_or_south) if off > 0 else (east_or_south, west_or_north)
+            )
+            out = next((d for d in (away, toward) if d.step(cell) in self.state.known_free), None)
+            if out is None:
+                continue
+            self.record({"kind": "recentre_needed", "cell": list(cell), "offset": round(off, 3)})
+            self.state.recentres += 1
+            self.timed("correction", partial(self.drive, cell, out, "recentre"))
+            self.timed("correction", partial(self.drive, out.step(cell), out.opposite, "recentre"))
+            self.bring_to(cell, recentre=False)
+
+    def _offset_toward(self, direction: Direction) -> float:
+        """How far (cells) the last seen disc stands from its cell centre toward `direction`."""
+        dx, dy = self.offset_in_cell()
+        dr, dc = direction.delta
+        return dx * dc + dy * dr
+
+    def bring_to(self, target: Cell, recentre: bool = True) -> int:
+        """Command the robot until vision sees it on `target`, near its centre; returns the
+        corrections made. A move the robot refuses twice is routed around (or, with no way
+        round, the robot steps aside to a known-free cell and tries again)."""
+        made = 0
+        refused: dict[tuple[Cell, Direction], int] = {}
+        while True:
+            seen = self.timed("vision", self.look)
+            self._check_heading(seen)
+            if seen == target:
+                if recentre:
+                    self.recentre(target)
+                return made
+            if made >= self.max_corrections and self._intervene(target, seen):
+                made = 0
+                continue
+            if made >= self.max_corrections:
+                raise CorrectionError(
+                    f"the robot cannot be brought to cell {list(target)}: the camera sees it in "
+                    f"{'no cell' if seen is None else list(seen)} after {made} corrections"
+                )
+            made += 1
+            if seen is None:
+                continue
+            avoid = {edge for edge, n in refused.items() if n >= 2}
+            direction = first_step(seen, target, self.state.known_free, avoid)
+            if self._offset_toward(direction) > SKIP_LINE_CELLS:
+                back = direction.opposite
+                if back.step(seen) in self.state.known_free:  # out the far side and in again
+                    self.state.recentres += 1
+                    self.timed("correction", partial(self.drive, seen, back, "recentre"))
+                    self.timed(
+                        "correction",
+                        partial(self.drive, back.step(seen), direction, "recentre"),
+                    )
+                    continue
+            result = self.timed(
+                "correction", partial(self.drive, seen, direction, "correction", target)
+            )
+            self.state.corrections += 1
+            if result.outcome is not MoveOutcome.MOVED:
+                refused[(seen, direction)] = refused.get((seen, direction), 0) + 1
+                if (
+                    target not in self.state.known_free
+                    and direction.step(seen) == target
+                    and refused[(seen, direction)] >= 2
+                ):
+                    raise UnconfirmedCellError(
+                        f"cell {list(target)} refuses the robot and the camera has never "
+                        "seen it there"
+                    )
+
+    # -- heading --------------------------------------------------------------------------
+    def drive(
+        self,
+        cell: Cell,
+        physical: Direction,
+        purpose: str | None = None,
+        target: Cell | None = None,
+    ) -> MoveResult:
+        """MOVE so that the robot goes `physical` on the floor, whatever its own heading
+        belief is off by; remember the move so the next look can check where it went. With a
+        `purpose` (correction, recentre, return) the command is logged before and after."""
+        st = self.state
+        command = Direction((int(physical) - st.heading_offset) % 4)
+        if purpose is not None:
+            intent: dict[str, Any] = {"kind": purpose, "cell": list(cell), "move": physical.name}
+            if target is not None:
+                intent["target"] = list(target)
+            self.record(intent)
+        clean_start = self._near_centre(0.2)
+        self.fresh_look = False
+        result = self.client.move(command)
+        if purpose is not None:
+            self.record({"kind": f"{purpose}_result", "outcome": result.outcome.name})
+        moved = result.outcome is MoveOutcome.MOVED
+        st.pending_move = (cell, int(physical)) if moved and clean_start else None
+        return result
+
+    def _near_centre(self, cells: float) -> bool:
+        """Whether the last seen disc was within `cells` of its cell's centre on both axes."""
+        dx, dy = self.offset_in_cell()
+        return self.last_detection is not None and abs(dx) <= cells and abs(dy) <= cells
+
+    def _check_heading(self, seen: Cell | None) -> None:
+        """If the last move went another way than asked, the robot's heading belief is off by
+        that many quarter turns: remember it and ask for directions accordingly."""
+        st = self.state
+        if st.pending_move is None or seen is None:
+            return
+        start, asked = st.pending_move
+        st.pending_move = None
+        if not self._near_centre(0.25):  # not a clean one-cell move: no evidence either way
+            return
+        for went in Direction:
+            if went.step(start) == seen and int(went) != asked:
+                st.heading_offset = (st.heading_offset + int(went) - asked) % 4
+                st.heading_fixes += 1
+                self.record(
+                    {"kind": "heading", "reason": "moved astray", "offset": st.heading_offset}
+                )
+                return
+
+    def physical_blocked(self, readings: Readings) -> tuple[bool, bool, bool, bool]:
+        """The IR's blocked flags for N, E, S, W on the floor (belief rotated by the offset)."""
+        believed = readings.blocked()
+        k = self.state.heading_offset
+        out = [False] * 4
+        for d in range(4):
+            out[(d + k) % 4] = believed[d]
+        return (out[0], out[1], out[2], out[3])

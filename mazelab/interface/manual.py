@@ -1,0 +1,105 @@
+"""The user-interface mode before a learning run (paper §3.2): drive the robot N/E/S/W, read
+each sensor, see where the camera puts it — on the twin or the real robot."""
+
+from __future__ import annotations
+
+import logging
+
+from mazelab.directions import Direction
+from mazelab.errors import MazelabError
+from mazelab.interface.backends import Backend
+from mazelab.link.client import RobotClient
+from mazelab.link.results import Readings
+from mazelab.maze.model import Maze
+from mazelab.vision.calibrate import calibrate_for_maze
+from mazelab.vision.track import TrackingDetector
+
+log = logging.getLogger(__name__)
+HELP = (
+    "commands: n | e | s | w (move one cell), sense (all sensors), where (camera), "
+    "stop, link (statistics), help, quit"
+)
+
+
+def format_readings(r: Readings) -> str:
+    """The sensors as the lab reads them, one per line."""
+    return "\n".join(
+        [
+            f"heading {r.heading.name}",
+            f"IR front/right/back/left counts {list(r.ir_counts)} detected {list(r.ir_detected)}",
+            f"line left/middle/right counts {list(r.line_counts)} detected {list(r.line_detected)}",
+            f"touch {r.touch}",
+            "blocked N/E/S/W " + " ".join("yes" if b else "no" for b in r.blocked()),
+        ]
+    )
+
+
+class ManualSession:
+    """One robot and camera under manual control; `execute` runs one typed command."""
+
+    def __init__(self, backend: Backend, maze: Maze) -> None:
+        self.backend = backend
+        self.maze = maze
+        self.client = RobotClient(backend.link)
+        self.calibration = calibrate_for_maze(backend.camera.grab(), maze)
+        self.detector = TrackingDetector()
+        hello = self.client.hello()
+        self.greeting = (
+            f"robot: firmware {hello.firmware}, protocol {hello.version}, "
+            f"boot id {hello.boot_id:04x}; {HELP}"
+        )
+
+    def where(self) -> str:
+        """Where the camera sees the disc."""
+        found = self.detector(self.backend.camera.grab(), self.calibration)
+        if not found.found or found.cell is None:
+            return "camera: no robot in view"
+        x, y = self.calibration.disc_floor_point(found.u, found.v)
+        return (
+            f"camera: cell {list(found.cell)} at pixel ({found.u:.1f}, {found.v:.1f}), "
+            f"{x:.2f}, {y:.2f} cells from the north-west corner, confidence {found.confidence:.2f}"
+        )
+
+    def execute(self, line: str) -> str | None:
+        """Run one command; returns what to print, or None to quit. Bad commands answer
+        with the help line (the session goes on)."""
+        word = line.strip().lower()
+        if word in ("quit", "exit", "q"):
+            return None
+        simple = {
+            "": lambda: HELP,
+            "help": lambda: HELP,
+            "?": lambda: HELP,
+            "sense": lambda: format_readings(self.client.sense()),
+            "where": self.where,
+            "stop": self._stop,
+            "link": self._link,
+        }
+        if word in simple:
+            return simple[word]()
+        try:
+            direction = Direction.parse(word)
+        except ValueError:
+            return f"unknown command {line.strip()!r}; {HELP}"
+        result = self.client.move(direction)
+        return (
+            f"move {direction.name}: {result.outcome.name} in {result.duration_s:.2f} s, heading "
+            f"{result.readings.heading.name}, IR detected {list(result.readings.ir_detected)}\n"
+            + self.where()
+        )
+
+    def _stop(self) -> str:
+        self.client.stop()
+        return "stopped"
+
+    def _link(self) -> str:
+        stats = self.client.stats.as_dict()
+        return "link: " + ", ".join(f"{k} {v:g}" for k, v in stats.items())
+
+    def close(self) -> None:
+        """Release the backend."""
+        try:
+            self.client.stop()
+        except MazelabError as exc:
+            log.warning("could not stop the robot: %s", exc)
+        self.backend.close()

@@ -1,0 +1,263 @@
+"""The host's robot client: HELLO, SENSE, MOVE, STOP over any Link, with timeouts and retries.
+
+Stop-and-wait: one request in flight, identified by its sequence number; a retry resends
+the same bytes with the RETRY flag, and the robot answers a repeated request from its cache,
+so a move is executed once however often it is retried. Replies with another sequence
+number are stale and dropped. When the retries run out the client raises `LinkDown` and
+refuses further commands.
+"""
+
+from __future__ import annotations
+
+import functools
+import logging
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from mazelab.directions import Direction
+from mazelab.errors import LinkDown, ProtocolError
+from mazelab.link.frames import (
+    MAX_FRAME_BYTES,
+    PROTOCOL_VERSION,
+    SOURCE_ROBOT,
+    ErrorCode,
+    Frame,
+    FrameParser,
+    MsgType,
+    airtime_s,
+    encode,
+    make_flags,
+)
+from mazelab.link.messages import (
+    HelloReply,
+    MoveReply,
+    StatusReply,
+    decode_hello_reply,
+    decode_move_reply,
+    decode_readings,
+    decode_status_reply,
+    hello_payload,
+    move_payload,
+)
+from mazelab.link.port import Link, LinkStats
+from mazelab.link.results import MoveResult, Readings
+
+log = logging.getLogger(__name__)
+DEFAULT_MOTION_LIMIT_S = 6.0
+PROCESSING_MARGIN_S = 0.25
+GAP_BYTES = 3  # a quiet line this many byte times long ends the answer
+_SILENT = object()
+_GARBLED = object()
+
+
+@dataclass(frozen=True)
+class RetryPolicy:
+    """How hard the client tries before it declares the link down.
+
+    `retries` bounds the silent timeouts (a dead line is silent); garbled answers mean the
+    line is alive and are retried at once, up to `max_attempts` tries in all.
+    """
+
+    retries: int = 8
+    max_attempts: int = 40
+    motion_limit_s: float = DEFAULT_MOTION_LIMIT_S
+    drive_expected_s: float = 2.2
+    quarter_turn_expected_s: float = 0.6
+
+
+class RobotClient:
+    """Commands for one robot over one link."""
+
+    def __init__(self, link: Link, policy: RetryPolicy | None = None, first_seq: int = 0) -> None:
+        self.link = link
+        self.policy = policy or RetryPolicy()
+        self.stats = LinkStats()
+        self._parser = FrameParser(expect="reply")
+        self._seq = first_seq & 0xFF
+        self._down: str | None = None
+        self.boot_id: int | None = None
+        self.firmware: str | None = None
+        self.heading: Direction | None = None
+
+    # -- commands ------------------------------------------------------------------------
+    def hello(self) -> HelloReply:
+        """Check the protocol version; remember the robot's boot id (a new one means a reboot)."""
+        frame = self._transact(MsgType.HELLO, hello_payload(), reply_bytes=MAX_FRAME_BYTES)
+        reply = decode_hello_reply(frame.payload)
+        if reply.version != PROTOCOL_VERSION:
+            raise ProtocolError(
+                f"robot speaks protocol {reply.version}, this host {PROTOCOL_VERSION} "
+                f"(firmware {reply.firmware})"
+            )
+        if self.boot_id is not None and reply.boot_id != self.boot_id:
+            self.stats.reboots += 1
+            log.warning("robot rebooted (boot id %04x -> %04x)", self.boot_id, reply.boot_id)
+        self.boot_id, self.firmware = reply.boot_id, reply.firmware
+        return reply
+
+    def sense(self) -> Readings:
+        """All sensor readings."""
+        readings = decode_readings(self._command(MsgType.SENSE, b"", reply_payload=9).payload)
+        self.heading = readings.heading
+        return readings
+
+    def move(self, direction: Direction) -> MoveResult:
+        """Turn to `direction` and drive one cell; the outcome says how it ended.
+
+        The wait before asking again is what such a move usually takes (turn plus drive);
+        a robot still moving answers BUSY and the client waits on, up to the motion limit.
+        """
+        started = self.link.now_s()
+        quarters = 0 if self.heading is None else (int(direction) - int(self.heading)) % 4
+        turns = {0: 0, 1: 1, 2: 2, 3: 1}[quarters]
+        expected = self.policy.drive_expected_s + turns * self.policy.quarter_turn_expected_s
+        frame = self._command(
+            MsgType.MOVE, move_payload(direction, self._seq), reply_payload=3,
+            motion_s=min(expected, self.policy.motion_limit_s),
+        )  # fmt: skip
+        reply: MoveReply = decode_move_reply(frame.payload)
+        self.heading = reply.heading
+        return MoveResult(reply.outcome, reply.readings(), self.link.now_s() - started)
+
+    def stop(self) -> None:
+        """Motors off, abandoning any motion."""
+        self._command(MsgType.STOP, b"", reply_payload=0)
+
+    def status(self) -> StatusReply:
+        """Busy flag, last command id and move count."""
+        return decode_status_reply(self._command(MsgType.STATUS, b"", reply_payload=4).payload)
+
+    # -- transport -----------------------------------------------------------------------
+    def _command(
+        self, kind: MsgType, payload: bytes, reply_payload: int, motion_s: float = 0.0
+    ) -> Frame:
+        """A command that needs a greeted robot: one re-HELLO if the robot rebooted."""
+        frame = self._transact(kind, payload, reply_bytes=8 + reply_payload, motion_s=motion_s)
+        if frame.type == MsgType.ERROR and frame.payload[:1] == bytes([ErrorCode.NEED_HELLO]):
+            log.warning("robot asks for HELLO (it rebooted); greeting and resending")
+            self.hello()
+            if kind == MsgType.MOVE:
+                payload = move_payload(Direction(payload[0]), self._seq)
+            frame = self._transact(kind, payload, reply_bytes=8 + reply_payload, motion_s=motion_s)
+        if frame.type == MsgType.ERROR:
+            code = frame.payload[0] if frame.payload else 0
+            name = ErrorCode(code).name if code in ErrorCode._value2member_map_ else str(code)
+            raise ProtocolError(f"robot answered {kind.name} with ERROR {name}")
+        return frame
+
+    def _transact(
+        self, kind: MsgType, payload: bytes, reply_bytes: int, motion_s: float = 0.0
+    ) -> Frame:
+        if self._down is not None:
+            raise LinkDown(f"link is down ({self._down}); no further commands")
+        seq = self._seq
+        self._seq = (self._seq + 1) & 0xFF
+        baud = self.link.baud
+        request = encode(Frame(make_flags(), seq, int(kind), payload))
+        timeout = airtime_s(len(request), baud) + airtime_s(reply_bytes, baud) + PROCESSING_MARGIN_S
+        timeout += motion_s
+        silent = attempts = 0
+        while True:
+            if attempts:
+                self.stats.retries += 1
+                log.info("retry %d of %s seq %d", attempts, kind.name, seq)
+                self._send(encode(Frame(make_flags(retry=True), seq, int(kind), payload)))
+            else:
+                self._send(request)
+            reply = self._await(seq, timeout)
+            if isinstance(reply, Frame):
+                return reply
+            attempts += 1
+            if reply is _SILENT:
+                silent += 1
+                self.stats.timeouts += 1
+            else:
+                self.stats.garbled += 1
+            if silent > self.policy.retries or attempts >= self.policy.max_attempts:
+                break
+        self._down = f"no answer to {kind.name} after {attempts} tries ({silent} silent)"
+        raise LinkDown(f"robot does not answer: {self._down}")
+
+    def _send(self, data: bytes) -> None:
+        self.link.write(data)
+        self.stats.frames_sent += 1
+        self.stats.bytes_sent += len(data)
+        self.stats.airtime_s += airtime_s(len(data), self.link.baud)
+
+    def _await(self, seq: int, timeout_s: float) -> Frame | object:
+        """The reply to `seq`; _GARBLED if an unreadable answer came; _SILENT on timeout.
+
+        The line is read a gap at a time: a gap of silence after bytes that make no frame
+        ends the answer (repair is tried, then a fast retry). An answer still arriving at the
+        deadline gets the time of one more frame.
+        """
+        baud = self.link.baud
+        gap = GAP_BYTES * airtime_s(1, baud)
+        deadline = self.link.now_s() + timeout_s
+        extended = False
+        while True:
+            remaining = deadline - self.link.now_s()
+            if remaining <= 0:
+                if self._parser.residue and not extended:
+                    deadline = self.link.now_s() + airtime_s(MAX_FRAME_BYTES, baud) + gap
+                    extended = True
+                    continue
+                return _GARBLED if self._parser.residue else _SILENT
+            window = min(remaining, gap)
+            data = self.link.read(window)
+            if data:
+                self.stats.bytes_received += len(data)
+                self.stats.airtime_s += airtime_s(len(data), baud)
+                frames = self._count_crc(functools.partial(self._parser.feed, data))
+            elif window >= gap and self._parser.residue:
+                frames = self._count_crc(self._parser.flush)
+                if not frames:
+                    return _GARBLED  # an answer came but could not be read: ask again now
+            else:
+                continue
+            for frame in frames:
+                self.stats.frames_received += 1
+                if not frame.is_reply or frame.source != SOURCE_ROBOT or frame.seq != seq:
+                    self.stats.stale_replies += 1
+                    continue
+                if frame.type == MsgType.BUSY:
+                    self.stats.busy_replies += 1
+                    # still executing: wait on, as long as a move may take
+                    deadline = max(deadline, self.link.now_s() + self.policy.motion_limit_s)
+                    continue
+                return frame
+
+    def _count_crc(self, parse: Callable[[], list[Frame]]) -> list[Frame]:
+        before = self._parser.stats.crc_errors, self._parser.stats.repaired
+        frames = parse()
+        self.stats.crc_errors += self._parser.stats.crc_errors - before[0]
+        self.stats.repaired += self._parser.stats.repaired - before[1]
+        return frames
+
+    def state_dict(self) -> dict[str, Any]:
+        """Sequence number, parser, statistics and what the robot told us (for checkpoints)."""
+        return {
+            "seq": self._seq,
+            "parser": self._parser.state_dict(),
+            "stats": self.stats.as_dict(),
+            "boot_id": self.boot_id,
+            "firmware": self.firmware,
+            "heading": None if self.heading is None else int(self.heading),
+            "down": self._down,
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Inverse of `state_dict`."""
+        self._seq = int(state["seq"])
+        self._parser.load_state_dict(state["parser"])
+        self.stats = LinkStats(**state["stats"])
+        self.boot_id = state["boot_id"]
+        self.firmware = state["firmware"]
+        self.heading = None if state["heading"] is None else Direction(state["heading"])
+        self._down = state["down"]
+
+    @property
+    def is_down(self) -> bool:
+        """Whether retries ran out."""
+        return self._down is not None

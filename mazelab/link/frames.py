@@ -1,0 +1,300 @@
+"""The robot command protocol: frames, message types, an incremental parser. Pure, no I/O.
+The payloads of the messages are encoded and decoded in `mazelab.link.messages`.
+Frame (both directions), see docs/protocol.md:
+
+    0x55 0xA7 | LEN | FLAGS SEQ TYPE PAYLOAD... | CRC_HI CRC_LO
+
+LEN counts FLAGS, SEQ, TYPE and the payload (3..MAX_LEN); the CRC-16/CCITT-FALSE covers
+LEN through the payload. FLAGS: bit 0 ACK (a reply), bit 1 RETRY (a resent request),
+bits 2-3 SOURCE (0 host, 1 robot).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+from enum import IntEnum
+from typing import Any, Literal
+
+from mazelab.link.crc16 import crc16
+from mazelab.link.repair import repair_single_erasure
+
+PREAMBLE = 0x55
+SYNC = 0xA7
+PROTOCOL_VERSION = 1
+MAX_PAYLOAD = 16
+MIN_LEN = 3
+MAX_LEN = MIN_LEN + MAX_PAYLOAD
+OVERHEAD_BYTES = 8  # preamble, sync, len, flags, seq, type, crc ×2
+MAX_FRAME_BYTES = OVERHEAD_BYTES + MAX_PAYLOAD
+FLAG_ACK = 0x01
+FLAG_RETRY = 0x02
+SOURCE_HOST = 0
+SOURCE_ROBOT = 1
+
+
+class MsgType(IntEnum):
+    """Message types; replies carry the ACK flag and the request's type (or BUSY / ERROR)."""
+
+    HELLO = 0x01
+    SENSE = 0x02
+    MOVE = 0x03
+    STOP = 0x04
+    STATUS = 0x05
+    BUSY = 0x0E
+    ERROR = 0x0F
+
+
+class ErrorCode(IntEnum):
+    """Codes carried by an ERROR reply."""
+
+    UNKNOWN_TYPE = 1
+    BAD_PAYLOAD = 2
+    VERSION_MISMATCH = 3
+    NEED_HELLO = 4
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One decoded frame."""
+
+    flags: int
+    seq: int
+    type: int
+    payload: bytes
+
+    @property
+    def is_reply(self) -> bool:
+        """Whether the ACK flag is set."""
+        return bool(self.flags & FLAG_ACK)
+
+    @property
+    def is_retry(self) -> bool:
+        """Whether the RETRY flag is set."""
+        return bool(self.flags & FLAG_RETRY)
+
+    @property
+    def source(self) -> int:
+        """0 host, 1 robot."""
+        return (self.flags >> 2) & 0x03
+
+
+def make_flags(*, ack: bool = False, retry: bool = False, source: int = SOURCE_HOST) -> int:
+    """The FLAGS byte."""
+    return (FLAG_ACK if ack else 0) | (FLAG_RETRY if retry else 0) | ((source & 0x03) << 2)
+
+
+def encode(frame: Frame) -> bytes:
+    """The bytes of a frame on the wire."""
+    if len(frame.payload) > MAX_PAYLOAD:
+        raise ValueError(f"payload of {len(frame.payload)} bytes (allowed: <= {MAX_PAYLOAD})")
+    for name, value in (("flags", frame.flags), ("seq", frame.seq), ("type", frame.type)):
+        if not 0 <= value <= 0xFF:
+            raise ValueError(f"{name} {value} does not fit a byte")
+    body = bytes([MIN_LEN + len(frame.payload), frame.flags, frame.seq, frame.type]) + frame.payload
+    crc = crc16(body)
+    return bytes([PREAMBLE, SYNC]) + body + bytes([crc >> 8, crc & 0xFF])
+
+
+def airtime_s(n_bytes: int, baud: int, bits_per_byte: int = 10) -> float:
+    """Seconds that `n_bytes` take on a serial line (start, 8 data, stop bits by default)."""
+    return n_bytes * bits_per_byte / baud
+
+
+@dataclass
+class ParserStats:
+    """What the parser accepted, repaired and threw away."""
+
+    frames: int = 0
+    repaired: int = 0
+    crc_errors: int = 0
+    length_errors: int = 0
+    discarded_bytes: int = 0
+
+
+class FrameParser:
+    """Feed byte chunks of any size; get complete, CRC-checked frames out.
+
+    A bad sync byte resumes the search at that byte; an out-of-range length is rejected before
+    anything is buffered; a frame whose CRC fails is dropped and the search resumes at the
+    byte after its preamble, so a real frame hidden inside garbage is still found. The buffer
+    never holds more than one maximal frame. Call `flush()` when the line has gone quiet: a
+    burst that is exactly one byte short of a frame is repaired if the CRC allows one answer.
+    """
+
+    def __init__(self, expect: Role | None = None) -> None:
+        self.stats = ParserStats()
+        self.expect = expect
+        self._buffer = bytearray()
+        self._need = 0
+        self._residue = bytearray()  # bytes since the last accepted frame, for repair
+
+    @property
+    def buffered(self) -> int:
+        """Bytes held for an incomplete frame."""
+        return len(self._buffer)
+
+    @property
+    def residue(self) -> int:
+        """Bytes seen since the last accepted frame (what `flush` may repair)."""
+        return len(self._residue)
+
+    def feed(self, data: bytes | bytearray) -> list[Frame]:
+        """Consume `data`; return the frames it completed, in order."""
+        frames: list[Frame] = []
+        pending = deque((byte, True) for byte in data)
+        while pending:
+            byte, original = pending.popleft()
+            if original:
+                self._residue.append(byte)
+                if len(self._residue) > MAX_FRAME_BYTES:
+                    del self._residue[0]
+            rescan = self._step(byte, frames)
+            if rescan:
+                pending.extendleft((b, False) for b in reversed(rescan))
+        return frames
+
+    def _step(self, byte: int, frames: list[Frame]) -> bytes:
+        """Advance the state machine by one byte; returns bytes to scan again."""
+        buf = self._buffer
+        if len(buf) < 3:
+            return self._header(byte)
+        buf.append(byte)
+        if len(buf) < self._need:
+            return b""
+        raw = bytes(buf)
+        buf.clear()
+        if crc16(raw[2:-2]) != (raw[-2] << 8 | raw[-1]):
+            self.stats.crc_errors += 1
+            self.stats.discarded_bytes += 1
+            return raw[1:]
+        frames.append(self._accept(raw))
+        return b""
+
+    def _header(self, byte: int) -> bytes:
+        """Preamble, sync and length: the part of a frame that is checked before buffering."""
+        buf = self._buffer
+        if not buf:
+            if byte == PREAMBLE:
+                buf.append(byte)
+            else:
+                self.stats.discarded_bytes += 1
+        elif len(buf) == 1:
+            if byte == SYNC:
+                buf.append(byte)
+            elif byte != PREAMBLE:
+                self.stats.discarded_bytes += 2
+                buf.clear()
+            else:
+                self.stats.discarded_bytes += 1  # the old preamble; this one may start a frame
+        elif MIN_LEN <= byte <= MAX_LEN:
+            buf.append(byte)
+            self._need = 3 + byte + 2
+        else:
+            self.stats.length_errors += 1
+            self.stats.discarded_bytes += 2
+            buf.clear()
+            return bytes([byte])  # the length byte itself may be a preamble
+        return b""
+
+    def _accept(self, raw: bytes) -> Frame:
+        self.stats.frames += 1
+        self._residue.clear()
+        return _frame_of(raw)
+
+    def state_dict(self) -> dict[str, Any]:
+        """The parser's state, JSON-ready (for checkpoints)."""
+        s = self.stats
+        return {
+            "buffer": list(self._buffer),
+            "need": self._need,
+            "residue": list(self._residue),
+            "stats": [s.frames, s.repaired, s.crc_errors, s.length_errors, s.discarded_bytes],
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Inverse of `state_dict`."""
+        self._buffer = bytearray(state["buffer"])
+        self._need = int(state["need"])
+        self._residue = bytearray(state["residue"])
+        self.stats = ParserStats(*(int(v) for v in state["stats"]))
+
+    def flush(self) -> list[Frame]:
+        """The line went quiet: try to repair the trailing burst, then start afresh."""
+        residue = bytes(self._residue)
+        self._buffer.clear()
+        self._residue.clear()
+        if self.expect is None:
+            return []
+        repaired = set()
+        for size in range(OVERHEAD_BYTES, MAX_FRAME_BYTES + 1):
+            start = len(residue) - size + 1
+            # a frame that lost one byte still starts with its preamble, or with its sync
+            if start >= 0 and residue[start] in (PREAMBLE, SYNC):
+                raw = repair_single_erasure(residue[start:], MIN_LEN, MAX_LEN)
+                if raw is not None and plausible(_frame_of(raw), self.expect):
+                    repaired.add(raw)
+        if len(repaired) != 1:
+            return []
+        self.stats.repaired += 1
+        return [self._accept(repaired.pop())]
+
+
+def _frame_of(raw: bytes) -> Frame:
+    return Frame(flags=raw[3], seq=raw[4], type=raw[5], payload=raw[6:-2])
+
+
+Role = Literal["request", "reply"]
+_REQUEST_SIZES = {
+    MsgType.SENSE: 0,
+    MsgType.MOVE: 2,
+    MsgType.STOP: 0,
+    MsgType.STATUS: 0,
+    MsgType.HELLO: 1,
+}
+_REPLY_SIZES = {
+    MsgType.SENSE: 9,
+    MsgType.MOVE: 3,
+    MsgType.STOP: 0,
+    MsgType.STATUS: 4,
+    MsgType.BUSY: 1,
+    MsgType.ERROR: 1,
+}
+
+
+def plausible(frame: Frame, role: Role) -> bool:
+    """Whether a frame is exactly what a receiver of `role` frames expects to see.
+
+    Requests: flags 0 or RETRY from the host; replies: ACK from the robot, never RETRY. The
+    type must be known and the payload exactly that type's size, with its fields in range.
+    HELLO replies (their length varies) are never vouched for. Used to vet repaired frames,
+    which the CRC alone checks with only 8 bits.
+    """
+    return _plausible_request(frame) if role == "request" else _plausible_reply(frame)
+
+
+def _plausible_request(frame: Frame) -> bool:
+    payload = frame.payload
+    if frame.flags not in (make_flags(), make_flags(retry=True)):
+        return False
+    if _REQUEST_SIZES.get(frame.type) != len(payload):  # type: ignore[call-overload]
+        return False
+    if frame.type == MsgType.MOVE:
+        return payload[0] <= 3
+    return frame.type != MsgType.HELLO or payload[0] == PROTOCOL_VERSION
+
+
+def _plausible_reply(frame: Frame) -> bool:
+    payload = frame.payload
+    if frame.flags != make_flags(ack=True, source=SOURCE_ROBOT):
+        return False
+    if _REPLY_SIZES.get(frame.type) != len(payload):  # type: ignore[call-overload]
+        return False
+    checks = {
+        MsgType.SENSE: lambda: payload[8] <= 3,
+        MsgType.MOVE: lambda: payload[1] & 0x0F <= 3 and payload[1] >> 6 == 0,
+        MsgType.STATUS: lambda: payload[0] <= 1,
+        MsgType.ERROR: lambda: payload[0] in ErrorCode._value2member_map_,
+    }
+    check = checks.get(MsgType(frame.type))
+    return check is None or bool(check())

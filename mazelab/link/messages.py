@@ -1,0 +1,171 @@
+"""The protocol's message payloads: HELLO, MOVE, readings, move outcome and STATUS, each
+with its encoder and decoder. Pure, no I/O; the frames around them are in `protocol`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from mazelab.directions import Direction
+from mazelab.link.frames import MAX_PAYLOAD, PROTOCOL_VERSION
+from mazelab.link.results import MoveOutcome, Readings
+
+
+@dataclass(frozen=True)
+class HelloReply:
+    """The robot's answer to HELLO."""
+
+    version: int
+    boot_id: int
+    firmware: str
+
+
+def hello_payload(version: int = PROTOCOL_VERSION) -> bytes:
+    """HELLO request: the host's protocol version."""
+    return bytes([version])
+
+
+def encode_hello_reply(reply: HelloReply) -> bytes:
+    """HELLO reply payload: version, boot id (16 bits), firmware name (ASCII, ≤ 13 bytes)."""
+    name = reply.firmware.encode("ascii")[: MAX_PAYLOAD - 3]
+    return bytes([reply.version, reply.boot_id >> 8 & 0xFF, reply.boot_id & 0xFF]) + name
+
+
+def decode_hello_reply(payload: bytes) -> HelloReply:
+    """Inverse of `encode_hello_reply`."""
+    _need(payload, 3, "HELLO reply")
+    return HelloReply(
+        payload[0], payload[1] << 8 | payload[2], payload[3:].decode("ascii", "replace")
+    )
+
+
+def move_payload(direction: Direction, command_id: int) -> bytes:
+    """MOVE request: direction (0 N .. 3 W) and the command id."""
+    return bytes([int(direction), command_id & 0xFF])
+
+
+def decode_move_request(payload: bytes) -> tuple[Direction, int]:
+    """(direction, command id) of a MOVE request; ValueError if malformed."""
+    if len(payload) != 2 or payload[0] > 3:
+        raise ValueError(f"bad MOVE payload {payload.hex()}")
+    return Direction(payload[0]), payload[1]
+
+
+def _bits(flags: tuple[bool, ...]) -> int:
+    value = 0
+    for k, flag in enumerate(flags):
+        value |= int(flag) << k
+    return value
+
+
+def _unbits(value: int, count: int) -> tuple[bool, ...]:
+    return tuple(bool(value >> k & 1) for k in range(count))
+
+
+def encode_readings(readings: Readings) -> bytes:
+    """SENSE reply payload (9 bytes): IR counts ×4, line counts ×3, flag bits, heading.
+
+    Flag bits: 0-3 IR detected (front, right, back, left), 4-6 line detected (left, middle,
+    right), 7 touch.
+    """
+    bits = (
+        _bits(readings.ir_detected) | _bits(readings.line_detected) << 4 | int(readings.touch) << 7
+    )
+    return bytes([*readings.ir_counts, *readings.line_counts, bits, int(readings.heading)])
+
+
+def decode_readings(payload: bytes) -> Readings:
+    """Inverse of `encode_readings`."""
+    _need(payload, 9, "SENSE reply", exact=True)
+    ir, line, bits, heading = payload[0:4], payload[4:7], payload[7], payload[8]
+    det = _unbits(bits, 8)
+    return Readings(
+        (ir[0], ir[1], ir[2], ir[3]),
+        (det[0], det[1], det[2], det[3]),
+        (line[0], line[1], line[2]),
+        (det[4], det[5], det[6]),
+        det[7],
+        Direction(heading & 0x03),
+    )
+
+
+@dataclass(frozen=True)
+class MoveReply:
+    """A MOVE reply: the command it answers, how it ended, what the sensors see after it."""
+
+    command_id: int
+    outcome: MoveOutcome
+    heading: Direction
+    ir_detected: tuple[bool, bool, bool, bool]
+    line_detected: tuple[bool, bool, bool]
+    touch: bool
+
+    @classmethod
+    def of(cls, command_id: int, outcome: MoveOutcome, readings: Readings) -> MoveReply:
+        """The reply that carries `readings` (detections only, no counts)."""
+        return cls(
+            command_id,
+            outcome,
+            readings.heading,
+            readings.ir_detected,
+            readings.line_detected,
+            readings.touch,
+        )
+
+    def readings(self) -> Readings:
+        """The detections as Readings (counts read 0: a SENSE gives them)."""
+        return Readings(
+            (0, 0, 0, 0), self.ir_detected, (0, 0, 0), self.line_detected, self.touch, self.heading
+        )
+
+
+def encode_move_reply(reply: MoveReply) -> bytes:
+    """MOVE reply payload (3 bytes): command id, outcome | heading << 4, detection bits.
+
+    Detection bits as in SENSE: 0-3 IR, 4-6 line, 7 touch. Counts are left out to keep the
+    exchange short on a 300-baud line; the loop's SENSE carries them.
+    """
+    bits = _bits(reply.ir_detected) | _bits(reply.line_detected) << 4 | int(reply.touch) << 7
+    return bytes([reply.command_id & 0xFF, int(reply.outcome) | int(reply.heading) << 4, bits])
+
+
+def decode_move_reply(payload: bytes) -> MoveReply:
+    """Inverse of `encode_move_reply`."""
+    _need(payload, 3, "MOVE reply", exact=True)
+    det = _unbits(payload[2], 8)
+    if payload[1] & 0x0F not in MoveOutcome._value2member_map_:
+        raise ValueError(f"MOVE reply with unknown outcome {payload[1] & 0x0F}")
+    return MoveReply(
+        payload[0],
+        MoveOutcome(payload[1] & 0x0F),
+        Direction(payload[1] >> 4 & 0x03),
+        (det[0], det[1], det[2], det[3]),
+        (det[4], det[5], det[6]),
+        det[7],
+    )
+
+
+@dataclass(frozen=True)
+class StatusReply:
+    """STATUS: busy, the last command id seen, moves since boot."""
+
+    busy: bool
+    last_command_id: int
+    moves: int
+
+
+def encode_status_reply(reply: StatusReply) -> bytes:
+    """STATUS reply payload (4 bytes)."""
+    return bytes(
+        [int(reply.busy), reply.last_command_id & 0xFF, reply.moves >> 8 & 0xFF, reply.moves & 0xFF]
+    )
+
+
+def decode_status_reply(payload: bytes) -> StatusReply:
+    """Inverse of `encode_status_reply`."""
+    _need(payload, 4, "STATUS reply", exact=True)
+    return StatusReply(bool(payload[0]), payload[1], payload[2] << 8 | payload[3])
+
+
+def _need(payload: bytes, size: int, what: str, exact: bool = False) -> None:
+    if len(payload) < size or (exact and len(payload) != size):
+        raise ValueError(f"{what} payload has {len(payload)} bytes, expected {size}")

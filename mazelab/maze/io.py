@@ -1,0 +1,258 @@
+"""Load and save mazes as YAML; bundled maze names resolve through importlib.resources."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from mazelab.directions import Cell
+from mazelab.errors import ConfigError, MazeError
+from mazelab.maze.model import INCH_M, SURFACES, Maze, Obstacle, Surface
+
+MAP_SYMBOLS = {
+    ".": "free",
+    "#": "smooth obstacle",
+    "R": "rough obstacle",
+    "S": "start",
+    "G": "goal",
+}
+_SYMBOLS_TEXT = "'.' free, '#' obstacle, 'R' rough obstacle, 'S' start, 'G' goal"
+_MAP_KEYS = frozenset({"name", "description", "cell_size_m", "cell_size_in", "map"})
+_EXPLICIT_KEYS = frozenset(
+    {"name", "description", "cell_size_m", "cell_size_in", "rows", "cols", "start", "goals"}
+    | {"obstacles"}
+)
+_ALL_KEYS = _MAP_KEYS | _EXPLICIT_KEYS
+
+
+def bundled_maze_names() -> list[str]:
+    """Names of the mazes shipped in assets/mazes."""
+    folder = resources.files("assets") / "mazes"
+    return sorted(
+        p.name.removesuffix(".yaml") for p in folder.iterdir() if p.name.endswith(".yaml")
+    )
+
+
+def resolve_maze_path(name_or_path: str | os.PathLike[str]) -> Path:
+    """A bundled maze name ('lab-15x15') or a file path, as a path to a YAML file."""
+    text = os.fspath(name_or_path)
+    path = Path(text)
+    if path.suffix in (".yaml", ".yml") or os.sep in text or path.exists():
+        if not path.is_file():
+            raise ConfigError("maze", f"file {text} does not exist", allowed=_bundled_text())
+        return path
+    bundled = resources.files("assets") / "mazes" / f"{text}.yaml"
+    if not bundled.is_file():
+        raise ConfigError("maze", f"unknown maze {text!r}", allowed=_bundled_text())
+    return Path(str(bundled))
+
+
+def load_maze(name_or_path: str | os.PathLike[str]) -> Maze:
+    """Load a maze by bundled name or path; errors name the file, line, field and allowed values."""
+    path = resolve_maze_path(name_or_path)
+    text = path.read_text(encoding="utf-8")
+    maze = maze_from_yaml(text, source=str(path))
+    if not maze.name:
+        maze = dataclasses.replace(maze, name=path.stem)
+    return maze
+
+
+def maze_from_yaml(text: str, source: str = "<string>") -> Maze:
+    """Parse maze YAML text; `source` names it in error messages."""
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        line = mark.line + 1 if mark is not None else None
+        problem = str(getattr(exc, "problem", None) or exc).splitlines()[0]
+        raise MazeError("yaml", f"not valid YAML: {problem}", source=source, line=line) from None
+    if not isinstance(data, dict) or not isinstance(root, yaml.MappingNode):
+        raise MazeError("top level", "expected a mapping of fields", source=source, line=1)
+    lines = {str(k.value): k.start_mark.line + 1 for k, _ in root.value}
+    nodes = {str(k.value): v for k, v in root.value}
+    try:
+        return _maze_from_data(data, lines, nodes)
+    except ConfigError as exc:
+        if exc.source is not None:
+            raise
+        raise exc.located(source, exc.line or lines.get(exc.field) or lines.get("map")) from None
+
+
+def _maze_from_data(data: dict[str, Any], lines: dict[str, int], nodes: dict[str, Any]) -> Maze:
+    unknown = sorted(str(k) for k in data if k not in _ALL_KEYS)
+    if unknown:
+        raise MazeError(
+            unknown[0],
+            "unknown key",
+            allowed=", ".join(sorted(_ALL_KEYS)),
+            line=lines.get(unknown[0]),
+        )
+    name = data.get("name", "")
+    if not isinstance(name, str):
+        raise MazeError("name", f"expected a string, got {name!r}")
+    cell_size_m = _cell_size_m(data)
+    if "map" in data:
+        mixed = sorted(k for k in data if k in _EXPLICIT_KEYS - _MAP_KEYS)
+        if mixed:
+            raise MazeError(mixed[0], "cannot be given together with 'map'", line=lines[mixed[0]])
+        first_row_line = _first_map_row_line(nodes["map"])
+        return _maze_from_map(data["map"], first_row_line, cell_size_m, name)
+    for key in ("rows", "cols", "start", "goals"):
+        if key not in data:
+            raise MazeError(key, "missing", allowed="either 'map' or rows, cols, start, goals")
+    return Maze(
+        rows=data["rows"],
+        cols=data["cols"],
+        start=_pair("start", data["start"]),
+        goals=tuple(_pair("goals", g) for g in _list("goals", data["goals"])),
+        obstacles=tuple(_obstacle(o) for o in _list("obstacles", data.get("obstacles", []))),
+        cell_size_m=cell_size_m,
+        name=name,
+    )
+
+
+def _cell_size_m(data: dict[str, Any]) -> float:
+    if "cell_size_m" in data and "cell_size_in" in data:
+        raise MazeError("cell_size_in", "give cell_size_m or cell_size_in, not both")
+    for key, scale in (("cell_size_m", 1.0), ("cell_size_in", INCH_M)):
+        if key in data:
+            value = data[key]
+            if not isinstance(value, int | float) or isinstance(value, bool):
+                raise MazeError(key, f"expected a number, got {value!r}")
+            return float(value) * scale
+    return 6 * INCH_M
+
+
+def _first_map_row_line(node: Any) -> int:
+    if isinstance(node, yaml.ScalarNode):
+        block = node.style in ("|", ">")
+        return int(node.start_mark.line) + (2 if block else 1)
+    return int(node.start_mark.line) + 1
+
+
+def _maze_from_map(raw: Any, first_line: int, cell_size_m: float, name: str) -> Maze:
+    rows_text = _map_rows(raw, first_line)
+    cols = len(rows_text[0])
+    symbols: dict[str, list[Cell]] = {symbol: [] for symbol in MAP_SYMBOLS}
+    for r, row_text in enumerate(rows_text):
+        line = first_line + r
+        if len(row_text) != cols:
+            raise MazeError(
+                "map",
+                f"row {r} has {len(row_text)} columns, expected {cols} like row 0",
+                line=line,
+            )
+        for c, symbol in enumerate(row_text):
+            if symbol not in MAP_SYMBOLS:
+                raise MazeError(
+                    "map",
+                    f"row {r} col {c} has symbol {symbol!r}",
+                    allowed=_SYMBOLS_TEXT,
+                    line=line,
+                )
+            symbols[symbol].append((r, c))
+    starts, goals = symbols["S"], symbols["G"]
+    if len(starts) != 1:
+        found = "no start cell" if not starts else f"{len(starts)} start cells"
+        raise MazeError("map", found, allowed="exactly one 'S'", line=first_line)
+    if not goals:
+        raise MazeError("map", "no goal cell", allowed="one or more 'G'", line=first_line)
+    obstacles = [Obstacle(c, "smooth") for c in symbols["#"]]
+    obstacles += [Obstacle(c, "rough") for c in symbols["R"]]
+    return Maze(
+        rows=len(rows_text),
+        cols=cols,
+        start=starts[0],
+        goals=tuple(goals),
+        obstacles=tuple(obstacles),
+        cell_size_m=cell_size_m,
+        name=name,
+    )
+
+
+def _map_rows(raw: Any, first_line: int) -> list[str]:
+    if isinstance(raw, str):
+        rows_text = [r.strip() for r in raw.strip("\n").splitlines()]
+    elif isinstance(raw, list) and all(isinstance(r, str) for r in raw):
+        rows_text = [r.strip() for r in raw]
+    else:
+        raise MazeError(
+            "map", "expected a block of text rows or a list of strings", line=first_line
+        )
+    if not rows_text or not rows_text[0]:
+        raise MazeError("map", "the map is empty", line=first_line)
+    return rows_text
+
+
+def _list(field_name: str, value: Any) -> list[Any]:
+    if not isinstance(value, list):
+        raise MazeError(field_name, f"expected a list, got {value!r}")
+    return value
+
+
+def _pair(field_name: str, value: Any) -> Cell:
+    if (
+        not isinstance(value, list)
+        or len(value) != 2
+        or not all(isinstance(v, int) and not isinstance(v, bool) for v in value)
+    ):
+        raise MazeError(field_name, f"expected [row, col] integers, got {value!r}")
+    return (value[0], value[1])
+
+
+def _obstacle(value: Any) -> Obstacle:
+    if isinstance(value, list):
+        return Obstacle(_pair("obstacles", value))
+    if isinstance(value, dict):
+        extra = sorted(set(value) - {"cell", "surface"})
+        if extra:
+            raise MazeError("obstacles", f"unknown key {extra[0]!r}", allowed="cell, surface")
+        surface = value.get("surface", "smooth")
+        if surface not in SURFACES:
+            raise MazeError("obstacles", f"surface {surface!r}", allowed=", ".join(SURFACES))
+        return Obstacle(_pair("obstacles", value.get("cell")), surface)
+    raise MazeError("obstacles", f"expected [row, col] or {{cell, surface}}, got {value!r}")
+
+
+def maze_to_map_rows(maze: Maze) -> list[str]:
+    """The maze as text rows in the map notation."""
+    symbols = {"smooth": "#", "rough": "R"}
+    rows = []
+    for r in range(maze.rows):
+        chars = []
+        for c in range(maze.cols):
+            surface: Surface | None = maze.surface_at((r, c))
+            if surface is not None:
+                chars.append(symbols[surface])
+            elif (r, c) == maze.start:
+                chars.append("S")
+            elif (r, c) in maze.goal_cells:
+                chars.append("G")
+            else:
+                chars.append(".")
+        rows.append("".join(chars))
+    return rows
+
+
+def maze_to_yaml(maze: Maze, comment: str = "") -> str:
+    """YAML text in the map notation; `comment` lines go on top with '# '."""
+    head = "".join(f"# {line}\n" if line else "#\n" for line in comment.splitlines())
+    body = {"name": maze.name, "cell_size_m": maze.cell_size_m}
+    text = yaml.safe_dump(body, sort_keys=False)
+    text += "map: |\n" + "".join(f"  {row}\n" for row in maze_to_map_rows(maze))
+    return head + text
+
+
+def save_maze(maze: Maze, path: str | os.PathLike[str], comment: str = "") -> None:
+    """Write the maze to a YAML file in the map notation."""
+    Path(path).write_text(maze_to_yaml(maze, comment), encoding="utf-8")
+
+
+def _bundled_text() -> str:
+    return "a path to a .yaml file or one of " + ", ".join(bundled_maze_names())

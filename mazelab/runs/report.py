@@ -1,0 +1,181 @@
+"""What a run leaves behind besides its logs: the greedy path and three plots."""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.patches import Rectangle
+
+from learners.base import Learner
+from mazelab.directions import Cell, Direction
+from mazelab.interface.state import PHASES, LoopState
+from mazelab.maze.model import Maze
+from mazelab.maze.graph import shortest_path
+
+
+def final_path(learner: Learner, maze: Maze, state: LoopState) -> list[Cell] | None:
+    """The shortest of the learner's greedy paths from the start over the cells the run
+    entered; None when every greedy choice loops or leaves what the run has seen.
+
+    Where several actions tie for the best value each is a greedy choice (the learner breaks
+    ties at random), so the path is a BFS over tied best actions. Learners with environmental
+    information choose only among moves into cells known to be free, as on the robot.
+    """
+    masked = bool(getattr(learner, "uses_environment_info", False))
+    previous: dict[Cell, Cell] = {}
+    queue = deque([maze.start])
+    reached = {maze.start}
+    while queue:
+        cell = queue.popleft()
+        if cell in maze.goal_cells:
+            path = [cell]
+            while path[-1] != maze.start:
+                path.append(previous[path[-1]])
+            return path[::-1]
+        for nxt in _greedy_successors(learner.row(maze.state(cell)), cell, state, masked):
+            if nxt not in reached:
+                reached.add(nxt)
+                previous[nxt] = cell
+                queue.append(nxt)
+    return None
+
+
+def _greedy_successors(
+    row: Sequence[float], cell: Cell, state: LoopState, masked: bool
+) -> list[Cell]:
+    """Cells the tied best actions of `row` lead to (moves into unentered cells lead nowhere)."""
+    actions = list(range(len(Direction)))
+    if masked:
+        actions = [a for a in actions if Direction(a).step(cell) in state.known_free] or actions
+    best = max(float(row[a]) for a in actions)
+    tol = 1e-9 * max(1.0, abs(best))
+    steps = (Direction(a).step(cell) for a in actions if float(row[a]) >= best - tol)
+    return [nxt for nxt in steps if nxt in state.known_free]
+
+
+def write_plots(folder: Path, maze: Maze, summary: dict[str, Any], state: LoopState) -> list[Path]:
+    """actions.png (actions per trial, paper Figs. 7–12), path.png, timing.png (Fig. 6)."""
+    return [
+        _actions(folder, summary),
+        _path(folder, maze, summary, state),
+        _timing(folder, summary),
+    ]
+
+
+def _actions(folder: Path, summary: dict[str, Any]) -> Path:
+    actions = summary["actions_per_trial"]
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    ax.plot(
+        np.arange(1, len(actions) + 1),
+        actions,
+        marker="o",
+        markersize=3,
+        label="actions in the trial",
+    )
+    ax.axhline(
+        summary["shortest_path"], color="grey", linestyle="--", linewidth=1, label="shortest path"
+    )
+    ax.set_xlabel("trial")
+    ax.set_ylabel("actions")
+    ax.set_yscale("log")
+    ax.set_title(
+        f"{summary['maze']}, {summary['learner']} ({summary['preset']}), {summary['backend']}",
+        fontsize=10,
+    )
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = folder / "actions.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _path(folder: Path, maze: Maze, summary: dict[str, Any], state: LoopState) -> Path:
+    fig, ax = plt.subplots(figsize=(5.2, 5.2 * maze.rows / maze.cols + 0.4))
+    for r in range(maze.rows):
+        for c in range(maze.cols):
+            surface = maze.surface_at((r, c))
+            colour = (
+                "#333333"
+                if surface == "smooth"
+                else "#8a6a46"
+                if surface == "rough"
+                else ("#dfeaf7" if (r, c) in state.known_free else "white")
+            )
+            ax.add_patch(
+                Rectangle((c, r), 1, 1, facecolor=colour, edgecolor="#bbbbbb", linewidth=0.5)
+            )
+    optimal = shortest_path(maze)
+    ax.plot(
+        [c + 0.5 for _, c in optimal],
+        [r + 0.5 for r, _ in optimal],
+        color="#7fbf7f",
+        linewidth=3,
+        alpha=0.6,
+        label=f"a shortest path ({len(optimal) - 1})",
+    )
+    if summary["final_path"]:
+        cells = summary["final_path"]
+        ax.plot(
+            [c + 0.5 for _, c in cells],
+            [r + 0.5 for r, _ in cells],
+            color="#d04040",
+            linewidth=1.5,
+            marker=".",
+            label=f"learned greedy path ({len(cells) - 1})",
+        )
+    sr, sc = maze.start
+    ax.text(sc + 0.5, sr + 0.5, "S", ha="center", va="center", fontsize=9, weight="bold")
+    for gr, gc in maze.goals:
+        ax.text(gc + 0.5, gr + 0.5, "G", ha="center", va="center", fontsize=9, weight="bold")
+    ax.set_xlim(0, maze.cols)
+    ax.set_ylim(maze.rows, 0)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    title = "no greedy path (it loops)" if summary["final_path"] is None else "final greedy path"
+    ax.set_title(f"{summary['maze']}: {title}; blue = cells visited", fontsize=9)
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    path = folder / "path.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _timing(folder: Path, summary: dict[str, Any]) -> Path:
+    sim = summary["timing"]["sim_s_per_step"]
+    wall = summary["timing"]["wall_s_per_step"]
+    fig, axes = plt.subplots(1, 2, figsize=(8.4, 3.2))
+    x = np.arange(len(PHASES))
+    axes[0].bar(x, [sim[p] for p in PHASES], color="#4a7ab0")
+    twin = summary.get("backend") == "twin"
+    axes[0].set_title(
+        "robot seconds per step (the twin's virtual clock)" if twin else "seconds per step",
+        fontsize=9,
+    )
+    axes[1].bar(x, [1e3 * wall[p] for p in PHASES], color="#b0704a")
+    axes[1].set_title(
+        "wall milliseconds per step (simulating the robot included)"
+        if twin
+        else "host wall milliseconds per step",
+        fontsize=9,
+    )
+    for ax in axes:
+        ax.set_xticks(x, PHASES, rotation=30, fontsize=8)
+        ax.grid(True, axis="y", alpha=0.3)
+    fig.suptitle("one step of the interface loop (paper Fig. 6)", fontsize=10)
+    fig.tight_layout()
+    path = folder / "timing.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

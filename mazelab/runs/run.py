@@ -1,0 +1,281 @@
+"""`mazelab run`: build the loop from a RunConfig, keep the run folder, resume, summarise."""
+
+from __future__ import annotations
+
+import json
+import logging
+import shutil
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from learners.schedule import EpsilonSchedule
+from mazelab.interface.backends import Backend, open_backend
+from mazelab.errors import ConfigError, MazelabError
+from mazelab.simulation.factory import build_learner
+from mazelab.interface.loop import InterfaceLoop
+from mazelab.interface.state import LoopState
+from mazelab.maze.graph import shortest_path_length
+from mazelab.maze.io import load_maze
+from mazelab.simulation.presets import get_preset
+from mazelab.link.client import RobotClient
+from mazelab.runs.config import RunConfig
+from mazelab.runs.report import final_path, write_plots
+from mazelab.runs.summary import RunTiming, plain_json, run_summary
+from mazelab.runs.folder import (
+    CHECKPOINT,
+    CONFIG,
+    STEPS,
+    SUMMARY,
+    StepLog,
+    new_run_dir,
+    write_json_atomic,
+)
+from mazelab.seeding import make_rng
+from mazelab.vision.calibrate import calibrate_for_maze
+from mazelab.vision.detect_paper import detect_paper
+from mazelab.vision.track import TrackingDetector
+from mazelab.interface.timed import TimedCamera, TimedLink
+
+log = logging.getLogger(__name__)
+Progress = Callable[[LoopState, int], None]
+
+
+class Run:
+    """One run: its folder, backend, client, learner and loop."""
+
+    def __init__(self, config: RunConfig, folder: Path, resume: bool = False) -> None:
+        self.config = config
+        self.folder = folder
+        self.maze = load_maze(config.maze)
+        preset = get_preset(config.preset)
+        params = preset.params_for(
+            config.learner,
+            {k: v for k, v in config.overrides.items() if not k.startswith("epsilon_")},
+        )
+        eps = preset.epsilon_for(config.learner, config.overrides)
+        self.schedule = EpsilonSchedule(eps["start"], eps["step"], eps["floor"])
+        self.learner = build_learner(
+            config.learner, self.maze.n_cells, 4, make_rng(config.seed, "learner"), params
+        )
+        self.learner_params = params
+        self.backend: Backend = open_backend(config, self.maze)
+        self.link = TimedLink(self.backend.link)
+        self.camera = TimedCamera(self.backend.camera)
+        self.client = RobotClient(self.link)
+        self.steps_log: StepLog | None = None
+        self.loop: InterfaceLoop | None = None
+        self.resume = resume
+        self.started_wall = time.perf_counter()
+        self.session_steps = 0  # steps run by this process (a resumed run counts its own)
+        self.loop_wall_s = self.loop_waited_s = 0.0
+        self.snapshot_wall_s = 0.0
+
+    # -- set-up ---------------------------------------------------------------------------
+    def start(self) -> None:
+        """Calibrate, greet the robot, then create (or reopen) the run folder."""
+        frame = self.camera.grab()
+        calibration = calibrate_for_maze(frame, self.maze)
+        detector = TrackingDetector() if self.config.detector == "blob" else detect_paper
+        self.loop = InterfaceLoop(
+            self.maze,
+            self.client,
+            self.camera,
+            calibration,
+            detector,
+            self.learner,
+            self.schedule,
+            max_steps_per_trial=self.config.max_steps_per_trial,
+            max_corrections=self.config.max_corrections,
+            record=self._record,
+            place=self.backend.place,
+            max_interventions=self.config.interventions,
+        )
+        checkpoint = self.folder / CHECKPOINT
+        if self.resume and checkpoint.exists():
+            self._restore(checkpoint)
+        else:
+            if self.resume:  # crashed before its first checkpoint: start over, log and all
+                StepLog.truncate(self.folder / STEPS, 0)
+            self.loop.initialise()
+            self.loop.begin_trial()
+        if not self.resume:
+            self.folder.mkdir(parents=True)
+            self.config.write(self.folder / CONFIG)
+        self.steps_log = StepLog(self.folder / STEPS, fsync=self.config.fsync)
+        self.steps_log.records = len(StepLog.read(self.folder / STEPS))
+
+    def _record(self, record: dict[str, Any]) -> None:
+        if self.steps_log is not None:
+            self.steps_log.append(record)
+
+    # -- checkpoints ----------------------------------------------------------------------
+    def checkpoint(self) -> None:
+        """checkpoint.json (and the twin's physics beside it), atomically."""
+        assert self.loop is not None
+        assert self.steps_log is not None
+        data: dict[str, Any] = {
+            "records": self.steps_log.records,
+            "loop": self.loop.state.state_dict(),
+            "learner": self.learner.state_dict(),
+            "schedule": self.schedule.state_dict(),
+            "client": self.client.state_dict(),
+            "vision": self.loop.corrector.vision_state_dict(),
+            "readings": None,
+        }
+        old = None
+        if self.backend.snapshot is not None:
+            bullet = self.folder / f"twin-{self.steps_log.records:08d}.bullet"
+            started = time.perf_counter()
+            data["twin"] = self.backend.snapshot(bullet)
+            self.snapshot_wall_s += time.perf_counter() - started
+            data["twin_bullet"] = bullet.name
+            previous = self.folder / CHECKPOINT
+            if previous.exists():
+                old = _read_json(previous).get("twin_bullet")
+        write_json_atomic(self.folder / CHECKPOINT, data)
+        if old and old != data.get("twin_bullet"):
+            (self.folder / old).unlink(missing_ok=True)
+
+    def _restore(self, path: Path) -> None:
+        assert self.loop is not None
+        data = _read_json(path)
+        self.learner.load_state_dict(data["learner"])
+        self.schedule.load_state_dict(data["schedule"])
+        self.loop.state = LoopState.from_dict(data["loop"])
+        self.loop.corrector.load_vision_state_dict(data["vision"])
+        self.client.load_state_dict(data["client"])
+        if self.backend.restore is not None:
+            self.backend.restore(data["twin"], self.folder / data["twin_bullet"])
+        else:  # the real robot is wherever it is: greet it and bring it to the learner's cell
+            self.loop.corrector.fresh_look = False
+            self.client.hello()
+            self.loop.corrector.bring_to(self.loop.state.cell)
+        self.loop.readings = self.client.sense() if self.backend.restore is None else None
+        StepLog.truncate(self.folder / STEPS, int(data["records"]))
+        log.info(
+            "resumed at trial %d, %d actions",
+            self.loop.state.trial + 1,
+            self.loop.state.total_actions,
+        )
+
+    # -- running --------------------------------------------------------------------------
+    def run(self, progress: Progress | None = None) -> dict[str, Any]:
+        """All trials; returns the summary (also written to summary.json, with the plots)."""
+        assert self.loop is not None
+        st = self.loop.state
+        since = 0
+        waited0, started = self._waited_s(), time.perf_counter()
+        while st.trial < self.config.trials:
+            ended = self.loop.step()
+            since += 1
+            self.session_steps += 1
+            if progress is not None:
+                progress(st, self.config.trials)
+            if ended or since >= self.config.checkpoint_every:
+                self.checkpoint()
+                since = 0
+        self.loop_wall_s += time.perf_counter() - started
+        self.loop_waited_s += self._waited_s() - waited0
+        return self.finish()
+
+    def _waited_s(self) -> float:
+        """Wall time spent waiting on the robot (the twin: simulating it), on the camera (the
+        twin: rendering) and saving the twin's physics."""
+        return self.link.waited_s + self.camera.waited_s + self.snapshot_wall_s
+
+    def finish(self) -> dict[str, Any]:
+        """The learner's greedy path, the summary and the plots."""
+        assert self.loop is not None
+        st = self.loop.state
+        path = final_path(self.learner, self.maze, st)
+        summary = run_summary(
+            self.config,
+            self.learner_params,
+            st,
+            path,
+            shortest_path_length(self.maze),
+            self.client.stats.as_dict(),
+            self._timing(),
+        )
+        if self.backend.twin is not None:
+            summary["true_cell_at_end"] = list(self.backend.twin.world.true_cell() or ())
+        write_plots(self.folder, self.maze, summary, st)
+        write_json_atomic(self.folder / SUMMARY, plain_json(summary))
+        return summary
+
+    def _timing(self) -> RunTiming:
+        twin = self.backend.twin
+        return RunTiming(
+            wall_s=time.perf_counter() - self.started_wall,
+            host_ms_per_step=1e3
+            * (self.loop_wall_s - self.loop_waited_s)
+            / max(self.session_steps, 1),
+            waited_robot_s=self.link.waited_s,
+            waited_camera_s=self.camera.waited_s,
+            physics_wall_s=twin.world.physics_wall_s if twin is not None else 0.0,
+            render_wall_s=twin.world.render_wall_s if twin is not None else 0.0,
+            sim_s=self.backend.link.now_s() if twin is not None else None,
+        )
+
+    def close(self) -> None:
+        """Close the log and the backend."""
+        if self.steps_log is not None:
+            self.steps_log.close()
+        self.backend.close()
+
+
+def _read_json(path: Path) -> dict[str, Any]:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise ConfigError("checkpoint", f"cannot read: {exc}", source=str(path)) from None
+    if not isinstance(data, dict):
+        raise ConfigError("checkpoint", "expected an object", source=str(path))
+    return data
+
+
+def start_run(
+    config: RunConfig, out: Path | None, progress: Progress | None = None
+) -> tuple[Path, dict[str, Any]]:
+    """A new run; the folder appears only once the robot and camera are up."""
+    folder = (
+        out
+        if out is not None
+        else new_run_dir(Path("runs"), config.name or f"{config.maze}-{config.learner}")
+    )
+    if folder.exists() and any(folder.iterdir()):
+        raise ConfigError(
+            "--out", f"{folder} is not empty", allowed="a new folder, or --resume to continue it"
+        )
+    if folder.exists():
+        folder.rmdir()
+    run = Run(config, folder)
+    try:
+        run.start()
+        summary = run.run(progress)
+    except BaseException:
+        run.close()
+        if folder.exists() and not (folder / CHECKPOINT).exists():
+            shutil.rmtree(folder)  # nothing worth resuming: leave no half run behind
+        raise
+    run.close()
+    return folder, summary
+
+
+def resume_run(folder: Path, progress: Progress | None = None) -> dict[str, Any]:
+    """Continue a run from its checkpoint (from the start if it has none)."""
+    if not (folder / CONFIG).exists():
+        raise ConfigError("--resume", f"{folder} has no {CONFIG}", allowed="a run folder")
+    if (folder / SUMMARY).exists():
+        raise ConfigError("--resume", f"{folder} is already complete ({SUMMARY} exists)")
+    config = RunConfig.read(folder / CONFIG)
+    run = Run(config, folder, resume=True)
+    try:
+        run.start()
+        return run.run(progress)
+    except MazelabError:
+        raise
+    finally:
+        run.close()

@@ -1,0 +1,221 @@
+"""The protocol codec: documented vectors, parser behaviour, repair, property tests."""
+
+from __future__ import annotations
+
+import itertools
+import re
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from mazelab.directions import Direction
+from mazelab.link.crc16 import crc16
+from mazelab.link.frames import (
+    MAX_FRAME_BYTES,
+    MAX_LEN,
+    MAX_PAYLOAD,
+    MIN_LEN,
+    Frame,
+    FrameParser,
+    MsgType,
+    Role,
+    encode,
+    make_flags,
+)
+from mazelab.link.messages import (
+    decode_move_reply,
+    decode_move_request,
+    decode_readings,
+)
+from mazelab.link.repair import repair_single_erasure
+from tests.conftest import REPO_ROOT
+
+
+def role_of(frame: Frame) -> Role:
+    return "reply" if frame.is_reply else "request"
+
+
+def vectors() -> list[tuple[str, bytes, Frame]]:
+    text = (REPO_ROOT / "docs" / "protocol.md").read_text(encoding="utf-8")
+    block = text.split("<!-- vectors:begin -->")[1].split("<!-- vectors:end -->")[0]
+    out = []
+    for line in block.strip().strip("`").splitlines():
+        if "|" not in line:
+            continue
+        name, raw, header, payload = (part.strip() for part in line.split("|"))
+        flags, seq, kind = (int(v, 16) for v in header.split())
+        data = b"" if payload == "-" else bytes.fromhex(payload)
+        out.append((name, bytes.fromhex(raw), Frame(flags, seq, kind, data)))
+    return out
+
+
+def test_crc_check_value() -> None:
+    assert crc16(b"123456789") == 0x29B1
+
+
+def test_documented_vectors_are_read() -> None:
+    assert len(vectors()) >= 12
+
+
+@pytest.mark.parametrize(
+    ("name", "raw", "frame"), vectors(), ids=lambda v: v if isinstance(v, str) else ""
+)
+def test_vectors_encode_and_parse(name: str, raw: bytes, frame: Frame) -> None:
+    assert encode(frame) == raw, f"{name}: encoder disagrees with docs/protocol.md"
+    assert FrameParser().feed(raw) == [frame], f"{name}: parser disagrees"
+
+
+def test_sense_vector_decodes_to_the_documented_readings() -> None:
+    frame = next(f for n, _, f in vectors() if n == "sense reply")
+    readings = decode_readings(frame.payload)
+    assert readings.ir_counts == (12, 9, 250, 255)
+    assert readings.line_detected == (False, False, True)
+    assert readings.heading is Direction.E
+    assert readings.blocked() == (True, False, False, True), "facing E: back is W, left is N"
+
+
+def test_move_vectors_decode() -> None:
+    frames = {n: f for n, _, f in vectors()}
+    assert decode_move_request(frames["move request W"].payload) == (Direction.W, 0xFF)
+    assert decode_move_reply(frames["move reply bumped"].payload).outcome.name == "BUMPED"
+
+
+def test_chunks_of_any_size_give_the_same_frames() -> None:
+    stream = b"".join(raw for _, raw, _ in vectors())
+    expected = [f for _, _, f in vectors()]
+    for size in (1, 2, 3, 7, 64):
+        parser = FrameParser()
+        got = [f for i in range(0, len(stream), size) for f in parser.feed(stream[i : i + size])]
+        assert got == expected, f"chunk size {size}"
+
+
+def test_idle_garbage_gives_no_frame() -> None:
+    parser = FrameParser()
+    garbage = bytes(range(256)) * 4 + b"\x55\x55\xa7\xa7" * 10
+    assert parser.feed(garbage) == []
+    assert parser.flush() == []
+
+
+def test_bad_sync_rescans_from_that_byte() -> None:
+    raw = vectors()[0][1]
+    assert FrameParser().feed(b"\x55\x55" + raw) == [vectors()[0][2]]
+
+
+def test_length_out_of_range_is_rejected_before_buffering() -> None:
+    parser = FrameParser()
+    parser.feed(b"\x55\xa7" + bytes([MAX_LEN + 1]))
+    assert parser.buffered == 0
+    assert parser.stats.length_errors == 1
+    parser.feed(b"\x55\xa7\x02")
+    assert parser.stats.length_errors == 2
+
+
+def test_frame_hidden_after_a_corrupt_one_is_found() -> None:
+    _, good, frame = vectors()[4]
+    corrupt = bytearray(vectors()[2][1])
+    corrupt[5] ^= 0x40
+    parser = FrameParser()
+    assert parser.feed(bytes(corrupt[:-1]) + good) == [frame]
+    assert parser.stats.crc_errors == 1
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("name", "raw", "frame"), vectors(), ids=lambda v: v if isinstance(v, str) else ""
+)
+def test_every_single_and_double_bit_flip_is_rejected(name: str, raw: bytes, frame: Frame) -> None:
+    bits = range(len(raw) * 8)
+    for flips in itertools.chain(((b,) for b in bits), itertools.combinations(bits, 2)):
+        damaged = bytearray(raw)
+        for bit in flips:
+            damaged[bit // 8] ^= 1 << (bit % 8)
+        parser = FrameParser(expect=role_of(frame))
+        got = parser.feed(bytes(damaged)) + parser.flush()
+        if any(bit // 8 >= 2 for bit in flips):  # LEN onwards: CRC-covered, must be refused
+            assert got == [], f"{name}: flips {flips} were accepted as {got}"
+        else:  # the preamble or sync changed: the frame is lost or, rarely, repaired intact
+            assert all(f == frame for f in got), f"{name}: flips {flips} gave {got}"
+
+
+@pytest.mark.parametrize(
+    ("name", "raw", "frame"), vectors(), ids=lambda v: v if isinstance(v, str) else ""
+)
+def test_one_dropped_byte_anywhere_is_repaired_or_refused(
+    name: str, raw: bytes, frame: Frame
+) -> None:
+    repaired = 0
+    for k in range(len(raw)):
+        parser = FrameParser(expect=role_of(frame))
+        got = parser.feed(raw[:k] + raw[k + 1 :]) + parser.flush()
+        assert got in ([], [frame]), f"{name}: dropping byte {k} produced {got}"
+        repaired += got == [frame]
+    if frame.type == MsgType.HELLO and frame.is_reply:
+        assert repaired == 0, "HELLO replies vary in length and are never repaired"
+    else:
+        assert repaired >= len(raw) - 2, f"{name}: only {repaired} of {len(raw)} drops repaired"
+
+
+def test_two_missing_bytes_give_no_frame() -> None:
+    raw = vectors()[6][1]
+    for i, j in itertools.combinations(range(len(raw)), 2):
+        short = bytes(b for k, b in enumerate(raw) if k not in (i, j))
+        assert repair_single_erasure(short, MIN_LEN, MAX_LEN) is None
+        parser = FrameParser(expect="reply")
+        assert parser.feed(short) + parser.flush() == [], f"bytes {i}, {j} dropped"
+
+
+frames = st.builds(
+    Frame,
+    flags=st.integers(0, 255),
+    seq=st.integers(0, 255),
+    type=st.integers(0, 255),
+    payload=st.binary(max_size=MAX_PAYLOAD),
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.binary(max_size=40), max_size=20))
+def test_parser_never_crashes_and_stays_bounded(chunks: list[bytes]) -> None:
+    parser = FrameParser()
+    seen = b""
+    for chunk in chunks:
+        seen += chunk
+        for frame in parser.feed(chunk):
+            assert encode(frame) in seen, "a frame was accepted that is not in the input"
+        assert parser.buffered <= MAX_FRAME_BYTES
+        assert parser.residue <= MAX_FRAME_BYTES
+
+
+@settings(max_examples=300, deadline=None)
+@given(frames, st.binary(max_size=30), st.binary(max_size=30))
+def test_a_frame_inside_garbage_is_found_intact(frame: Frame, before: bytes, after: bytes) -> None:
+    got = FrameParser().feed(before + encode(frame) + after)
+    assert frame in got
+
+
+@settings(max_examples=300, deadline=None)
+@given(frames, st.integers(0, 10_000), st.integers(1, 255))
+def test_a_changed_byte_is_never_accepted(frame: Frame, where: int, xor: int) -> None:
+    raw = bytearray(encode(frame))
+    index = 2 + where % (len(raw) - 2)
+    raw[index] ^= xor
+    parser = FrameParser(expect="reply" if frame.flags & 1 else "request")
+    got = parser.feed(bytes(raw)) + parser.flush()
+    assert got == [], f"a frame with a changed byte was accepted: {got}"
+
+
+@settings(max_examples=200, deadline=None)
+@given(frames, st.integers(0, 10_000))
+def test_a_dropped_byte_never_yields_a_wrong_frame(frame: Frame, where: int) -> None:
+    raw = encode(frame)
+    k = where % len(raw)
+    parser = FrameParser(expect="reply" if frame.flags & 1 else "request")
+    got = parser.feed(raw[:k] + raw[k + 1 :]) + parser.flush()
+    assert got in ([], [frame])
+
+
+def test_encode_rejects_oversized_payload() -> None:
+    with pytest.raises(ValueError, match="payload of 17 bytes"):
+        encode(Frame(make_flags(), 0, MsgType.SENSE, bytes(17)))
+    assert re.match(r"^55a7", encode(Frame(0, 0, 2, b"")).hex())

@@ -1,0 +1,247 @@
+"""`mazelab run` end to end on the twin: convergence against the grid oracle, the run folder,
+drift corrections, the real serial path to a served twin, and resume after SIGKILL."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import cv2
+import numpy as np
+import pytest
+
+from mazelab.interface.correction import CorrectionError
+from mazelab.maze.graph import shortest_path_length
+from mazelab.maze.io import load_maze
+from mazelab.runs.run import start_run
+from mazelab.runs.config import RunConfig
+from mazelab.runs.folder import StepLog
+from mazelab.simulation.simulate import SimulationConfig, run_one
+
+NEAR_MAZE = """\
+name: near-6x6
+cell_size_in: 6
+map: |
+  ......
+  ......
+  ......
+  ..G...
+  .#....
+  S.....
+"""
+TIMING_KEYS = {
+    "wall_seconds", "host_ms_per_step", "timing", "waited_robot_seconds",
+    "waited_camera_seconds", "physics_wall_seconds", "render_wall_seconds",
+}  # fmt: skip
+
+
+def _grid_actions(maze: str, seed: int, trials: int) -> list[int]:
+    """The same learner and seed on the grid env: the twin must match it move for move
+    whenever no correction was needed."""
+    config = SimulationConfig(maze=maze, learners=("q",), seeds=1, trials=trials, preset="lab")
+    return run_one(config, "q", seed).steps_per_trial
+
+
+def _learning(summary: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in summary.items() if k not in TIMING_KEYS}
+
+
+@pytest.mark.slow
+def test_lab_run_converges_and_every_file_parses(tmp_path: Path) -> None:
+    config = RunConfig(maze="lab-6x6-6", trials=25, seed=0)
+    folder, summary = start_run(config, tmp_path / "run")
+    shortest = shortest_path_length(load_maze("lab-6x6-6"))
+    assert summary["final_path_length"] == shortest == 12, summary["final_path"]
+    assert summary["actions_per_trial"][-3:] == [shortest] * 3
+    assert summary["corrections"] == 0
+    assert summary["actions_per_trial"] == _grid_actions("lab-6x6-6", 0, 25), (
+        "with no corrections the twin run must take exactly the grid run's actions"
+    )
+    assert RunConfig.read(folder / "config.yaml") == config
+    records = StepLog.read(folder / "steps.jsonl")
+    intents = [r for r in records if r["kind"] == "intent"]
+    results = [r for r in records if r["kind"] == "result"]
+    assert len(intents) == len(results) == summary["total_actions"]
+    assert [r["step"] for r in intents[:3]] == [1, 2, 3]
+    checkpoint = json.loads((folder / "checkpoint.json").read_text())
+    assert checkpoint["loop"]["total_actions"] == summary["total_actions"]
+    assert json.loads((folder / "summary.json").read_text()) == json.loads(json.dumps(summary))
+    for key in (
+        "trials",
+        "actions_per_trial",
+        "total_actions",
+        "final_path_length",
+        "shortest_path",
+        "corrections",
+        "bumps",
+        "link",
+        "timing",
+        "wall_seconds",
+    ):
+        assert key in summary, key  # fmt: skip
+    assert {"frames", "retries", "crc_errors"} <= set(summary["link"])
+    assert {"sense", "vision", "learner", "link", "motion"} <= set(
+        summary["timing"]["sim_s_per_step"]
+    )
+    for plot in ("actions.png", "path.png", "timing.png"):
+        image = cv2.imread(str(folder / plot))
+        assert image is not None, plot
+        assert image.shape[0] > 100, plot
+
+
+def _converged_with_logged_corrections(
+    config: RunConfig, folder: Path
+) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """Run `config`; check every correction is logged with its result and the run converged."""
+    folder, summary = start_run(config, folder)
+    records = StepLog.read(folder / "steps.jsonl")
+    corrections = [r for r in records if r["kind"] == "correction"]
+    assert summary["corrections"] == len(corrections) > 0, "the fault should need corrections"
+    assert all(r["kind"] == "correction_result" for r in _following(records, "correction"))
+    assert summary["final_path_length"] == 12, "the run should still converge"
+    return summary, records
+
+
+@pytest.mark.slow
+def test_missed_lines_are_corrected_logged_and_the_run_still_converges(tmp_path: Path) -> None:
+    config = RunConfig(maze="lab-6x6-6", trials=25, seed=2, line_miss=0.02, fsync=False)
+    summary, _ = _converged_with_logged_corrections(config, tmp_path / "run")
+    assert summary["timeouts"] > 0, "2 % missed tape crossings should leave the robot short"
+
+
+@pytest.mark.slow
+def test_servo_drift_is_corrected_by_vision_and_the_run_still_converges(tmp_path: Path) -> None:
+    # a 1 % gain difference between the servos: the robot arcs off its cells
+    config = RunConfig(maze="lab-6x6-6", trials=25, seed=0, drift=0.01, fsync=False)
+    summary, records = _converged_with_logged_corrections(config, tmp_path / "run")
+    assert any(r["kind"] == "recentre_needed" for r in records), "seen off its cell centres"
+    assert summary["interventions"] == 0, "1 % drift needs no hand"
+
+
+def _following(records: list[dict[str, Any]], kind: str) -> list[dict[str, Any]]:
+    return [records[i + 1] for i, r in enumerate(records) if r["kind"] == kind]
+
+
+@pytest.fixture
+def near_maze(tmp_path: Path) -> Path:
+    path = tmp_path / "near.yaml"
+    path.write_text(NEAR_MAZE)
+    return path
+
+
+@pytest.fixture
+def served_twin(near_maze: Path) -> Iterator[tuple[str, str]]:
+    """`mazelab twin serve --pty --camera-port 0`: yields (device, camera URL)."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "mazelab", "twin", "serve", "--pty", "--maze", str(near_maze),
+         "--speed", "50", "--camera-port", "0"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        assert proc.stdout is not None
+        banner, camera = proc.stdout.readline(), proc.stdout.readline()
+        assert banner.startswith("twin robot on /dev/"), banner
+        assert camera.startswith("camera on snapshot:http://"), camera
+        yield banner.split()[3], camera.split()[2]
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
+
+
+@pytest.mark.slow
+def test_real_backend_runs_through_pyserial_against_a_served_twin(
+    served_twin: tuple[str, str], near_maze: Path, tmp_path: Path
+) -> None:
+    device, camera = served_twin
+    config = RunConfig(
+        maze=str(near_maze), trials=3, seed=0, backend="real", port=device, camera=camera
+    )
+    folder, summary = start_run(config, tmp_path / "real")
+    assert summary["backend"] == "real"
+    assert summary["final_path_length"] == shortest_path_length(load_maze(str(near_maze)))
+    assert summary["link"]["frames"] > 2 * summary["total_actions"]
+    assert summary["actions_per_trial"] == _grid_actions(str(near_maze), 0, 3)
+    assert (folder / "summary.json").exists()
+
+
+def _cli_run(args: list[str]) -> subprocess.Popen[str]:
+    return subprocess.Popen(
+        [sys.executable, "-m", "mazelab", "run", *args],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+
+
+def _kill_after(proc: subprocess.Popen[str], steps: Path, records: int) -> None:
+    """SIGKILL the run once its step log holds `records` lines (or it ended)."""
+    deadline = time.monotonic() + 120
+    while proc.poll() is None and time.monotonic() < deadline:
+        if steps.exists() and steps.read_bytes().count(b"\n") >= records:
+            os.kill(proc.pid, signal.SIGKILL)
+            break
+        time.sleep(0.005)
+    proc.wait(timeout=30)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_resume_after_sigkill_equals_the_uninterrupted_run(
+    seed: int, near_maze: Path, tmp_path: Path
+) -> None:
+    common = ["--maze", str(near_maze), "--trials", "4", "--seed", str(seed),
+              "--line-miss", "0.05", "--checkpoint-every", "7"]  # fmt: skip
+    whole = _cli_run([*common, "--out", str(tmp_path / "whole")])
+    assert whole.wait(timeout=300) == 0, whole.stderr.read() if whole.stderr else ""
+    expected = json.loads((tmp_path / "whole" / "summary.json").read_text())
+    total_records = len(StepLog.read(tmp_path / "whole" / "steps.jsonl"))
+    kill_at = int(np.random.default_rng(seed).integers(5, total_records - 5))
+    killed = tmp_path / "killed"
+    _kill_after(_cli_run([*common, "--out", str(killed)]), killed / "steps.jsonl", kill_at)
+    assert not (killed / "summary.json").exists(), "the run was meant to die before the end"
+    resumed = _cli_run(["--resume", str(killed)])
+    assert resumed.wait(timeout=300) == 0, resumed.stderr.read() if resumed.stderr else ""
+    got = json.loads((killed / "summary.json").read_text())
+    assert _learning(got) == _learning(expected), f"killed after {kill_at} records"
+    q_whole = json.loads((tmp_path / "whole" / "checkpoint.json").read_text())["learner"]
+    q_resumed = json.loads((killed / "checkpoint.json").read_text())["learner"]
+    assert q_resumed == q_whole, "the Q table after resuming differs"
+    assert StepLog.read(killed / "steps.jsonl") == StepLog.read(tmp_path / "whole" / "steps.jsonl")
+
+
+@pytest.mark.slow
+def test_when_corrections_run_out_the_lab_hand_places_the_robot_and_says_so(
+    tmp_path: Path,
+) -> None:
+    # seed 0 with 2 % missed lines wedges the robot in the east corridor once
+    config = RunConfig(maze="lab-6x6-6", trials=25, seed=0, line_miss=0.02, fsync=False)
+    folder, summary = start_run(config, tmp_path / "run")
+    placed = [r for r in StepLog.read(folder / "steps.jsonl") if r["kind"] == "intervention"]
+    assert summary["interventions"] == len(placed) >= 1
+    assert summary["final_path_length"] == 12
+    strict = RunConfig(**{**config.as_dict(), "interventions": 0})
+    with pytest.raises(CorrectionError, match="cannot be brought to cell"):
+        start_run(strict, tmp_path / "strict")
+    assert (tmp_path / "strict" / "checkpoint.json").exists(), "kept for --resume"
+    assert not (tmp_path / "strict" / "summary.json").exists()
+
+
+@pytest.mark.slow
+def test_record_writes_the_camera_frames_of_the_run(tmp_path: Path) -> None:
+    video = tmp_path / "run.avi"
+    config = RunConfig(maze="lab-6x6-6", trials=2, seed=0, fsync=False, record=str(video))
+    _, summary = start_run(config, tmp_path / "run")
+    capture = cv2.VideoCapture(str(video))
+    frames = int(capture.get(cv2.CAP_PROP_FRAME_COUNT))
+    ok, first = capture.read()
+    capture.release()
+    assert ok, f"{video} cannot be read back"
+    assert frames >= summary["total_actions"], (
+        f"{frames} frames for {summary['total_actions']} actions: a look per step expected"
+    )
+    assert first.shape[:2] == (480, 512), f"frame shape {first.shape}"

@@ -1,0 +1,59 @@
+"""The run folder's files: a step log that survives a torn write, atomic JSON, loop state."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from mazelab.errors import ConfigError
+from mazelab.interface.state import LoopState
+from mazelab.runs.folder import StepLog, write_json_atomic
+
+
+def test_step_log_drops_a_torn_last_line_and_keeps_the_rest(tmp_path: Path) -> None:
+    path = tmp_path / "steps.jsonl"
+    log = StepLog(path)
+    for k in range(3):
+        log.append({"kind": "intent", "step": k})
+    log.close()
+    with path.open("a") as handle:
+        handle.write('{"kind": "res')  # the process died mid-write
+    assert [r["step"] for r in StepLog.read(path)] == [0, 1, 2]
+
+
+def test_step_log_names_the_file_and_line_of_a_bad_record(tmp_path: Path) -> None:
+    path = tmp_path / "steps.jsonl"
+    path.write_text('{"kind": "intent"}\nnot json\n{"kind": "result"}\n')
+    with pytest.raises(ConfigError, match=r"steps\.jsonl.*line 2"):
+        StepLog.read(path)
+
+
+def test_truncate_keeps_what_the_checkpoint_covers(tmp_path: Path) -> None:
+    path = tmp_path / "steps.jsonl"
+    log = StepLog(path, fsync=False)
+    for k in range(5):
+        log.append({"step": k})
+    log.close()
+    StepLog.truncate(path, 2)
+    assert StepLog.read(path) == [{"step": 0}, {"step": 1}]
+    assert not path.with_name("steps.jsonl.tmp").exists()
+
+
+def test_atomic_json_replaces_the_whole_file(tmp_path: Path) -> None:
+    path = tmp_path / "checkpoint.json"
+    write_json_atomic(path, {"a": 1})
+    write_json_atomic(path, {"b": [1, 2]})
+    assert json.loads(path.read_text()) == {"b": [1, 2]}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["checkpoint.json"]
+
+
+def test_loop_state_round_trips_through_json() -> None:
+    state = LoopState(cell=(2, 3), known_free={(5, 0), (2, 3)})
+    state.known_blocked = {(2, 3): {0, 2}}
+    state.actions_per_trial = [40, 12]
+    state.corrections, state.heading_offset, state.pending_move = 4, 1, ((2, 3), 1)
+    state.phase_sim_s["motion"] = 12.5
+    again = LoopState.from_dict(json.loads(json.dumps(state.state_dict())))
+    assert again == state

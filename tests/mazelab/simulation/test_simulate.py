@@ -1,0 +1,161 @@
+"""`mazelab simulate`: the table, its files, common random numbers and bad input."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from learners import Dyna, EpsilonSchedule, make_learner
+from mazelab.cli.main import main
+from mazelab.maze.io import load_maze
+from mazelab.seeding import make_rng
+from mazelab.simulation.exploration_floor import expected_steps_to_goal
+from mazelab.simulation.fast_grid import FastGrid
+from mazelab.simulation.presets import get_preset
+from mazelab.simulation.simulate import SimulationConfig, run_one, run_simulation, summarize
+from mazelab.simulation.training import run_trials
+
+REQUIRED = {
+    "total_steps_mean",
+    "total_steps_ci95",
+    "final_path_median",
+    "optimal_path_fraction",
+    "steps_above_floor_mean",
+    "seconds_per_run_mean",
+}
+
+
+def test_cli_writes_summary_runs_and_curves(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "sim"
+    code = main(
+        ["simulate", "--maze", "lab-6x6-6", "--learners", "q,dyna,env-q", "--seeds", "3",
+         "--trials", "40", "--jobs", "2", "--out", str(out)]
+    )  # fmt: skip
+    assert code == 0
+    printed = capsys.readouterr().out
+    assert "env-q" in printed
+    assert "shortest path 12" in printed
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["maze"] == "lab-6x6-6"
+    assert summary["shortest_path"] == 12
+    assert (summary["seeds"], summary["trials"]) == (3, 40)
+    assert set(summary["learners"]) == {"q", "dyna", "env-q"}
+    for name, entry in summary["learners"].items():
+        assert set(entry) >= REQUIRED, f"{name} lacks {REQUIRED - set(entry)}"
+    rows = list(csv.DictReader((out / "runs.csv").open()))
+    assert len(rows) == 9
+    assert (out / "curves.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_pool_and_single_process_give_the_same_runs() -> None:
+    config = SimulationConfig(
+        maze="lab-6x6-12", learners=("q", "fast-q-lambda"), seeds=3, trials=30
+    )
+    serial = run_simulation(config, jobs=1)
+    pooled = run_simulation(config, jobs=2)
+    assert [(r.learner, r.seed, r.total_steps, r.steps_per_trial) for r in serial] == [
+        (r.learner, r.seed, r.total_steps, r.steps_per_trial) for r in pooled
+    ]
+
+
+def test_common_random_numbers_same_seed_same_stream() -> None:
+    """Seed k gives every learner the same stream: the first (all-random) moves agree."""
+    config = SimulationConfig(maze="lab-15x15", learners=("q", "dyna"), seeds=1, trials=1)
+    q_run, dyna_run = run_one(config, "q", 5), run_one(config, "dyna", 5)
+    assert run_one(config, "q", 5).steps_per_trial == q_run.steps_per_trial
+    assert q_run.steps_per_trial != run_one(config, "q", 6).steps_per_trial
+    assert dyna_run.total_steps > 0
+
+
+def test_overrides_and_preset_reach_the_learners() -> None:
+    config = SimulationConfig(learners=("q-lambda", "q"), preset="tuned", overrides={"lam": 0.7})
+    assert config.learner_params("q-lambda")["lam"] == 0.7
+    assert "lam" not in config.learner_params("q")
+    assert config.learner_params("q")["q0"] == 100.0
+    assert config.schedule("q").floor == 0.01
+
+
+def test_exploration_floor_matches_a_monte_carlo_estimate() -> None:
+    import numpy as np
+
+    maze = load_maze("lab-6x6-6")
+    world = FastGrid(maze)
+    from mazelab.maze.graph import distance_field
+
+    dist = distance_field(maze)
+    rng = np.random.default_rng(0)
+    eps, lengths = 0.3, []
+    for _ in range(4000):
+        state, steps = world.start, 0
+        while True:
+            cell = maze.cell(state)
+            if rng.random() < eps:
+                action = int(rng.integers(4))
+            else:
+                best = [
+                    a
+                    for a in range(4)
+                    if dist[maze.cell(world.next_state[state][a])] == dist[cell] - 1
+                ]
+                action = best[int(rng.integers(len(best)))]
+            state, _, terminated, _ = world.step(state, action)
+            steps += 1
+            if terminated:
+                break
+        lengths.append(steps)
+    analytic = expected_steps_to_goal(maze, eps)
+    assert abs(np.mean(lengths) - analytic) < 3 * np.std(lengths) / np.sqrt(len(lengths))
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--learners", "q,sarsa"], "field '--learners': unknown learner 'sarsa'"),
+        (["--maze", "nowhere"], "field 'maze': unknown maze 'nowhere'"),
+        (["--seeds", "0"], "field 'seeds': 0"),
+        (["--traces", "dutch", "--learners", "q-lambda"], "traces 'dutch' is unknown"),
+    ],
+)
+def test_bad_input_is_one_line(
+    argv: list[str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code = main(["simulate", "--trials", "2", "--seeds", "1", "--out", str(tmp_path / "x"), *argv])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert message in err
+    assert err.count("\n") == 1
+    assert not (tmp_path / "x").exists(), "nothing is written on bad input"
+
+
+@pytest.mark.parametrize("preset", ["paper", "tuned", "lab"])
+def test_every_dyna_learner_plans_under_every_preset(preset: str) -> None:
+    world = FastGrid(load_maze("lab-6x6-6"))
+    chosen = get_preset(preset)
+    for name in ("dyna", "env-dyna"):
+        learner = make_learner(name, world.n_states, 4, make_rng(0, "learner"),
+                               chosen.params_for(name))  # fmt: skip
+        eps = chosen.epsilon_for(name)
+        run_trials(learner, world, EpsilonSchedule(eps["start"], eps["step"], eps["floor"]), 10)
+        dyna = getattr(learner, "inner", learner)
+        assert isinstance(dyna, Dyna)
+        assert dyna.planning_updates > 0, f"{name} under preset {preset!r} never planned"
+
+
+@pytest.mark.parametrize(
+    ("maze", "trials", "compared"),
+    [("dyna-18x12", 1000, True), ("dyna-18x12", 50, False), ("lab-6x6-6", 1000, False)],
+)
+def test_paper_figures_only_beside_the_papers_own_setting(
+    maze: str, trials: int, compared: bool
+) -> None:
+    config = SimulationConfig(maze=maze, learners=("q", "dyna"), seeds=1, trials=trials)
+    summary = summarize(config, run_simulation(config))
+    has_paper = {name: "paper" in entry for name, entry in summary["learners"].items()}
+    assert has_paper == {"q": compared, "dyna": compared}, (
+        f"{maze} with {trials} trials: paper figures on {has_paper}"
+    )
