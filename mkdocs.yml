@@ -16,6 +16,7 @@ nav:
   - Mazes: mazes.md
   - Learners and simulation: learners.md
   - The twin: twin.md
+  - The firmware: firmware.md
   - Protocol: protocol.md
   - Vision: vision.md
   - Lab runs: lab-runs.md

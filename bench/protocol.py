@@ -81,7 +81,7 @@ def moves_per_minute(loss: float, moves: int, seed: int) -> tuple[float, float, 
     for _ in range(moves):
         client.move(Direction(int(rng.integers(4))))
     elapsed = robot.link.now_s() - start
-    executed = robot.server.executed_moves
+    executed = robot.firmware.executed_moves
     robot.close()
     assert executed == moves, f"{executed} moves executed for {moves} commands"
     stats = client.stats

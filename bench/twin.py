@@ -13,14 +13,14 @@ from mazelab.directions import Direction
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import INCH_M
 from twin._pybullet import p
-from twin.firmware import SimulatedFirmware
-from twin.world import RobotIO, TwinConfig, TwinWorld
+from twin.core_firmware import CoreFirmware
+from twin.world import TwinConfig, TwinWorld
 
 MAZE = "lab-15x15"
 
 
 def moves(
-    world: TwinWorld, firmware: SimulatedFirmware, count: int, seed: int
+    world: TwinWorld, firmware: CoreFirmware, count: int, seed: int
 ) -> tuple[float, float, int]:
     """(wall seconds, simulated seconds, physics steps) of `count` random moves."""
     rng = np.random.default_rng(seed)
@@ -73,7 +73,7 @@ def main() -> None:
     count = 100 if args.quick else 400
     print(f"machine: {machine()}")
     world = TwinWorld(load_maze(MAZE), TwinConfig(seed=0))
-    firmware = SimulatedFirmware(RobotIO(world), world.params.firmware)
+    firmware = CoreFirmware(world, np.random.default_rng(0))
     wall, sim, steps = moves(world, firmware, count, seed=0)
     print(
         f"{MAZE}, {count} random moves, all sensors, default noise: {count / wall:6.1f} moves/s, "

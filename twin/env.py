@@ -16,8 +16,9 @@ from mazelab.errors import ConfigError
 from mazelab.link.results import MoveOutcome, Readings
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import Maze, Surface
-from twin.firmware import SimulatedFirmware
-from twin.world import RobotIO, TwinConfig, TwinWorld
+from mazelab.seeding import make_rng
+from twin.core_firmware import CoreFirmware
+from twin.world import TwinConfig, TwinWorld
 
 
 def readings_dict(readings: Readings) -> dict[str, Any]:
@@ -64,7 +65,7 @@ class TwinEnv(gym.Env[np.int64, np.int64]):
             camera_height=camera_height, gui=gui,
         )  # fmt: skip
         self.world = TwinWorld(self.maze, self.config)
-        self.firmware = SimulatedFirmware(RobotIO(self.world), self.world.params.firmware)
+        self.firmware = CoreFirmware(self.world, make_rng(seed, "twin/boot"))
         self.bump_penalty = float(bump_penalty)
         self.max_steps = max_steps
         self.render_mode = render_mode
@@ -107,7 +108,9 @@ class TwinEnv(gym.Env[np.int64, np.int64]):
         """The robot back on the start cell facing north; `seed` re-seeds every noise stream."""
         super().reset(seed=seed)
         self.world.reset(seed)
-        self.firmware = SimulatedFirmware(RobotIO(self.world), self.world.params.firmware)
+        self.firmware = CoreFirmware(
+            self.world, make_rng(self.config.seed if seed is None else seed, "twin/boot")
+        )
         self._steps = 0
         self._readings = self.firmware.sense()
         return self._observation(), self._info(None, self._readings)

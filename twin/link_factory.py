@@ -1,4 +1,4 @@
-"""Wire a twin robot to the host: world, firmware, protocol server and the simulated link."""
+"""Wire a twin robot to the host: world, the robot's C firmware core and the simulated link."""
 
 from __future__ import annotations
 
@@ -6,10 +6,9 @@ from dataclasses import dataclass
 
 from mazelab.maze.model import Maze
 from mazelab.seeding import make_rng
-from twin.firmware import SimulatedFirmware
-from twin.firmware_server import FirmwareServer
+from twin.core_firmware import CoreFirmware
 from twin.sim_link import LinkFaults, SimulatedLink
-from twin.world import RobotIO, TwinConfig, TwinWorld
+from twin.world import TwinConfig, TwinWorld
 
 
 @dataclass
@@ -17,8 +16,7 @@ class TwinRobot:
     """Everything behind the link, kept for the camera, the evaluation and fault tests."""
 
     world: TwinWorld
-    firmware: SimulatedFirmware
-    server: FirmwareServer
+    firmware: CoreFirmware
     link: SimulatedLink
 
     def close(self) -> None:
@@ -36,9 +34,8 @@ def twin_robot(
     """A twin robot behind an in-process link; seeds derive from `config.seed`."""
     config = config or TwinConfig()
     world = TwinWorld(maze, config)
-    firmware = SimulatedFirmware(RobotIO(world), world.params.firmware)
-    server = FirmwareServer(firmware, make_rng(config.seed, "twin/boot"))
+    firmware = CoreFirmware(world, make_rng(config.seed, "twin/boot"))
     link = SimulatedLink(
-        world, server, make_rng(config.seed, "twin/link"), baud=baud, faults=faults
+        world, firmware, make_rng(config.seed, "twin/link"), baud=baud, faults=faults
     )
-    return TwinRobot(world, firmware, server, link)
+    return TwinRobot(world, firmware, link)

@@ -67,6 +67,7 @@ class FirmwareParams:
     line_to_centre_m: float
     debounce_ticks: int
     to_line_limit_s: float
+    square_limit_s: float
     settle_ticks: int
     move_time_limit_s: float
 
@@ -186,6 +187,7 @@ def load_robot_params() -> RobotParams:
             line_to_centre_m=inch("firmware.line_to_centre_in"),
             debounce_ticks=int(num("firmware.debounce_ticks")),
             to_line_limit_s=num("firmware.to_line_limit_s"),
+            square_limit_s=num("firmware.square_limit_s"),
             settle_ticks=int(num("firmware.settle_ticks")),
             move_time_limit_s=num("firmware.move_time_limit_s"),
         ),

@@ -1,7 +1,9 @@
 """A twin robot behind a pseudo-terminal, paced to real time (or X times faster).
 
-The host opens the slave device like any serial port; bytes leave at the configured baud
-rate (scaled by the speed), the robot's moves take their simulated time (scaled likewise).
+The host opens the slave device like any serial port; bytes take their airtime at the
+configured baud rate in both directions (scaled by the speed): the robot sees a host byte only
+when it would have arrived over the radio, and its replies leave as fast as the radio allows.
+The robot's moves take their simulated time (scaled likewise).
 """
 
 from __future__ import annotations
@@ -52,6 +54,8 @@ class PtyServer:
         self._stop = threading.Event()
         self._outgoing: deque[tuple[float, int]] = deque()
         self._free_at = 0.0
+        self._incoming: deque[tuple[float, int]] = deque()  # (arrival [virtual s], byte)
+        self._rx_free_at = 0.0
         self._frame_requests: queue.Queue[_FrameRequest] = queue.Queue()
         self._wake_r, self._wake_w = os.pipe()
 
@@ -91,9 +95,44 @@ class PtyServer:
             self._outgoing.append((t, byte))
         self._free_at = t
 
+    def _arrive(self, data: bytes, now_v: float) -> None:
+        """Host bytes put on the radio now: each reaches the robot after its airtime."""
+        t = max(now_v, self._rx_free_at)
+        byte_s = airtime_s(1, self.baud)
+        for byte in data:
+            t += byte_s
+            self._incoming.append((t, byte))
+        self._rx_free_at = t
+
+    def _arrived(self, now_v: float) -> tuple[bytes, float | None]:
+        """The host bytes that have reached the robot by `now_v`, and when the last one did."""
+        out = bytearray()
+        last: float | None = None
+        while self._incoming and self._incoming[0][0] <= now_v:
+            last, byte = self._incoming.popleft()
+            out.append(byte)
+        return bytes(out), last
+
+    def _write_due(self, now_v: float) -> None:
+        """Write the reply bytes whose airtime has passed."""
+        out = bytearray()
+        while self._outgoing and self._outgoing[0][0] <= now_v:
+            out.append(self._outgoing.popleft()[1])
+        if out:
+            os.write(self.master, bytes(out))
+
+    def _read_host(self, now_v: float) -> None:
+        """Take what the host wrote and put it on the (simulated) air."""
+        try:
+            data = os.read(self.master, 256)
+        except OSError:  # the host closed the slave end
+            data = b""
+        if data:
+            self._arrive(data, now_v)
+
     def serve(self) -> None:
         """Run until stopped: read the host's bytes, run the robot, write replies on time."""
-        world, server = self.robot.world, self.robot.server
+        world, server = self.robot.world, self.robot.firmware
         clock = world.clock
         tick_s = world.params.time_step_s
         gap_v = GAP_BYTES * airtime_s(1, self.baud)
@@ -109,27 +148,22 @@ class PtyServer:
                 if last_rx_v is not None and now_v - last_rx_v >= gap_v:
                     last_rx_v = None
                     self._queue(server.flush(), clock.now_s)
-                out = bytearray()
-                while self._outgoing and self._outgoing[0][0] <= now_v:
-                    out.append(self._outgoing.popleft()[1])
-                if out:
-                    os.write(self.master, bytes(out))
+                self._write_due(now_v)
                 wait_v = tick_s if server.busy else gap_v / 3
-                if self._outgoing:
-                    wait_v = min(wait_v, max(0.0, self._outgoing[0][0] - now_v))
+                for pending in (self._outgoing, self._incoming):
+                    if pending:
+                        wait_v = min(wait_v, max(0.0, pending[0][0] - now_v))
                 ready, _, _ = select.select(
                     [self.master, self._wake_r], [], [], wait_v / self.speed
                 )
                 if self._wake_r in ready:
                     self._serve_frames()
                 if self.master in ready:
-                    try:
-                        data = os.read(self.master, 256)
-                    except OSError:  # the host closed the slave end
-                        data = b""
-                    if data:
-                        last_rx_v = self._virtual_now(start_wall)
-                        self._queue(server.receive(data), max(clock.now_s, last_rx_v))
+                    self._read_host(self._virtual_now(start_wall))
+                arrived, at_v = self._arrived(self._virtual_now(start_wall))
+                if arrived and at_v is not None:
+                    last_rx_v = at_v
+                    self._queue(server.receive(arrived), max(clock.now_s, at_v))
         finally:
             self.close()
 

@@ -13,7 +13,7 @@ import numpy as np
 
 from mazelab.errors import ConfigError
 from mazelab.link.frames import airtime_s
-from twin.firmware_server import FirmwareServer
+from twin.core_firmware import CoreFirmware
 from twin.world import TwinWorld
 
 log = logging.getLogger(__name__)
@@ -69,7 +69,7 @@ class LinkCounters:
 
 
 class SimulatedLink:
-    """A `Link` to a FirmwareServer inside a TwinWorld, driven by the world's virtual clock.
+    """A `Link` to the firmware core inside a TwinWorld, driven by the world's virtual clock.
 
     Host reads run a small event loop: bytes arrive after their airtime, the robot's move
     advances one physics tick at a time, and replies go back the same way.
@@ -78,7 +78,7 @@ class SimulatedLink:
     def __init__(
         self,
         world: TwinWorld,
-        server: FirmwareServer,
+        server: CoreFirmware,
         rng: np.random.Generator,
         *,
         baud: int = 300,

@@ -1,5 +1,5 @@
 """Save and restore a twin robot exactly: physics (a .bullet file), clocks, noise streams,
-firmware, protocol server and link, so that a resumed run continues bit for bit."""
+the firmware core's state and the link, so that a resumed run continues bit for bit."""
 
 from __future__ import annotations
 
@@ -10,16 +10,8 @@ from typing import Any
 
 import numpy as np
 
-from mazelab.directions import Direction
 from twin._pybullet import p
 from twin.link_factory import TwinRobot
-
-
-def _cache_state(cache: tuple[tuple[int, int, bytes], bytes] | None) -> dict[str, Any] | None:
-    if cache is None:
-        return None
-    (seq, kind, payload), reply = cache
-    return {"key": [seq, kind, list(payload)], "reply": list(reply)}
 
 
 def snapshot(robot: TwinRobot, bullet_path: Path) -> dict[str, Any]:
@@ -27,8 +19,8 @@ def snapshot(robot: TwinRobot, bullet_path: Path) -> dict[str, Any]:
 
     Call between commands: the robot must be idle (no move in progress).
     """
-    world, server, link = robot.world, robot.server, robot.link
-    if server.busy:
+    world, link = robot.world, robot.link
+    if robot.firmware.busy:
         raise RuntimeError("cannot snapshot the twin while a move is running")
     p.saveBullet(str(bullet_path), physicsClientId=world.client)
     clock = world.clock
@@ -48,21 +40,7 @@ def snapshot(robot: TwinRobot, bullet_path: Path) -> dict[str, Any]:
             world.line.missed,
         ],
         "camera": world.camera_noise.state_dict(),
-        "firmware": {
-            "heading": int(robot.firmware.heading),
-            "counters": vars(robot.firmware.counters).copy(),
-            "turn_carry": [robot.firmware._turn_carry[1], robot.firmware._turn_carry[2]],
-        },
-        "server": {
-            "boot_id": server.boot_id,
-            "greeted": server.greeted,
-            "cache": _cache_state(server._cache),
-            "last_command_id": server.last_command_id,
-            "executed_moves": server.executed_moves,
-            "move_log": list(server.move_log),
-            "parser": server.parser.state_dict(),
-            "rng": copy.deepcopy(server.rng.bit_generator.state),
-        },
+        "firmware": robot.firmware.state_dict(),
         "link": {
             "queues": {way: [[t, b] for t, b in q] for way, q in link._queues.items()},
             "free_at": dict(link._free_at),
@@ -75,7 +53,7 @@ def snapshot(robot: TwinRobot, bullet_path: Path) -> dict[str, Any]:
 
 def restore(robot: TwinRobot, state: dict[str, Any], bullet_path: Path) -> None:
     """Put a freshly built twin robot (same maze and config) into a snapshot's state."""
-    world, server, link = robot.world, robot.server, robot.link
+    world, link = robot.world, robot.link
     p.restoreState(fileName=str(bullet_path), physicsClientId=world.client)
     ticks, tick_s, offset = state["clock"]
     world.clock._ticks, world.clock._tick_s, world.clock._offset_s = (
@@ -94,24 +72,7 @@ def restore(robot: TwinRobot, state: dict[str, Any], bullet_path: Path) -> None:
     draws, world.line.crossing, world.line.blind, world.line.missed = state["line_miss"]
     world.line_miss_draws.load_state_dict(draws)
     world.camera_noise.load_state_dict(state["camera"])
-    robot.firmware.heading = Direction(state["firmware"]["heading"])
-    carry = state["firmware"]["turn_carry"]
-    robot.firmware._turn_carry = {1: float(carry[0]), 2: float(carry[1])}
-    for key, value in state["firmware"]["counters"].items():
-        setattr(robot.firmware.counters, key, int(value))
-    srv = state["server"]
-    server.boot_id = int(srv["boot_id"])
-    server.greeted = bool(srv["greeted"])
-    cache = srv["cache"]
-    server._cache = None
-    if cache is not None:
-        key = (int(cache["key"][0]), int(cache["key"][1]), bytes(cache["key"][2]))
-        server._cache = (key, bytes(cache["reply"]))
-    server.last_command_id = int(srv["last_command_id"])
-    server.executed_moves = int(srv["executed_moves"])
-    server.move_log = [int(v) for v in srv["move_log"]]
-    server.parser.load_state_dict(srv["parser"])
-    server.rng.bit_generator.state = copy.deepcopy(srv["rng"])
+    robot.firmware.load_state_dict(state["firmware"])
     lnk = state["link"]
     link._queues = {
         way: deque((float(t), int(b)) for t, b in q) for way, q in lnk["queues"].items()

@@ -39,6 +39,10 @@ class TwinConfig:
     line_miss: float = 0.0
     camera_width: int = 512
     camera_height: int = 480
+    camera_fps: float = 30.0  # a frame is ready every 1/fps s; a grab waits for the next
+    detection_cost_s: float = 0.0004  # the host's detection per frame (bench.vision's tracking
+    # detector, with cold caches in a run), charged to the virtual clock as a constant so
+    # that a seed still gives the same run bit for bit
     gui: bool = False
 
     def __post_init__(self) -> None:
@@ -54,6 +58,10 @@ class TwinConfig:
             raise ConfigError(
                 "line_miss", f"{self.line_miss}", allowed="a probability 0..1 per tape crossing"
             )
+        if self.camera_fps <= 0:
+            raise ConfigError("camera_fps", f"{self.camera_fps}", allowed="> 0 frames per second")
+        if self.detection_cost_s < 0:
+            raise ConfigError("detection_cost_s", f"{self.detection_cost_s}", allowed=">= 0 s")
         if not -0.5 < self.drift < 0.5:
             raise ConfigError(
                 "drift", f"{self.drift}", allowed="-0.5 < drift < 0.5 (servo gain difference)"

@@ -1,4 +1,5 @@
-# Physical constants of the maze robot, its sensors and its firmware's motion primitives.
+# Physical constants of the maze robot, its sensors and its firmware's motion primitives
+# (hardware/firmware/core/robot_core.c holds the firmware's in control ticks; a test keeps them equal).
 # Inches where the paper gives inches (converted once, on loading); SI elsewhere.
 # The URDF beside this file carries the same geometry in metres.
 body:
@@ -51,6 +52,7 @@ firmware:                   # calibration constants of the motion primitives
   line_to_centre_in: 4.75   # from the line under the front sensors to the next cell centre
   debounce_ticks: 2         # consecutive readings that make a line
   to_line_limit_s: 2.0      # no line by then: stop and report a timeout
+  square_limit_s: 0.6       # one sensor on the tape, the other not by then: drive on regardless
   settle_ticks: 7           # motors off, wait for the robot to come to rest (> servo ramp)
   move_time_limit_s: 5.0    # watchdog: any command running longer stops the motors
 noise:                      # standard deviations at noise scale 1

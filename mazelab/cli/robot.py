@@ -17,7 +17,9 @@ def register(sub: Any) -> None:
     p = sub.add_parser("robot", help="talk to a robot over a serial port")
     p.add_argument("--port", required=True, help="device path or pyserial URL")
     p.add_argument("--baud", type=int, default=300)
-    p.add_argument("--retries", type=int, default=3, help="silent timeouts before giving up")
+    p.add_argument(
+        "--retries", type=int, default=3, help="retries after a silent timeout before giving up"
+    )
     p.add_argument("command", choices=["hello", "sense", "move", "stop", "status"])
     p.add_argument("direction", nargs="?", help="N, E, S or W (for move)")
     p.set_defaults(handler=_robot)

@@ -85,15 +85,28 @@ class InterfaceLoop:
         self.corrector.state = state
 
     # -- start-up -------------------------------------------------------------------------
-    def initialise(self) -> None:
-        """HELLO with a version check, then the robot checked (and corrected) onto the cell
-        the learner starts from."""
+    def greet(self) -> None:
+        """HELLO with a version check, logged before and after."""
+        self.record({"kind": "hello"})
         hello = self.client.hello()
+        self.record(
+            {
+                "kind": "hello_result",
+                "firmware": hello.firmware,
+                "protocol": hello.version,
+                "boot_id": hello.boot_id,
+            }
+        )
         if hello.version != PROTOCOL_VERSION:
             raise ProtocolError(
                 f"robot speaks protocol {hello.version}, this host {PROTOCOL_VERSION}"
             )
         log.info("robot %s, boot id %04x", hello.firmware, hello.boot_id)
+
+    def initialise(self) -> None:
+        """Greet the robot, then check (and correct) it onto the cell the learner starts
+        from."""
+        self.greet()
         self.readings = self.client.sense()
         self.corrector.bring_to(self.state.cell)
 

@@ -17,6 +17,8 @@ from mazelab.simulation.presets import PRESETS
 BACKENDS = ("twin", "real")
 DETECTORS = ("blob", "paper")
 
+# config.yaml also records what answered HELLO; these keys are not settings
+ROBOT_KEYS = ("firmware", "firmware_name", "protocol")
 
 @dataclass(frozen=True)
 class RunConfig:
@@ -84,9 +86,12 @@ class RunConfig:
         """Plain data for config.yaml."""
         return dataclasses.asdict(self)
 
-    def write(self, path: Path) -> None:
-        """config.yaml."""
-        path.write_text(yaml.safe_dump(self.as_dict(), sort_keys=False), encoding="utf-8")
+    def write(self, path: Path, robot: dict[str, Any] | None = None) -> None:
+        """config.yaml; `robot` (what answered HELLO: firmware, firmware_name, protocol) is
+        written beside the settings, for the record — `read` does not take it back."""
+        data = self.as_dict()
+        data.update({k: v for k, v in (robot or {}).items() if k in ROBOT_KEYS})
+        path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
 
     @classmethod
     def read(cls, path: Path) -> RunConfig:
@@ -97,6 +102,8 @@ class RunConfig:
             raise ConfigError("config", f"cannot read: {exc}", source=str(path)) from None
         if not isinstance(data, dict):
             raise ConfigError("top level", "expected a mapping", source=str(path))
+        for key in ROBOT_KEYS:
+            data.pop(key, None)
         known = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(data) - known)
         if unknown:

@@ -22,7 +22,7 @@ from mazelab.simulation.presets import get_preset
 from mazelab.link.client import RobotClient
 from mazelab.runs.config import RunConfig
 from mazelab.runs.report import final_path, write_plots
-from mazelab.runs.summary import RunTiming, plain_json, run_summary
+from mazelab.runs.summary import RunTiming, plain_json, robot_record, run_summary
 from mazelab.runs.folder import (
     CHECKPOINT,
     CONFIG,
@@ -74,7 +74,8 @@ class Run:
 
     # -- set-up ---------------------------------------------------------------------------
     def start(self) -> None:
-        """Calibrate, greet the robot, then create (or reopen) the run folder."""
+        """Calibrate, open the run folder and its step log, then greet the robot (or restore
+        the checkpoint): every command from the first HELLO on is in the log."""
         frame = self.camera.grab()
         calibration = calibrate_for_maze(frame, self.maze)
         detector = TrackingDetector() if self.config.detector == "blob" else detect_paper
@@ -93,18 +94,20 @@ class Run:
             max_interventions=self.config.interventions,
         )
         checkpoint = self.folder / CHECKPOINT
-        if self.resume and checkpoint.exists():
-            self._restore(checkpoint)
+        saved = _read_json(checkpoint) if self.resume and checkpoint.exists() else None
+        if self.resume:  # back to the checkpoint (no checkpoint: start over, log and all)
+            StepLog.truncate(self.folder / STEPS, 0 if saved is None else int(saved["records"]))
         else:
-            if self.resume:  # crashed before its first checkpoint: start over, log and all
-                StepLog.truncate(self.folder / STEPS, 0)
-            self.loop.initialise()
-            self.loop.begin_trial()
-        if not self.resume:
             self.folder.mkdir(parents=True)
             self.config.write(self.folder / CONFIG)
         self.steps_log = StepLog(self.folder / STEPS, fsync=self.config.fsync)
         self.steps_log.records = len(StepLog.read(self.folder / STEPS))
+        if saved is not None:
+            self._restore(saved)
+        else:
+            self.loop.initialise()
+            self.loop.begin_trial()
+        self.config.write(self.folder / CONFIG, robot=robot_record(self.client))
 
     def _record(self, record: dict[str, Any]) -> None:
         if self.steps_log is not None:
@@ -138,9 +141,8 @@ class Run:
         if old and old != data.get("twin_bullet"):
             (self.folder / old).unlink(missing_ok=True)
 
-    def _restore(self, path: Path) -> None:
+    def _restore(self, data: dict[str, Any]) -> None:
         assert self.loop is not None
-        data = _read_json(path)
         self.learner.load_state_dict(data["learner"])
         self.schedule.load_state_dict(data["schedule"])
         self.loop.state = LoopState.from_dict(data["loop"])
@@ -150,10 +152,9 @@ class Run:
             self.backend.restore(data["twin"], self.folder / data["twin_bullet"])
         else:  # the real robot is wherever it is: greet it and bring it to the learner's cell
             self.loop.corrector.fresh_look = False
-            self.client.hello()
+            self.loop.greet()
             self.loop.corrector.bring_to(self.loop.state.cell)
-        self.loop.readings = self.client.sense() if self.backend.restore is None else None
-        StepLog.truncate(self.folder / STEPS, int(data["records"]))
+            self.loop.readings = self.client.sense()
         log.info(
             "resumed at trial %d, %d actions",
             self.loop.state.trial + 1,
@@ -192,6 +193,7 @@ class Run:
         path = final_path(self.learner, self.maze, st)
         summary = run_summary(
             self.config,
+            robot_record(self.client),
             self.learner_params,
             st,
             path,

@@ -1,5 +1,7 @@
-/* gcc -fsyntax-only check of the whole firmware against the Interactive C stubs. */
+/* gcc -fsyntax-only check of the whole Handy Board firmware against the Interactive C stubs. */
 #include "ic_stubs.h"
 #include "protocol.c"
+#include "robot_core.c"
+#include "state_io.c"
 #define main firmware_main
-#include "maze_robot.c"
+#include "handyboard.c"

@@ -1,4 +1,4 @@
-/* Just enough of Interactive C's Handy Board library for gcc to check maze_robot.c. */
+/* Just enough of Interactive C's Handy Board library for gcc to check handyboard.c. */
 int servo0;
 int servo1;
 static int ic_memory[0x1100];

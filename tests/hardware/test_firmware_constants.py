@@ -1,16 +1,16 @@
-"""The Handy Board firmware's calibration constants match the twin's robot.yaml."""
+"""The firmware core's calibration constants match the twin's robot.yaml."""
 
 from __future__ import annotations
 
 import re
 
 from tests.conftest import REPO_ROOT
-from twin.firmware import SQUARE_LIMIT_S
 from twin.params import load_robot_params
 
 
 def _defines() -> dict[str, int]:
-    text = (REPO_ROOT / "hardware" / "firmware" / "maze_robot.c").read_text(encoding="utf-8")
+    path = REPO_ROOT / "hardware" / "firmware" / "core" / "robot_core.c"
+    text = path.read_text(encoding="utf-8")
     return {m[1]: int(m[2]) for m in re.finditer(r"#define (\w+) (-?\d+)\b", text)}
 
 
@@ -21,19 +21,20 @@ def test_c_constants_equal_the_yaml_calibration() -> None:
         "TICK_MS": round(dt * 1000),
         "IR_THRESHOLD": round(prm.ir.threshold_counts),
         "LINE_THRESHOLD": round(prm.line.threshold_counts),
-        "TURN_QUARTER_TICKS": round(fw.turn_time_per_quarter_s / dt),
-        "TURN_HALF_TICKS": round(fw.turn_time_half_s / dt),
+        "TURN_QUARTER_CENTITICKS": round(fw.turn_time_per_quarter_s / dt * 100),
+        "TURN_HALF_CENTITICKS": round(fw.turn_time_half_s / dt * 100),
         "APPROACH_FAST_TICKS": round(fw.approach_fast_m / fw.drive_speed_m_per_s / dt),
         "LINE_TO_CENTRE_TICKS": round(fw.line_to_centre_m / fw.drive_speed_m_per_s / dt),
         "TO_LINE_LIMIT_TICKS": round(fw.to_line_limit_s / dt),
-        "SQUARE_LIMIT_TICKS": round(SQUARE_LIMIT_S / dt),
+        "SQUARE_LIMIT_TICKS": round(fw.square_limit_s / dt),
         "SETTLE_TICKS": fw.settle_ticks,
         "DEBOUNCE_TICKS": fw.debounce_ticks,
         "MOVE_LIMIT_TICKS": round(fw.move_time_limit_s / dt),
         "DRIVE": round(100 * fw.drive_command),
         "TURN": round(100 * fw.turn_command),
+        "SQUARE": round(100 * fw.square_command),
         "CREEP": round(100 * fw.creep_command),
     }
     defines = _defines()
     wrong = {k: (defines.get(k), v) for k, v in expected.items() if defines.get(k) != v}
-    assert not wrong, f"maze_robot.c (got, expected from robot.yaml): {wrong}"
+    assert not wrong, f"robot_core.c (got, expected from robot.yaml): {wrong}"

@@ -1,4 +1,4 @@
-"""The Handy Board firmware's protocol code, compiled with gcc, against the Python codec."""
+"""The firmware core's protocol code, compiled with gcc, against the Python codec."""
 
 from __future__ import annotations
 
@@ -17,6 +17,7 @@ from tests.mazelab.link.test_protocol import vectors
 GCC = shutil.which("gcc") or shutil.which("cc") or "gcc"
 HAVE_CC = shutil.which(GCC) is not None
 FIRMWARE = str(REPO_ROOT / "hardware" / "firmware")
+CORE = str(REPO_ROOT / "hardware" / "firmware" / "core")
 HARNESS = str(REPO_ROOT / "tests" / "hardware")
 pytestmark = pytest.mark.skipif(not HAVE_CC, reason="no C compiler on this machine")
 
@@ -70,7 +71,7 @@ class Harness:
 def harness(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Harness]:
     binary = tmp_path_factory.mktemp("c") / "vectors"
     build = subprocess.run(
-        [GCC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-I", FIRMWARE,
+        [GCC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-I", CORE,
          f"{HARNESS}/vectors_main.c", "-o", str(binary)],
         capture_output=True, text=True, check=False,
     )  # fmt: skip
@@ -128,7 +129,7 @@ def test_c_repairs_a_dropped_byte_like_python(harness: Harness) -> None:
 def test_whole_firmware_compiles_against_interactive_c_stubs() -> None:
     check = subprocess.run(
         [GCC, "-std=c99", "-Wall", "-Werror", "-Wno-unused-function", "-fsyntax-only",
-         "-I", FIRMWARE, "-I", HARNESS, f"{HARNESS}/firmware_check.c"],
+         "-I", FIRMWARE, "-I", CORE, "-I", HARNESS, f"{HARNESS}/firmware_check.c"],
         capture_output=True, text=True, check=False,
     )  # fmt: skip
-    assert check.returncode == 0, f"maze_robot.c does not compile:\n{check.stderr}"
+    assert check.returncode == 0, f"the Handy Board firmware does not compile:\n{check.stderr}"

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Iterator
+from pathlib import Path
 
 import pytest
 
@@ -49,14 +52,50 @@ def test_busy_port_is_named(served: str) -> None:
         first.close()
 
 
-def test_no_permission_is_named(tmp_path: pytest.TempPathFactory) -> None:
-    if os.geteuid() == 0:
-        pytest.skip("root opens anything")
-    path = tmp_path / "locked"  # type: ignore[operator]
-    path.write_text("")
-    path.chmod(0)
-    with pytest.raises(DeviceError, match="no permission"):
-        SerialLink(str(path))
+NOBODY = 65534
+
+
+def _open_as(uid: int, path: str) -> str:
+    """Open `path` with SerialLink in a forked child running as `uid`; the error it raised."""
+    read_fd, write_fd = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: drop root, try, report, leave without cleanup handlers
+        message = "opened"
+        try:
+            os.setgid(uid)
+            os.setuid(uid)
+            SerialLink(path).close()
+        except Exception as exc:
+            message = f"{type(exc).__name__}: {exc}"
+        os.write(write_fd, message.encode())
+        os._exit(0)
+    os.close(write_fd)
+    with os.fdopen(read_fd) as pipe:
+        message = pipe.read()
+    os.waitpid(pid, 0)
+    return message
+
+
+def test_no_permission_is_named() -> None:
+    """As an unprivileged user (root drops to nobody in a child, so CI checks it too)."""
+    folder = Path(tempfile.mkdtemp(dir="/tmp"))
+    try:
+        folder.chmod(0o755)
+        path = folder / "locked"
+        path.write_text("")
+        path.chmod(0)
+        if os.geteuid() == 0:
+            message = _open_as(NOBODY, str(path))
+        else:
+            try:
+                SerialLink(str(path))
+                message = "opened"
+            except DeviceError as exc:
+                message = f"DeviceError: {exc}"
+        assert message.startswith("DeviceError"), message
+        assert "no permission" in message, message
+    finally:
+        shutil.rmtree(folder)
 
 
 def test_silent_loopback_raises_link_down_quickly() -> None:
@@ -93,7 +132,7 @@ def test_real_serial_path_to_the_served_twin(served: str) -> None:
     try:
         client = RobotClient(link)
         hello = client.hello()
-        assert hello.firmware == "mazelab-twin"
+        assert hello.firmware == "mazefw-c2-T", "the twin runs the C firmware core"
         assert client.sense().blocked() == (False, False, True, True)
         assert client.move(Direction.N).outcome is MoveOutcome.MOVED
         assert client.move(Direction.W).outcome is MoveOutcome.BLOCKED
@@ -106,7 +145,7 @@ def test_real_serial_path_to_the_served_twin(served: str) -> None:
 def test_robot_cli_against_the_served_twin(served: str, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["robot", "--port", served, "move", "N"]) == 0
     out = capsys.readouterr().out
-    assert "firmware mazelab-twin" in out
+    assert "firmware mazefw-c2-T" in out
     assert "move N: MOVED" in out
     assert "retries" in out
 
@@ -124,3 +163,24 @@ def test_robot_cli_when_nothing_answers_exits_2(capsys: pytest.CaptureFixture[st
     err = capsys.readouterr().err
     assert err.count("\n") == 1
     assert "robot does not answer" in err
+
+
+def test_the_pty_server_charges_airtime_to_the_robot_too() -> None:
+    """Host bytes reach the served twin one airtime apart, queued behind earlier ones."""
+    from mazelab.link.frames import airtime_s
+    from mazelab.maze.io import load_maze
+    from twin.pty_server import PtyServer
+
+    server = PtyServer(load_maze("lab-6x6-6"), baud=300)
+    try:
+        byte_s = airtime_s(1, 300)
+        server._arrive(b"\x55\xa7\x04", 1.0)
+        server._arrive(b"\x00", 1.0)  # sent while the first three are still on the air
+        got, last = server._arrived(1.0 + 2.5 * byte_s)
+        assert got == b"\x55\xa7", "only two bytes have arrived after 2.5 byte times"
+        assert last == pytest.approx(1.0 + 2 * byte_s)
+        got, last = server._arrived(1.0 + 10 * byte_s)
+        assert got == b"\x04\x00"
+        assert last == pytest.approx(1.0 + 4 * byte_s), "the fourth byte waits for the third"
+    finally:
+        server.close()

@@ -1,4 +1,4 @@
-/* Test harness: runs hardware/firmware/protocol.c (compiled with gcc) on commands from stdin.
+/* Test harness: runs hardware/firmware/core/protocol.c (compiled with gcc) on commands from stdin.
  *   feed <hex>          queue bytes, print every frame they complete
  *   flush               try a single-erasure repair of the last burst
  *   encode F S T <hex>  print the encoded frame ("-" for no payload)

@@ -26,21 +26,37 @@ def _window(world: TwinWorld) -> tuple[int, int, int, int]:
     )
 
 
-@pytest.mark.parametrize("cell", [(14, 0), (7, 7), (0, 13), (3, 4)])
+def bench_poses(
+    frames: int, seed: int = 1
+) -> list[tuple[tuple[int, int], Direction, tuple[float, float]]]:
+    """Random free cells, headings and offsets of up to an inch, drawn as bench.twin draws them."""
+    maze = load_maze("lab-15x15")
+    rng = np.random.default_rng(seed)
+    cells = [(int(rng.integers(15)), int(rng.integers(15))) for _ in range(frames)]
+    poses = []
+    for cell in (c for c in cells if maze.is_free(c)):
+        heading = Direction(int(rng.integers(4)))
+        dx, dy = rng.uniform(-1, 1, 2) * INCH_M
+        poses.append((cell, heading, (float(dx), float(dy))))
+    return poses
+
+
+POSES = bench_poses(20) + bench_poses(20, seed=2)
+
+
+@pytest.mark.parametrize(("cell", "heading", "offset"), POSES, ids=str)
 def test_composited_frame_equals_a_full_render(
-    quiet_world: TwinWorld, cell: tuple[int, int]
+    quiet_world: TwinWorld, cell: tuple[int, int], heading: Direction, offset: tuple[float, float]
 ) -> None:
-    quiet_world.place_robot(cell, Direction.E, offset_m=(0.3 * INCH_M, -0.4 * INCH_M))
-    composite = quiet_world.camera.clean_frame(_window(quiet_world))
-    full = quiet_world.camera.render_full()
-    differing = composite != full
-    count = int(np.count_nonzero(differing))
-    # Off-axis projection can flip the rasterisation of a pixel that sits exactly on a
-    # triangle edge; anything more than a handful would mean a wrong window or matrix.
-    assert count <= 4, f"{count} pixels differ from the full render at {cell}"
-    if count:
-        worst = int(np.max(np.abs(composite.astype(int) - full.astype(int))))
-        assert worst <= 64, f"a pixel differs by {worst} gray levels"
+    """The window re-rendered with an off-axis projection matches the full render: a pixel on
+    a triangle edge may flip, and now and then the disc's shading is one gray level off."""
+    quiet_world.place_robot(cell, heading, offset_m=offset)
+    composite = quiet_world.camera.clean_frame(_window(quiet_world)).astype(int)
+    full = quiet_world.camera.render_full().astype(int)
+    off = np.abs(composite - full)
+    flipped = int(np.count_nonzero(off > 2))
+    assert flipped <= 2, f"{flipped} pixels differ by more than 2 gray levels from the full render"
+    assert float(off.mean()) < 0.001, f"mean difference {off.mean():.4f} gray levels"
 
 
 def test_frame_is_8_bit_gray_at_the_configured_size(quiet_world: TwinWorld) -> None:

@@ -42,7 +42,7 @@ def test_reaching_the_goal_terminates_with_100() -> None:
     from mazelab.directions import Direction
     from mazelab.maze.graph import shortest_path
 
-    env = gym.make("mazelab/Twin-v0", maze="lab-6x6-6", noise_scale=0.0)
+    env = gym.make("mazelab/Twin-v0", maze="lab-6x6-6", noise_scale=0.0, render_mode="rgb_array")
     try:
         env.reset(seed=0)
         maze = env.unwrapped.maze  # type: ignore[attr-defined]
@@ -53,7 +53,9 @@ def test_reaching_the_goal_terminates_with_100() -> None:
             total += float(reward)
         assert terminated
         assert total == 100.0
-        frame = env.unwrapped.render()
-        assert frame is None or np.asarray(frame).ndim == 3
+        frame = np.asarray(env.render())
+        assert frame.shape == (480, 512, 3), "rgb_array renders the overhead camera's frame"
+        assert frame.dtype == np.uint8
+        assert frame.max() >= 200, "the white disc and the tape are in the frame"
     finally:
         env.close()

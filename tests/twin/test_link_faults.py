@@ -49,16 +49,16 @@ def test_clean_link_moves_and_senses(robot: TwinRobot, client: RobotClient) -> N
     assert result.outcome is MoveOutcome.MOVED
     assert robot.world.true_cell() == (4, 0)
     assert client.stats.retries == 0
-    assert robot.server.executed_moves == 1
+    assert robot.firmware.executed_moves == 1
 
 
 def test_idle_garbage_makes_no_frame(robot: TwinRobot) -> None:
     rng = np.random.default_rng(0)
     garbage = rng.integers(0, 256, 5000).astype(np.uint8).tobytes()
-    assert robot.server.receive(garbage) == b""
-    assert robot.server.flush() == b""
-    assert robot.server.executed_moves == 0
-    assert robot.server.parser.stats.frames == 0
+    assert robot.firmware.receive(garbage) == b""
+    assert robot.firmware.flush() == b""
+    assert robot.firmware.executed_moves == 0
+    assert robot.firmware.parser.stats.frames == 0
 
 
 def test_single_bit_flip_is_rejected_retried_and_succeeds(
@@ -66,33 +66,33 @@ def test_single_bit_flip_is_rejected_retried_and_succeeds(
 ) -> None:
     robot.link.inject(OneShot("to_robot", flip=(5, 3)))
     assert client.move(Direction.N).outcome is MoveOutcome.MOVED
-    assert robot.server.parser.stats.crc_errors == 1
+    assert robot.firmware.parser.stats.crc_errors == 1
     assert client.stats.retries == 1
-    assert robot.server.executed_moves == 1
+    assert robot.firmware.executed_moves == 1
 
 
 def test_dropped_byte_mid_frame_is_repaired(robot: TwinRobot, client: RobotClient) -> None:
     robot.link.inject(OneShot("to_robot", drop_index=6))
     assert client.move(Direction.N).outcome is MoveOutcome.MOVED
-    assert robot.server.parser.stats.repaired == 1
+    assert robot.firmware.parser.stats.repaired == 1
     assert client.stats.retries == 0
     robot.link.inject(OneShot("to_host", drop_index=7))
     assert client.move(Direction.N).outcome is MoveOutcome.MOVED
     assert client.stats.repaired == 1
-    assert robot.server.executed_moves == 2
+    assert robot.firmware.executed_moves == 2
 
 
 def test_length_out_of_range_is_rejected_before_buffering(robot: TwinRobot) -> None:
-    assert robot.server.receive(b"\x55\xa7\xff" + bytes(40)) == b""
-    assert robot.server.parser.stats.length_errors == 1
-    assert robot.server.parser.buffered == 0
+    assert robot.firmware.receive(b"\x55\xa7\xff" + bytes(40)) == b""
+    assert robot.firmware.parser.stats.length_errors == 1
+    assert robot.firmware.parser.buffered == 0
 
 
 def test_lost_command_is_retried_once_executed(robot: TwinRobot, client: RobotClient) -> None:
     robot.link.inject(OneShot("to_robot", drop=True))
     assert client.move(Direction.N).outcome is MoveOutcome.MOVED
     assert client.stats.timeouts == 1
-    assert robot.server.executed_moves == 1
+    assert robot.firmware.executed_moves == 1
 
 
 def test_lost_reply_gets_the_cached_reply_and_one_move(
@@ -101,16 +101,16 @@ def test_lost_reply_gets_the_cached_reply_and_one_move(
     robot.link.inject(OneShot("to_host", drop=True))
     assert client.move(Direction.N).outcome is MoveOutcome.MOVED
     assert client.stats.retries >= 1
-    assert robot.server.executed_moves == 1
+    assert robot.firmware.executed_moves == 1
     assert robot.world.true_cell() == (4, 0), "the robot moved once, not twice"
 
 
 def test_duplicate_frame_executes_once(robot: TwinRobot, client: RobotClient) -> None:
     robot.link.inject(OneShot("to_robot", duplicate=True))
     assert client.move(Direction.N).outcome is MoveOutcome.MOVED
-    assert robot.server.executed_moves == 1
+    assert robot.firmware.executed_moves == 1
     assert client.move(Direction.N).outcome is MoveOutcome.MOVED
-    assert robot.server.executed_moves == 2
+    assert robot.firmware.executed_moves == 2
     assert robot.world.true_cell() == (3, 0)
 
 
@@ -124,7 +124,7 @@ def test_stale_and_late_replies_are_ignored(robot: TwinRobot, client: RobotClien
     assert second.outcome is MoveOutcome.MOVED
     assert readings.heading is Direction.N
     assert client.stats.stale_replies >= 1
-    assert robot.server.executed_moves == 2
+    assert robot.firmware.executed_moves == 2
 
 
 def test_move_while_busy_gets_busy(robot: TwinRobot, client: RobotClient) -> None:
@@ -139,7 +139,7 @@ def test_move_while_busy_gets_busy(robot: TwinRobot, client: RobotClient) -> Non
     kinds = {(f.seq, f.type) for f in frames}
     assert (101, MsgType.BUSY) in kinds, f"no BUSY for the second move: {frames}"
     assert (100, MsgType.MOVE) in kinds
-    assert robot.server.executed_moves == 1
+    assert robot.firmware.executed_moves == 1
 
 
 def test_disconnect_mid_frame_raises_link_down_and_refuses_more(
@@ -152,7 +152,7 @@ def test_disconnect_mid_frame_raises_link_down_and_refuses_more(
     assert client.is_down
     with pytest.raises(LinkDown, match="link is down"):
         client.sense()
-    assert robot.server.executed_moves == 1, "the cut command never ran"
+    assert robot.firmware.executed_moves == 1, "the cut command never ran"
     assert client.stats.timeouts == client.policy.retries + 1
 
 
@@ -161,15 +161,15 @@ def test_robot_reboot_is_seen_and_nothing_is_deduplicated_falsely(
 ) -> None:
     first_boot = client.boot_id
     client.move(Direction.N)
-    robot.server.reboot()
+    robot.firmware.reboot()
     assert client.move(Direction.N).outcome is MoveOutcome.MOVED
     assert client.boot_id != first_boot
     assert client.stats.reboots == 1
-    assert robot.server.executed_moves == 2
+    assert robot.firmware.executed_moves == 2
 
 
 def test_rebooted_robot_executes_a_reused_sequence_number(robot: TwinRobot) -> None:
-    server = robot.server
+    server = robot.firmware
     hello = encode(Frame(make_flags(), 5, MsgType.HELLO, hello_payload()))
     move = encode(Frame(make_flags(), 6, MsgType.MOVE, move_payload(Direction.N, 6)))
     server.receive(hello)
@@ -194,7 +194,7 @@ def test_every_move_executed_exactly_once_in_order_under_10_percent_byte_loss() 
         for _ in range(1000):
             sent.append(client._seq)
             client.move(Direction(int(rng.integers(4))))
-        assert bot.server.move_log == sent, "moves lost, repeated or reordered"
+        assert bot.firmware.move_log == sent, "moves lost, repeated or reordered"
         assert client.stats.retries > 100, "10% loss should have forced retries"
     finally:
         bot.close()

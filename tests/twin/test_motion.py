@@ -9,15 +9,15 @@ from mazelab.directions import Direction
 from mazelab.link.results import MoveOutcome
 from mazelab.maze.graph import move
 from mazelab.maze.io import load_maze
-from twin.firmware import SimulatedFirmware
-from twin.world import RobotIO, TwinConfig, TwinWorld
+from twin.core_firmware import CoreFirmware
+from twin.world import TwinConfig, TwinWorld
 
 
 def random_moves(noise_scale: float, seed: int, moves: int = 200) -> tuple[int, dict[str, int]]:
     """Wrong cells after `moves` random moves (the robot is put back after each miss)."""
     maze = load_maze("lab-15x15")
     world = TwinWorld(maze, TwinConfig(seed=seed, noise_scale=noise_scale))
-    firmware = SimulatedFirmware(RobotIO(world), world.params.firmware)
+    firmware = CoreFirmware(world, np.random.default_rng(0))
     rng = np.random.default_rng(seed)
     cell, wrong, outcomes = maze.start, 0, {o.name: 0 for o in MoveOutcome}
     try:
@@ -43,10 +43,11 @@ def test_noise_free_moves_always_end_in_the_intended_cell() -> None:
 
 
 @pytest.mark.slow
-def test_default_noise_moves_mostly_end_in_the_intended_cell() -> None:
-    """With the default noise some moves go wrong (that is what vision correction is for)."""
+def test_default_noise_moves_end_in_the_intended_cell() -> None:
+    """With the default noise (servos trimmed to 0.5 %) every move still ends in its cell:
+    the docs' 0 wrong in 1,200 (seeds 2-7); the test walks seeds 2 and 3."""
     wrong = sum(random_moves(noise_scale=1.0, seed=s)[0] for s in (2, 3))
-    assert wrong <= 30, f"{wrong} of 400 moves ended in the wrong cell"
+    assert wrong == 0, f"{wrong} of 400 moves ended in the wrong cell"
 
 
 @pytest.mark.slow
@@ -55,7 +56,7 @@ def test_same_seed_same_poses_bit_for_bit() -> None:
 
     def poses(seed: int) -> list[tuple[float, float, float]]:
         world = TwinWorld(maze, TwinConfig(seed=seed))
-        firmware = SimulatedFirmware(RobotIO(world), world.params.firmware)
+        firmware = CoreFirmware(world, np.random.default_rng(0))
         rng = np.random.default_rng(0)
         out = []
         try:
@@ -74,7 +75,7 @@ def test_same_seed_same_poses_bit_for_bit() -> None:
 def test_blocked_move_turns_but_does_not_drive() -> None:
     maze = load_maze("lab-6x6-6")
     world = TwinWorld(maze, TwinConfig(seed=0, noise_scale=0.0))
-    firmware = SimulatedFirmware(RobotIO(world), world.params.firmware)
+    firmware = CoreFirmware(world, np.random.default_rng(0))
     try:
         result = firmware.move(Direction.W)  # the west border
         assert result.outcome is MoveOutcome.BLOCKED
@@ -85,17 +86,16 @@ def test_blocked_move_turns_but_does_not_drive() -> None:
         world.close()
 
 
-def test_watchdog_stops_a_command_that_runs_too_long() -> None:
-    import dataclasses
-
+def test_a_robot_that_never_sees_the_tape_stops_at_the_to_line_limit() -> None:
+    """Every crossing unseen (line miss 1): the core's to-line limit stops the motors."""
     maze = load_maze("lab-6x6-6")
-    world = TwinWorld(maze, TwinConfig(seed=0, noise_scale=0.0))
-    params = dataclasses.replace(world.params.firmware, move_time_limit_s=0.3)
-    firmware = SimulatedFirmware(RobotIO(world), params)
+    world = TwinWorld(maze, TwinConfig(seed=0, noise_scale=0.0, line_miss=1.0))
+    firmware = CoreFirmware(world, np.random.default_rng(0))
+    limit_s = world.params.firmware.to_line_limit_s
     try:
         result = firmware.move(Direction.N)
         assert result.outcome is MoveOutcome.TIMEOUT
-        assert result.duration_s <= 0.35
-        assert world.robot._command == [0.0, 0.0], "motors must be off after the watchdog"
+        assert limit_s < result.duration_s <= limit_s + 0.05, result.duration_s
+        assert world.robot._command == [0.0, 0.0], "motors must be off after the timeout"
     finally:
         world.close()

@@ -42,11 +42,16 @@ def test_rough_cube_is_missed_more_often_than_smooth(
 
 
 def test_side_and_back_sensors_see_the_borders(smooth_world: TwinWorld) -> None:
-    """In the corridor's middle column the east and west neighbours are free, the borders not."""
+    """Side and back sensors see the borders beside and behind the robot, not free cells."""
     smooth_world.place_robot((3, 0), Direction.N)
     reading = smooth_world.read_ir()
     assert reading.detected[3], "the left (west) sensor should see the border"
     assert not reading.detected[1], "the right (east) neighbour is free"
+    assert not reading.detected[2], "the back (south) neighbour is free"
+    smooth_world.place_robot((6, 0), Direction.N)  # the south-west corner
+    reading = smooth_world.read_ir()
+    assert reading.detected[2], "the back sensor should see the south border"
+    assert reading.detected[3], "the left sensor should see the west border"
 
 
 def test_ir_reading_is_noise_free_when_noise_is_off() -> None:

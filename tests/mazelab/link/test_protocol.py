@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mazelab.directions import Direction
+from mazelab.link.client import RetryPolicy
 from mazelab.link.crc16 import crc16
 from mazelab.link.frames import (
     MAX_FRAME_BYTES,
@@ -219,3 +220,11 @@ def test_encode_rejects_oversized_payload() -> None:
     with pytest.raises(ValueError, match="payload of 17 bytes"):
         encode(Frame(make_flags(), 0, MsgType.SENSE, bytes(17)))
     assert re.match(r"^55a7", encode(Frame(0, 0, 2, b"")).hex())
+
+
+def test_the_docs_give_the_silent_timeouts_the_client_allows() -> None:
+    """The client gives up after its first try and `retries` more, all silent; the docs say so."""
+    text = (REPO_ROOT / "docs" / "protocol.md").read_text(encoding="utf-8")
+    stated = [int(n) for n in re.findall(r"after (\d+) silent timeouts", text, re.IGNORECASE)]
+    assert stated, "docs/protocol.md no longer says when LinkDown comes"
+    assert set(stated) == {RetryPolicy().retries + 1}, f"docs say {stated}"

@@ -16,11 +16,12 @@ from typing import Any
 import cv2
 import numpy as np
 import pytest
+import yaml
 
 from mazelab.interface.correction import CorrectionError
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
-from mazelab.runs.run import start_run
+from mazelab.runs.run import resume_run, start_run
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
 from mazelab.simulation.simulate import SimulationConfig, run_one
@@ -65,7 +66,11 @@ def test_lab_run_converges_and_every_file_parses(tmp_path: Path) -> None:
         "with no corrections the twin run must take exactly the grid run's actions"
     )
     assert RunConfig.read(folder / "config.yaml") == config
+    recorded = yaml.safe_load((folder / "config.yaml").read_text())
+    assert (recorded["firmware"], summary["firmware"]) == ("c", "c"), "the twin runs the C core"
+    assert summary["firmware_name"] == recorded["firmware_name"] == "mazefw-c2-T"
     records = StepLog.read(folder / "steps.jsonl")
+    assert [r["kind"] for r in records[:2]] == ["hello", "hello_result"], "log opens before HELLO"
     intents = [r for r in records if r["kind"] == "intent"]
     results = [r for r in records if r["kind"] == "result"]
     assert len(intents) == len(results) == summary["total_actions"]
@@ -169,6 +174,39 @@ def test_real_backend_runs_through_pyserial_against_a_served_twin(
     assert summary["link"]["frames"] > 2 * summary["total_actions"]
     assert summary["actions_per_trial"] == _grid_actions(str(near_maze), 0, 3)
     assert (folder / "summary.json").exists()
+
+
+@pytest.mark.slow
+def test_a_real_backend_resume_greets_corrects_and_logs_it(
+    served_twin: tuple[str, str], near_maze: Path, tmp_path: Path
+) -> None:
+    """Stopped after 10 steps (5 past its last checkpoint), the run resumes on the real
+    backend: the robot is greeted again and brought back to the checkpoint's cell, and the
+    step log holds those commands, so its corrections add up to the summary's."""
+    device, camera = served_twin
+    config = RunConfig(
+        maze=str(near_maze), trials=3, seed=0, backend="real", port=device, camera=camera,
+        checkpoint_every=5,
+    )  # fmt: skip
+    folder = tmp_path / "real"
+
+    def stop_after_ten(state: Any, trials: int) -> None:
+        if state.total_actions >= 10:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        start_run(config, folder, stop_after_ten)
+    assert (folder / "checkpoint.json").exists()
+    summary = resume_run(folder)
+    records = StepLog.read(folder / "steps.jsonl")
+    hellos = [i for i, r in enumerate(records) if r["kind"] == "hello"]
+    assert len(hellos) == 2, "a first HELLO, and one on resuming"
+    assert hellos[0] == 0, "the step log opens before the first HELLO"
+    assert records[hellos[1] + 1]["kind"] == "hello_result"
+    corrections = [r for r in records if r["kind"] == "correction"]
+    assert summary["corrections"] == len(corrections)
+    assert summary["firmware"] == "c"
+    assert summary["final_path_length"] == shortest_path_length(load_maze(str(near_maze)))
 
 
 def _cli_run(args: list[str]) -> subprocess.Popen[str]:

@@ -64,12 +64,15 @@ def test_pool_and_single_process_give_the_same_runs() -> None:
 
 
 def test_common_random_numbers_same_seed_same_stream() -> None:
-    """Seed k gives every learner the same stream: the first (all-random) moves agree."""
-    config = SimulationConfig(maze="lab-15x15", learners=("q", "dyna"), seeds=1, trials=1)
-    q_run, dyna_run = run_one(config, "q", 5), run_one(config, "dyna", 5)
-    assert run_one(config, "q", 5).steps_per_trial == q_run.steps_per_trial
-    assert q_run.steps_per_trial != run_one(config, "q", 6).steps_per_trial
-    assert dyna_run.total_steps > 0
+    """Seed k gives every learner the same stream: with Q = 0 and no reward before the goal
+    no learner's values change in the first trial, so every one walks the same random walk
+    (same length) — and another seed walks another."""
+    learners = ("q", "dyna", "q-lambda", "fast-q-lambda", "watkins-q-lambda")
+    config = SimulationConfig(maze="lab-15x15", learners=learners, seeds=1, trials=1)
+    for seed in (5, 6):
+        first = {name: run_one(config, name, seed).steps_per_trial[0] for name in learners}
+        assert len(set(first.values())) == 1, f"seed {seed}: first trials differ: {first}"
+    assert run_one(config, "q", 5).steps_per_trial != run_one(config, "q", 6).steps_per_trial
 
 
 def test_overrides_and_preset_reach_the_learners() -> None:

@@ -1,0 +1,159 @@
+/* Snapshots of the firmware core: every state variable of protocol.c and robot_core.c, copied
+ * to or from one int array, so that a host (the twin) can save the robot and restore it
+ * exactly. Load after robot_core.c. The same Interactive C subset as the rest of the core;
+ * longs travel as two 16-bit halves. CORE_STATE_INTS bounds the array.
+ */
+
+#define CORE_STATE_INTS 256
+
+int core_state_io(int buf[], int save)
+{
+    int n;
+    int i;
+    n = 0;
+    if (save) { buf[n] = frame_flags; } else { frame_flags = buf[n]; }
+    n++;
+    if (save) { buf[n] = frame_seq; } else { frame_seq = buf[n]; }
+    n++;
+    if (save) { buf[n] = frame_type; } else { frame_type = buf[n]; }
+    n++;
+    if (save) { buf[n] = frame_len; } else { frame_len = buf[n]; }
+    n++;
+    if (save) { buf[n] = rx_count; } else { rx_count = buf[n]; }
+    n++;
+    if (save) { buf[n] = rx_need; } else { rx_need = buf[n]; }
+    n++;
+    if (save) { buf[n] = queue_head; } else { queue_head = buf[n]; }
+    n++;
+    if (save) { buf[n] = queue_count; } else { queue_count = buf[n]; }
+    n++;
+    if (save) { buf[n] = residue_count; } else { residue_count = buf[n]; }
+    n++;
+    if (save) { buf[n] = stat_frames; } else { stat_frames = buf[n]; }
+    n++;
+    if (save) { buf[n] = stat_crc_errors; } else { stat_crc_errors = buf[n]; }
+    n++;
+    if (save) { buf[n] = stat_length_errors; } else { stat_length_errors = buf[n]; }
+    n++;
+    if (save) { buf[n] = stat_repaired; } else { stat_repaired = buf[n]; }
+    n++;
+    if (save) { buf[n] = boot_id; } else { boot_id = buf[n]; }
+    n++;
+    if (save) { buf[n] = platform; } else { platform = buf[n]; }
+    n++;
+    if (save) { buf[n] = greeted; } else { greeted = buf[n]; }
+    n++;
+    if (save) { buf[n] = heading; } else { heading = buf[n]; }
+    n++;
+    if (save) { buf[n] = last_command_id; } else { last_command_id = buf[n]; }
+    n++;
+    if (save) { buf[n] = cache_valid; } else { cache_valid = buf[n]; }
+    n++;
+    if (save) { buf[n] = cache_seq; } else { cache_seq = buf[n]; }
+    n++;
+    if (save) { buf[n] = cache_type; } else { cache_type = buf[n]; }
+    n++;
+    if (save) { buf[n] = cache_len; } else { cache_len = buf[n]; }
+    n++;
+    if (save) { buf[n] = cache_reply_len; } else { cache_reply_len = buf[n]; }
+    n++;
+    if (save) { buf[n] = job_seq; } else { job_seq = buf[n]; }
+    n++;
+    if (save) { buf[n] = phase; } else { phase = buf[n]; }
+    n++;
+    if (save) { buf[n] = phase_ticks; } else { phase_ticks = buf[n]; }
+    n++;
+    if (save) { buf[n] = phase_length; } else { phase_length = buf[n]; }
+    n++;
+    if (save) { buf[n] = after_settle; } else { after_settle = buf[n]; }
+    n++;
+    if (save) { buf[n] = move_ticks; } else { move_ticks = buf[n]; }
+    n++;
+    if (save) { buf[n] = target; } else { target = buf[n]; }
+    n++;
+    if (save) { buf[n] = outcome; } else { outcome = buf[n]; }
+    n++;
+    if (save) { buf[n] = left_cmd; } else { left_cmd = buf[n]; }
+    n++;
+    if (save) { buf[n] = right_cmd; } else { right_cmd = buf[n]; }
+    n++;
+    if (save) { buf[n] = drive_ticks; } else { drive_ticks = buf[n]; }
+    n++;
+    if (save) { buf[n] = square_tick; } else { square_tick = buf[n]; }
+    n++;
+    if (save) { buf[n] = squarings; } else { squarings = buf[n]; }
+    n++;
+    if (save) { buf[n] = frame_handled; } else { frame_handled = buf[n]; }
+    n++;
+    if (save) { buf[n] = core_needs; } else { core_needs = buf[n]; }
+    n++;
+    if (save) { buf[n] = out_pulse_left; } else { out_pulse_left = buf[n]; }
+    n++;
+    if (save) { buf[n] = out_pulse_right; } else { out_pulse_right = buf[n]; }
+    n++;
+    for (i = 0; i < MAX_PAYLOAD; i++) {
+        if (save) { buf[n] = frame_payload[i]; } else { frame_payload[i] = buf[n]; }
+        n++;
+    }
+    for (i = 0; i < MAX_FRAME; i++) {
+        if (save) { buf[n] = rx_buf[i]; } else { rx_buf[i] = buf[n]; }
+        n++;
+    }
+    for (i = 0; i < QUEUE_SIZE; i++) {
+        if (save) { buf[n] = queue[i]; } else { queue[i] = buf[n]; }
+        n++;
+    }
+    for (i = 0; i < MAX_FRAME; i++) {
+        if (save) { buf[n] = residue[i]; } else { residue[i] = buf[n]; }
+        n++;
+    }
+    for (i = 0; i < MAX_PAYLOAD; i++) {
+        if (save) { buf[n] = cache_payload[i]; } else { cache_payload[i] = buf[n]; }
+        n++;
+    }
+    for (i = 0; i < MAX_FRAME; i++) {
+        if (save) { buf[n] = cache_reply[i]; } else { cache_reply[i] = buf[n]; }
+        n++;
+    }
+    for (i = 0; i < 2; i++) {
+        if (save) { buf[n] = job_payload[i]; } else { job_payload[i] = buf[n]; }
+        n++;
+    }
+    for (i = 0; i < 2; i++) {
+        if (save) { buf[n] = turn_carry[i]; } else { turn_carry[i] = buf[n]; }
+        n++;
+    }
+    for (i = 0; i < 3; i++) {
+        if (save) { buf[n] = streak[i]; } else { streak[i] = buf[n]; }
+        n++;
+    }
+    for (i = 0; i < 3; i++) {
+        if (save) { buf[n] = latched[i]; } else { latched[i] = buf[n]; }
+        n++;
+    }
+    if (save) {
+        buf[n] = (int)((move_count >> 16) & 0xFFFFL);
+        buf[n + 1] = (int)(move_count & 0xFFFFL);
+    } else {
+        move_count = ((long)buf[n] << 16) | ((long)buf[n + 1] & 0xFFFFL);
+    }
+    n = n + 2;
+    if (save) {
+        buf[n] = (int)((progress >> 16) & 0xFFFFL);
+        buf[n + 1] = (int)(progress & 0xFFFFL);
+    } else {
+        progress = ((long)buf[n] << 16) | ((long)buf[n + 1] & 0xFFFFL);
+    }
+    n = n + 2;
+    return n;
+}
+
+int core_save(int buf[])
+{
+    return core_state_io(buf, 1);
+}
+
+int core_load(int buf[])
+{
+    return core_state_io(buf, 0);
+}

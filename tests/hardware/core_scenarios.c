@@ -1,0 +1,318 @@
+/* Scenario runner for the firmware core: scripted sensor streams in, a trace out.
+ *
+ * The same file builds for the host (gcc) and for a 16-bit-int AVR (avr-gcc, run in simavr):
+ * tests/hardware/test_core_scenarios.py compares the two traces line for line and checks
+ * what each scenario must show. A trace line is printed whenever an output changes:
+ *     <scenario> <t> <phase> <pulse left> <pulse right> <needs> [tx <hex bytes>]
+ * where t counts the control periods since the scenario's move began.
+ */
+
+#include "protocol.c"
+#include "robot_core.c"
+#include "state_io.c"
+
+#ifdef __AVR__
+#include <avr/io.h>
+#include <avr/interrupt.h>
+#include <avr/sleep.h>
+static void out_char(char c)
+{
+    while (!(UCSR0A & (1 << UDRE0))) {
+    }
+    UDR0 = c;
+}
+#else
+#include <stdio.h>
+static void out_char(char c)
+{
+    putchar(c);
+}
+#endif
+
+static void out_text(const char *s)
+{
+    while (*s) {
+        out_char(*s++);
+    }
+}
+
+static void out_int(long v)
+{
+    char digits[12];
+    int n = 0;
+    if (v < 0) {
+        out_char('-');
+        v = -v;
+    }
+    do {
+        digits[n++] = (char)('0' + (int)(v % 10));
+        v /= 10;
+    } while (v > 0);
+    while (n > 0) {
+        out_char(digits[--n]);
+    }
+}
+
+static void out_hex(int b)
+{
+    const char *hex = "0123456789abcdef";
+    out_char(hex[(b >> 4) & 15]);
+    out_char(hex[b & 15]);
+}
+
+/* ---- the scripted world ---- */
+static int scenario;
+static long t;            /* control periods since the move began */
+static int ir_front;      /* front IR count */
+static long line_from;    /* the tape under the sensors for t in [line_from, line_to] */
+static long line_to;
+static int line_left_only; /* only the left sensor ever sees the tape */
+static long touch_at;     /* the bumper closes at t >= touch_at (-1: never) */
+static int last_phase = -1;
+static int last_left = -1;
+static int last_right = -1;
+static int last_needs = -1;
+
+static void sensors(void)
+{
+    int on = t >= line_from && t <= line_to;
+    in_ir[0] = ir_front;
+    in_ir[1] = 20;
+    in_ir[2] = 8;
+    in_ir[3] = 200;
+    in_line[0] = on ? 210 : 30;
+    in_line[1] = on && !line_left_only ? 205 : 35;
+    in_line[2] = on && !line_left_only ? 200 : 28;
+    in_touch = touch_at >= 0 && t >= touch_at;
+}
+
+static void trace(void)
+{
+    int i;
+    if (phase == last_phase && out_pulse_left == last_left && out_pulse_right == last_right
+        && core_needs == last_needs && out_tx_len == 0) {
+        return;
+    }
+    last_phase = phase;
+    last_left = out_pulse_left;
+    last_right = out_pulse_right;
+    last_needs = core_needs;
+    out_int(scenario);
+    out_char(' ');
+    out_int(t);
+    out_char(' ');
+    out_int(phase);
+    out_char(' ');
+    out_int(out_pulse_left);
+    out_char(' ');
+    out_int(out_pulse_right);
+    out_char(' ');
+    out_int(core_needs);
+    if (out_tx_len > 0) {
+        out_text(" tx ");
+        for (i = 0; i < out_tx_len; i++) {
+            out_hex(out_tx[i]);
+        }
+        out_tx_len = 0;
+    }
+    out_char('\n');
+}
+
+static void feed(int bytes[], int n)
+{
+    int i;
+    for (i = 0; i < n; i++) {
+        core_rx(bytes[i]);
+    }
+    while (core_next_frame() >= 0) {
+        sensors();
+        core_handle();
+    }
+    trace();
+}
+
+static int frame[MAX_FRAME];
+static int body[MAX_PAYLOAD];
+
+static void request(int flags, int seq, int type, int b0, int b1, int n)
+{
+    int len;
+    body[0] = b0;
+    body[1] = b1;
+    len = encode_frame(frame, flags, seq, type, body, n);
+    feed(frame, len);
+}
+
+/* Run the move until it ends or `limit` periods pass; `stop_at` sends STOP at that period,
+ * `interrupt_at` a request (type) during the move. */
+static void run_move(long limit, long interrupt_at, int type, int seq)
+{
+    while (phase != PH_IDLE && t < limit) {
+        sensors();
+        if (core_tick()) {
+            t++;
+        }
+        trace();
+        if (t == interrupt_at && phase != PH_IDLE) {
+            if (type == MSG_MOVE) {
+                request(2, seq, MSG_MOVE, 0, 7, 2);
+            } else {
+                request(0, seq, type, 0, 0, 0);
+            }
+            interrupt_at = -1;
+        }
+    }
+}
+
+static void begin(int n)
+{
+    scenario = n;
+    t = 0;
+    ir_front = 10;
+    line_from = 40;
+    line_to = 43;
+    line_left_only = 0;
+    touch_at = -1;
+    last_phase = -1;
+    core_boot(0x1234, 'T');
+    request(0, 1, MSG_HELLO, 1, 0, 1);
+}
+
+static void move(int seq, int direction, int id)
+{
+    request(0, seq, MSG_MOVE, direction, id, 2);
+}
+
+int main(void)
+{
+    int garbage[12];
+    int i;
+    int saved[CORE_STATE_INTS];
+    int turns[8];
+    turns[0] = 1;
+    turns[1] = 3;
+    turns[2] = 0;
+    turns[3] = 2;
+    turns[4] = 1;
+    turns[5] = 0;
+    turns[6] = 3;
+    turns[7] = 2;
+    int n;
+#ifdef __AVR__
+    UCSR0B = (1 << TXEN0);
+#endif
+    /* 1: a move into a free cell, no turn */
+    begin(1);
+    move(2, 0, 11);
+    run_move(1000, -1, 0, 0);
+    /* 2: blocked by the front IR: no drive */
+    begin(2);
+    ir_front = 200;
+    move(2, 0, 12);
+    run_move(1000, -1, 0, 0);
+    /* 3: touch while driving: back off what was driven */
+    begin(3);
+    touch_at = 25;
+    move(2, 0, 13);
+    run_move(1000, -1, 0, 0);
+    /* 4: touch in the last stretch: back off to the cell centre */
+    begin(4);
+    touch_at = 110;
+    move(2, 0, 14);
+    run_move(1000, -1, 0, 0);
+    /* 5: the watchdog: a half turn, the tape late, a touch at the end, a long back-off */
+    begin(5);
+    line_from = 340;
+    line_to = 343;
+    touch_at = 410;
+    move(2, 2, 15);
+    run_move(2000, -1, 0, 0);
+    /* 6: no tape at all: the to-line limit */
+    begin(6);
+    line_from = 5000;
+    line_to = 5001;
+    move(2, 0, 16);
+    run_move(2000, -1, 0, 0);
+    /* 7: STOP mid-move aborts it; a retried STOP gets the cached acknowledgement */
+    begin(7);
+    move(2, 1, 17);
+    run_move(1000, 30, MSG_STOP, 3);
+    request(2, 3, MSG_STOP, 0, 0, 0);
+    request(0, 4, MSG_STATUS, 0, 0, 0);
+    /* 8: a retried MOVE: BUSY while it runs, the cached reply after, executed once */
+    begin(8);
+    move(5, 0, 7);
+    run_move(1000, 10, MSG_MOVE, 5);
+    request(2, 5, MSG_MOVE, 0, 7, 2);
+    request(0, 6, MSG_STATUS, 0, 0, 0);
+    /* 9: any frame during a move gets BUSY; the move's reply still answers the move */
+    begin(9);
+    move(8, 3, 21);
+    run_move(1000, 50, MSG_SENSE, 9);
+    request(2, 8, MSG_MOVE, 3, 21, 2);
+    request(2, 9, MSG_SENSE, 0, 0, 0);
+    /* 10: nothing but HELLO before HELLO, and again after a reboot */
+    scenario = 10;
+    t = 0;
+    core_boot(0x0101, 'T');
+    request(0, 1, MSG_SENSE, 0, 0, 0);
+    request(0, 2, MSG_HELLO, 2, 0, 1);
+    request(0, 3, MSG_HELLO, 1, 0, 1);
+    request(0, 4, MSG_SENSE, 0, 0, 0);
+    core_boot(0x0202, 'T');
+    request(0, 5, MSG_SENSE, 0, 0, 0);
+    request(0, 6, MSG_HELLO, 1, 0, 1);
+    /* 11: garbage and half frames between commands */
+    begin(11);
+    for (i = 0; i < 12; i++) {
+        garbage[i] = (i * 37 + 11) & 0xFF;
+    }
+    garbage[3] = PREAMBLE;
+    garbage[4] = SYNC;
+    feed(garbage, 12);
+    n = encode_frame(frame, 0, 7, MSG_SENSE, body, 0);
+    feed(frame, n - 3);
+    request(0, 8, MSG_SENSE, 0, 0, 0);
+    request(0, 9, MSG_BUSY, 0, 0, 0);
+    request(1, 10, MSG_SENSE, 0, 0, 0);
+    out_int(11);
+    out_text(" stats ");
+    out_int(stat_frames);
+    out_char(' ');
+    out_int(stat_crc_errors);
+    out_char(' ');
+    out_int(stat_length_errors);
+    out_char('\n');
+    /* 12: timed turns with the carried fraction: E, W, N, S, E, N, W, S; squaring on one side */
+    begin(12);
+    line_left_only = 1;
+    line_from = 200;
+    line_to = 203;
+    for (i = 0; i < 8; i++) {
+        t = 0;
+        move(20 + i, turns[i], 40 + i);
+        run_move(2000, -1, 0, 0);
+    }
+    /* 13: a snapshot mid-move restored into a fresh core continues the same */
+    begin(13);
+    move(2, 1, 50);
+    run_move(60, -1, 0, 0);
+    n = core_save(saved);
+    core_boot(0x7777, 'T');
+    core_load(saved);
+    out_int(13);
+    out_text(" restored ");
+    out_int(n);
+    out_char('\n');
+    run_move(1000, -1, 0, 0);
+    /* 14: the same move as 13, never interrupted */
+    begin(14);
+    move(2, 1, 50);
+    run_move(1000, -1, 0, 0);
+    out_text("end\n");
+#ifdef __AVR__
+    cli();
+    sleep_cpu();
+#endif
+    return 0;
+}

@@ -1,0 +1,297 @@
+"""The firmware core under scripted sensor streams, on the host and on a 16-bit-int AVR.
+
+`core_scenarios.c` runs each scenario through the C core and prints a trace; these tests
+build it with the host compiler and check what each scenario must show, decoding the reply
+bytes with mazelab's own codec. The same program built with avr-gcc (int is 16 bits there)
+and run in simavr must print the same trace line for line: that is what catches arithmetic
+that overflows on the Handy Board (`left * 800 / 100` gave a pulse of 2544, not 3200).
+CI installs gcc-avr, avr-libc and simavr and sets MAZELAB_REQUIRE_AVR=1, so there the AVR
+test runs or fails; elsewhere it is skipped when the tools are missing.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import re
+import shutil
+import subprocess
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from mazelab.link.frames import ErrorCode, Frame, FrameParser, MsgType
+from mazelab.link.messages import decode_hello_reply, decode_move_reply, decode_status_reply
+from mazelab.link.results import MoveOutcome
+from tests.conftest import REPO_ROOT
+
+CORE = REPO_ROOT / "hardware" / "firmware" / "core"
+SCENARIOS = REPO_ROOT / "tests" / "hardware" / "core_scenarios.c"
+CC = shutil.which(os.environ.get("CC", "")) or shutil.which("cc") or shutil.which("gcc")
+STOP_PULSE, SPAN = 2400, 800
+MOVE_LIMIT_TICKS, TO_LINE_LIMIT_TICKS, SETTLE_TICKS = 500, 200, 7
+QUARTER_TICKS, HALF_TICKS = 72.57, 144.23
+
+
+@dataclass(frozen=True)
+class Line:
+    """One trace line: outputs after a call."""
+
+    scenario: int
+    t: int
+    phase: int
+    left: int
+    right: int
+    needs: int
+    tx: bytes
+
+    def frames(self) -> list[Frame]:
+        return FrameParser(expect="reply").feed(self.tx)
+
+
+def parse(text: str) -> dict[int, list[Line]]:
+    out: dict[int, list[Line]] = {}
+    for raw in text.splitlines():
+        parts = raw.split()
+        if len(parts) < 6 or not parts[1].lstrip("-").isdigit():
+            continue
+        tx = bytes.fromhex(parts[7]) if len(parts) > 7 else b""
+        s, when, phase, left, right, needs = (int(v) for v in parts[:6])
+        line = Line(s, when, phase, left, right, needs, tx)
+        out.setdefault(line.scenario, []).append(line)
+    return out
+
+
+def build_host(tmp: Path) -> str:
+    if CC is None:
+        pytest.skip("no C compiler on this machine")
+    binary = tmp / "scenarios"
+    subprocess.run(
+        [CC, "-std=c99", "-O2", "-fwrapv", f"-I{CORE}", "-o", str(binary), str(SCENARIOS)],
+        check=True,
+    )
+    return subprocess.run([str(binary)], capture_output=True, text=True, check=True).stdout
+
+
+@pytest.fixture(scope="module")
+def host_trace(tmp_path_factory: pytest.TempPathFactory) -> str:
+    return build_host(tmp_path_factory.mktemp("core"))
+
+
+@pytest.fixture(scope="module")
+def traces(host_trace: str) -> dict[int, list[Line]]:
+    return parse(host_trace)
+
+
+def replies(lines: list[Line]) -> list[Frame]:
+    return [frame for line in lines for frame in line.frames()]
+
+
+def move_reply(lines: list[Line]) -> tuple[Frame, Line]:
+    for line in reversed(lines):
+        for frame in line.frames():
+            if frame.type == MsgType.MOVE:
+                return frame, line
+    raise AssertionError("the move never replied")
+
+
+def wheel(line: Line) -> tuple[float, float]:
+    """Servo pulses back to wheel commands in percent (forward positive on both)."""
+    return (
+        (line.left - STOP_PULSE) * 100 / SPAN,
+        (STOP_PULSE - line.right) * 100 / SPAN,
+    )
+
+
+def forward_travel(lines: list[Line]) -> float:
+    """Sum over control periods of the mean wheel command [percent-ticks]: an oracle for the
+    distance driven, from the pulses alone."""
+    total = 0.0
+    for here, following in itertools.pairwise(lines):
+        left, right = wheel(here)
+        total += (left + right) / 2 * (following.t - here.t)
+    return total
+
+
+def test_free_cell_drives_at_full_speed_then_creeps_and_moves(
+    traces: dict[int, list[Line]],
+) -> None:
+    lines = traces[1]
+    reply, last = move_reply(lines)
+    assert decode_move_reply(reply.payload).outcome is MoveOutcome.MOVED
+    commands = {wheel(line) for line in lines}
+    assert (100.0, 100.0) in commands, f"no full-speed drive (pulses 3200/1600): {commands}"
+    assert (30.0, 30.0) in commands, f"no creep to the tape: {commands}"
+    centre = next(line for line in lines if line.phase == 6)
+    settle = next(line for line in lines if line.t > centre.t and line.phase == 3)
+    assert settle.t - centre.t == 76, "the last stretch lasts LINE_TO_CENTRE_TICKS"
+    assert last.t == settle.t - 1 + SETTLE_TICKS, "the reply follows a settle of SETTLE_TICKS"
+
+
+def test_blocked_by_ir_turns_nothing_and_never_drives(traces: dict[int, list[Line]]) -> None:
+    lines = traces[2]
+    reply, _ = move_reply(lines)
+    assert decode_move_reply(reply.payload).outcome is MoveOutcome.BLOCKED
+    assert all((line.left, line.right) == (STOP_PULSE, STOP_PULSE) for line in lines)
+
+
+@pytest.mark.parametrize(("scenario", "where"), [(3, "approach"), (4, "last stretch")])
+def test_touch_backs_off_to_the_cell_centre(
+    traces: dict[int, list[Line]], scenario: int, where: str
+) -> None:
+    lines = traces[scenario]
+    reply, _ = move_reply(lines)
+    assert decode_move_reply(reply.payload).outcome is MoveOutcome.BUMPED
+    backing = [line for line in lines if line.phase == 7]
+    assert backing, f"no back-off after a touch in the {where}"
+    net = forward_travel(lines)
+    assert abs(net) <= 50, f"touch in the {where}: ends {net / 100:.2f} ticks off the centre"
+
+
+def test_watchdog_ends_a_move_that_runs_too_long(traces: dict[int, list[Line]]) -> None:
+    lines = traces[5]
+    reply, last = move_reply(lines)
+    assert decode_move_reply(reply.payload).outcome is MoveOutcome.TIMEOUT
+    assert last.t == MOVE_LIMIT_TICKS + 1
+    assert (last.left, last.right) == (STOP_PULSE, STOP_PULSE), "motors on after the watchdog"
+    assert any(line.phase == 7 for line in lines), "the watchdog should hit during the back-off"
+
+
+def test_no_tape_stops_at_the_to_line_limit(traces: dict[int, list[Line]]) -> None:
+    lines = traces[6]
+    reply, last = move_reply(lines)
+    assert decode_move_reply(reply.payload).outcome is MoveOutcome.TIMEOUT
+    drive_start = next(line.t for line in lines if line.phase == 5) - 1
+    assert last.t - drive_start == TO_LINE_LIMIT_TICKS + 1
+
+
+def test_stop_mid_move_aborts_it_and_is_acknowledged(traces: dict[int, list[Line]]) -> None:
+    lines = traces[7]
+    frames = replies(lines)
+    kinds = [f.type for f in frames]
+    assert MsgType.BUSY not in kinds, f"STOP mid-move got BUSY: {kinds}"
+    assert MsgType.MOVE not in kinds, "an aborted move must not reply"
+    stops = [f for f in frames if f.type == MsgType.STOP]
+    assert len(stops) == 2, "the STOP and its retry are both acknowledged"
+    assert stops[0] == stops[1], "the retried STOP gets the cached acknowledgement"
+    stopped = next(line for line in lines if line.frames() and line.frames()[0] == stops[0])
+    assert (stopped.left, stopped.right) == (STOP_PULSE, STOP_PULSE)
+    status = decode_status_reply(next(f for f in frames if f.type == MsgType.STATUS).payload)
+    assert status.moves == 0
+    assert not status.busy
+
+
+def test_retried_move_is_answered_from_the_cache_and_runs_once(
+    traces: dict[int, list[Line]],
+) -> None:
+    frames = replies(traces[8])
+    busy = [f for f in frames if f.type == MsgType.BUSY]
+    assert busy, "a retry during the move gets BUSY"
+    assert busy[0].payload == bytes([5]), "BUSY names the running move's sequence number"
+    moves = [f for f in frames if f.type == MsgType.MOVE]
+    assert len(moves) == 2, "the reply, and the cached reply to the retry"
+    assert moves[0] == moves[1]
+    status = decode_status_reply(next(f for f in frames if f.type == MsgType.STATUS).payload)
+    assert status.moves == 1, "a retried MOVE must never run twice"
+
+
+def test_any_frame_during_a_move_gets_busy_and_the_move_reply_stays_its_own(
+    traces: dict[int, list[Line]],
+) -> None:
+    frames = replies(traces[9])
+    busy = next(f for f in frames if f.type == MsgType.BUSY)
+    assert busy.payload == bytes([8])
+    moves = [f for f in frames if f.type == MsgType.MOVE]
+    assert [f.seq for f in moves] == [8, 8], (
+        "the move's reply is keyed on the move, not on the SENSE"
+    )
+    assert decode_move_reply(moves[0].payload).command_id == 21
+    assert moves[0] == moves[1], "the retried MOVE after a SENSE mid-move gets the move's reply"
+    sense = [f for f in frames if f.type == MsgType.SENSE]
+    assert len(sense) == 1, "the SENSE answered BUSY runs when retried after the move"
+
+
+def test_nothing_but_hello_before_hello_and_after_a_reboot(
+    traces: dict[int, list[Line]],
+) -> None:
+    frames = replies(traces[10])
+    errors = [f.payload[0] for f in frames if f.type == MsgType.ERROR]
+    assert errors == [ErrorCode.NEED_HELLO, ErrorCode.VERSION_MISMATCH, ErrorCode.NEED_HELLO]
+    hellos = [decode_hello_reply(f.payload) for f in frames if f.type == MsgType.HELLO]
+    assert [h.boot_id for h in hellos] == [0x0101, 0x0202], "a reboot draws a new boot id"
+    assert hellos[0].firmware == "mazefw-c2-T"
+
+
+def test_garbage_and_half_frames_between_commands_are_dropped(host_trace: str) -> None:
+    lines = parse(host_trace)[11]
+    kinds = [f.type for f in replies(lines)]
+    assert kinds == [MsgType.HELLO, MsgType.SENSE, MsgType.ERROR], kinds
+    stats = re.search(r"^11 stats (\d+) (\d+) (\d+)$", host_trace, re.MULTILINE)
+    assert stats is not None
+    frames, crc_errors, length_errors = (int(v) for v in stats.groups())
+    assert (frames, crc_errors, length_errors) == (4, 1, 1)
+
+
+def test_timed_turns_carry_the_fraction_of_a_tick(traces: dict[int, list[Line]]) -> None:
+    lines = traces[12]
+    turns: list[int] = []
+    start = None
+    for line in lines:
+        if line.phase == 2 and start is None:
+            start = line.t - 1
+        if line.phase == 3 and start is not None:
+            turns.append(line.t - start - 1)
+            start = None
+    quarters = [n for n in turns if n < 100]
+    halves = [n for n in turns if n > 100]
+    assert len(quarters) == 6, turns
+    assert len(halves) == 2, turns
+    assert set(quarters) == {72, 73}, "quarter turns alternate around 72.57 ticks"
+    assert abs(sum(quarters) - QUARTER_TICKS * len(quarters)) < 1.0, quarters
+    assert abs(sum(halves) - HALF_TICKS * len(halves)) < 1.0, halves
+
+
+def test_one_sided_tape_squares_up_for_the_limit_then_drives_on(
+    traces: dict[int, list[Line]],
+) -> None:
+    lines = traces[12]
+    squaring = [line for line in lines if wheel(line) == (0.0, 30.0)]
+    assert squaring, "with the tape under the left sensor only, the right wheel creeps alone"
+    outcomes = [decode_move_reply(f.payload).outcome for f in replies(lines) if f.type == 3]
+    assert outcomes.count(MoveOutcome.MOVED) == 8, outcomes
+
+
+def test_a_snapshot_mid_move_restores_the_same_run(traces: dict[int, list[Line]]) -> None:
+    restored = [(ln.t, ln.phase, ln.left, ln.right, ln.needs, ln.tx) for ln in traces[13]]
+    straight = [(ln.t, ln.phase, ln.left, ln.right, ln.needs, ln.tx) for ln in traces[14]]
+    assert restored == straight
+
+
+def test_the_trace_is_identical_under_16_bit_int(host_trace: str, tmp_path: Path) -> None:
+    avr_gcc, simavr = shutil.which("avr-gcc"), shutil.which("simavr")
+    if avr_gcc is None or simavr is None:
+        if os.environ.get("MAZELAB_REQUIRE_AVR"):
+            pytest.fail("MAZELAB_REQUIRE_AVR is set but avr-gcc or simavr is missing")
+        pytest.skip(
+            "avr-gcc and simavr are not installed (apt-get install gcc-avr avr-libc simavr)"
+        )
+    elf = tmp_path / "scenarios.elf"
+    subprocess.run(
+        [avr_gcc, "-mmcu=atmega1284p", "-Os", "-fwrapv", "-std=gnu99", f"-I{CORE}",
+         "-o", str(elf), str(SCENARIOS)],
+        check=True,
+    )  # fmt: skip
+    done = subprocess.run(
+        [simavr, "-m", "atmega1284p", "-f", "16000000", str(elf)],
+        capture_output=True, text=True, timeout=300, check=False,
+    )  # fmt: skip
+    printed = []
+    for raw in (done.stdout + done.stderr).splitlines():  # simavr marks UART lines with colour
+        text = re.sub(r"\x1b\[[0-9;]*m", "", raw).rstrip(".")
+        if text and not text.startswith("Loaded"):
+            printed.append(text)
+    expected = host_trace.splitlines()
+    assert printed[-1:] == ["end"], f"the AVR run did not finish: {printed[-3:]}"
+    for k, (avr, host) in enumerate(zip(printed, expected, strict=True)):
+        assert avr == host, f"line {k}: 16-bit AVR printed {avr!r}, the host {host!r}"

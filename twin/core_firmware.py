@@ -1,0 +1,307 @@
+"""The robot's own C firmware core, running on the twin: one control tick per physics step.
+
+`CoreFirmware` is the twin's platform layer, the counterpart of the Handy Board's
+`handyboard.c`: it feeds the core (hardware/firmware/core/) the bytes from the link, the
+sensor readings it asks for (`core_needs`: the twin casts IR rays only when the core will read
+them) and one call per control period, and carries out what it outputs — servo pulses, turned
+back into the twin's servo commands, and the reply bytes. It never reads the true pose.
+
+The core keeps its state in C globals, one set per process; each CoreFirmware owns a copy
+and swaps it in before it calls the core, so several twins live in one process.
+"""
+
+from __future__ import annotations
+
+import copy
+import ctypes
+import functools
+import logging
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import Any
+
+import numpy as np
+
+from mazelab.directions import Direction
+from mazelab.link.frames import ParserStats
+from mazelab.link.messages import decode_readings
+from mazelab.link.results import MoveOutcome, MoveResult, Readings
+from twin.core_build import load_core
+from twin.world import TwinWorld
+
+log = logging.getLogger(__name__)
+PLATFORM = ord("T")
+NEED_IR, NEED_LINE, NEED_TOUCH = 1, 2, 4
+STATE_INTS = 256
+
+
+class _Owner:
+    """Which CoreFirmware's state the core's globals hold now."""
+
+    lock = threading.RLock()
+    firmware: CoreFirmware | None = None
+
+
+_OWNER = _Owner()
+
+
+class _Core:
+    """Typed handles on the core library's functions and globals."""
+
+    def __init__(self) -> None:
+        lib = load_core()
+        self.lib = lib
+        self.ir = (ctypes.c_int * 4).in_dll(lib, "in_ir")
+        self.line = (ctypes.c_int * 3).in_dll(lib, "in_line")
+        self.touch = ctypes.c_int.in_dll(lib, "in_touch")
+        self.pulse_left = ctypes.c_int.in_dll(lib, "out_pulse_left")
+        self.pulse_right = ctypes.c_int.in_dll(lib, "out_pulse_right")
+        self.motion = ctypes.c_int.in_dll(lib, "out_motion")
+        self.tx = (ctypes.c_int * 96).in_dll(lib, "out_tx")
+        self.tx_len = ctypes.c_int.in_dll(lib, "out_tx_len")
+        self.needs = ctypes.c_int.in_dll(lib, "core_needs")
+        self.phase = ctypes.c_int.in_dll(lib, "phase")
+        self.heading = ctypes.c_int.in_dll(lib, "heading")
+        self.outcome = ctypes.c_int.in_dll(lib, "outcome")
+        self.boot_id = ctypes.c_int.in_dll(lib, "boot_id")
+        self.last_command_id = ctypes.c_int.in_dll(lib, "last_command_id")
+        self.payload = (ctypes.c_int * 16).in_dll(lib, "payload_out")
+        self.stats = {
+            name: ctypes.c_int.in_dll(lib, f"stat_{name}")
+            for name in ("frames", "crc_errors", "length_errors", "repaired")
+        }
+        self.rx_count = ctypes.c_int.in_dll(lib, "rx_count")
+        self.queue_count = ctypes.c_int.in_dll(lib, "queue_count")
+        self.stop_left, self.stop_right, self.span = (lib.core_constant(k) for k in (1, 2, 3))
+        self.version = lib.core_constant(0)
+
+
+@functools.cache
+def _the_core() -> _Core:
+    return _Core()
+
+
+class CoreParserView:
+    """The core's frame parser, seen from Python (the statistics and what it holds)."""
+
+    def __init__(self, firmware: CoreFirmware) -> None:
+        self._firmware = firmware
+
+    @property
+    def stats(self) -> ParserStats:
+        """Frames accepted, repaired, and thrown away (CRC, length)."""
+        with self._firmware.active() as core:
+            values = {name: handle.value for name, handle in core.stats.items()}
+        return ParserStats(**values)
+
+    @property
+    def buffered(self) -> int:
+        """Bytes held for an incomplete frame or not scanned yet."""
+        with self._firmware.active() as core:
+            return int(core.rx_count.value + core.queue_count.value)
+
+
+class CoreFirmware:
+    """The C firmware core driving a TwinWorld's servos from its sensors.
+
+    Args:
+        world: the twin whose servos, IR, line and touch sensors and clock it uses.
+        boot_rng: draws the boot id at power-up and at every reboot.
+        heading: the heading the firmware believes at power-up (the robot is placed so).
+    """
+
+    name = "c"
+
+    def __init__(
+        self, world: TwinWorld, boot_rng: np.random.Generator, heading: Direction = Direction.N
+    ) -> None:
+        self.world = world
+        self.boot_rng = boot_rng
+        self.move_log: list[int] = []
+        self.parser = CoreParserView(self)
+        self._core = _the_core()
+        self._state = (ctypes.c_int * STATE_INTS)()
+        self._commands = (0.0, 0.0)
+        self._direct_id = 0
+        self._boot(heading)
+
+    # -- the core's state --------------------------------------------------------------------
+    @contextmanager
+    def active(self) -> Iterator[_Core]:
+        """The core with this firmware's state loaded (saved back by the next owner)."""
+        with _OWNER.lock:
+            if _OWNER.firmware is not self:
+                self._release_owner()
+                self._core.lib.core_load(self._state)
+                _OWNER.firmware = self
+            yield self._core
+
+    def _release_owner(self) -> None:
+        """Save the current owner's state into its own copy."""
+        owner = _OWNER.firmware
+        if owner is not None and owner is not self:
+            self._core.lib.core_save(owner._state)
+
+    def _boot(self, heading: Direction) -> None:
+        with _OWNER.lock:
+            self._release_owner()
+            _OWNER.firmware = self
+            self._core.lib.core_boot(int(self.boot_rng.integers(0, 0x10000)), PLATFORM)
+            self._core.heading.value = int(heading)
+        self._apply()
+
+    def state_dict(self) -> dict[str, Any]:
+        """Everything the core holds, plus the boot stream and the completed moves."""
+        with self.active() as core:
+            count = core.lib.core_save(self._state)
+        return {
+            "core": list(self._state[:count]),
+            "boot_rng": copy.deepcopy(self.boot_rng.bit_generator.state),
+            "move_log": list(self.move_log),
+            "commands": list(self._commands),
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore what `state_dict` returned (on a fresh twin of the same maze and config)."""
+        values = [int(v) for v in state["core"]]
+        with _OWNER.lock:
+            self._release_owner()
+            for k, value in enumerate(values):
+                self._state[k] = value
+            self._core.lib.core_load(self._state)
+            _OWNER.firmware = self
+        self.boot_rng.bit_generator.state = state["boot_rng"]
+        self.move_log = [int(v) for v in state["move_log"]]
+        left, right = state["commands"]
+        self._commands = (float(left), float(right))
+
+    # -- what the protocol side sees ---------------------------------------------------------
+    @property
+    def busy(self) -> bool:
+        """Whether a move is running."""
+        with self.active() as core:
+            return bool(core.phase.value != 0)
+
+    @property
+    def boot_id(self) -> int:
+        """The id the firmware drew at its last boot (HELLO reports it)."""
+        with self.active() as core:
+            return int(core.boot_id.value)
+
+    @property
+    def executed_moves(self) -> int:
+        """Moves this robot completed, across reboots (the twin's evaluation counter; STATUS
+        reports the core's own count since boot)."""
+        return len(self.move_log)
+
+    @property
+    def heading(self) -> Direction:
+        """The heading the firmware believes."""
+        with self.active() as core:
+            return Direction(core.heading.value & 3)
+
+    @heading.setter
+    def heading(self, value: Direction) -> None:
+        with self.active() as core:
+            core.heading.value = int(value)
+
+    @property
+    def version(self) -> str:
+        """What HELLO's firmware name says: the C core and its version."""
+        return f"mazefw-c{self._core.version}"
+
+    def receive(self, data: bytes) -> bytes:
+        """Bytes from the host; returns the replies to send back at once."""
+        with self.active() as core:
+            for byte in data:
+                core.lib.core_rx(byte)
+            return self._serve(core, core.lib.core_next_frame)
+
+    def flush(self) -> bytes:
+        """The line from the host went quiet: repair a burst one byte short, answer it."""
+        with self.active() as core:
+            return self._serve(core, core.lib.core_gap)
+
+    def _serve(self, core: _Core, next_frame: Any) -> bytes:
+        while True:
+            needs = next_frame()
+            if needs < 0:
+                return self._take_tx(core)
+            self._read(core, needs)
+            core.lib.core_handle()
+            self._apply()
+            next_frame = core.lib.core_next_frame
+
+    def tick(self) -> bytes:
+        """One control period of the running move (one physics step); its reply when it ends."""
+        with self.active() as core:
+            while True:
+                self._read(core, core.needs.value)
+                period = core.lib.core_tick()
+                self._apply()
+                if period:
+                    self.world.step()
+                    break
+                if core.phase.value == 0:
+                    self.move_log.append(int(core.last_command_id.value))
+                    break
+            return self._take_tx(core)
+
+    def reboot(self) -> None:
+        """Power cycle: motors off, new boot id, no cache, no greeting; heading believed N."""
+        self._boot(Direction.N)
+        log.info("robot rebooted, boot id %04x", self.boot_id)
+
+    # -- direct commands (the Gymnasium env, calibration, tests) ------------------------------
+    def sense(self) -> Readings:
+        """Read every sensor, as a SENSE would."""
+        with self.active() as core:
+            self._read(core, NEED_IR | NEED_LINE | NEED_TOUCH)
+            core.lib.sense_payload()
+            return decode_readings(bytes(core.payload[:9]))
+
+    def move(self, direction: Direction) -> MoveResult:
+        """Run one MOVE to its end without the link; its readings are read right after it."""
+        started = self.world.clock.now_s
+        self._direct_id = (self._direct_id + 1) & 0xFF
+        with self.active() as core:
+            core.lib.core_start_move(int(direction), self._direct_id, -1)
+            while core.phase.value != 0:
+                self.tick()
+            core.tx_len.value = 0
+            outcome = MoveOutcome(core.outcome.value)
+            core.lib.sense_payload()  # the readings the reply was made from
+            readings = decode_readings(bytes(core.payload[:9]))
+        return MoveResult(outcome, readings, self.world.clock.now_s - started)
+
+    # -- sensors in, servos out ---------------------------------------------------------------
+    def _read(self, core: _Core, needs: int) -> None:
+        world = self.world
+        if needs & NEED_IR:
+            core.ir[:] = list(world.read_ir().counts)
+        if needs & NEED_LINE:
+            core.line[:] = list(world.read_line().counts)
+        if needs & NEED_TOUCH:
+            core.touch.value = int(world.read_touch())
+
+    def _apply(self) -> None:
+        core = self._core
+        if core.motion.value:
+            self.world.jitter_servos()
+        commands = (
+            (core.pulse_left.value - core.stop_left) / core.span,
+            (core.stop_right - core.pulse_right.value) / core.span,
+        )
+        if commands != self._commands:
+            self.world.robot.set_commands(*commands)
+            self._commands = commands
+
+    @staticmethod
+    def _take_tx(core: _Core) -> bytes:
+        n = core.tx_len.value
+        if n == 0:
+            return b""
+        data = bytes(core.tx[:n])
+        core.tx_len.value = 0
+        return data
