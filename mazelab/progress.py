@@ -1,10 +1,13 @@
-"""A plain progress bar on stderr: redrawn in place on a terminal, a line a step otherwise."""
+"""A plain progress bar on stderr: redrawn in place on a terminal; into a file or a pipe, a
+line at every tenth of the work (and at least every minute), so a log stays short."""
 
 from __future__ import annotations
 
 import sys
 import time
 from typing import TextIO
+
+PIPE_LINE_EVERY_S = 60.0
 
 
 class Progress:
@@ -21,6 +24,7 @@ class Progress:
         self.started = time.perf_counter()
         self._tty = bool(getattr(self.stream, "isatty", lambda: False)())
         self._last_line = -1.0
+        self._last_tenth = -1
 
     def advance(self, note: str = "", count: int = 1) -> None:
         """Mark `count` more items done and redraw."""
@@ -28,7 +32,7 @@ class Progress:
         self.draw(note)
 
     def draw(self, note: str = "") -> None:
-        """Redraw with the current count (on a pipe: at most one line every 2 seconds)."""
+        """Redraw with the current count (not on a terminal: a line per tenth, or a minute)."""
         elapsed = time.perf_counter() - self.started
         filled = int(self.width * min(self.done, self.total) / self.total)
         bar = "#" * filled + "." * (self.width - filled)
@@ -36,8 +40,10 @@ class Progress:
         if self._tty:
             self.stream.write("\r" + text[:118].ljust(118))
             self.stream.flush()
-        elif self.done >= self.total or elapsed - self._last_line >= 2.0:
-            self._last_line = elapsed
+        elif (tenth := 10 * min(self.done, self.total) // self.total) > self._last_tenth or (
+            elapsed - self._last_line >= PIPE_LINE_EVERY_S
+        ):
+            self._last_line, self._last_tenth = elapsed, tenth
             self.stream.write(text + "\n")
             self.stream.flush()
 

@@ -1,4 +1,5 @@
-"""List options that take `a,b,c`, `a b c` or both (`--surfaces smooth,rough mixed`)."""
+"""Option types shared by the commands: lists that take `a,b,c`, `a b c` or both
+(`--surfaces smooth,rough mixed`), and counts that must be positive."""
 
 from __future__ import annotations
 
@@ -17,3 +18,14 @@ def list_items(values: str | Sequence[str]) -> tuple[str, ...]:
     """The items of a list option, in order, empty ones dropped."""
     parts = [values] if isinstance(values, str) else list(values)
     return tuple(item.strip() for part in parts for item in part.split(",") if item.strip())
+
+
+def positive_int(text: str) -> int:
+    """An argparse type for counts (`--jobs`, `--seeds`, `--trials`): an integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} (allowed: 1 or more)")
+    return value

@@ -69,8 +69,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         print(f"mazelab: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print("mazelab: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        detail = f": {exc}" if str(exc) else ""
+        print(f"mazelab: interrupted{detail}", file=sys.stderr)
         return 130
 
 

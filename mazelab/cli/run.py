@@ -8,22 +8,28 @@ import json
 from pathlib import Path
 from typing import Any
 
+from learners.registry import learner_names
 from mazelab.cli.simulate import OVERRIDES, add_override_options, collect_overrides
 from mazelab.interface.state import LoopState
 from mazelab.progress import Progress
 from mazelab.runs.config import BACKENDS, DETECTORS, RunConfig
+from mazelab.runs.folder import CHECKPOINT, fresh_folder
 from mazelab.simulation.presets import PRESETS
 
 
 def register(sub: Any) -> None:
     """Add `run`."""
     p = sub.add_parser("run", help="learn the maze on the twin or the real robot")
-    p.add_argument("--maze", default="lab-15x15")
-    p.add_argument("--learner", default="q")
-    p.add_argument("--trials", type=int, default=25)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--preset", default="lab", choices=sorted(PRESETS))
-    p.add_argument("--backend", default="twin", choices=BACKENDS)
+    p.add_argument("--maze", default="lab-15x15", help="bundled name or YAML path (%(default)s)")
+    p.add_argument(
+        "--learner", default="q", help=f"one of {', '.join(learner_names())} (%(default)s)"
+    )
+    p.add_argument("--trials", type=int, default=25, help="trials (%(default)s)")
+    p.add_argument("--seed", type=int, default=0, help="seed of every random stream (%(default)s)")
+    p.add_argument(
+        "--preset", default="lab", choices=sorted(PRESETS), help="learner parameters (%(default)s)"
+    )
+    p.add_argument("--backend", default="twin", choices=BACKENDS, help="(%(default)s)")
     p.add_argument(
         "--out", type=Path, default=None, help="run folder (default runs/<time>-<maze>-<learner>)"
     )
@@ -77,10 +83,22 @@ def _run(args: argparse.Namespace) -> int:
 
     if args.resume is not None:
         folder = args.resume
-        summary = resume_run(folder, progress)
     else:
         config = _config_from_args(args)
-        folder, summary = start_run(config, args.out, progress)
+        folder = fresh_folder(
+            args.out, Path("runs"), config.name or f"{config.maze}-{config.learner}"
+        )
+    try:
+        if args.resume is not None:
+            summary = resume_run(folder, progress)
+        else:
+            folder, summary = start_run(config, folder, progress)
+    except KeyboardInterrupt:
+        if bar is not None:
+            bar.close()
+        if (folder / CHECKPOINT).exists():
+            raise KeyboardInterrupt(f"continue with: mazelab run --resume {folder}") from None
+        raise KeyboardInterrupt("before the first checkpoint: nothing was kept") from None
     if bar is not None:
         bar.close()
     print(_format(summary))
@@ -108,13 +126,13 @@ def _format(summary: dict[str, Any]) -> str:
         f"total actions {summary['total_actions']}, final greedy path "
         + (
             f"not settled: it loops (shortest {summary['shortest_path']}; more trials or "
-            "another learner, see the README's lab-preset table)"
+            "another learner, see the lab-preset table in docs/lab-runs.md)"
             if path is None
             else f"{path} (shortest {summary['shortest_path']})"
         ),
         f"corrections {summary['corrections']}, interventions {summary['interventions']}, "
-        f"bumps {summary['bumps']} "
-        f"({summary['blocked']} IR, {summary['touches']} touch), timeouts {summary['timeouts']}, "
+        f"refused moves {summary['blocked']} (the IR saw an obstacle), "
+        f"collisions {summary['touches']} (the bumper), timeouts {summary['timeouts']}, "
         f"link retries {summary['link']['retries']}, CRC errors {summary['link']['crc_errors']}",
         f"robot time {summary['robot_seconds']:.0f} s in {summary['wall_seconds']:.1f} s wall; "
         f"host {summary['host_ms_per_step']:.2f} ms per step",

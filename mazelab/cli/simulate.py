@@ -8,9 +8,10 @@ from pathlib import Path
 from typing import Any
 
 from learners.registry import learner_names
-from mazelab.cli.lists import add_list_option, list_items
+from mazelab.cli.lists import add_list_option, list_items, positive_int
 from mazelab.errors import ConfigError
 from mazelab.progress import Progress
+from mazelab.runs.folder import fresh_folder
 from mazelab.simulation.presets import PRESETS
 from mazelab.simulation.report import format_table, write_outputs
 from mazelab.simulation.simulate import RunResult, SimulationConfig, run_simulation, summarize
@@ -63,14 +64,18 @@ def parse_learners(values: str | Sequence[str]) -> tuple[str, ...]:
 def register(sub: Any) -> None:
     """Add the `simulate` command."""
     p = sub.add_parser("simulate", help="learners x seeds on the grid maze (paper Fig. 5)")
-    p.add_argument("--maze", default="dyna-18x12")
-    add_list_option(p, "--learners", "all", "'all' or learner names (commas or spaces)")
-    p.add_argument("--seeds", type=int, default=30)
-    p.add_argument("--first-seed", type=int, default=0)
-    p.add_argument("--trials", type=int, default=1000)
-    p.add_argument("--jobs", type=int, default=1, help="worker processes")
-    p.add_argument("--preset", default="paper", choices=sorted(PRESETS))
-    p.add_argument("--out", type=Path, default=Path("runs/simulate"))
+    p.add_argument("--maze", default="dyna-18x12", help="bundled name or YAML path (%(default)s)")
+    add_list_option(
+        p, "--learners", "all", f"'all' or names, commas or spaces: {', '.join(learner_names())}"
+    )
+    p.add_argument("--seeds", type=int, default=30, help="seeds (%(default)s)")
+    p.add_argument("--first-seed", type=int, default=0, help="the first seed (%(default)s)")
+    p.add_argument("--trials", type=int, default=1000, help="trials a run (%(default)s)")
+    p.add_argument("--jobs", type=positive_int, default=1, help="worker processes (%(default)s)")
+    p.add_argument("--preset", default="paper", choices=sorted(PRESETS), help="(%(default)s)")
+    p.add_argument(
+        "--out", type=Path, default=None, help="a new folder (default runs/<time>-simulate-<maze>)"
+    )
     add_override_options(p)
     p.set_defaults(handler=_simulate)
 
@@ -90,10 +95,11 @@ def _simulate(args: argparse.Namespace) -> int:
     def on_result(result: RunResult) -> None:
         progress.advance(f"{result.learner} seed {result.seed}")
 
+    out = fresh_folder(args.out, Path("runs"), f"simulate-{Path(args.maze).stem}")
     results = run_simulation(config, jobs=args.jobs, on_result=on_result)
     progress.close()
     summary = summarize(config, results)
-    paths = write_outputs(args.out, config, results, summary)
+    paths = write_outputs(out, config, results, summary)
     print(format_table(summary))
     print("wrote " + ", ".join(str(p) for p in paths))
     return 0

@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from mazelab.cli.lists import add_list_option, list_items
+from mazelab.cli.lists import add_list_option, list_items, positive_int
 from mazelab.cli.simulate import parse_learners
 from mazelab.errors import ConfigError
 from mazelab.progress import Progress
@@ -21,13 +21,13 @@ def register(sub: Any) -> None:
     add_list_option(p, "--surfaces", "smooth,rough,mixed", "smooth, rough, mixed")
     add_list_option(p, "--roughness-scales", "1", "roughness scales for rough cubes")
     add_list_option(p, "--learners", "q", "learner names")
-    p.add_argument("--seeds", type=int, default=5)
+    p.add_argument("--seeds", type=positive_int, default=5)
     p.add_argument("--first-seed", type=int, default=0)
-    p.add_argument("--trials", type=int, default=25)
+    p.add_argument("--trials", type=positive_int, default=25)
     p.add_argument("--preset", default="lab")
     p.add_argument("--noise-scale", type=float, default=1.0)
     p.add_argument("--probe-readings", type=int, default=200, help="IR readings per distance")
-    p.add_argument("--jobs", type=int, default=1, help="worker processes (or Ray CPUs)")
+    p.add_argument("--jobs", type=positive_int, default=1, help="worker processes (or Ray CPUs)")
     p.add_argument("--ray", default=None, help="'local', 'auto' or a cluster address")
     p.add_argument("--retry-failed", action="store_true", help="rerun runs that failed")
     p.add_argument("--out", type=Path, required=True)

@@ -57,7 +57,8 @@ class ManualSession:
         x, y = self.calibration.disc_floor_point(found.u, found.v)
         return (
             f"camera: cell {list(found.cell)} at pixel ({found.u:.1f}, {found.v:.1f}), "
-            f"{x:.2f}, {y:.2f} cells from the north-west corner, confidence {found.confidence:.2f}"
+            f"{x:.2f} cells east and {y:.2f} cells south of the maze's north-west corner, "
+            f"confidence {found.confidence:.2f}"
         )
 
     def execute(self, line: str) -> str | None:

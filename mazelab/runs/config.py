@@ -13,6 +13,7 @@ from learners.registry import learner_names
 from mazelab.errors import ConfigError
 from mazelab.maze.model import SURFACES
 from mazelab.simulation.presets import PRESETS
+from mazelab.vision.camera import VIDEO_SUFFIXES
 
 BACKENDS = ("twin", "real")
 DETECTORS = ("blob", "paper")
@@ -71,6 +72,10 @@ class RunConfig:
             raise ConfigError("surface", f"{self.surface!r}", allowed=", ".join(SURFACES))
         if self.trials < 1:
             raise ConfigError("trials", f"{self.trials}", allowed="a positive integer")
+        if self.record is not None and Path(self.record).suffix.lower() not in VIDEO_SUFFIXES:
+            raise ConfigError(
+                "record", f"cannot write video {self.record}", allowed=", ".join(VIDEO_SUFFIXES)
+            )
         if self.backend == "real" and not self.port:
             raise ConfigError(
                 "port", "missing for --backend real", allowed="a device such as /dev/ttyUSB0"

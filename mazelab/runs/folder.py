@@ -27,11 +27,22 @@ def new_run_dir(parent: Path, name: str) -> Path:
     return path
 
 
-def write_json_atomic(path: Path, data: Any) -> None:
-    """Write a temporary file beside `path`, fsync it, rename it over `path`, fsync the folder."""
+def fresh_folder(out: Path | None, parent: Path, name: str, flag: str = "--out") -> Path:
+    """`out` if it is new or empty (else ConfigError), or a new parent/<timestamp>-<name>;
+    never one that holds files: nothing is written over."""
+    folder = out if out is not None else new_run_dir(parent, name)
+    if folder.is_file() or (folder.exists() and any(folder.iterdir())):
+        raise ConfigError(flag, f"{folder} is not empty", allowed="a new or empty folder")
+    return folder
+
+
+def write_json_atomic(path: Path, data: Any, indent: int | None = None) -> None:
+    """Write a temporary file beside `path`, fsync it, rename it over `path`, fsync the folder
+    (`indent` for the files people read, such as summary.json)."""
     tmp = path.with_name(path.name + ".tmp")
     with tmp.open("w", encoding="utf-8") as handle:
-        json.dump(data, handle)
+        json.dump(data, handle, indent=indent)
+        handle.write("\n")
         handle.flush()
         os.fsync(handle.fileno())
     os.replace(tmp, path)

@@ -29,7 +29,7 @@ from mazelab.runs.folder import (
     STEPS,
     SUMMARY,
     StepLog,
-    new_run_dir,
+    fresh_folder,
     write_json_atomic,
 )
 from mazelab.seeding import make_rng
@@ -204,7 +204,7 @@ class Run:
         if self.backend.twin is not None:
             summary["true_cell_at_end"] = list(self.backend.twin.world.true_cell() or ())
         write_plots(self.folder, self.maze, summary, st)
-        write_json_atomic(self.folder / SUMMARY, plain_json(summary))
+        write_json_atomic(self.folder / SUMMARY, plain_json(summary), indent=2)
         return summary
 
     def _timing(self) -> RunTiming:
@@ -242,15 +242,7 @@ def start_run(
     config: RunConfig, out: Path | None, progress: Progress | None = None
 ) -> tuple[Path, dict[str, Any]]:
     """A new run; the folder appears only once the robot and camera are up."""
-    folder = (
-        out
-        if out is not None
-        else new_run_dir(Path("runs"), config.name or f"{config.maze}-{config.learner}")
-    )
-    if folder.exists() and any(folder.iterdir()):
-        raise ConfigError(
-            "--out", f"{folder} is not empty", allowed="a new folder, or --resume to continue it"
-        )
+    folder = fresh_folder(out, Path("runs"), config.name or f"{config.maze}-{config.learner}")
     if folder.exists():
         folder.rmdir()
     run = Run(config, folder)

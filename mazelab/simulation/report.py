@@ -62,11 +62,16 @@ def format_table(summary: dict[str, Any]) -> str:
         f"{'learner':18s} {'total steps':>19s} {'above floor':>11s} {'path med':>8s} "
         f"{'optimal':>7s} {'s/run':>6s}"
     ) + (f" {'paper':>7s} {'paper pct':>9s}" if with_paper else "")
+    overrides = summary.get("overrides") or {}
+    given = ", ".join(f"{k.replace('_', '-')} {v:g}" if isinstance(v, float) else f"{k} {v}"
+                      for k, v in overrides.items())  # fmt: skip
     lines = [
         f"maze {summary['maze']}: shortest path {summary['shortest_path']}, "
-        f"{summary['seeds']} seeds x {summary['trials']} trials, preset {summary['preset']}, "
-        f"exploration floor {summary['exploration_floor_paper_schedule_steps']:,.0f} steps "
-        "on the paper's ε schedule",
+        f"{summary['seeds']} seeds x {summary['trials']} trials, preset {summary['preset']}"
+        + (f" with {given}" if given else ""),
+        f"exploration floor: {summary['exploration_floor_paper_schedule_steps']:,.0f} steps for "
+        "ε-greedy on Q* with the paper's ε schedule (above floor: against each learner's own "
+        "schedule)",
         head,
         "-" * len(head),
     ]

@@ -25,6 +25,9 @@ class Camera(Protocol):
         """Release the device."""
 
 
+VIDEO_SUFFIXES = (".mp4", ".avi")
+
+
 class RecordingCamera:
     """Wraps a camera and writes every grabbed frame to a video file (cv2.VideoWriter).
 
@@ -35,6 +38,10 @@ class RecordingCamera:
     def __init__(self, source: Camera, path: str | os.PathLike[str], fps: float = 5.0) -> None:
         self.source = source
         self.path = Path(path)
+        if self.path.suffix.lower() not in VIDEO_SUFFIXES:
+            raise DeviceError(
+                f"field '--record': cannot write video {self.path} (allowed: .mp4 or .avi)"
+            )
         fourcc = "mp4v" if self.path.suffix.lower() == ".mp4" else "MJPG"
         self._fourcc = cv2.VideoWriter.fourcc(*fourcc)
         self._fps = fps

@@ -167,6 +167,11 @@ def test_missing_file_is_named() -> None:
         load_maze("/no/such/maze.yaml")
 
 
+def test_a_folder_given_as_a_maze_is_named_as_a_folder(tmp_path: Path) -> None:
+    with pytest.raises(ConfigError, match=r"is a folder \(allowed: a maze YAML file"):
+        load_maze(tmp_path)
+
+
 def test_maze_is_frozen_and_hashable() -> None:
     maze = Maze(2, 2, (0, 0), ((1, 1),), (Obstacle((0, 1)),))
     with pytest.raises(AttributeError):

@@ -57,6 +57,18 @@ def test_unknown_learner(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> 
     assert not out.exists()
 
 
+def test_record_to_a_file_that_is_not_a_video(
+    tmp_path: Path, capfd: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "run"
+    assert main(["run", "--record", str(tmp_path / "out.txt"), "--out", str(out)]) == 2
+    err = capfd.readouterr().err  # capfd: OpenCV would write its warnings to fd 2
+    assert err.count("\n") == 1, f"expected one line and no OpenCV warning, got {err!r}"
+    assert "field 'record'" in err
+    assert ".mp4" in err
+    assert not out.exists()
+
+
 def test_unreachable_maze(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     maze = tmp_path / "walled.yaml"
     maze.write_text(UNREACHABLE)

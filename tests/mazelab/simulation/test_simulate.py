@@ -10,6 +10,7 @@ import pytest
 
 from learners import Dyna, EpsilonSchedule, make_learner
 from mazelab.cli.main import main
+from mazelab.errors import ConfigError
 from mazelab.maze.io import load_maze
 from mazelab.seeding import make_rng
 from mazelab.simulation.exploration_floor import expected_steps_to_goal
@@ -162,3 +163,21 @@ def test_paper_figures_only_beside_the_papers_own_setting(
     assert has_paper == {"q": compared, "dyna": compared}, (
         f"{maze} with {trials} trials: paper figures on {has_paper}"
     )
+
+
+@pytest.mark.parametrize("flag", ["--jobs"])
+def test_counts_below_one_are_refused(flag: str, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        main(["simulate", flag, "0"])
+    assert exit_info.value.code == 2
+    assert f"argument {flag}: 0 (allowed: 1 or more)" in capsys.readouterr().err
+
+
+def test_simulate_never_writes_over_a_folder(tmp_path: Path) -> None:
+    out = tmp_path / "sim"
+    out.mkdir()
+    (out / "summary.json").write_text("{}")
+    with pytest.raises(ConfigError, match=r"is not empty \(allowed: a new or empty folder\)"):
+        main(["--debug", "simulate", "--learners", "q", "--seeds", "1", "--trials", "2",
+              "--maze", "lab-6x6-6", "--out", str(out)])  # fmt: skip
+    assert (out / "summary.json").read_text() == "{}", "nothing already written is lost"

@@ -1,0 +1,109 @@
+"""A run's summary: what it learned, what it cost, and where the time went (summary.json)."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from mazelab.directions import Cell
+from mazelab.interface.state import PHASES, LoopState
+from mazelab.link.client import RobotClient
+from mazelab.link.frames import PROTOCOL_VERSION
+from mazelab.runs.config import RunConfig
+
+
+@dataclass(frozen=True)
+class RunTiming:
+    """Wall-clock figures of one run [s], and the host's own time per step [ms]."""
+
+    wall_s: float
+    host_ms_per_step: float
+    waited_robot_s: float  # the twin: simulating the robot
+    waited_camera_s: float  # the twin: rendering
+    physics_wall_s: float
+    render_wall_s: float
+    sim_s: float | None  # the twin's virtual clock; None on the real robot
+
+
+def robot_record(client: RobotClient) -> dict[str, Any]:
+    """What answered HELLO: the firmware ("c" for the robot's C core, on the twin or the
+    Handy Board), its name as it gave it (core version and platform) and the protocol."""
+    name = client.firmware or ""
+    return {
+        "firmware": "c" if re.fullmatch(r"mazefw-c\d+-\w", name) else "other",
+        "firmware_name": name,
+        "protocol": PROTOCOL_VERSION,
+    }
+
+
+def run_summary(
+    config: RunConfig,
+    robot: dict[str, Any],
+    learner_params: dict[str, Any],
+    st: LoopState,
+    path: list[Cell] | None,
+    shortest: int,
+    link: dict[str, Any],
+    timing: RunTiming,
+) -> dict[str, Any]:
+    """The summary record of a run whose loop state is `st` and greedy path `path`."""
+    steps = max(st.total_actions, 1)
+    return {
+        "maze": config.maze,
+        "learner": config.learner,
+        "learner_params": learner_params,
+        "preset": config.preset,
+        "backend": config.backend,
+        **robot,
+        "seed": config.seed,
+        "trials": st.trial,
+        "actions_per_trial": st.actions_per_trial,
+        "total_actions": st.total_actions,
+        "final_path_length": None if path is None else len(path) - 1,
+        "final_path": None if path is None else [list(c) for c in path],
+        "shortest_path": shortest,
+        "corrections": st.corrections,
+        "recentres": st.recentres,
+        "interventions": st.interventions,
+        "heading_fixes": st.heading_fixes,
+        "bumps": st.bumps,
+        "blocked": st.blocked,
+        "touches": st.touches,
+        "timeouts": st.timeouts,
+        "return_moves": st.return_moves,
+        "gave_up": st.gave_up,
+        "link": {
+            "frames": link["frames_sent"] + link["frames_received"],
+            "retries": link["retries"],
+            "crc_errors": link["crc_errors"],
+            **link,
+        },
+        "timing": {
+            "sim_s_per_step": {k: st.phase_sim_s[k] / steps for k in PHASES},
+            "wall_s_per_step": {k: st.phase_wall_s[k] / steps for k in PHASES},
+        },
+        "robot_seconds": sum(st.phase_sim_s.values()),
+        "sim_seconds": timing.sim_s,
+        "wall_seconds": timing.wall_s,
+        "host_ms_per_step": timing.host_ms_per_step,
+        "waited_robot_seconds": timing.waited_robot_s,
+        "waited_camera_seconds": timing.waited_camera_s,
+        "physics_wall_seconds": timing.physics_wall_s,
+        "render_wall_seconds": timing.render_wall_s,
+    }
+
+
+def plain_json(value: Any) -> Any:
+    """`value` with numpy scalars turned into Python numbers and tuples into lists."""
+    if isinstance(value, dict):
+        return {k: plain_json(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [plain_json(v) for v in value]
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, np.floating):
+        return float(value)
+    return value
