@@ -1,6 +1,8 @@
-"""The paper's lab run on the twin, headless: wall seconds, simulated seconds and the host's
-own time per step, against the same learner and seed on the grid (no robot) in the same
-process. Run: python -m bench.run [--maze lab-15x15] [--trials 25] [--seed 0] [--quick]"""
+"""The README's first command on the twin, headless, against its physics floor: the whole
+run's wall time over the bare `stepSimulation` time of the same number of physics steps,
+measured in the same process; the host's own time per step on three mazes; the cost of
+making a command's intent durable (what the real robot pays, the twin does not).
+Run: python -m bench.run [--maze lab-15x15] [--learner env-dyna] [--trials 25] [--quick]"""
 
 from __future__ import annotations
 
@@ -10,61 +12,95 @@ import time
 from pathlib import Path
 from typing import Any
 
-from bench.common import machine
+from bench.common import best_of, machine
+from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
+from mazelab.runs.folder import StepLog
 from mazelab.runs.run import start_run
 from mazelab.simulation.simulate import SimulationConfig, run_one
+from twin._pybullet import p
+from twin.world import TwinConfig, TwinWorld
 
 WALL_TARGET_S = 60.0
+FLOOR_TARGET = 1.3
 HOST_TARGET_MS = 1.0
+HOST_MAZES = ("lab-15x15", "lab-6x6-6", "dyna-18x12")
 
 
-def twin_run(maze: str, trials: int, seed: int, fsync: bool) -> dict[str, Any]:
+def twin_run(maze: str, learner: str, trials: int, seed: int) -> dict[str, Any]:
     """One `mazelab run` on the twin (vision on every step) in a scratch folder."""
     with tempfile.TemporaryDirectory() as scratch:
-        config = RunConfig(maze=maze, learner="q", trials=trials, seed=seed, fsync=fsync)
+        config = RunConfig(maze=maze, learner=learner, trials=trials, seed=seed)
         _, summary = start_run(config, Path(scratch) / "run")
     return summary
+
+
+def bare_physics_s(maze: str, steps: int) -> float:
+    """Wall time of `steps` bare stepSimulation calls on the same scene (best of three)."""
+    world = TwinWorld(load_maze(maze), TwinConfig(seed=0))
+    try:
+        client = world.client
+        chunk = min(steps, 2000)
+        chunk_s, _ = best_of(
+            3, lambda: [p.stepSimulation(physicsClientId=client) for _ in range(chunk)]
+        )
+        return chunk_s * steps / chunk
+    finally:
+        world.close()
+
+
+def fsync_ms(records: int = 200) -> float:
+    """Milliseconds to append one intent record durably (the real robot's cost per command)."""
+    with tempfile.TemporaryDirectory() as scratch:
+        log = StepLog(Path(scratch) / "steps.jsonl", fsync=True)
+        started = time.perf_counter()
+        for k in range(records):
+            log.append({"kind": "intent", "step": k, "cell": [1, 2], "move": "N"})
+        elapsed = time.perf_counter() - started
+        log.close()
+    return 1e3 * elapsed / records
 
 
 def main() -> None:
     """Print the figures."""
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--maze", default="lab-15x15")
+    parser.add_argument("--learner", default="env-dyna")
     parser.add_argument("--trials", type=int, default=25)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--quick", action="store_true", help="lab-6x6-6 instead")
+    parser.add_argument("--quick", action="store_true", help="lab-6x6-6, host time on it only")
     args = parser.parse_args()
     maze = "lab-6x6-6" if args.quick else args.maze
     print(f"machine: {machine()}")
-    print(f"run: {maze}, Q-learning (lab preset), {args.trials} trials, seed {args.seed}, twin")
-
-    started = time.perf_counter()
+    print(f"run: {maze}, {args.learner} (lab preset), {args.trials} trials, seed {args.seed}")
     grid = run_one(
-        SimulationConfig(maze=maze, learners=("q",), seeds=1, trials=args.trials, preset="lab"),
-        "q",
+        SimulationConfig(
+            maze=maze, learners=(args.learner,), seeds=1, trials=args.trials, preset="lab"
+        ),
+        args.learner,
         args.seed,
     )
-    grid_s = time.perf_counter() - started
-    print(f"baseline, grid env (no robot, no camera): {grid.total_steps} actions in {grid_s:.3f} s")
-
-    for fsync in (True, False):
-        s = twin_run(maze, args.trials, args.seed, fsync)
-        steps = s["total_actions"] + s["return_moves"]
-        same = s["actions_per_trial"] == grid.steps_per_trial
-        print(f"\ntwin run, step log fsync {'on' if fsync else 'off'}:")
-        print(f"  actions {s['total_actions']} (+{s['return_moves']} return moves, "
-              f"{s['corrections']} corrections); same actions as the grid: {same}; "
-              f"final path {s['final_path_length']} (shortest {s['shortest_path']})")  # fmt: skip
-        print(f"  wall {s['wall_seconds']:.1f} s (target <= {WALL_TARGET_S:.0f} s), "
-              f"{s['wall_seconds'] / grid_s:,.0f} x the grid run")  # fmt: skip
-        print(f"  simulated {s['sim_seconds']:.0f} s = {s['sim_seconds'] / 3600:.1f} h of robot "
-              f"time; real-time factor {s['sim_seconds'] / s['wall_seconds']:.0f} x")  # fmt: skip
-        print(f"  physics {s['physics_wall_seconds']:.1f} s, rendering "
-              f"{s['render_wall_seconds']:.1f} s, whole robot side "
-              f"{s['waited_robot_seconds']:.1f} s; {1e3 * s['wall_seconds'] / steps:.1f} ms "
-              f"per command")  # fmt: skip
-        print(f"  host {s['host_ms_per_step']:.2f} ms per step (target <= {HOST_TARGET_MS:g} ms)")
+    s = twin_run(maze, args.learner, args.trials, args.seed)
+    floor_s = bare_physics_s(maze, s["physics_steps"])
+    wall = s["wall_seconds"]
+    print(f"  actions {s['total_actions']} (+{s['return_moves']} return moves, "
+          f"{s['corrections']} corrections); the grid run's actions: "
+          f"{s['actions_per_trial'] == grid.steps_per_trial}; final path "
+          f"{s['final_path_length']} (shortest {s['shortest_path']})")  # fmt: skip
+    hours, factor = s["sim_seconds"] / 3600, s["sim_seconds"] / wall
+    print(f"  wall {wall:.1f} s (target <= {WALL_TARGET_S:.0f} s); simulated {hours:.2f} h, "
+          f"real-time factor {factor:.0f} x")  # fmt: skip
+    print(f"  physics floor: {s['physics_steps']} bare stepSimulation calls take {floor_s:.1f} s; "
+          f"the run takes x{wall / floor_s:.2f} of that (target <= x{FLOOR_TARGET})")  # fmt: skip
+    other = wall - s["physics_wall_seconds"] - s["render_wall_seconds"]
+    print(f"  where the wall time went: physics step calls {s['physics_wall_seconds']:.1f} s, "
+          f"rendering {s['render_wall_seconds']:.1f} s, the rest (firmware core, sensors, "
+          f"link, host) {other:.1f} s")  # fmt: skip
+    print(f"  host {s['host_ms_per_step']:.2f} ms per step (target <= {HOST_TARGET_MS:g} ms)")
+    for other_maze in () if args.quick else HOST_MAZES[1:]:
+        o = twin_run(other_maze, args.learner, 10, args.seed)
+        print(f"  host on {other_maze} (10 trials): {o['host_ms_per_step']:.2f} ms per step")
+    print(f"durable intent record (the real robot, before each command): {fsync_ms():.2f} ms")
 
 
 if __name__ == "__main__":

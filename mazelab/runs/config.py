@@ -21,6 +21,7 @@ DETECTORS = ("blob", "paper")
 # config.yaml also records what answered HELLO; these keys are not settings
 ROBOT_KEYS = ("firmware", "firmware_name", "protocol")
 
+
 @dataclass(frozen=True)
 class RunConfig:
     """A learning run on the twin or the real robot."""

@@ -57,7 +57,7 @@ def _fsync_dir(folder: Path) -> None:
         os.close(fd)
 
 
-COMMAND_INTENTS = frozenset({"intent", "correction", "recentre", "return"})
+COMMAND_INTENTS = frozenset({"hello", "intent", "correction", "recentre", "return"})
 """Record kinds written just before a command goes to the robot."""
 
 
@@ -71,13 +71,16 @@ class StepLog:
         self.fsync = fsync
         self._handle = path.open("a", encoding="utf-8")
         self.records = 0
+        self.fsync_s = 0.0  # wall time spent in fsync before commands
 
     def append(self, record: dict[str, Any]) -> None:
         """Write one record; make the log durable if a command follows it."""
         self._handle.write(json.dumps(record, separators=(",", ":")) + "\n")
         self._handle.flush()
         if self.fsync and record.get("kind") in COMMAND_INTENTS:
+            started = time.perf_counter()
             os.fsync(self._handle.fileno())
+            self.fsync_s += time.perf_counter() - started
         self.records += 1
 
     def close(self) -> None:

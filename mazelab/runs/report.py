@@ -13,12 +13,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Rectangle
+from matplotlib.ticker import MaxNLocator, NullFormatter, ScalarFormatter
 
 from learners.base import Learner
 from mazelab.directions import Cell, Direction
 from mazelab.interface.state import PHASES, LoopState
-from mazelab.maze.model import Maze
 from mazelab.maze.graph import shortest_path
+from mazelab.maze.model import Maze
 
 
 def final_path(learner: Learner, maze: Maze, state: LoopState) -> list[Cell] | None:
@@ -61,13 +62,30 @@ def _greedy_successors(
     return [nxt for nxt in steps if nxt in state.known_free]
 
 
-def write_plots(folder: Path, maze: Maze, summary: dict[str, Any], state: LoopState) -> list[Path]:
-    """actions.png (actions per trial, paper Figs. 7–12), path.png, timing.png (Fig. 6)."""
+def write_plots(
+    folder: Path, maze: Maze, summary: dict[str, Any], state: LoopState, learner: Learner
+) -> list[Path]:
+    """actions.png (actions per trial, paper Figs. 7–12), path.png (what was learned),
+    timing.png (Fig. 6)."""
     return [
         _actions(folder, summary),
-        _path(folder, maze, summary, state),
+        _path(folder, maze, summary, state, learner),
         _timing(folder, summary),
     ]
+
+
+def greedy_arrows(learner: Learner, maze: Maze, state: LoopState) -> dict[Cell, Direction]:
+    """The learner's best action in every cell the run entered (goals aside), as the robot
+    would choose it (the environmental learners among moves into known-free cells)."""
+    masked = bool(getattr(learner, "uses_environment_info", False))
+    arrows = {}
+    for cell in sorted(state.known_free - set(maze.goal_cells)):
+        row = learner.row(maze.state(cell))
+        every = list(range(len(Direction)))
+        known = [a for a in every if Direction(a).step(cell) in state.known_free]
+        actions = (known or every) if masked else every
+        arrows[cell] = Direction(max(actions, key=lambda a: float(row[a])))
+    return arrows
 
 
 def _actions(folder: Path, summary: dict[str, Any]) -> Path:
@@ -81,11 +99,18 @@ def _actions(folder: Path, summary: dict[str, Any]) -> Path:
         label="actions in the trial",
     )
     ax.axhline(
-        summary["shortest_path"], color="grey", linestyle="--", linewidth=1, label="shortest path"
+        summary["shortest_path"],
+        color="grey",
+        linestyle="--",
+        linewidth=1,
+        label=f"shortest path ({summary['shortest_path']})",
     )
     ax.set_xlabel("trial")
-    ax.set_ylabel("actions")
+    ax.set_ylabel("actions (log scale)")
     ax.set_yscale("log")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.yaxis.set_major_formatter(ScalarFormatter())
+    ax.yaxis.set_minor_formatter(NullFormatter())
     ax.set_title(
         f"{summary['maze']}, {summary['learner']} ({summary['preset']}), {summary['backend']}",
         fontsize=10,
@@ -99,7 +124,9 @@ def _actions(folder: Path, summary: dict[str, Any]) -> Path:
     return path
 
 
-def _path(folder: Path, maze: Maze, summary: dict[str, Any], state: LoopState) -> Path:
+def _path(
+    folder: Path, maze: Maze, summary: dict[str, Any], state: LoopState, learner: Learner
+) -> Path:
     fig, ax = plt.subplots(figsize=(5.2, 5.2 * maze.rows / maze.cols + 0.4))
     for r in range(maze.rows):
         for c in range(maze.cols):
@@ -123,6 +150,13 @@ def _path(folder: Path, maze: Maze, summary: dict[str, Any], state: LoopState) -
         alpha=0.6,
         label=f"a shortest path ({len(optimal) - 1})",
     )
+    for (r, c), direction in greedy_arrows(learner, maze, state).items():
+        dr, dc = direction.delta
+        ax.annotate(
+            "", xy=(c + 0.5 + 0.3 * dc, r + 0.5 + 0.3 * dr),
+            xytext=(c + 0.5 - 0.2 * dc, r + 0.5 - 0.2 * dr),
+            arrowprops={"arrowstyle": "->", "color": "#5a6f8a", "lw": 0.8},
+        )  # fmt: skip
     if summary["final_path"]:
         cells = summary["final_path"]
         ax.plot(
@@ -143,7 +177,11 @@ def _path(folder: Path, maze: Maze, summary: dict[str, Any], state: LoopState) -
     ax.set_xticks([])
     ax.set_yticks([])
     title = "no greedy path (it loops)" if summary["final_path"] is None else "final greedy path"
-    ax.set_title(f"{summary['maze']}: {title}; blue = cells visited", fontsize=9)
+    ax.set_title(
+        f"{summary['maze']}: {title}\narrows: the learner's best move; blue: cells the robot "
+        "entered, white: never",
+        fontsize=8,
+    )
     ax.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
     path = folder / "path.png"
@@ -170,8 +208,10 @@ def _timing(folder: Path, summary: dict[str, Any]) -> Path:
         else "host wall milliseconds per step",
         fontsize=9,
     )
+    axes[0].set_ylabel("seconds", fontsize=8)
+    axes[1].set_ylabel("milliseconds", fontsize=8)
     for ax in axes:
-        ax.set_xticks(x, PHASES, rotation=30, fontsize=8)
+        ax.set_xticks(x, PHASES, rotation=30, ha="right", fontsize=8)
         ax.grid(True, axis="y", alpha=0.3)
     fig.suptitle("one step of the interface loop (paper Fig. 6)", fontsize=10)
     fig.tight_layout()

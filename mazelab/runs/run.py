@@ -11,18 +11,15 @@ from pathlib import Path
 from typing import Any
 
 from learners.schedule import EpsilonSchedule
-from mazelab.interface.backends import Backend, open_backend
 from mazelab.errors import ConfigError, MazelabError
-from mazelab.simulation.factory import build_learner
+from mazelab.interface.backends import Backend, open_backend
 from mazelab.interface.loop import InterfaceLoop
 from mazelab.interface.state import LoopState
+from mazelab.interface.timed import TimedCamera, TimedLink
+from mazelab.link.client import RobotClient
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
-from mazelab.simulation.presets import get_preset
-from mazelab.link.client import RobotClient
 from mazelab.runs.config import RunConfig
-from mazelab.runs.report import final_path, write_plots
-from mazelab.runs.summary import RunTiming, plain_json, robot_record, run_summary
 from mazelab.runs.folder import (
     CHECKPOINT,
     CONFIG,
@@ -32,11 +29,14 @@ from mazelab.runs.folder import (
     fresh_folder,
     write_json_atomic,
 )
+from mazelab.runs.report import final_path, write_plots
+from mazelab.runs.summary import RunTiming, plain_json, robot_record, run_summary
 from mazelab.seeding import make_rng
+from mazelab.simulation.factory import build_learner
+from mazelab.simulation.presets import get_preset
 from mazelab.vision.calibrate import calibrate_for_maze
 from mazelab.vision.detect_paper import detect_paper
 from mazelab.vision.track import TrackingDetector
-from mazelab.interface.timed import TimedCamera, TimedLink
 
 log = logging.getLogger(__name__)
 Progress = Callable[[LoopState, int], None]
@@ -100,7 +100,10 @@ class Run:
         else:
             self.folder.mkdir(parents=True)
             self.config.write(self.folder / CONFIG)
-        self.steps_log = StepLog(self.folder / STEPS, fsync=self.config.fsync)
+        # Only the real robot needs its intent on disk before a command leaves: the twin's
+        # checkpoint holds the whole simulator and a resume cuts the log back to it.
+        durable = self.config.fsync and self.backend.twin is None
+        self.steps_log = StepLog(self.folder / STEPS, fsync=durable)
         self.steps_log.records = len(StepLog.read(self.folder / STEPS))
         if saved is not None:
             self._restore(saved)
@@ -203,7 +206,7 @@ class Run:
         )
         if self.backend.twin is not None:
             summary["true_cell_at_end"] = list(self.backend.twin.world.true_cell() or ())
-        write_plots(self.folder, self.maze, summary, st)
+        write_plots(self.folder, self.maze, summary, st, self.learner)
         write_json_atomic(self.folder / SUMMARY, plain_json(summary), indent=2)
         return summary
 
@@ -214,11 +217,15 @@ class Run:
             host_ms_per_step=1e3
             * (self.loop_wall_s - self.loop_waited_s)
             / max(self.session_steps, 1),
+            fsync_ms_per_step=1e3
+            * (self.steps_log.fsync_s if self.steps_log is not None else 0.0)
+            / max(self.session_steps, 1),
             waited_robot_s=self.link.waited_s,
             waited_camera_s=self.camera.waited_s,
             physics_wall_s=twin.world.physics_wall_s if twin is not None else 0.0,
             render_wall_s=twin.world.render_wall_s if twin is not None else 0.0,
             sim_s=self.backend.link.now_s() if twin is not None else None,
+            physics_steps=twin.world.steps if twin is not None else 0,
         )
 
     def close(self) -> None:

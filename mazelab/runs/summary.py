@@ -21,11 +21,13 @@ class RunTiming:
 
     wall_s: float
     host_ms_per_step: float
+    fsync_ms_per_step: float  # the part of the host's time spent making intents durable
     waited_robot_s: float  # the twin: simulating the robot
     waited_camera_s: float  # the twin: rendering
     physics_wall_s: float
     render_wall_s: float
     sim_s: float | None  # the twin's virtual clock; None on the real robot
+    physics_steps: int  # the twin's physics steps (0 on the real robot)
 
 
 def robot_record(client: RobotClient) -> dict[str, Any]:
@@ -89,10 +91,12 @@ def run_summary(
         "sim_seconds": timing.sim_s,
         "wall_seconds": timing.wall_s,
         "host_ms_per_step": timing.host_ms_per_step,
+        "fsync_ms_per_step": timing.fsync_ms_per_step,
         "waited_robot_seconds": timing.waited_robot_s,
         "waited_camera_seconds": timing.waited_camera_s,
         "physics_wall_seconds": timing.physics_wall_s,
         "render_wall_seconds": timing.render_wall_s,
+        "physics_steps": timing.physics_steps,
     }
 
 

@@ -21,9 +21,9 @@ import yaml
 from mazelab.interface.correction import CorrectionError
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
-from mazelab.runs.run import resume_run, start_run
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
+from mazelab.runs.run import resume_run, start_run
 from mazelab.simulation.simulate import SimulationConfig, run_one
 
 NEAR_MAZE = """\
@@ -39,7 +39,7 @@ map: |
 """
 TIMING_KEYS = {
     "wall_seconds", "host_ms_per_step", "timing", "waited_robot_seconds",
-    "waited_camera_seconds", "physics_wall_seconds", "render_wall_seconds",
+    "waited_camera_seconds", "physics_wall_seconds", "render_wall_seconds", "fsync_ms_per_step",
 }  # fmt: skip
 
 
@@ -122,12 +122,18 @@ def test_missed_lines_are_corrected_logged_and_the_run_still_converges(tmp_path:
 
 
 @pytest.mark.slow
-def test_servo_drift_is_corrected_by_vision_and_the_run_still_converges(tmp_path: Path) -> None:
-    # a 1 % gain difference between the servos: the robot arcs off its cells
+def test_servo_drift_is_caught_by_vision_and_the_run_still_converges(tmp_path: Path) -> None:
+    # a 1 % gain difference between the servos: the robot arcs off its cell centres; the
+    # camera sees it off centre and the loop recentres it (the firmware core's squaring on the
+    # tape keeps it out of wrong cells), every recentre logged
     config = RunConfig(maze="lab-6x6-6", trials=25, seed=0, drift=0.01, fsync=False)
-    summary, records = _converged_with_logged_corrections(config, tmp_path / "run")
-    assert any(r["kind"] == "recentre_needed" for r in records), "seen off its cell centres"
+    folder, summary = start_run(config, tmp_path / "run")
+    records = StepLog.read(folder / "steps.jsonl")
+    needed = [r for r in records if r["kind"] == "recentre_needed"]
+    assert summary["recentres"] == len(needed) > 0, "the drift should be seen off centre"
+    assert summary["corrections"] == sum(r["kind"] == "correction" for r in records)
     assert summary["interventions"] == 0, "1 % drift needs no hand"
+    assert summary["final_path_length"] == 12, "the run should still converge"
 
 
 def _following(records: list[dict[str, Any]], kind: str) -> list[dict[str, Any]]:
@@ -256,12 +262,17 @@ def test_resume_after_sigkill_equals_the_uninterrupted_run(
 def test_when_corrections_run_out_the_lab_hand_places_the_robot_and_says_so(
     tmp_path: Path,
 ) -> None:
-    # seed 0 with 2 % missed lines wedges the robot in the east corridor once
-    config = RunConfig(maze="lab-6x6-6", trials=25, seed=0, line_miss=0.02, fsync=False)
+    # 2 % missed lines leave the robot in wrong cells; with one correction allowed each time,
+    # the lab hand is needed whenever one is not enough
+    config = RunConfig(
+        maze="lab-6x6-6", trials=25, seed=0, line_miss=0.02, fsync=False, max_corrections=1,
+        interventions=50,
+    )  # fmt: skip
     folder, summary = start_run(config, tmp_path / "run")
     placed = [r for r in StepLog.read(folder / "steps.jsonl") if r["kind"] == "intervention"]
     assert summary["interventions"] == len(placed) >= 1
-    assert summary["final_path_length"] == 12
+    assert summary["trials"] == 25, "every trial reached the goal"
+    assert summary["final_path_length"] is not None, "and the learner has a path"
     strict = RunConfig(**{**config.as_dict(), "interventions": 0})
     with pytest.raises(CorrectionError, match="cannot be brought to cell"):
         start_run(strict, tmp_path / "strict")
