@@ -24,7 +24,7 @@ from twin.world import TwinConfig, TwinWorld
 WALL_TARGET_S = 60.0
 FLOOR_TARGET = 1.3
 HOST_TARGET_MS = 1.0
-HOST_MAZES = ("lab-15x15", "lab-6x6-6", "dyna-18x12")
+HOST_MAZES = ("lab-15x15", "lab-6x6-6", "lab-6x6-12")
 
 
 def twin_run(maze: str, learner: str, trials: int, seed: int) -> dict[str, Any]:

@@ -137,6 +137,9 @@ class CoreFirmware:
                 _OWNER.firmware = self
             yield self._core
 
+    def _owns_core(self) -> bool:
+        return _OWNER.firmware is self
+
     def _release_owner(self) -> None:
         """Save the current owner's state into its own copy."""
         owner = _OWNER.firmware
@@ -180,6 +183,8 @@ class CoreFirmware:
     @property
     def busy(self) -> bool:
         """Whether a move is running."""
+        if self._owns_core():  # the common case, without the lock
+            return bool(self._core.phase.value != 0)
         with self.active() as core:
             return bool(core.phase.value != 0)
 
@@ -236,17 +241,32 @@ class CoreFirmware:
     def tick(self) -> bytes:
         """One control period of the running move (one physics step); its reply when it ends."""
         with self.active() as core:
-            while True:
-                self._read(core, core.needs.value)
-                period = core.lib.core_tick()
-                self._apply()
-                if period:
-                    self.world.step()
-                    break
-                if core.phase.value == 0:
-                    self.move_log.append(int(core.last_command_id.value))
-                    break
-            return self._take_tx(core)
+            return self._tick(core)
+
+    def run_until(self, limit_s: float) -> bytes:
+        """Control periods of the running move while the next one ends by `limit_s` on the
+        virtual clock; stops early at the first reply bytes (the move's end, usually)."""
+        clock, tick_s = self.world.clock, self.world.params.time_step_s
+        with self.active() as core:
+            phase = core.phase
+            while phase.value != 0 and clock.now_s + tick_s <= limit_s:
+                out = self._tick(core)
+                if out:
+                    return out
+        return b""
+
+    def _tick(self, core: _Core) -> bytes:
+        while True:
+            self._read(core, core.needs.value)
+            period = core.lib.core_tick()
+            self._apply()
+            if period:
+                self.world.step()
+                break
+            if core.phase.value == 0:
+                self.move_log.append(int(core.last_command_id.value))
+                break
+        return self._take_tx(core)
 
     def reboot(self) -> None:
         """Power cycle: motors off, new boot id, no cache, no greeting; heading believed N."""

@@ -142,7 +142,8 @@ class SimulatedLink:
                 if now + tick_s > deadline:
                     clock.advance_s(max(0.0, deadline - now))
                     return b""
-                self._send_reply(self.server.tick())
+                limit = deadline if next_event is None else min(deadline, next_event)
+                self._send_reply(self.server.run_until(limit))
                 continue
             if next_event is None or next_event > deadline:
                 clock.advance_s(max(0.0, deadline - now))
