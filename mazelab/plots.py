@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -45,7 +46,8 @@ def plot_learning_curves(
         ax.tick_params(labelsize=7)
     for ax in axes.ravel()[len(names) :]:
         ax.set_visible(False)
-    fig.suptitle(title, fontsize=10)
+    # wrap the title to the figure's width: one learner's figure is a single narrow panel
+    fig.suptitle(textwrap.fill(title, width=max(40, int(16 * 3.6 * cols))), fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -36,11 +36,36 @@ OVERRIDES: dict[str, type] = {
 }
 
 
+OVERRIDE_HELP = {
+    "alpha": "learning rate (paper 0.5)",
+    "gamma": "discount (paper 0.95)",
+    "lam": "λ of the Q(λ) learners (paper 0.9)",
+    "q0": "initial Q values (paper 0; lab preset 100)",
+    "delta": "DYNA's queue threshold (paper 10)",
+    "planning_steps": "DYNA's planning updates a step (paper 10)",
+    "trace_threshold": "Q(λ)'s trace cut-off (paper 1e-4)",
+    "rescale_threshold": "fast Q(λ)'s φ^t rescaling point (1e-6)",
+    "drop_threshold": "fast Q(λ)'s trace drop point (1e-4)",
+    "traces": "accumulating or replacing",
+    "bump_penalty": "environmental information's bump reward, negated (paper 100)",
+    "dead_end": "environmental information at a dead end: backtrack or restart",
+    "max_steps_per_trial": "a trial's step cap (environmental information)",
+    "epsilon_start": "ε at the start (paper 0.9)",
+    "epsilon_step": "ε decrease per path found (paper 0.05)",
+    "epsilon_floor": "ε's floor (paper 0.1)",
+}
+
+
 def add_override_options(parser: argparse.ArgumentParser) -> None:
     """Learner parameter overrides (--alpha, --lam, ...), applied where a learner takes them."""
-    group = parser.add_argument_group("learner parameters (override the preset)")
+    group = parser.add_argument_group(
+        "learner parameters (default: the preset's; `mazelab simulate --help` lists the presets)"
+    )
     for name, kind in OVERRIDES.items():
-        group.add_argument(f"--{name.replace('_', '-')}", dest=name, type=kind, default=None)
+        group.add_argument(
+            f"--{name.replace('_', '-')}", dest=name, type=kind, default=None,
+            help=OVERRIDE_HELP.get(name, "a learner parameter"), metavar=kind.__name__.upper(),
+        )  # fmt: skip
 
 
 def collect_overrides(args: argparse.Namespace) -> dict[str, Any]:
