@@ -16,8 +16,10 @@ def first_step(
     start: Cell, target: Cell, free: Set[Cell], avoid: Set[Edge] = frozenset()
 ) -> Direction:
     """First move of a shortest route from `start` to `target` over `free` cells (and the
-    target) that uses no `avoid` edge; with no such route, a step to a free neighbour, else
-    straight toward the target."""
+    target) that uses no `avoid` edge; with no such route (the robot is where the camera has
+    not seen it before: after a crash, say) a step toward the target not yet refused, else to
+    a free neighbour. Stepping to a free neighbour first would send it back and forth between
+    two cells it knows."""
     allowed = set(free) | {target}
     previous: dict[Cell, Edge] = {}
     queue = deque([start])
@@ -34,13 +36,22 @@ def first_step(
                 seen.add(nxt)
                 previous[nxt] = (cell, d)
                 queue.append(nxt)
+    toward = _toward(start, target)
+    for d in toward:
+        if (start, d) not in avoid:
+            return d
     for d in Direction:
         if d.step(start) in free and (start, d) not in avoid:
             return d
+    return toward[0] if toward else Direction.N
+
+
+def _toward(start: Cell, target: Cell) -> list[Direction]:
+    """The moves that bring `start` closer to `target`, the larger gap first."""
     dr, dc = target[0] - start[0], target[1] - start[1]
-    if abs(dr) >= abs(dc):
-        return Direction.S if dr > 0 else Direction.N
-    return Direction.E if dc > 0 else Direction.W
+    vertical = [Direction.S if dr > 0 else Direction.N] if dr else []
+    horizontal = [Direction.E if dc > 0 else Direction.W] if dc else []
+    return vertical + horizontal if abs(dr) >= abs(dc) else horizontal + vertical
 
 
 def distance_over(cells: Set[Cell], target: Cell, shape: tuple[int, int]) -> np.ndarray:
