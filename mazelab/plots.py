@@ -35,7 +35,8 @@ def plot_learning_curves(
         data = np.asarray(curves[name], dtype=np.float64)
         mean, half = band_ci95(data)
         x = np.arange(1, data.shape[1] + 1)
-        ax.fill_between(x, np.maximum(mean - half, 1e-9), mean + half, alpha=0.3, linewidth=0)
+        low = np.maximum(mean - half, data.min(axis=0))  # a log axis cannot show <= 0
+        ax.fill_between(x, low, mean + half, alpha=0.3, linewidth=0)
         ax.plot(x, mean, linewidth=1.2)
         ax.set_title(f"{name} (n={data.shape[0]})", fontsize=9)
         ax.set_xlabel("trial", fontsize=8)
@@ -47,7 +48,7 @@ def plot_learning_curves(
     for ax in axes.ravel()[len(names) :]:
         ax.set_visible(False)
     # wrap the title to the figure's width: one learner's figure is a single narrow panel
-    fig.suptitle(textwrap.fill(title, width=max(40, int(16 * 3.6 * cols))), fontsize=10)
+    fig.suptitle(textwrap.fill(title, width=int(11 * 3.6 * cols)), fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
