@@ -13,6 +13,7 @@ from mazelab.vision.types import Calibration, Detection
 GRID_COLOUR = (0, 200, 255)
 DISC_COLOUR = (60, 60, 255)
 TEXT_COLOUR = (120, 255, 120)
+FLOOR_COLOUR = (255, 200, 60)
 
 
 def annotate(
@@ -39,8 +40,18 @@ def annotate(
             continue
         cv2.circle(image, _pt((det.u, det.v)), radius + 2 * i, DISC_COLOUR, 1, cv2.LINE_AA)
         cv2.drawMarker(image, _pt((det.u, det.v)), DISC_COLOUR, cv2.MARKER_CROSS, 6, 1)
+        # the disc is on top of the robot: its floor point, which names the cell, lies
+        # toward the camera's nadir (parallax)
+        floor = calibration.to_image(*calibration.disc_floor_point(det.u, det.v))
+        cv2.line(image, _pt((det.u, det.v)), _pt(floor), FLOOR_COLOUR, 1, cv2.LINE_AA)
+        cv2.circle(image, _pt(floor), 2, FLOOR_COLOUR, -1, cv2.LINE_AA)
         label = f"{name}: {det.cell} ({det.confidence:.2f})"
         cv2.putText(image, label, (8, 16 + 14 * i), cv2.FONT_HERSHEY_PLAIN, 1.0, DISC_COLOUR, 1)
+    if any(det.found for det in detections.values()):
+        note = "circle: the disc on the robot's top; dot: the floor point below it (the cell)"
+        cv2.putText(
+            image, note, (8, image.shape[0] - 8), cv2.FONT_HERSHEY_PLAIN, 0.8, FLOOR_COLOUR, 1
+        )
     return image
 
 
