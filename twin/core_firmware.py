@@ -74,7 +74,6 @@ class _Core:
         self.rx_count = ctypes.c_int.in_dll(lib, "rx_count")
         self.queue_count = ctypes.c_int.in_dll(lib, "queue_count")
         self.stop_left, self.stop_right, self.span = (lib.core_constant(k) for k in (1, 2, 3))
-        self.version = lib.core_constant(0)
 
 
 @functools.cache
@@ -205,16 +204,6 @@ class CoreFirmware:
         """The heading the firmware believes."""
         with self.active() as core:
             return Direction(core.heading.value & 3)
-
-    @heading.setter
-    def heading(self, value: Direction) -> None:
-        with self.active() as core:
-            core.heading.value = int(value)
-
-    @property
-    def version(self) -> str:
-        """What HELLO's firmware name says: the C core and its version."""
-        return f"mazefw-c{self._core.version}"
 
     def receive(self, data: bytes) -> bytes:
         """Bytes from the host; returns the replies to send back at once."""
