@@ -24,7 +24,7 @@
  * to and from one int array, so a host can snapshot and restore the robot exactly.
  *
  * Interactive C's subset, which this file keeps to: int (16 bits) and long (32 bits) only,
- * no unsigned, no structs, pointers, enums, switch or static; global arrays; constants by
+ * no unsigned, no structs, pointers, enums, switch, `?:` or static; global arrays; constants by
  * #define; declarations at the top of each function; comments in this style; no #include
  * (IC loads files in the order of handyboard.lis). Any product that can pass 32,767 is done
  * in long; tests/hardware runs the core on a 16-bit-int AVR in simavr against the host build.
@@ -350,6 +350,8 @@ void back_off()
 void drive_step()
 {
     int i;
+    int left;
+    int right;
     progress = progress + (long)((left_cmd + right_cmd) / 2);
     if (in_touch) {
         outcome = OUT_BUMPED;
@@ -392,7 +394,15 @@ void drive_step()
             begin_phase(PH_CENTRE, LINE_TO_CENTRE_TICKS);
             return;
         }
-        set_wheels(latched[0] ? 0 : SQUARE, latched[2] ? 0 : SQUARE);
+        left = SQUARE;
+        right = SQUARE;
+        if (latched[0]) {
+            left = 0;
+        }
+        if (latched[2]) {
+            right = 0;
+        }
+        set_wheels(left, right);
         return;
     }
     if (drive_ticks == APPROACH_FAST_TICKS) {
