@@ -71,7 +71,8 @@ class TwinConfig:
 class TwinWorld:
     """Physics, scene, robot body, sensors and camera of one twin; its own client id.
 
-    Only the camera and the evaluation read the true pose; the firmware gets `RobotIO`.
+    Only the camera and the evaluation read the true pose; the firmware core's platform layer
+    (`twin.core_firmware`) uses the servos, the sensors and the clock only.
     """
 
     def __init__(self, maze: Maze, config: TwinConfig | None = None) -> None:
@@ -182,7 +183,7 @@ class TwinWorld:
         if scale > 0:
             self.robot.gains = self.base_gains * (1 + self.servo_rng.normal(0.0, scale, 2))
 
-    # -- sensing (physics of the sensors; the firmware reads these through RobotIO) -----
+    # -- sensing (physics of the sensors; what the firmware core is given) --------------
     def read_ir(self) -> IrReading:
         """The four IR sensors at the robot's current pose."""
         return self.ir.read(*self.robot.pose())
@@ -234,43 +235,3 @@ class TwinWorld:
         if self.client >= 0:
             p.disconnect(physicsClientId=self.client)
             self.client = -1
-
-
-class RobotIO:
-    """What the firmware can touch: motors, sensors and its clock — never the true pose."""
-
-    def __init__(self, world: TwinWorld) -> None:
-        self._world = world
-
-    @property
-    def tick_s(self) -> float:
-        """Length of one control period [s]."""
-        return self._world.params.time_step_s
-
-    def now_s(self) -> float:
-        """The firmware's clock [s]."""
-        return self._world.clock.now_s
-
-    def set_wheels(self, left: float, right: float) -> None:
-        """Servo commands in [-1, 1]."""
-        self._world.robot.set_commands(left, right)
-
-    def tick(self) -> None:
-        """Wait one control period."""
-        self._world.step()
-
-    def begin_motion(self) -> None:
-        """A new motion primitive starts (the servos' speeds vary a little each time)."""
-        self._world.jitter_servos()
-
-    def ir(self) -> IrReading:
-        """Read the IR sensors."""
-        return self._world.read_ir()
-
-    def line(self) -> LineReading:
-        """Read the line sensor."""
-        return self._world.read_line()
-
-    def touch(self) -> bool:
-        """Read the touch switch."""
-        return self._world.read_touch()
