@@ -35,11 +35,18 @@ def twin_run(maze: str, learner: str, trials: int, seed: int) -> dict[str, Any]:
     return summary
 
 
-def bare_physics_s(maze: str, steps: int) -> float:
-    """Wall time of `steps` bare stepSimulation calls on the same scene (best of three)."""
+def bare_physics_s(maze: str, steps: int, turning: bool = False) -> float:
+    """Wall time of `steps` bare stepSimulation calls on the same scene (best of three): the
+    robot at rest, or `turning` in place at the firmware's turn command (its wheels rolling
+    on the floor, as during a move)."""
     world = TwinWorld(load_maze(maze), TwinConfig(seed=0))
     try:
         client = world.client
+        if turning:
+            command = world.params.firmware.turn_command
+            world.robot.set_commands(command, -command)
+            for _ in range(20):
+                world.step()
         chunk = min(steps, 2000)
         chunk_s, _ = best_of(
             3, lambda: [p.stepSimulation(physicsClientId=client) for _ in range(chunk)]
@@ -82,6 +89,7 @@ def main() -> None:
     )
     s = twin_run(maze, args.learner, args.trials, args.seed)
     floor_s = bare_physics_s(maze, s["physics_steps"])
+    moving_s = bare_physics_s(maze, s["physics_steps"], turning=True)
     wall = s["wall_seconds"]
     print(f"  actions {s['total_actions']} (+{s['return_moves']} return moves, "
           f"{s['corrections']} corrections); the grid run's actions: "
@@ -92,6 +100,9 @@ def main() -> None:
           f"real-time factor {factor:.0f} x")  # fmt: skip
     print(f"  physics floor: {s['physics_steps']} bare stepSimulation calls take {floor_s:.1f} s; "
           f"the run takes x{wall / floor_s:.2f} of that (target <= x{FLOOR_TARGET})")  # fmt: skip
+    print(f"  with the robot turning in place they take {moving_s:.1f} s (x{wall / moving_s:.2f}); "
+          f"inside the run they took {s['physics_wall_seconds']:.1f} s "
+          f"(x{wall / s['physics_wall_seconds']:.2f})")  # fmt: skip
     other = wall - s["physics_wall_seconds"] - s["render_wall_seconds"]
     print(f"  where the wall time went: physics step calls {s['physics_wall_seconds']:.1f} s, "
           f"rendering {s['render_wall_seconds']:.1f} s, the rest (firmware core, sensors, "

@@ -1,8 +1,9 @@
 """The overhead camera: 10 ft above the maze centre, 8-bit gray, rendered off-screen.
 
-The static scene is rendered once; each frame re-renders only the window around the robot
-through an off-axis projection of the same camera (pixel for pixel what a full render gives,
-a test checks it) and pastes it into a copy of the background. Lens noise comes last.
+The static scene is rendered once, with its depth; each frame re-renders only the window
+around the robot through an off-axis projection of the same camera, and — when the camera has
+a robot layer (`twin.robot_layer`) — of the robot alone, kept where it is nearer than the
+background (pixel for pixel what a full render gives, a test checks it). Lens noise comes last.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import numpy as np
 from mazelab.maze.model import INCH_M
 from twin._pybullet import p
 from twin.noise import NoiseStream
+from twin.robot_layer import RobotLayer, nearer_of
 
 CAMERA_HEIGHT_M = 120 * INCH_M  # paper 3.2: "mounted 10 feet above the center of the maze"
 _NOISE_BANK = 8
@@ -60,6 +62,8 @@ class OverheadCamera:
         self._view_np = np.array(self.view).reshape(4, 4).T
         self._proj_np = np.array(self.projection).reshape(4, 4).T
         self._background: np.ndarray | None = None
+        self._background_depth: np.ndarray | None = None
+        self.robot_layer: RobotLayer | None = None
         self._noise_bank: np.ndarray | None = None
         self._noise = noise
         if noise is not None and noise_counts > 0:
@@ -96,8 +100,14 @@ class OverheadCamera:
 
     # -- rendering ---------------------------------------------------------------------
     def _render(self, width: int, height: int, projection: tuple[float, ...]) -> np.ndarray:
+        return self._render_with_depth(width, height, projection, self.client)[0]
+
+    def _render_with_depth(
+        self, width: int, height: int, projection: tuple[float, ...], client: int
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Gray image and depth buffer of one client's scene."""
         self.renders += 1
-        _, _, rgba, _, _ = p.getCameraImage(
+        _, _, rgba, depth, _ = p.getCameraImage(
             width,
             height,
             self.view,
@@ -109,17 +119,25 @@ class OverheadCamera:
             lightSpecularCoeff=0.0,
             renderer=self.renderer,
             flags=p.ER_NO_SEGMENTATION_MASK,
-            physicsClientId=self.client,
+            physicsClientId=client,
         )
-        return to_gray(np.reshape(np.asarray(rgba, dtype=np.uint8), (height, width, 4)))
+        gray = to_gray(np.reshape(np.asarray(rgba, dtype=np.uint8), (height, width, 4)))
+        return gray, np.reshape(np.asarray(depth, dtype=np.float32), (height, width))
 
     def render_full(self) -> np.ndarray:
         """A whole-frame render of the scene as it is now, without noise."""
         return self._render(self.width, self.height, self.projection)
 
     def capture_background(self) -> None:
-        """Render the static scene once (call before the robot is added)."""
-        self._background = self.render_full()
+        """Render the static scene once, with its depth (call before the robot is added)."""
+        self._background, self._background_depth = self._render_with_depth(
+            self.width, self.height, self.projection, self.client
+        )
+
+    def attach_robot_layer(self, layer: RobotLayer) -> None:
+        """Render the robot from `layer` over the background (the scene's client must then
+        hold nothing else that moves)."""
+        self.robot_layer = layer
 
     def robot_window(
         self, x_m: float, y_m: float, radius_m: float, height_m: float
@@ -153,10 +171,20 @@ class OverheadCamera:
         if robot_window is not None:
             x0, x1, y0, y1 = robot_window
             if x1 > x0 and y1 > y0:
-                frame[y0:y1, x0:x1] = self._render(
-                    x1 - x0, y1 - y0, self._window_projection(x0, x1, y0, y1)
-                )
+                frame[y0:y1, x0:x1] = self._render_window(x0, x1, y0, y1)
         return frame
+
+    def _render_window(self, x0: int, x1: int, y0: int, y1: int) -> np.ndarray:
+        projection = self._window_projection(x0, x1, y0, y1)
+        layer = self.robot_layer
+        if layer is None:
+            return self._render(x1 - x0, y1 - y0, projection)
+        assert self._background is not None and self._background_depth is not None
+        layer.sync()
+        gray, depth = self._render_with_depth(x1 - x0, y1 - y0, projection, layer.client)
+        return nearer_of(
+            gray, depth, self._background[y0:y1, x0:x1], self._background_depth[y0:y1, x0:x1]
+        )
 
     def add_noise(self, frame: np.ndarray) -> np.ndarray:
         """Lens and sensor noise: one of a seeded bank of Gaussian frames, shifted at random."""

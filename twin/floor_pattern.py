@@ -6,6 +6,7 @@ paint), so it reads the same pattern from here.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from mazelab.maze.model import INCH_M, Maze
@@ -31,30 +32,39 @@ class FloorPattern:
 
     def white_fraction(self, x_m: float, y_m: float, half_m: float) -> float:
         """Share of the square [x ± half, y ± half] covered by tape (0 black .. 1 white)."""
+        return self.white_fractions(((x_m, y_m),), half_m)[0]
+
+    def white_fractions(self, points: Sequence[tuple[float, float]], half_m: float) -> list[float]:
+        """`white_fraction` of a square spot of half-side `half_m` at each (x, y) point.
+
+        A spot narrower than a cell can overlap only the nearest strip of each direction, so
+        each share is the vertical and the horizontal strip's, combined as independent
+        coverings; the grid's outer extent clips both. Written out inline: the line sensor
+        calls it every control tick of a drive.
+        """
         half_w = self.tape_width_m / 2
         side = 2 * half_m
-        x_end = self.x_min_m + self.cols * self.cell_m
-        y_end = self.y_min_m + self.rows * self.cell_m
-        in_x = _overlap(x_m - half_m, x_m + half_m, self.x_min_m - half_w, x_end + half_w) / side
-        in_y = _overlap(y_m - half_m, y_m + half_m, self.y_min_m - half_w, y_end + half_w) / side
-        vertical = _nearest_strip(x_m, half_m, half_w, self.x_min_m, self.cell_m, self.cols) * in_y
-        horizontal = (
-            _nearest_strip(y_m, half_m, half_w, self.y_min_m, self.cell_m, self.rows) * in_x
-        )
-        return min(1.0, vertical + horizontal - vertical * horizontal)
-
-
-def _nearest_strip(
-    a_m: float, half_m: float, half_w: float, origin: float, cell: float, count: int
-) -> float:
-    """Share of [a ± half] covered by the nearest strip centred at origin + k·cell (0 ≤ k ≤ count).
-
-    A spot narrower than a cell can overlap only the nearest strip.
-    """
-    k = min(count, max(0, round((a_m - origin) / cell)))
-    centre = origin + k * cell
-    return _overlap(a_m - half_m, a_m + half_m, centre - half_w, centre + half_w) / (2 * half_m)
+        cell, cols, rows = self.cell_m, self.cols, self.rows
+        x_min, y_min = self.x_min_m, self.y_min_m
+        x_lo, x_hi = x_min - half_w, x_min + cols * cell + half_w
+        y_lo, y_hi = y_min - half_w, y_min + rows * cell + half_w
+        shares = []
+        for x, y in points:
+            x0, x1, y0, y1 = x - half_m, x + half_m, y - half_m, y + half_m
+            in_x = _overlap(x0, x1, x_lo, x_hi) / side
+            in_y = _overlap(y0, y1, y_lo, y_hi) / side
+            k = round((x - x_min) / cell)
+            centre = x_min + (0 if k < 0 else cols if k > cols else k) * cell
+            vertical = _overlap(x0, x1, centre - half_w, centre + half_w) / side * in_y
+            k = round((y - y_min) / cell)
+            centre = y_min + (0 if k < 0 else rows if k > rows else k) * cell
+            horizontal = _overlap(y0, y1, centre - half_w, centre + half_w) / side * in_x
+            share = vertical + horizontal - vertical * horizontal
+            shares.append(1.0 if share > 1.0 else share)
+        return shares
 
 
 def _overlap(a0: float, a1: float, b0: float, b1: float) -> float:
-    return max(0.0, min(a1, b1) - max(a0, b0))
+    """Length of [a0, a1] ∩ [b0, b1] (0 when they are apart)."""
+    length = (a1 if a1 < b1 else b1) - (a0 if a0 > b0 else b0)
+    return length if length > 0.0 else 0.0

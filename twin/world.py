@@ -18,6 +18,7 @@ from twin.clock import VirtualClock
 from twin.noise import NoiseStream
 from twin.params import RobotParams, load_robot_params, load_surfaces
 from twin.robot_body import RobotBody
+from twin.robot_layer import RobotLayer
 from twin.scene import Scene, build_scene
 from twin.sensors.ir import IrReading, IrSensors
 from twin.sensors.line import LineReading, LineSensor
@@ -102,6 +103,8 @@ class TwinWorld:
         self.camera.capture_background()
         x, y = maze.cell_centre_m(maze.start)
         self.robot = RobotBody(self.client, self.params, x, y, Direction.N.yaw_rad)
+        if not self.config.gui:  # a window shows the physics client itself
+            self.camera.attach_robot_layer(RobotLayer(self.client, self.robot.body_id))
         self.touch = TouchSensor(
             self.client, self.robot.body_id, self.robot.bumper_link, self.scene.floor_id,
             self.params.touch_threshold_n,
@@ -232,6 +235,8 @@ class TwinWorld:
 
     def close(self) -> None:
         """Disconnect the client."""
+        if self.camera.robot_layer is not None:
+            self.camera.robot_layer.close()
         if self.client >= 0:
             p.disconnect(physicsClientId=self.client)
             self.client = -1

@@ -56,14 +56,19 @@ def _toward(start: Cell, target: Cell) -> list[Direction]:
 
 def distance_over(cells: Set[Cell], target: Cell, shape: tuple[int, int]) -> np.ndarray:
     """BFS distances to `target` walking only on `cells`; −1 elsewhere."""
-    dist = np.full(shape, -1, dtype=np.int64)
-    dist[target] = 0
+    found = {target: 0}
     queue = deque([target])
     while queue:
         cell = queue.popleft()
-        for d in Direction:
-            nxt = d.step(cell)
-            if nxt in cells and dist[nxt] == -1:
-                dist[nxt] = dist[cell] + 1
+        here = found[cell] + 1
+        row, col = cell
+        for nxt in ((row - 1, col), (row, col + 1), (row + 1, col), (row, col - 1)):
+            if nxt in cells and nxt not in found:
+                found[nxt] = here
                 queue.append(nxt)
+    dist = np.full(shape, -1, dtype=np.int64)
+    rows, cols = shape
+    for (row, col), steps in found.items():
+        if 0 <= row < rows and 0 <= col < cols:
+            dist[row, col] = steps
     return dist

@@ -188,8 +188,8 @@ class RobotClient:
     def _await(self, seq: int, timeout_s: float) -> Frame | object:
         """The reply to `seq`; _GARBLED if an unreadable answer came; _SILENT on timeout.
 
-        The line is read a gap at a time: a gap of silence after bytes that make no frame
-        ends the answer (repair is tried, then a fast retry). An answer still arriving at the
+        Once an answer starts, the line is read a gap at a time: a gap of silence after bytes
+        that make no frame ends the answer (repair is tried, then a fast retry). An answer still arriving at the
         deadline gets the time of one more frame.
         """
         baud = self.link.baud
@@ -204,7 +204,9 @@ class RobotClient:
                     extended = True
                     continue
                 return _GARBLED if self._parser.residue else _SILENT
-            window = min(remaining, gap)
+            # nothing held yet: wait for the first byte in one read (it returns on data);
+            # an answer under way is read a gap at a time, so that its end is noticed
+            window = min(remaining, gap) if self._parser.residue else remaining
             data = self.link.read(window)
             if data:
                 self.stats.bytes_received += len(data)

@@ -58,10 +58,10 @@ def detect_blob(
     window = opened[by : by + bh, bx : bx + bw] * pixels[by : by + bh, bx : bx + bw].astype(
         np.float64
     )
-    total = float(window.sum())
-    ys, xs = np.mgrid[0 : window.shape[0], 0 : window.shape[1]]
-    u = x0 + bx + float((window * xs).sum()) / total
-    v = y0 + by + float((window * ys).sum()) / total
+    columns, rows = window.sum(axis=0), window.sum(axis=1)
+    total = float(columns.sum())
+    u = x0 + bx + float(columns @ np.arange(columns.size)) / total
+    v = y0 + by + float(rows @ np.arange(rows.size)) / total
     area_share = float(np.count_nonzero(opened[by : by + bh, bx : bx + bw])) / expected_area
     confidence = max(0.0, min(1.0, area_share)) * max(0.0, 1.0 - best[0] / 2)
     return Detection(True, u, v, calibration.cell_of_disc(u, v), confidence)

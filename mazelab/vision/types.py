@@ -70,6 +70,10 @@ class Calibration:
 
     def nadir(self) -> tuple[float, float]:
         """The floor point under the camera, taken where the image centre looks."""
+        return self._nadir
+
+    @functools.cached_property
+    def _nadir(self) -> tuple[float, float]:
         width, height = self.image_size
         return self.to_floor((width - 1) / 2, (height - 1) / 2)
 
@@ -91,6 +95,10 @@ class Calibration:
     def search_region(self) -> tuple[int, int, int, int]:
         """(x0, x1, y0, y1): where a disc on the grid can appear (the grid, widened for
         parallax and half a cell)."""
+        return self._search_region
+
+    @functools.cached_property
+    def _search_region(self) -> tuple[int, int, int, int]:
         k = self.camera_height_m / (self.camera_height_m - self.disc_height_m)
         nx, ny = self.nadir()
         corners = [
@@ -111,12 +119,20 @@ class Calibration:
 
     def pixels_per_cell(self) -> float:
         """Mean side of a cell in pixels near the middle of the grid."""
+        return self._pixels_per_cell
+
+    @functools.cached_property
+    def _pixels_per_cell(self) -> float:
         cx, cy = self.cols / 2, self.rows / 2
         a, b, c = self.to_image(cx, cy), self.to_image(cx + 1, cy), self.to_image(cx, cy + 1)
         return (math.dist(a, b) + math.dist(a, c)) / 2
 
     def disc_radius_px(self) -> float:
         """Expected radius of the disc in the image."""
+        return self._disc_radius_px
+
+    @functools.cached_property
+    def _disc_radius_px(self) -> float:
         scale = self.camera_height_m / (self.camera_height_m - self.disc_height_m)
         return self.pixels_per_cell() * DISC_DIAMETER_M / 2 / self.cell_size_m * scale
 

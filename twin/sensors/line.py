@@ -55,25 +55,27 @@ class LineSensor:
         """The three readings with the robot at the given pose."""
         prm = self.params
         c, s = math.cos(yaw_rad), math.sin(yaw_rad)
-        counts, detected = [], []
-        sigma = prm.noise_counts * self.noise_scale
-        whites = [
-            self.pattern.white_fraction(
-                x_m + c * forward - s * left, y_m + s * forward + c * left, prm.spot_radius_m
-            )
-            for forward, left in self.offsets
-        ]
+        whites = self.pattern.white_fractions(
+            [(x_m + c * fwd - s * left, y_m + s * fwd + c * left) for fwd, left in self.offsets],
+            prm.spot_radius_m,
+        )
         if self.miss_rate > 0:
             whites = self._maybe_blind(whites)
+        sigma = prm.noise_counts * self.noise_scale
+        black, span, threshold = (
+            prm.black_counts,
+            prm.white_counts - prm.black_counts,
+            prm.threshold_counts,
+        )
+        counts = []
         for white in whites:
-            value = prm.black_counts + (prm.white_counts - prm.black_counts) * white
+            value = black + span * white
             if sigma > 0:
                 value += sigma * self.noise.normal()
-            level = round(max(0.0, min(255.0, value)))
-            counts.append(level)
-            detected.append(level >= prm.threshold_counts)
+            counts.append(round(0.0 if value < 0.0 else 255.0 if value > 255.0 else value))
         return LineReading(
-            (counts[0], counts[1], counts[2]), (detected[0], detected[1], detected[2])
+            (counts[0], counts[1], counts[2]),
+            (counts[0] >= threshold, counts[1] >= threshold, counts[2] >= threshold),
         )
 
     def _maybe_blind(self, whites: list[float]) -> list[float]:
