@@ -122,6 +122,7 @@ class CoreFirmware:
         self._core = _the_core()
         self._state = (ctypes.c_int * STATE_INTS)()
         self._commands = (0.0, 0.0)
+        self._pulses = (-1, -1)  # the servo pulses last turned into commands
         self._direct_id = 0
         self._boot(heading)
 
@@ -177,6 +178,7 @@ class CoreFirmware:
         self.move_log = [int(v) for v in state["move_log"]]
         left, right = state["commands"]
         self._commands = (float(left), float(right))
+        self._pulses = (-1, -1)
 
     # -- what the protocol side sees ---------------------------------------------------------
     @property
@@ -298,9 +300,13 @@ class CoreFirmware:
         core = self._core
         if core.motion.value:
             self.world.jitter_servos()
+        pulses = (core.pulse_left.value, core.pulse_right.value)
+        if pulses == self._pulses:
+            return
+        self._pulses = pulses
         commands = (
-            (core.pulse_left.value - core.stop_left) / core.span,
-            (core.stop_right - core.pulse_right.value) / core.span,
+            (pulses[0] - core.stop_left) / core.span,
+            (core.stop_right - pulses[1]) / core.span,
         )
         if commands != self._commands:
             self.world.robot.set_commands(*commands)

@@ -62,6 +62,8 @@ class IrSensors:
             surfaces["smooth"], params.detection_range_m
         )
         self.rays_cast = 0
+        self._last_pose: tuple[float, float, float] | None = None
+        self._last_hits: list[tuple] = []  # type: ignore[type-arg]
 
     def reference_signal(self, surface: SurfaceParams, distance_m: float) -> float:
         """Noise-free signal from a flat wall facing the sensor at `distance_m`."""
@@ -110,8 +112,7 @@ class IrSensors:
                     )
                 )
                 dirs.append(direction)
-        hits = p.rayTestBatch(froms, tos, physicsClientId=self.client)
-        self.rays_cast += len(froms)
+        hits = self._cast(froms, tos, (x_m, y_m, yaw_rad))
         n = len(self.pattern)
         counts, detected = [], []
         for k in range(4):
@@ -123,6 +124,21 @@ class IrSensors:
             (counts[0], counts[1], counts[2], counts[3]),
             (detected[0], detected[1], detected[2], detected[3]),
         )
+
+    def _cast(
+        self,
+        froms: list[tuple[float, float, float]],
+        tos: list[tuple[float, float, float]],
+        pose: tuple[float, float, float],
+    ) -> list[tuple]:  # type: ignore[type-arg]
+        """The rays' hits; cast again only when the robot has moved since the last cast (the
+        maze does not move, so the same pose meets the same surfaces: a SENSE right after a
+        move's reply costs no rays)."""
+        if pose != self._last_pose:
+            self._last_hits = p.rayTestBatch(froms, tos, physicsClientId=self.client)
+            self._last_pose = pose
+            self.rays_cast += len(froms)
+        return self._last_hits
 
     def _signal(self, hits: list[tuple], dirs: list[tuple[float, float, float]]) -> float:  # type: ignore[type-arg]
         scale = self.noise_scale

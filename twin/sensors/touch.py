@@ -22,6 +22,8 @@ class TouchSensor:
         contacts = p.getContactPoints(
             bodyA=self.robot_id, linkIndexA=self.bumper_link, physicsClientId=self.client
         )
+        if not contacts:
+            return 0.0
         return float(sum(c[9] for c in contacts if c[2] != self.floor_id))
 
     def read(self) -> bool:
