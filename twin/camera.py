@@ -179,7 +179,8 @@ class OverheadCamera:
         layer = self.robot_layer
         if layer is None:
             return self._render(x1 - x0, y1 - y0, projection)
-        assert self._background is not None and self._background_depth is not None
+        assert self._background is not None
+        assert self._background_depth is not None
         layer.sync()
         gray, depth = self._render_with_depth(x1 - x0, y1 - y0, projection, layer.client)
         return nearer_of(

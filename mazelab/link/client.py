@@ -189,8 +189,8 @@ class RobotClient:
         """The reply to `seq`; _GARBLED if an unreadable answer came; _SILENT on timeout.
 
         Once an answer starts, the line is read a gap at a time: a gap of silence after bytes
-        that make no frame ends the answer (repair is tried, then a fast retry). An answer still arriving at the
-        deadline gets the time of one more frame.
+        that make no frame ends the answer (repair is tried, then a fast retry). An answer
+        still arriving at the deadline gets the time of one more frame.
         """
         baud = self.link.baud
         gap = GAP_BYTES * airtime_s(1, baud)
