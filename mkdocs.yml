@@ -20,6 +20,7 @@ nav:
   - Protocol: protocol.md
   - Vision: vision.md
   - Lab runs: lab-runs.md
+  - Watching a run: view.md
   - Studies: studies.md
   - Architecture: architecture.md
   - Development: development.md

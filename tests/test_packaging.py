@@ -1,4 +1,5 @@
-"""The wheel carries the assets: a plain (non-editable) install finds the bundled mazes."""
+"""The wheel carries the assets: a plain (non-editable) install finds the bundled mazes and
+the web view's page."""
 
 from __future__ import annotations
 
@@ -18,6 +19,9 @@ print(mazelab.__file__)
 print(resolve_maze_path("lab-15x15"))
 print(",".join(bundled_maze_names()))
 print(len(load_maze("lab-15x15").obstacles))
+from importlib import resources
+page = resources.files("mazelab.view").joinpath("static")
+print(",".join(sorted(p.name for p in page.iterdir())))
 """
 
 
@@ -61,8 +65,9 @@ def test_assets_load_from_an_installed_wheel(tmp_path: Path) -> None:
         check=False,
     )
     assert probe.returncode == 0, probe.stderr
-    module_file, maze_file, names, obstacles = probe.stdout.split()
+    module_file, maze_file, names, obstacles, page = probe.stdout.split()
     assert module_file.startswith(str(target)), f"imported {module_file}, not the installed copy"
     assert maze_file.startswith(str(target)), f"maze resolved to {maze_file}, not inside the wheel"
     assert {"dyna-18x12", "lab-15x15", "lab-6x6-6", "lab-6x6-12"} <= set(names.split(","))
     assert obstacles == "28"
+    assert page == "index.html,view.css,view.js", f"the web view's page in the wheel: {page}"

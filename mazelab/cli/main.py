@@ -18,12 +18,13 @@ from mazelab.cli import (
     simulate,
     study,
     twin_serve,
+    view,
     vision,
 )
 from mazelab.errors import MazelabError
 
 EXIT_BAD_INPUT = 2
-_COMMANDS = (run, manual, simulate, study, reproduce, mazes, robot, twin_serve, vision)
+_COMMANDS = (run, manual, simulate, study, reproduce, mazes, robot, twin_serve, vision, view)
 
 
 class OneLineParser(argparse.ArgumentParser):

@@ -10,10 +10,12 @@ from typing import Any
 
 from learners.registry import learner_names
 from mazelab.cli.simulate import OVERRIDES, add_override_options, collect_overrides
+from mazelab.cli.view import LiveView, NoView, add_view_options
 from mazelab.interface.state import LoopState
 from mazelab.progress import Progress
 from mazelab.runs.config import BACKENDS, DETECTORS, RunConfig
 from mazelab.runs.folder import CHECKPOINT, fresh_folder
+from mazelab.runs.run import resume_run, start_run
 from mazelab.simulation.presets import PRESETS
 
 
@@ -62,12 +64,12 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--checkpoint-every", type=int, default=50)
     p.add_argument("--no-fsync", action="store_true", help="do not fsync the step log")
+    add_view_options(p)
     add_override_options(p)
     p.set_defaults(handler=_run)
 
 
 def _run(args: argparse.Namespace) -> int:
-    from mazelab.runs.run import resume_run, start_run
 
     bar: Progress | None = None
 
@@ -81,24 +83,33 @@ def _run(args: argparse.Namespace) -> int:
             f"{state.total_actions} in all"
         )
 
-    if args.resume is not None:
+    config = None if args.resume is not None else _config_from_args(args)
+    if config is None:
         folder = args.resume
     else:
-        config = _config_from_args(args)
         folder = fresh_folder(
             args.out, Path("runs"), config.name or f"{config.maze}-{config.learner}"
         )
+    view = LiveView(args, folder) if args.view else NoView()
     try:
-        if args.resume is not None:
-            summary = resume_run(folder, progress)
+        view.running()
+        if config is None:
+            summary = resume_run(folder, progress, view.feed)
         else:
-            folder, summary = start_run(config, folder, progress)
+            folder, summary = start_run(config, folder, progress, view.feed)
     except KeyboardInterrupt:
         if bar is not None:
             bar.close()
-        if (folder / CHECKPOINT).exists():
-            raise KeyboardInterrupt(f"continue with: mazelab run --resume {folder}") from None
+        kept = (folder / CHECKPOINT).exists()
+        hint = f"continue with: mazelab run --resume {folder}" if kept else "nothing was kept"
+        view.close("stopped", f"interrupted; {hint}")
+        if kept:
+            raise KeyboardInterrupt(hint) from None
         raise KeyboardInterrupt("before the first checkpoint: nothing was kept") from None
+    except BaseException as exc:
+        view.close("stopped", " ".join(str(exc).split()) or type(exc).__name__)
+        raise
+    view.close("finished")
     if bar is not None:
         bar.close()
     print(_format(summary))

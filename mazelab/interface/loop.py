@@ -184,6 +184,7 @@ class InterfaceLoop:
                 "ir": list(result.readings.ir_detected),
                 "touch": result.readings.touch,
                 "heading": result.readings.heading.name,
+                "seen": self._seen_cell(),
                 "sim_s": round(self.link.now_s(), 4),
             }
         )
@@ -201,6 +202,11 @@ class InterfaceLoop:
             self.begin_trial()
             return terminated
         return False
+
+    def _seen_cell(self) -> list[int] | None:
+        """The cell of the camera's last detection (the step log's record of what it saw)."""
+        seen = self.corrector.last_detection
+        return None if seen is None or seen.cell is None else list(seen.cell)
 
     def _verified_next(self, cell: Cell, direction: Direction, result: MoveResult) -> Cell:
         """The cell the learner moves to: where the move was meant to go if it reported

@@ -13,6 +13,7 @@ from typing import Any
 from learners.schedule import EpsilonSchedule
 from mazelab.errors import ConfigError, MazelabError
 from mazelab.interface.backends import Backend, open_backend
+from mazelab.interface.correction import Detector
 from mazelab.interface.loop import InterfaceLoop
 from mazelab.interface.state import LoopState
 from mazelab.interface.timed import TimedCamera, TimedLink
@@ -34,6 +35,7 @@ from mazelab.runs.summary import RunTiming, plain_json, robot_record, run_summar
 from mazelab.seeding import make_rng
 from mazelab.simulation.factory import build_learner
 from mazelab.simulation.presets import get_preset
+from mazelab.view.live import FeedCamera, FeedDetector, LiveFeed
 from mazelab.vision.calibrate import calibrate_for_maze
 from mazelab.vision.detect_paper import detect_paper
 from mazelab.vision.track import TrackingDetector
@@ -45,8 +47,11 @@ Progress = Callable[[LoopState, int], None]
 class Run:
     """One run: its folder, backend, client, learner and loop."""
 
-    def __init__(self, config: RunConfig, folder: Path, resume: bool = False) -> None:
+    def __init__(
+        self, config: RunConfig, folder: Path, resume: bool = False, feed: LiveFeed | None = None
+    ) -> None:
         self.config = config
+        self.feed = feed  # a web view's slot for the latest frame (never waited on)
         self.folder = folder
         self.maze = load_maze(config.maze)
         preset = get_preset(config.preset)
@@ -62,7 +67,8 @@ class Run:
         self.learner_params = params
         self.backend: Backend = open_backend(config, self.maze)
         self.link = TimedLink(self.backend.link)
-        self.camera = TimedCamera(self.backend.camera)
+        camera = self.backend.camera
+        self.camera = TimedCamera(camera if feed is None else FeedCamera(camera, feed))
         self.client = RobotClient(self.link)
         self.steps_log: StepLog | None = None
         self.loop: InterfaceLoop | None = None
@@ -78,7 +84,9 @@ class Run:
         the checkpoint): every command from the first HELLO on is in the log."""
         frame = self.camera.grab()
         calibration = calibrate_for_maze(frame, self.maze)
-        detector = TrackingDetector() if self.config.detector == "blob" else detect_paper
+        detector: Detector = TrackingDetector() if self.config.detector == "blob" else detect_paper
+        if self.feed is not None:
+            detector = FeedDetector(detector, self.feed)
         self.loop = InterfaceLoop(
             self.maze,
             self.client,
@@ -246,13 +254,16 @@ def _read_json(path: Path) -> dict[str, Any]:
 
 
 def start_run(
-    config: RunConfig, out: Path | None, progress: Progress | None = None
+    config: RunConfig,
+    out: Path | None,
+    progress: Progress | None = None,
+    feed: LiveFeed | None = None,
 ) -> tuple[Path, dict[str, Any]]:
     """A new run; the folder appears only once the robot and camera are up."""
     folder = fresh_folder(out, Path("runs"), config.name or f"{config.maze}-{config.learner}")
     if folder.exists():
         folder.rmdir()
-    run = Run(config, folder)
+    run = Run(config, folder, feed=feed)
     try:
         run.start()
         summary = run.run(progress)
@@ -265,14 +276,16 @@ def start_run(
     return folder, summary
 
 
-def resume_run(folder: Path, progress: Progress | None = None) -> dict[str, Any]:
+def resume_run(
+    folder: Path, progress: Progress | None = None, feed: LiveFeed | None = None
+) -> dict[str, Any]:
     """Continue a run from its checkpoint (from the start if it has none)."""
     if not (folder / CONFIG).exists():
         raise ConfigError("--resume", f"{folder} has no {CONFIG}", allowed="a run folder")
     if (folder / SUMMARY).exists():
         raise ConfigError("--resume", f"{folder} is already complete ({SUMMARY} exists)")
     config = RunConfig.read(folder / CONFIG)
-    run = Run(config, folder, resume=True)
+    run = Run(config, folder, resume=True, feed=feed)
     try:
         run.start()
         return run.run(progress)

@@ -17,9 +17,13 @@ FLOOR_COLOUR = (255, 200, 60)
 
 
 def annotate(
-    frame: np.ndarray, calibration: Calibration, detections: dict[str, Detection]
+    frame: np.ndarray,
+    calibration: Calibration,
+    detections: dict[str, Detection],
+    labels: bool = True,
 ) -> np.ndarray:
-    """A BGR copy of the frame with the grid, every cell's (row, col) and each detection."""
+    """A BGR copy of the frame with the grid, every cell's (row, col) (with `labels`) and
+    each detection."""
     image = cv2.cvtColor(frame, cv2.COLOR_GRAY2BGR)
     for k in range(calibration.cols + 1):
         a, b = calibration.to_image(k, 0), calibration.to_image(k, calibration.rows)
@@ -28,7 +32,7 @@ def annotate(
         a, b = calibration.to_image(0, j), calibration.to_image(calibration.cols, j)
         cv2.line(image, _pt(a), _pt(b), GRID_COLOUR, 1, cv2.LINE_AA)
     scale = max(0.22, calibration.pixels_per_cell() / 95)
-    for r in range(calibration.rows):
+    for r in range(calibration.rows if labels else 0):
         for c in range(calibration.cols):
             u, v = calibration.to_image(c + 0.08, r + 0.35)
             cv2.putText(
@@ -63,3 +67,26 @@ def write_image(path: Path, image: np.ndarray) -> None:
     """Write `image` as a PNG (or whatever `path`'s suffix names); DeviceError if it cannot."""
     if not cv2.imwrite(str(path), image):
         raise DeviceError(f"field '--out': cannot write {path}")
+
+
+def annotated_jpeg(
+    frame: np.ndarray,
+    calibration: Calibration | None,
+    detection: Detection | None,
+    quality: int = 85,
+    labels: bool = True,
+) -> bytes:
+    """JPEG bytes of `frame` annotated as `annotate` does and cropped to the maze (the whole
+    frame alone before the calibration exists) — the web view's camera picture."""
+    if calibration is None:
+        image = frame
+    else:
+        seen = {} if detection is None else {"seen": detection}
+        image = annotate(frame, calibration, seen, labels)
+        x0, x1, y0, y1 = calibration.search_region()  # the maze and a margin, not the room
+        margin = round(calibration.pixels_per_cell() / 2)
+        image = image[max(0, y0 - margin) : y1 + margin, max(0, x0 - margin) : x1 + margin]
+    ok, encoded = cv2.imencode(".jpg", image, [cv2.IMWRITE_JPEG_QUALITY, quality])
+    if not ok:
+        raise DeviceError("the camera frame could not be encoded as JPEG")
+    return bytes(encoded.tobytes())

@@ -1,0 +1,116 @@
+"""The view's server on a real HTTP stack (Starlette's TestClient): read-only, the run folder's
+files only, events that end with the run."""
+
+from __future__ import annotations
+
+import json
+import socket
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from starlette.testclient import TestClient
+
+from mazelab.errors import ConfigError
+from mazelab.view.live import LiveFeed
+from mazelab.view.server import ViewSource, bind, make_app
+from tests.mazelab.view.conftest import RECORDS
+
+
+@pytest.fixture
+def client(finished_folder: tuple[Path, np.ndarray]) -> TestClient:
+    return TestClient(make_app(ViewSource(finished_folder[0])))
+
+
+def _events(text: str) -> list[tuple[str, dict[str, Any]]]:
+    out = []
+    for block in text.strip().split("\n\n"):
+        lines = dict(line.split(": ", 1) for line in block.splitlines())
+        out.append((lines["event"], json.loads(lines["data"])))
+    return out
+
+
+def test_the_page_and_its_scripts_are_served_from_the_package(client: TestClient) -> None:
+    page = client.get("/")
+    assert page.status_code == 200
+    assert "view.js" in page.text
+    for name, kind in (("view.js", "javascript"), ("view.css", "css")):
+        response = client.get(f"/static/{name}")
+        assert response.status_code == 200
+        assert kind in response.headers["content-type"]
+    assert "http" not in client.get("/static/view.js").text.replace(
+        "http://www.w3.org/2000/svg", ""
+    ), "the page fetches nothing from the internet"
+    assert client.get("/static/../server.py").status_code == 404
+
+
+@pytest.mark.parametrize(
+    "path",
+    [
+        "/files/../config.yaml",
+        "/files/%2e%2e/run/config.yaml",
+        "/files/..%2fconfig.yaml",
+        "/files//etc/passwd",
+        "/files/%2Fetc%2Fpasswd",
+        "/files/sub/../../run/config.yaml",
+        "/files/",
+        "/files/missing.json",
+    ],
+)
+def test_paths_outside_the_run_folder_or_missing_get_404(client: TestClient, path: str) -> None:
+    assert client.get(path).status_code == 404, path
+
+
+def test_the_run_folders_own_files_are_served(client: TestClient) -> None:
+    response = client.get("/files/summary.json")
+    assert response.status_code == 200
+    assert response.json()["total_actions"] == 2
+
+
+def test_nothing_can_be_posted(client: TestClient) -> None:
+    for path in ("/", "/api/snapshot", "/api/events", "/files/summary.json"):
+        assert client.post(path).status_code == 405, path
+
+
+def test_events_carry_every_record_then_end(client: TestClient) -> None:
+    response = client.get("/api/events?offset=0")
+    events = _events(response.text)
+    kinds = [kind for kind, _ in events]
+    assert kinds[0] == "records", kinds
+    assert kinds[-1] == "end", kinds
+    records = [r for kind, data in events if kind == "records" for r in data["records"]]
+    assert records == RECORDS
+    assert "learner" in kinds
+    assert "status" in kinds
+    status = next(data for kind, data in events if kind == "status")
+    assert status["status"] == "finished"
+
+
+def test_a_replay_has_no_frame_and_says_so(client: TestClient) -> None:
+    response = client.get("/api/frame.jpg")
+    assert response.status_code == 404
+    assert "frames are shown live only" in response.text
+
+
+def test_a_live_frame_is_a_jpeg(finished_folder: tuple[Path, np.ndarray]) -> None:
+    feed = LiveFeed()
+    feed.publish_frame(np.full((48, 64), 30, dtype=np.uint8))
+    client = TestClient(make_app(ViewSource(finished_folder[0], feed)))
+    response = client.get("/api/frame.jpg")
+    assert response.status_code == 200
+    assert response.content[:2] == b"\xff\xd8"
+    assert client.get("/api/snapshot").json()["frame"] == 1
+
+
+def test_a_taken_port_is_one_line_naming_the_option() -> None:
+    taken = socket.socket()
+    taken.bind(("127.0.0.1", 0))
+    taken.listen(1)
+    port = taken.getsockname()[1]
+    try:
+        with pytest.raises(ConfigError, match=f"--view-port.*127.0.0.1:{port}") as info:
+            bind("127.0.0.1", port)
+        assert "\n" not in str(info.value)
+    finally:
+        taken.close()
