@@ -63,6 +63,11 @@ def register(sub: Any) -> None:
         help="twin: times a lab assistant may lift the robot back when corrections run out",
     )
     p.add_argument("--checkpoint-every", type=int, default=50)
+    p.add_argument(
+        "--init-from", metavar="SOURCE",
+        help="start the learner from a run folder, a checkpoint.json or a saved learner "
+        "(mazelab simulate --save-learners); ε continues unless --epsilon-* is given",
+    )  # fmt: skip
     p.add_argument("--no-fsync", action="store_true", help="do not fsync the step log")
     add_view_options(p)
     add_override_options(p)
@@ -148,4 +153,10 @@ def _format(summary: dict[str, Any]) -> str:
         f"robot time {summary['robot_seconds']:.0f} s in {summary['wall_seconds']:.1f} s wall; "
         f"host {summary['host_ms_per_step']:.2f} ms per step",
     ]
+    warm = summary.get("warm_start")
+    if warm:
+        layout = "the same layout" if warm["same_layout"] else "another layout"
+        dropped = f"; dropped {', '.join(warm['dropped'])}" if warm["dropped"] else ""
+        lines.append(f"warm start from {warm['source']} (learned on {warm['source_maze']}, "
+                     f"{layout}): carried {', '.join(warm['carried'])}{dropped}")  # fmt: skip
     return "\n".join(lines)

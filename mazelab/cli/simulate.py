@@ -101,11 +101,17 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--out", type=Path, default=None, help="a new folder (default runs/<time>-simulate-<maze>)"
     )
+    p.add_argument(
+        "--save-learners", action="store_true",
+        help="write each learner's state to OUT/learners/<learner>-seed<k>.json (for --init-from)",
+    )  # fmt: skip
     add_override_options(p)
     p.set_defaults(handler=_simulate)
 
 
 def _simulate(args: argparse.Namespace) -> int:
+    out = fresh_folder(args.out, Path("runs"), f"simulate-{Path(args.maze).stem}")
+    saved = out / "learners" if args.save_learners else None
     config = SimulationConfig(
         maze=args.maze,
         learners=parse_learners(args.learners),
@@ -114,13 +120,15 @@ def _simulate(args: argparse.Namespace) -> int:
         preset=args.preset,
         overrides=collect_overrides(args),
         first_seed=args.first_seed,
+        save_learners=None if saved is None else str(saved),
     )
     progress = Progress(len(config.learners) * config.seeds, "simulate")
 
     def on_result(result: RunResult) -> None:
         progress.advance(f"{result.learner} seed {result.seed}")
 
-    out = fresh_folder(args.out, Path("runs"), f"simulate-{Path(args.maze).stem}")
+    if saved is not None:
+        saved.mkdir(parents=True)
     results = run_simulation(config, jobs=args.jobs, on_result=on_result)
     progress.close()
     summary = summarize(config, results)

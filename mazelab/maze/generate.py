@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from mazelab.directions import Cell
@@ -67,3 +69,30 @@ def _connected(rows: int, cols: int, start: Cell, goal: Cell, blocked: set[Cell]
                 seen.add(nxt)
                 stack.append(nxt)
     return False
+
+
+def move_obstacles(maze: Maze, k: int, rng: np.random.Generator, name: str = "") -> Maze:
+    """A copy of `maze` with `k` of its obstacles moved to free cells (not the start or a
+    goal), the goal still reachable: the same size, another layout."""
+    if not 0 <= k <= len(maze.obstacles):
+        raise MazeError("moved", f"{k}", allowed=f"0 to {len(maze.obstacles)} obstacles")
+    goals = set(maze.goals)
+    for _ in range(1000):
+        keep = list(maze.obstacles)
+        moving = sorted(int(i) for i in rng.choice(len(keep), size=k, replace=False))
+        moved = [keep[i] for i in moving]
+        kept = [o for i, o in enumerate(keep) if i not in moving]
+        taken = {o.cell for o in maze.obstacles}
+        free = [
+            (r, c)
+            for r in range(maze.rows)
+            for c in range(maze.cols)
+            if (r, c) not in taken and (r, c) != maze.start and (r, c) not in goals
+        ]
+        cells = [free[int(i)] for i in rng.choice(len(free), size=k, replace=False)]
+        obstacles = kept + [Obstacle(c, o.surface) for c, o in zip(cells, moved, strict=True)]
+        blocked = {o.cell for o in obstacles}
+        if all(_connected(maze.rows, maze.cols, maze.start, g, blocked) for g in goals):
+            out = maze.replace_obstacles(sorted(obstacles, key=lambda o: o.cell))
+            return out if not name else dataclasses.replace(out, name=name)
+    raise MazeError("moved", f"no solvable layout with {k} obstacles moved after 1000 draws")

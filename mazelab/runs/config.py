@@ -20,6 +20,8 @@ DETECTORS = ("blob", "paper")
 
 # config.yaml also records what answered HELLO; these keys are not settings
 ROBOT_KEYS = ("firmware", "firmware_name", "protocol")
+# ... and what a warm start carried over (`--init-from`)
+NOTE_KEYS = (*ROBOT_KEYS, "warm_start")
 
 
 @dataclass(frozen=True)
@@ -55,6 +57,7 @@ class RunConfig:
     interventions: int = 3
     checkpoint_every: int = 50
     fsync: bool = True
+    init_from: str | None = None  # a run folder, checkpoint or saved learner to start from
 
     def __post_init__(self) -> None:
         if self.learner not in learner_names():
@@ -93,10 +96,11 @@ class RunConfig:
         return dataclasses.asdict(self)
 
     def write(self, path: Path, robot: dict[str, Any] | None = None) -> None:
-        """config.yaml; `robot` (what answered HELLO: firmware, firmware_name, protocol) is
-        written beside the settings, for the record — `read` does not take it back."""
+        """config.yaml; `robot` (what answered HELLO: firmware, firmware_name, protocol; what a
+        warm start carried over) is written beside the settings, for the record — `read` does
+        not take it back."""
         data = self.as_dict()
-        data.update({k: v for k, v in (robot or {}).items() if k in ROBOT_KEYS})
+        data.update({k: v for k, v in (robot or {}).items() if k in NOTE_KEYS})
         path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
 
     @classmethod
@@ -108,7 +112,7 @@ class RunConfig:
             raise ConfigError("config", f"cannot read: {exc}", source=str(path)) from None
         if not isinstance(data, dict):
             raise ConfigError("top level", "expected a mapping", source=str(path))
-        for key in ROBOT_KEYS:
+        for key in NOTE_KEYS:
             data.pop(key, None)
         known = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(data) - known)
@@ -122,3 +126,12 @@ class RunConfig:
             raise exc.located(str(path)) from None
         except TypeError as exc:
             raise ConfigError("config", str(exc), source=str(path)) from None
+
+
+def read_note(path: Path, key: str) -> Any:
+    """A note written beside the settings in config.yaml (None if there is none)."""
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError):
+        return None
+    return data.get(key) if isinstance(data, dict) else None

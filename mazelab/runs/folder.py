@@ -121,3 +121,14 @@ class StepLog:
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(tmp, path)
+
+
+def read_checkpoint(path: Path) -> dict[str, Any]:
+    """checkpoint.json as an object; ConfigError naming the file if it is unreadable."""
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise ConfigError("checkpoint", f"cannot read: {exc}", source=str(path)) from None
+    if not isinstance(data, dict):
+        raise ConfigError("checkpoint", "expected an object", source=str(path))
+    return data

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import logging
 import shutil
 import time
@@ -20,7 +19,7 @@ from mazelab.interface.timed import TimedCamera, TimedLink
 from mazelab.link.client import RobotClient
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
-from mazelab.runs.config import RunConfig
+from mazelab.runs.config import RunConfig, read_note
 from mazelab.runs.folder import (
     CHECKPOINT,
     CONFIG,
@@ -28,6 +27,7 @@ from mazelab.runs.folder import (
     SUMMARY,
     StepLog,
     fresh_folder,
+    read_checkpoint,
     write_json_atomic,
 )
 from mazelab.runs.report import final_path, write_plots
@@ -35,6 +35,7 @@ from mazelab.runs.summary import RunTiming, plain_json, robot_record, run_summar
 from mazelab.seeding import make_rng
 from mazelab.simulation.factory import build_learner
 from mazelab.simulation.presets import get_preset
+from mazelab.simulation.warm_start import init_learner
 from mazelab.view.live import FeedCamera, FeedDetector, LiveFeed
 from mazelab.vision.calibrate import calibrate_for_maze
 from mazelab.vision.detect_paper import detect_paper
@@ -65,6 +66,12 @@ class Run:
             config.learner, self.maze.n_cells, 4, make_rng(config.seed, "learner"), params
         )
         self.learner_params = params
+        self.warm_start = (
+            read_note(folder / CONFIG, "warm_start") if resume else init_learner(
+                config.init_from, config.learner, self.learner, self.schedule, self.maze,
+                config.overrides,
+            )
+        )  # fmt: skip
         self.backend: Backend = open_backend(config, self.maze)
         self.link = TimedLink(self.backend.link)
         camera = self.backend.camera
@@ -102,7 +109,7 @@ class Run:
             max_interventions=self.config.interventions,
         )
         checkpoint = self.folder / CHECKPOINT
-        saved = _read_json(checkpoint) if self.resume and checkpoint.exists() else None
+        saved = read_checkpoint(checkpoint) if self.resume and checkpoint.exists() else None
         if self.resume:  # back to the checkpoint (no checkpoint: start over, log and all)
             StepLog.truncate(self.folder / STEPS, 0 if saved is None else int(saved["records"]))
         else:
@@ -118,7 +125,12 @@ class Run:
         else:
             self.loop.initialise()
             self.loop.begin_trial()
-        self.config.write(self.folder / CONFIG, robot=robot_record(self.client))
+        self.config.write(self.folder / CONFIG, robot=self._notes())
+
+    def _notes(self) -> dict[str, Any]:
+        """What answered HELLO, and what a warm start carried over."""
+        notes = robot_record(self.client)
+        return notes if self.warm_start is None else {**notes, "warm_start": self.warm_start}
 
     def _record(self, record: dict[str, Any]) -> None:
         if self.steps_log is not None:
@@ -147,7 +159,7 @@ class Run:
             data["twin_bullet"] = bullet.name
             previous = self.folder / CHECKPOINT
             if previous.exists():
-                old = _read_json(previous).get("twin_bullet")
+                old = read_checkpoint(previous).get("twin_bullet")
         write_json_atomic(self.folder / CHECKPOINT, data)
         if old and old != data.get("twin_bullet"):
             (self.folder / old).unlink(missing_ok=True)
@@ -204,7 +216,7 @@ class Run:
         path = final_path(self.learner, self.maze, st)
         summary = run_summary(
             self.config,
-            robot_record(self.client),
+            self._notes(),
             self.learner_params,
             st,
             path,
@@ -241,16 +253,6 @@ class Run:
         if self.steps_log is not None:
             self.steps_log.close()
         self.backend.close()
-
-
-def _read_json(path: Path) -> dict[str, Any]:
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError) as exc:
-        raise ConfigError("checkpoint", f"cannot read: {exc}", source=str(path)) from None
-    if not isinstance(data, dict):
-        raise ConfigError("checkpoint", "expected an object", source=str(path))
-    return data
 
 
 def start_run(

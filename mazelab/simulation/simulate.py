@@ -7,6 +7,7 @@ import logging
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -23,6 +24,7 @@ from mazelab.simulation.factory import build_learner
 from mazelab.simulation.fast_grid import FastGrid
 from mazelab.simulation.presets import PAPER_RESULTS, get_preset, paper_comparable
 from mazelab.simulation.training import greedy_path_length, run_trials
+from mazelab.simulation.warm_start import save_learner
 from mazelab.stats import mean_ci95, percentile_of
 
 log = logging.getLogger(__name__)
@@ -39,6 +41,7 @@ class SimulationConfig:
     preset: str = "paper"
     overrides: Mapping[str, Any] = field(default_factory=dict)
     first_seed: int = 0
+    save_learners: str | None = None  # a folder: each learner's state, a warm-start source
 
     def __post_init__(self) -> None:
         known = learner_names()
@@ -88,7 +91,11 @@ def run_one(config: SimulationConfig, learner: str, seed: int) -> RunResult:
         learner, world.n_states, world.n_actions, make_rng(seed, "learner"),
         config.learner_params(learner),
     )  # fmt: skip
-    stats = run_trials(agent, world, config.schedule(learner), config.trials)
+    schedule = config.schedule(learner)
+    stats = run_trials(agent, world, schedule, config.trials)
+    if config.save_learners is not None:
+        target = Path(config.save_learners) / f"{learner}-seed{seed}.json"
+        save_learner(target, learner, world.maze, agent, schedule)
     return RunResult(
         learner=learner,
         seed=seed,
