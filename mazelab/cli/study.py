@@ -32,6 +32,23 @@ def register(sub: Any) -> None:
     p.add_argument("--retry-failed", action="store_true", help="rerun runs that failed")
     p.add_argument("--out", type=Path, required=True)
     p.set_defaults(handler=_surfaces)
+    t = kinds.add_parser(
+        "transfer", help="what pretraining buys a run on a maze with moved obstacles"
+    )
+    t.add_argument("--maze", default="lab-6x6-6")
+    add_list_option(t, "--learners", "q,dyna,env-dyna", "learner names")
+    add_list_option(t, "--moved", "0,2,5,10", "obstacles moved")
+    t.add_argument("--pretrain", choices=["grid", "twin"], default="grid", help="(%(default)s)")
+    t.add_argument("--pretrain-trials", type=positive_int, default=25)
+    t.add_argument("--trials", type=positive_int, default=25, help="trials of each twin run")
+    t.add_argument("--seeds", type=positive_int, default=10)
+    t.add_argument("--first-seed", type=int, default=0)
+    t.add_argument("--preset", default="lab")
+    t.add_argument("--jobs", type=positive_int, default=1, help="worker processes (or Ray CPUs)")
+    t.add_argument("--ray", default=None, help="'local', 'auto' or a cluster address")
+    t.add_argument("--retry-failed", action="store_true", help="rerun runs that failed")
+    t.add_argument("--out", type=Path, required=True)
+    t.set_defaults(handler=_transfer)
 
 
 def _floats(values: list[str], option: str) -> tuple[float, ...]:
@@ -39,6 +56,54 @@ def _floats(values: list[str], option: str) -> tuple[float, ...]:
         return tuple(float(v) for v in list_items(values))
     except ValueError:
         raise ConfigError(option, f"{' '.join(values)!r}", allowed="numbers") from None
+
+
+def _ints(values: list[str], option: str) -> tuple[int, ...]:
+    try:
+        return tuple(int(v) for v in list_items(values))
+    except ValueError:
+        raise ConfigError(option, f"{' '.join(values)!r}", allowed="whole numbers") from None
+
+
+def _executor(args: argparse.Namespace) -> Any:
+    from mazelab.study.executors import LocalPool, RayExecutor
+    from mazelab.study.transfer import execute_transfer
+
+    if args.kind == "transfer":
+        if args.ray is None:
+            return LocalPool(args.jobs, execute_transfer)
+        return RayExecutor(args.ray, args.jobs, execute_transfer)
+    return LocalPool(args.jobs) if args.ray is None else RayExecutor(args.ray, args.jobs)
+
+
+def _bar() -> Any:
+    state: dict[str, Progress] = {}
+
+    def progress(done: int, running: int, failed: int, total: int) -> None:
+        bar = state.setdefault("bar", Progress(total, "study"))
+        bar.done = done
+        bar.draw(f"{done} done, {running} running, {failed} failed")
+
+    return progress, state
+
+
+def _transfer(args: argparse.Namespace) -> int:
+    from mazelab.study.transfer_study import TransferStudy, run_transfer
+
+    study = TransferStudy(
+        maze=args.maze, learners=parse_learners(args.learners),
+        moved=_ints(args.moved, "--moved"), pretrain=args.pretrain,
+        pretrain_trials=args.pretrain_trials, trials=args.trials, seeds=args.seeds,
+        first_seed=args.first_seed, preset=args.preset,
+    )  # fmt: skip
+    progress, state = _bar()
+    summary = run_transfer(study, args.out, _executor(args), progress, args.retry_failed)
+    if "bar" in state:
+        state["bar"].close()
+    print((args.out / "report.md").read_text(encoding="utf-8"))
+    print(f"{summary['runs']} runs ({summary['failed']} failed); wrote {args.out}/runs.csv, "
+          "summary.json, transfer.png, report.md")  # fmt: skip
+    return 0
 
 
 def _surfaces(args: argparse.Namespace) -> int:

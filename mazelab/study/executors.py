@@ -1,5 +1,6 @@
 """Executors for a list of independent runs: a local process pool, or Ray (local or a
-cluster). The same seed gives the same record whichever runs it."""
+cluster). The same seed gives the same record whichever runs it. A spec is any picklable
+value its `work` function takes (the surfaces study's RunSpec, the transfer study's)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,6 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from typing import Any, Protocol
 
 from mazelab.errors import ConfigError
-from mazelab.study.plan import RunSpec
 from mazelab.study.worker import execute
 
 log = logging.getLogger(__name__)
@@ -23,7 +23,7 @@ class Executor(Protocol):
     name: str
     running: int
 
-    def run(self, specs: Sequence[RunSpec]) -> Iterator[Record]:
+    def run(self, specs: Sequence[Any]) -> Iterator[Record]:
         """Each spec's record, in completion order."""
 
 
@@ -31,7 +31,7 @@ class LocalPool:
     """`jobs` worker processes (spawned: each builds its own PyBullet clients); jobs = 1
     runs in this process."""
 
-    def __init__(self, jobs: int, work: Callable[[RunSpec], Record] = execute) -> None:
+    def __init__(self, jobs: int, work: Callable[[Any], Record] = execute) -> None:
         if jobs < 1:
             raise ConfigError("--jobs", f"{jobs}", allowed=">= 1")
         self.jobs = jobs
@@ -39,7 +39,7 @@ class LocalPool:
         self.name = f"local pool of {jobs}"
         self.running = 0
 
-    def run(self, specs: Sequence[RunSpec]) -> Iterator[Record]:
+    def run(self, specs: Sequence[Any]) -> Iterator[Record]:
         """Run them, at most `jobs` at a time."""
         if self.jobs == 1:
             for spec in specs:
@@ -62,7 +62,7 @@ class RayExecutor:
     """Ray tasks, one per run: `address` "local" starts a local cluster of `jobs` CPUs,
     "auto" or "ray://host:port" joins a running one (`pip install 'mazelab[cluster]'`)."""
 
-    def __init__(self, address: str, jobs: int, work: Callable[[RunSpec], Record] = execute):
+    def __init__(self, address: str, jobs: int, work: Callable[[Any], Record] = execute):
         try:
             import ray
         except ImportError:
@@ -79,7 +79,7 @@ class RayExecutor:
         self.name = f"Ray at {address}"
         self.running = 0
 
-    def run(self, specs: Sequence[RunSpec]) -> Iterator[Record]:
+    def run(self, specs: Sequence[Any]) -> Iterator[Record]:
         """Submit every run; yield records as tasks finish."""
         pending = [self.remote.remote(spec) for spec in specs]
         while pending:
