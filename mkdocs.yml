@@ -21,6 +21,7 @@ nav:
   - Vision: vision.md
   - Lab runs: lab-runs.md
   - Watching a run: view.md
+  - Warm starts: warm-starts.md
   - Studies: studies.md
   - Architecture: architecture.md
   - Development: development.md

@@ -54,9 +54,12 @@ def run_study(
 
 
 def _claim(folder: Path, spec: StudySpec) -> None:
+    claim_folder(folder, spec.as_dict())
+
+
+def claim_folder(folder: Path, wanted: dict[str, Any]) -> None:
     """study.json names what the folder holds; a different study there is an error."""
     path = folder / STUDY
-    wanted = spec.as_dict()
     if path.exists():
         held = json.loads(path.read_text(encoding="utf-8"))
         if held != json.loads(json.dumps(wanted)):
@@ -70,7 +73,11 @@ def _claim(folder: Path, spec: StudySpec) -> None:
 
 
 def _finished(run: RunSpec, retry_failed: bool) -> Record | None:
-    path = run.folder / RESULT
+    return finished_record(run.folder / RESULT, retry_failed)
+
+
+def finished_record(path: Path, retry_failed: bool) -> Record | None:
+    """A run's result record if it finished (a failed one only without `retry_failed`)."""
     if not path.exists():
         return None
     record: Record = json.loads(path.read_text(encoding="utf-8"))

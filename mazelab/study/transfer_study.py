@@ -10,7 +10,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import json
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -27,10 +27,9 @@ from mazelab.runs.folder import write_json_atomic
 from mazelab.stats import mean_ci95
 from mazelab.study.aggregate import Record
 from mazelab.study.executors import Executor
+from mazelab.study.run_study import Progress, claim_folder, finished_record
 from mazelab.study.transfer import PRETRAIN_PLACES, RESULT, TransferSpec
 
-STUDY = "study.json"
-Progress = Callable[[int, int, int, int], None]  # done, running, failed, total
 METRICS = ("total_actions", "settled_trial", "corrections", "refused_moves")
 
 
@@ -90,14 +89,14 @@ def run_transfer(
     retry_failed: bool = False,
 ) -> dict[str, Any]:
     """Every pretraining and run of `study` into `folder`; the report at the end."""
-    _claim(folder, study)
+    claim_folder(folder, study.as_dict())
     pre, runs = study.plan(folder)
     records: dict[str, Record] = {}
     total = len(pre) + len(runs)
     for phase in (pre, runs):
         todo = []
         for spec in phase:
-            old = _finished(spec, retry_failed)
+            old = finished_record(spec.folder / RESULT, retry_failed)
             if old is None:
                 todo.append(spec)
             else:
@@ -135,27 +134,6 @@ def write_runs_csv(records: Sequence[Record], path: Path) -> None:
             result = r.get("result", {})
             row = [r["learner"], r["moved"], r["seed"], r["mode"], r["status"]]
             writer.writerow([*row, *(result.get(k) for k in CSV_RESULT), r["seconds"]])
-
-
-def _claim(folder: Path, study: TransferStudy) -> None:
-    path = folder / STUDY
-    if path.exists():
-        if json.loads(path.read_text(encoding="utf-8")) != study.as_dict():
-            raise ConfigError(
-                "--out", f"{folder} holds another study ({STUDY} differs)",
-                allowed="the same options to resume it, or a new folder",
-            )  # fmt: skip
-        return
-    folder.mkdir(parents=True, exist_ok=True)
-    write_json_atomic(path, study.as_dict())
-
-
-def _finished(spec: TransferSpec, retry_failed: bool) -> Record | None:
-    path = spec.folder / RESULT
-    if not path.exists():
-        return None
-    record: Record = json.loads(path.read_text(encoding="utf-8"))
-    return None if record["status"] != "ok" and retry_failed else record
 
 
 def _stat(values: Sequence[float]) -> dict[str, Any]:

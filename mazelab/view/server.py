@@ -28,9 +28,15 @@ from mazelab.vision.annotate import annotated_jpeg
 log = logging.getLogger(__name__)
 STATIC_FILES = {"index.html": "text/html", "view.js": "text/javascript", "view.css": "text/css"}
 POLL_S = 0.25  # how often the event stream looks for new records
-FRAME_EVERY_S = 0.5  # a new camera picture at most this often (each costs the run's CPU)
+FRAME_EVERY_S = 1.0  # a new camera picture at most this often (each costs the run's CPU)
 QUIET_S = 20.0  # a log this long unchanged, with no summary, is a stopped run
 MAX_RECORDS_PER_EVENT = 2000
+
+
+def _missing_extra() -> ConfigError:
+    return ConfigError(
+        "--view", "the web view needs Starlette and uvicorn", allowed="pip install 'mazelab[view]'"
+    )
 
 
 def _web() -> Any:
@@ -40,10 +46,7 @@ def _web() -> Any:
         import starlette.responses
         import starlette.routing
     except ImportError:
-        raise ConfigError(
-            "--view", "the web view needs Starlette and uvicorn",
-            allowed="pip install 'mazelab[view]'",
-        ) from None  # fmt: skip
+        raise _missing_extra() from None
     return starlette
 
 
@@ -216,10 +219,7 @@ class ViewServer:
         try:
             import uvicorn
         except ImportError:
-            raise ConfigError(
-                "--view", "the web view needs Starlette and uvicorn",
-                allowed="pip install 'mazelab[view]'",
-            ) from None  # fmt: skip
+            raise _missing_extra() from None
         self.sock = sock
         host, port = sock.getsockname()[:2]
         self.url = f"http://{host}:{port}/"
