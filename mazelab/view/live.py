@@ -7,7 +7,6 @@ records are in its step log, which the view reads from disk).
 
 from __future__ import annotations
 
-import threading
 from dataclasses import dataclass
 from typing import Any
 
@@ -34,13 +33,11 @@ class LiveFeed:
         self.calibration: Calibration | None = None
         self.status = "starting"
         self.reason = ""
-        self.changed = threading.Event()  # set on every new look or status
 
     def publish_frame(self, frame: np.ndarray) -> None:
         """A frame just grabbed (kept by reference: the camera returns a new array each time)."""
         number = 1 if self.look is None else self.look.number + 1
         self.look = Look(number, frame, None)
-        self.changed.set()
 
     def publish_detection(self, detection: Detection) -> None:
         """What the detector found in the latest frame."""
@@ -51,7 +48,6 @@ class LiveFeed:
     def set_status(self, status: str, reason: str = "") -> None:
         """running, finished or stopped (with the reason)."""
         self.status, self.reason = status, reason
-        self.changed.set()
 
 
 class FeedCamera:
