@@ -20,8 +20,8 @@ from bench.common import machine
 from mazelab.runs import run as run_module
 from mazelab.runs.config import RunConfig
 from mazelab.runs.run import start_run
-from mazelab.view.live import LiveFeed
-from mazelab.view.server import ViewServer, ViewSource, bind
+from mazelab.view.process import ViewProcess
+from mazelab.view.server import bind
 
 OVERHEAD_TARGET = 0.05
 
@@ -75,8 +75,8 @@ def one_run(config: RunConfig, viewed: bool) -> tuple[float, dict[str, Any], lis
         spawn = multiprocessing.get_context("spawn")  # not a fork of a process with threads
         results: Any = spawn.Queue()
         if viewed:
-            feed = LiveFeed()
-            server = ViewServer(ViewSource(folder, feed), bind("127.0.0.1", 0)).start()
+            server = ViewProcess(folder, bind("127.0.0.1", 0)).start()
+            feed = server.feed
             follower = spawn.Process(target=follow, args=(server.url, results))
             follower.start()
             feed.set_status("running")
@@ -90,6 +90,7 @@ def one_run(config: RunConfig, viewed: bool) -> tuple[float, dict[str, Any], lis
         latencies: list[float] = []
         if feed is not None and server is not None and follower is not None:
             feed.set_status("finished")
+            time.sleep(0.6)  # as `run --view` does: the page hears how the run ended
             connected, arrived, frames = results.get(timeout=30)
             follower.join(timeout=10)
             server.stop()

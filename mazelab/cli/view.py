@@ -50,14 +50,15 @@ class LiveView:
     """The web view of a run this process is running (`run --view`)."""
 
     def __init__(self, args: argparse.Namespace, folder: Path) -> None:
-        from mazelab.view.server import ViewServer, ViewSource, bind
+        from mazelab.view.process import ViewProcess
+        from mazelab.view.server import bind
 
         if args.view_port < 0:
             raise ConfigError("--view-port", f"{args.view_port}", allowed="0..65535")
         sock = bind(args.view_host, args.view_port)  # a taken port fails before any folder
-        self.live = LiveFeed()
+        self.server = ViewProcess(folder, sock).start()
+        self.live = self.server.feed
         self.feed: LiveFeed | None = self.live
-        self.server = ViewServer(ViewSource(folder, self.live), sock).start()
         print(f"live view: {self.server.url}", flush=True)
 
     def running(self) -> None:

@@ -8,7 +8,7 @@ records are in its step log, which the view reads from disk).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -23,6 +23,26 @@ class Look:
     number: int
     frame: np.ndarray
     detection: Detection | None
+
+
+class FeedView(Protocol):
+    """What the server reads of a live run: a LiveFeed, or its reader in another process."""
+
+    @property
+    def look(self) -> Look | None:
+        """The latest look (None before the first)."""
+
+    @property
+    def calibration(self) -> Calibration | None:
+        """The calibration the run's detector uses."""
+
+    @property
+    def status(self) -> str:
+        """starting, running, finished or stopped."""
+
+    @property
+    def reason(self) -> str:
+        """Why the run stopped ('' otherwise)."""
 
 
 class LiveFeed:

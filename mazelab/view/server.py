@@ -2,8 +2,9 @@
 run folder's own files — nothing else, and nothing that changes the run.
 
 Starlette and uvicorn come with the optional `view` extra (`pip install 'mazelab[view]'`).
-The server runs in a thread of its own; the run never waits on it (it reads the step log
-from disk and the latest frame from a one-slot LiveFeed).
+The server runs in a thread of its own (for `mazelab run --view`, in a child process:
+`view.process`); the run never waits on it (it reads the step log from disk and the latest
+frame from a one-slot feed).
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from typing import Any
 from mazelab.errors import ConfigError
 from mazelab.runs.folder import CONFIG, STEPS
 from mazelab.view.folder_view import RunFolderView
-from mazelab.view.live import LiveFeed
+from mazelab.view.live import FeedView
 from mazelab.vision.annotate import annotated_jpeg
 
 log = logging.getLogger(__name__)
@@ -53,7 +54,7 @@ def _web() -> Any:
 class ViewSource:
     """The run folder behind the page (None until its config exists) and the live slot."""
 
-    def __init__(self, folder: Path, feed: LiveFeed | None = None) -> None:
+    def __init__(self, folder: Path, feed: FeedView | None = None) -> None:
         self.folder = folder
         self.feed = feed
         self._view: RunFolderView | None = None
