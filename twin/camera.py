@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from mazelab.maze.model import INCH_M
+from mazelab.vision.camera_profile import CameraProfile
 from twin._pybullet import p
 from twin.noise import NoiseStream
 from twin.robot_layer import RobotLayer, nearer_of
@@ -29,33 +30,63 @@ def to_gray(rgba: np.ndarray) -> np.ndarray:
     return ((77 * rgb[..., 0] + 150 * rgb[..., 1] + 29 * rgb[..., 2]) >> 8).astype(np.uint8)
 
 
+def _pose(
+    profile: CameraProfile, height_m: float, floor_side_m: float
+) -> tuple[list[float], list[float], list[float], float, float]:
+    """Eye, target, up, near and far [m] of a camera mounted as `profile` says: at its offset,
+    10 ft up, its axis tilted from the vertical toward `tilt_toward_deg`, rolled about it."""
+    if profile.ideal_pose:
+        near, far = height_m - 0.5, height_m + 0.05
+        return [0.0, 0.0, height_m], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0], near, far
+    eye = np.array([profile.offset_east_m, profile.offset_north_m, height_m])
+    tilt, toward = math.radians(profile.tilt_deg), math.radians(profile.tilt_toward_deg)
+    axis = np.array([math.sin(tilt) * math.sin(toward), math.sin(tilt) * math.cos(toward),
+                     -math.cos(tilt)])  # fmt: skip
+    north = np.array([0.0, 1.0, 0.0])
+    up = north - axis * float(north @ axis)
+    up /= np.linalg.norm(up)
+    side = np.cross(axis, up)
+    roll = math.radians(profile.roll_deg)
+    up = up * math.cos(roll) + side * math.sin(roll)
+    half = floor_side_m / 2
+    corners = np.array([(x, y, z) for x in (-half, half) for y in (-half, half) for z in (0, 0.5)])
+    depth = (corners - eye) @ axis
+    near, far = max(0.05, float(depth.min()) - 0.1), float(depth.max()) + 0.1
+    return list(eye), list(eye + axis), list(up), near, far
+
+
 class OverheadCamera:
-    """A fixed camera looking straight down with north at the top of the image."""
+    """A fixed camera above the maze, as its profile mounts it (by default straight down
+    from above the centre, north at the top of the image)."""
 
     def __init__(
         self,
         client: int,
         floor_side_m: float,
         *,
-        width: int = 512,
-        height: int = 480,
+        profile: CameraProfile | None = None,
         height_m: float = CAMERA_HEIGHT_M,
         noise: NoiseStream | None = None,
         noise_counts: float = 0.0,
         renderer: int = p.ER_TINY_RENDERER,
     ) -> None:
-        if width < 16 or height < 16:
-            raise ValueError(f"camera resolution {width}x{height} is too small (allowed: >= 16)")
+        profile = profile or CameraProfile()
+        scale = profile.supersample
+        width, height = profile.width_px * scale, profile.height_px * scale
         self.client = client
-        self.width, self.height = width, height
+        self.profile = profile
+        self.width, self.height = width, height  # the render's size (the frame's × supersample)
+        self.out_width, self.out_height = profile.width_px, profile.height_px
         self.height_m = height_m
         self.renderer = renderer
-        half = floor_side_m / 2 * 1.04
+        half = floor_side_m / 2 * (1 + profile.field_margin)
         aspect = width / height
         # the vertical field of view fits the floor top to bottom (or side to side if portrait)
         self.fov_deg = math.degrees(2 * math.atan(half / (height_m * min(1.0, aspect))))
-        self.view = p.computeViewMatrix([0, 0, height_m], [0, 0, 0], [0, 1, 0])
-        self.near_m, self.far_m = height_m - 0.5, height_m + 0.05
+        self.focal_px = height / 2 / math.tan(math.radians(self.fov_deg) / 2)
+        eye, target, up, self.near_m, self.far_m = _pose(profile, height_m, floor_side_m)
+        self.eye_m = tuple(eye)
+        self.view = p.computeViewMatrix(eye, target, up)
         self.projection = p.computeProjectionMatrixFOV(
             self.fov_deg, aspect, self.near_m, self.far_m
         )
@@ -67,7 +98,8 @@ class OverheadCamera:
         self._noise_bank: np.ndarray | None = None
         self._noise = noise
         if noise is not None and noise_counts > 0:
-            bank = noise.rng.normal(0.0, noise_counts, (_NOISE_BANK, height + 16, width + 16))
+            shape = (_NOISE_BANK, self.out_height + 16, self.out_width + 16)
+            bank = noise.rng.normal(0.0, noise_counts, shape)
             self._noise_bank = np.round(bank).astype(np.int16)
         self.renders = 0
 
@@ -134,6 +166,13 @@ class OverheadCamera:
             self.width, self.height, self.projection, self.client
         )
 
+    def edge_gray(self) -> float:
+        """The background's median gray along the frame's edge (what lies beyond it)."""
+        if self._background is None:
+            raise RuntimeError("capture_background() must run first")
+        edge = np.concatenate([self._background[0], self._background[-1]])
+        return float(np.median(edge))
+
     def attach_robot_layer(self, layer: RobotLayer) -> None:
         """Render the robot from `layer` over the background (the scene's client must then
         hold nothing else that moves)."""
@@ -194,6 +233,6 @@ class OverheadCamera:
         k = int(self._noise.uniform() * _NOISE_BANK)
         dy = int(self._noise.uniform() * 16)
         dx = int(self._noise.uniform() * 16)
-        noise = self._noise_bank[k, dy : dy + self.height, dx : dx + self.width]
+        noise = self._noise_bank[k, dy : dy + self.out_height, dx : dx + self.out_width]
         noisy: np.ndarray = np.clip(frame.astype(np.int16) + noise, 0, 255).astype(np.uint8)
         return noisy

@@ -17,6 +17,7 @@ from mazelab.link.results import MoveOutcome, Readings
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import Maze, Surface
 from mazelab.seeding import make_rng
+from mazelab.vision.camera_profile import CameraProfile
 from twin.core_firmware import CoreFirmware
 from twin.world import TwinConfig, TwinWorld
 
@@ -61,8 +62,8 @@ class TwinEnv(gym.Env[np.int64, np.int64]):
         self.maze = maze if isinstance(maze, Maze) else load_maze(maze)
         self.config = TwinConfig(
             seed=seed, noise_scale=noise_scale, roughness_scale=roughness_scale, surface=surface,
-            drift=drift, line_miss=line_miss, camera_width=camera_width,
-            camera_height=camera_height, gui=gui,
+            drift=drift, line_miss=line_miss, gui=gui,
+            camera=CameraProfile(width_px=camera_width, height_px=camera_height),
         )  # fmt: skip
         self.world = TwinWorld(self.maze, self.config)
         self.firmware = CoreFirmware(self.world, make_rng(seed, "twin/boot"))

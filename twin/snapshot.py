@@ -40,6 +40,7 @@ def snapshot(robot: TwinRobot, bullet_path: Path) -> dict[str, Any]:
             world.line.missed,
         ],
         "camera": world.camera_noise.state_dict(),
+        "camera_flicker": world.camera_flicker.state_dict(),
         "firmware": robot.firmware.state_dict(),
         "link": {
             "queues": {way: [[t, b] for t, b in q] for way, q in link._queues.items()},
@@ -72,6 +73,8 @@ def restore(robot: TwinRobot, state: dict[str, Any], bullet_path: Path) -> None:
     draws, world.line.crossing, world.line.blind, world.line.missed = state["line_miss"]
     world.line_miss_draws.load_state_dict(draws)
     world.camera_noise.load_state_dict(state["camera"])
+    if "camera_flicker" in state:  # snapshots before camera profiles had no flicker
+        world.camera_flicker.load_state_dict(state["camera_flicker"])
     robot.firmware.load_state_dict(state["firmware"])
     lnk = state["link"]
     link._queues = {

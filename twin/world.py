@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -12,8 +12,10 @@ from mazelab.directions import Cell, Direction
 from mazelab.errors import ConfigError, DeviceError
 from mazelab.maze.model import SURFACES, Maze, Surface
 from mazelab.seeding import make_rng
+from mazelab.vision.camera_profile import CameraProfile
 from twin._pybullet import p
 from twin.camera import OverheadCamera
+from twin.camera_flaws import CameraFlaws
 from twin.clock import VirtualClock
 from twin.noise import NoiseStream
 from twin.params import RobotParams, load_robot_params, load_surfaces
@@ -38,8 +40,7 @@ class TwinConfig:
     surface: Surface | None = None
     drift: float = 0.0
     line_miss: float = 0.0
-    camera_width: int = 512
-    camera_height: int = 480
+    camera: CameraProfile = field(default_factory=CameraProfile)  # its mounting and flaws
     camera_fps: float = 30.0  # a frame is ready every 1/fps s; a grab waits for the next
     detection_cost_s: float = 0.0004  # the host's detection per frame (bench.vision's tracking
     # detector, with cold caches in a run), charged to the virtual clock as a constant so
@@ -95,12 +96,18 @@ class TwinWorld:
         self.camera = OverheadCamera(
             self.client,
             self.scene.floor_side_m,
-            width=self.config.camera_width,
-            height=self.config.camera_height,
+            profile=self.config.camera,
             noise=self.camera_noise,
-            noise_counts=self.params.camera_noise_counts * self.config.noise_scale,
+            noise_counts=self._camera_noise_counts(),
         )
         self.camera.capture_background()
+        self.camera_flaws = CameraFlaws(
+            self.config.camera,
+            self.camera.focal_px,
+            (self.camera.width / 2, self.camera.height / 2 - 1.0),  # where the axis meets
+            self.camera_flicker,
+            outside_gray=self.camera.edge_gray(),
+        )
         x, y = maze.cell_centre_m(maze.start)
         self.robot = RobotBody(self.client, self.params, x, y, Direction.N.yaw_rad)
         if not self.config.gui:  # a window shows the physics client itself
@@ -132,10 +139,17 @@ class TwinWorld:
         self.line_noise = NoiseStream(make_rng(seed, "twin/line"))
         self.line_miss_draws = NoiseStream(make_rng(seed, "twin/line-miss"))
         self.camera_noise = NoiseStream(make_rng(seed, "twin/camera"))
+        self.camera_flicker = NoiseStream(make_rng(seed, "twin/camera-flicker"))
         scale = self.config.noise_scale * self.params.servo_mismatch
         mismatch = self.servo_rng.normal(0.0, 1.0, 2) * scale
         drift = self.config.drift / 2
         self.base_gains = np.array([1 + mismatch[0] + drift, 1 + mismatch[1] - drift])
+
+    def _camera_noise_counts(self) -> float:
+        """Sensor noise sigma [gray levels]: the profile's, else the robot's lens noise."""
+        counts = self.config.camera.noise_counts
+        base = self.params.camera_noise_counts if counts is None else counts
+        return base * self.config.noise_scale
 
     def _build_sensors(self) -> None:
         self.ir = IrSensors(
@@ -164,6 +178,7 @@ class TwinWorld:
         p.restoreState(self._initial_state, physicsClientId=self.client)
         self._seed_streams(self.config.seed if seed is None else seed)
         self.camera._noise = self.camera_noise
+        self.camera_flaws._flicker = self.camera_flicker
         self._build_sensors()
         self.robot.stop_now()
         self.clock = VirtualClock()
@@ -210,13 +225,14 @@ class TwinWorld:
         return self.maze.cell_at_m(x, y)
 
     def camera_frame(self) -> np.ndarray:
-        """One overhead frame (uint8, height × width) with lens noise."""
+        """One overhead frame (uint8, height × width) with the camera's flaws and noise."""
         started = time.perf_counter()
         x, y, _ = self.robot.pose()
         window = self.camera.robot_window(
             x, y, self.params.body_radius_m + 0.006, self.params.height_m
         )
-        frame = self.camera.add_noise(self.camera.clean_frame(window))
+        clean = self.camera_flaws.optics(self.camera.clean_frame(window))
+        frame = self.camera_flaws.compress(self.camera.add_noise(clean))
         self.render_wall_s += time.perf_counter() - started
         return frame
 

@@ -17,6 +17,7 @@ from mazelab.runs.config import BACKENDS, DETECTORS, RunConfig
 from mazelab.runs.folder import CHECKPOINT, fresh_folder
 from mazelab.runs.run import resume_run, start_run
 from mazelab.simulation.presets import PRESETS
+from mazelab.vision.camera_profile import camera_profile_names
 
 
 def register(sub: Any) -> None:
@@ -41,7 +42,16 @@ def register(sub: Any) -> None:
     p.add_argument("--port", help="real: serial port or pyserial URL")
     p.add_argument("--baud", type=int, default=300)
     p.add_argument("--camera", default="0", help="real: device index, URL or video file")
-    p.add_argument("--detector", default="blob", choices=DETECTORS)
+    p.add_argument(
+        "--detector", default="disc", choices=DETECTORS,
+        help="disc: local contrast, trusted detections only (%(default)s); blob: the earlier "
+        "global threshold; paper: the paper's six-pixel scan",
+    )  # fmt: skip
+    p.add_argument(
+        "--camera-profile", default="ideal", metavar="PROFILE",
+        help=f"twin: the camera's mounting and flaws, {', '.join(camera_profile_names())} or "
+        "a .yaml file (%(default)s)",
+    )  # fmt: skip
     p.add_argument("--record", help="record the camera to FILE.mp4")
     p.add_argument("--noise-scale", type=float, default=1.0)
     p.add_argument("--roughness-scale", type=float, default=1.0)

@@ -16,6 +16,7 @@ from mazelab.link.port import Link
 from mazelab.maze.model import Maze
 from mazelab.runs.config import RunConfig
 from mazelab.vision.camera import Camera, RecordingCamera
+from mazelab.vision.camera_profile import load_camera_profile
 
 log = logging.getLogger(__name__)
 
@@ -91,6 +92,7 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
             drift=config.drift,
             line_miss=config.line_miss,
             gui=config.gui,
+            camera=load_camera_profile(config.camera_profile),
         )
         robot = twin_robot(
             maze, twin_config, baud=config.baud, faults=LinkFaults(drop_byte=config.byte_loss)
@@ -142,11 +144,11 @@ def lab_camera(spec: str) -> Camera:
     return open_camera(spec)
 
 
-def twin_world(maze: Maze, seed: int) -> Any:
+def twin_world(maze: Maze, seed: int, camera_profile: str = "ideal") -> Any:
     """A twin scene with the robot at the start (the caller closes it)."""
     from twin.world import TwinConfig, TwinWorld
 
-    return TwinWorld(maze, TwinConfig(seed=seed))
+    return TwinWorld(maze, TwinConfig(seed=seed, camera=load_camera_profile(camera_profile)))
 
 
 def twin_camera(world: Any) -> Camera:

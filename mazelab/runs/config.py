@@ -14,9 +14,10 @@ from mazelab.errors import ConfigError
 from mazelab.maze.model import SURFACES
 from mazelab.simulation.presets import PRESETS
 from mazelab.vision.camera import VIDEO_SUFFIXES
+from mazelab.vision.camera_profile import load_camera_profile
 
 BACKENDS = ("twin", "real")
-DETECTORS = ("blob", "paper")
+DETECTORS = ("disc", "blob", "paper")  # disc: the runs' default since 0.5.0
 
 # config.yaml also records what answered HELLO; these keys are not settings
 ROBOT_KEYS = ("firmware", "firmware_name", "protocol")
@@ -45,12 +46,13 @@ class RunConfig:
     byte_loss: float = 0.0
     realtime: bool = False
     gui: bool = False
+    camera_profile: str = "ideal"  # a bundled camera profile or a .yaml file of one
     # real robot
     port: str | None = None
     baud: int = 300
     camera: str = "0"
     # loop
-    detector: str = "blob"
+    detector: str = "disc"
     record: str | None = None
     max_steps_per_trial: int = 20_000
     max_corrections: int = 12
@@ -72,6 +74,7 @@ class RunConfig:
             )
         if self.detector not in DETECTORS:
             raise ConfigError("detector", f"{self.detector!r}", allowed=", ".join(DETECTORS))
+        load_camera_profile(self.camera_profile)  # an unknown profile fails here, in one line
         if self.surface is not None and self.surface not in SURFACES:
             raise ConfigError("surface", f"{self.surface!r}", allowed=", ".join(SURFACES))
         if self.trials < 1:

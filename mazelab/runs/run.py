@@ -12,7 +12,6 @@ from typing import Any
 from learners.schedule import EpsilonSchedule
 from mazelab.errors import ConfigError, MazelabError
 from mazelab.interface.backends import Backend, open_backend
-from mazelab.interface.correction import Detector
 from mazelab.interface.loop import InterfaceLoop
 from mazelab.interface.state import LoopState
 from mazelab.interface.timed import TimedCamera, TimedLink
@@ -37,9 +36,7 @@ from mazelab.simulation.factory import build_learner
 from mazelab.simulation.presets import get_preset
 from mazelab.simulation.warm_start import init_learner
 from mazelab.view.live import FeedCamera, FeedDetector, LiveFeed
-from mazelab.vision.calibrate import calibrate_for_maze
-from mazelab.vision.detect_paper import detect_paper
-from mazelab.vision.track import TrackingDetector
+from mazelab.vision.locator import calibrated_detector
 
 log = logging.getLogger(__name__)
 Progress = Callable[[LoopState, int], None]
@@ -90,8 +87,7 @@ class Run:
         """Calibrate, open the run folder and its step log, then greet the robot (or restore
         the checkpoint): every command from the first HELLO on is in the log."""
         frame = self.camera.grab()
-        calibration = calibrate_for_maze(frame, self.maze)
-        detector: Detector = TrackingDetector() if self.config.detector == "blob" else detect_paper
+        calibration, detector = calibrated_detector(self.config.detector, frame, self.maze)
         if self.feed is not None:
             detector = FeedDetector(detector, self.feed)
         self.loop = InterfaceLoop(

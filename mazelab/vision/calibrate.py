@@ -1,39 +1,76 @@
-"""Calibration from the image: find the grid of tape in a frame and fit the homography.
+"""Calibration from the image: find the grid of tape in a frame, the lens and the homography.
 
 It uses only the pixels (the lab's camera has no known matrix): a white top-hat keeps thin
-bright tape and drops wide bright things (borders, the disc); the largest such component is
-the tape grid; its four corners give a first homography; every tape line is then traced at
-sub-pixel accuracy where it shows (cubes and the robot hide parts of it) and fitted; the
-lines' crossings give a least-squares homography, refined twice.
+bright tape and drops wide bright things (borders, the disc), scaled by the local tape
+brightness so that uneven light does not lose the dim side; the tape's outline gives a first
+homography; every tape line is then traced at sub-pixel accuracy where it shows (cubes and
+the robot hide parts of it), first in a wide band, then — with the lens distortion estimated
+from the traced lines, which are straight on the floor — in narrower ones; the lines'
+crossings give a least-squares homography. A grid that runs off the frame, or whose outer
+lines find no tape where they should, is refused in one line rather than fitted shifted.
 """
 
 from __future__ import annotations
 
 import logging
+from collections.abc import Sequence
+from typing import Any
 
 import cv2
 import numpy as np
 
 from mazelab.errors import MazelabError
 from mazelab.maze.model import Maze
+from mazelab.vision.camera_pose import camera_floor_point
+from mazelab.vision.grid_trace import GridModel, TracedLine, crossings, trace_grid
+from mazelab.vision.lens import Lens, estimate_lens
 from mazelab.vision.types import CAMERA_HEIGHT_M, DISC_HEIGHT_M, Calibration
 
 log = logging.getLogger(__name__)
 TOPHAT_KERNEL_PX = 5  # wider than tape (1-2 px at 512x480), narrower than a 2x4 border
-MIN_CROSSINGS = 12  # or every inner crossing of a small maze (its outer tape is under the borders)
+MIN_CROSSINGS = 12  # or every inner crossing of a small maze
+MIN_TAPE_RESPONSE = 10.0  # gray levels above the surroundings: fainter is not tape
 MIN_PIECE_PX = 20  # bright specks smaller than this are noise, not tape
+BANDS_CELLS = (0.4, 0.3, 0.2, 0.2)  # half-width of the tracing band, pass by pass
+MIN_EDGE_SHARE = 0.5  # an outer line must show an edge along at least this share of its length
+EDGE_CONTRAST = 0.3
+SIDES = {"north": "top", "south": "bottom", "west": "left", "east": "right"}
 
 
 class CalibrationError(MazelabError):
     """The grid could not be found in the frame."""
 
 
-def tape_response(frame: np.ndarray) -> np.ndarray:
+def tape_kernels_px(width: int) -> tuple[int, ...]:
+    """Top-hat sizes to try: one for sharp tape, one for tape a defocused lens spreads."""
+    size = max(TOPHAT_KERNEL_PX, round(width / 100) | 1)
+    return size, 2 * size + 1
+
+
+def tape_response(frame: np.ndarray, size: int | None = None) -> np.ndarray:
     """Thin bright structures (tape lines) as a float image; wide bright areas suppressed."""
-    size = max(TOPHAT_KERNEL_PX, round(frame.shape[1] / 100) | 1)
+    size = size or tape_kernels_px(frame.shape[1])[0]
     kernel = cv2.getStructuringElement(cv2.MORPH_RECT, (size, size))
     response: np.ndarray = cv2.morphologyEx(frame, cv2.MORPH_TOPHAT, kernel).astype(np.float32)
     return response
+
+
+def _tape_weights(frame: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """(weights, mask, level): the top-hat over the local tape brightness (the brightest
+    top-hat within about a cell, smoothed), so that light falling off across the image does
+    not drop the dim side's tape; weights are that ratio where it passes the level."""
+    response = tape_response(frame, size)
+    side = max(9, round(frame.shape[1] / 12) | 1)
+    local = cv2.blur(cv2.dilate(response, np.ones((side, side), np.uint8)), (side, side))
+    top, typical = np.percentile(response, [99.9, 75])  # a small maze's tape is 0.5% of it
+    ratio = response / np.maximum(local, max(8.0, 0.25 * float(top), 3.0 * float(typical)))
+    scaled = np.clip(ratio * 255, 0, 255).astype(np.uint8)
+    otsu = float(cv2.threshold(scaled, 0, 255, cv2.THRESH_OTSU)[0]) / 255
+    level = max(0.3, otsu)
+    tape = (ratio >= level) & (response >= MIN_TAPE_RESPONSE)
+    mask = tape.astype(np.uint8)
+    weights: np.ndarray = np.where(tape, ratio, 0.0).astype(np.float64)
+    return weights, mask, level
 
 
 def _order(quad: np.ndarray) -> np.ndarray:
@@ -63,98 +100,39 @@ def _corner_guesses(mask: np.ndarray) -> list[np.ndarray]:
     return guesses
 
 
-def _bilinear(image: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
-    """Sample a float image at sub-pixel points (zero outside)."""
-    height, width = image.shape
-    x0, y0 = np.floor(xs).astype(int), np.floor(ys).astype(int)
-    fx, fy = xs - x0, ys - y0
-    inside = (x0 >= 0) & (y0 >= 0) & (x0 + 1 < width) & (y0 + 1 < height)
-    x0, y0 = np.clip(x0, 0, width - 2), np.clip(y0, 0, height - 2)
-    top = image[y0, x0] * (1 - fx) + image[y0, x0 + 1] * fx
-    bottom = image[y0 + 1, x0] * (1 - fx) + image[y0 + 1, x0 + 1] * fx
-    values: np.ndarray = np.where(inside, top * (1 - fy) + bottom * fy, 0.0)
-    return values
-
-
-def _apply(homography: np.ndarray, points: np.ndarray) -> np.ndarray:
-    mapped: np.ndarray = cv2.perspectiveTransform(
-        points.reshape(-1, 1, 2).astype(np.float64), homography
-    ).reshape(-1, 2)
-    return mapped
-
-
-def _line_points(
+def _fit(
     weights: np.ndarray,
-    homography: np.ndarray,
-    start: np.ndarray,
-    end: np.ndarray,
-    half_px: float,
     level: float,
-) -> np.ndarray:
-    """Sub-pixel points on the tape line from floor point `start` to `end` (cells).
-
-    Along the predicted line every quarter cell, the tape's cross-profile is sampled over
-    ±half_px and its centroid taken; samples without tape (occluded, missing) are dropped.
-    """
-    length = float(np.linalg.norm(end - start))
-    ts = np.arange(0.15, length - 0.15 + 1e-9, 0.25) / length
-    floor = start + np.outer(ts, end - start)
-    along = (end - start) / length
-    normal = np.array([-along[1], along[0]])
-    here = _apply(homography, floor)
-    across = _apply(homography, floor + normal * 0.05) - here
-    across /= np.linalg.norm(across, axis=1, keepdims=True)
-    offsets = np.linspace(-half_px, half_px, int(4 * half_px) + 1)
-    xs = here[:, :1] + across[:, :1] * offsets
-    ys = here[:, 1:] + across[:, 1:] * offsets
-    profile = _bilinear(weights, xs, ys)
-    total = profile.sum(axis=1)
-    good = (profile.max(axis=1) >= level) & (total > 0)
-    shift = (profile * offsets).sum(axis=1) / np.where(total > 0, total, 1.0)
-    points: np.ndarray = (here + across * shift[:, None])[good]
-    return points
-
-
-def _fit_line(points: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-    if len(points) < 4:
-        return None
-    vx, vy, x0, y0 = cv2.fitLine(points.astype(np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01).ravel()
-    return np.array([x0, y0], np.float64), np.array([vx, vy], np.float64)
+    corners: np.ndarray,
+    rows: int,
+    cols: int,
+    base_lens: Lens,
+    with_lens: bool,
+) -> tuple[GridModel, list[TracedLine], np.ndarray] | None:
+    """Trace and refit from one corner guess; None if too few crossings show."""
+    floor_corners = np.array([[0, 0], [cols, 0], [cols, rows], [0, rows]], dtype=np.float32)
+    ideal = base_lens.undistort(corners).astype(np.float32)
+    model = GridModel(cv2.getPerspectiveTransform(floor_corners, ideal), base_lens)
+    cell_px = float(np.linalg.norm(corners[1] - corners[0])) / cols
+    needed = min(MIN_CROSSINGS, max(4, (rows - 1) * (cols - 1)))
+    result = None
+    for band in BANDS_CELLS:
+        lines = trace_grid(weights, model, rows, cols, max(2.0, cell_px * band), level)
+        if with_lens and band < BANDS_CELLS[0]:
+            model = GridModel(model.homography, estimate_lens(model.lens, _point_sets(lines)))
+        floor_pts, ideal_pts = crossings(lines, model.lens)
+        if len(floor_pts) < needed:
+            return result
+        fitted, inliers = cv2.findHomography(floor_pts, ideal_pts, cv2.RANSAC, 1.5)
+        if fitted is None:
+            return result
+        model = GridModel(fitted, model.lens)
+        result = (model, lines, inliers.ravel().astype(bool))
+    return result
 
 
-def _fit_grid(
-    weights: np.ndarray, homography: np.ndarray, rows: int, cols: int, half_px: float, level: float
-) -> tuple[list[tuple[int, int]], list[tuple[float, float]]]:
-    """Fit every tape line that shows; their crossings as (floor, image) correspondences."""
-    vertical = {
-        k: _fit_line(
-            _line_points(
-                weights, homography, np.array([k, 0.0]), np.array([k, rows * 1.0]), half_px, level
-            )
-        )
-        for k in range(cols + 1)
-    }
-    horizontal = {
-        j: _fit_line(
-            _line_points(
-                weights, homography, np.array([0.0, j]), np.array([cols * 1.0, j]), half_px, level
-            )
-        )
-        for j in range(rows + 1)
-    }
-    floor_pts, image_pts = [], []
-    for k, v_line in vertical.items():
-        for j, h_line in horizontal.items():
-            if v_line is None or h_line is None:
-                continue
-            (p, d), (q, e) = v_line, h_line
-            matrix = np.array([[d[0], -e[0]], [d[1], -e[1]]])
-            if abs(np.linalg.det(matrix)) < 1e-6:
-                continue
-            t = float(np.linalg.solve(matrix, q - p)[0])
-            floor_pts.append((k, j))
-            image_pts.append((float(p[0] + t * d[0]), float(p[1] + t * d[1])))
-    return floor_pts, image_pts
+def _point_sets(lines: Sequence[TracedLine]) -> list[np.ndarray]:
+    return [line.points for line in lines if len(line.points) >= 5]
 
 
 def calibrate(
@@ -165,49 +143,50 @@ def calibrate(
     *,
     camera_height_m: float = CAMERA_HEIGHT_M,
     disc_height_m: float = DISC_HEIGHT_M,
+    lens: bool = True,
 ) -> Calibration:
-    """Find the rows × cols grid of tape in an 8-bit gray frame; raise CalibrationError if not."""
+    """Find the rows × cols grid of tape in an 8-bit gray frame (and, with `lens`, the
+    radial distortion); raise CalibrationError, in one line, if it is not all in view."""
     if frame.ndim != 2 or frame.dtype != np.uint8:
         raise CalibrationError(f"expected an 8-bit gray frame, got {frame.dtype} {frame.shape}")
-    response = tape_response(frame)
-    otsu = float(cv2.threshold(response.astype(np.uint8), 0, 255, cv2.THRESH_OTSU)[0])
-    level = max(20.0, otsu, 0.5 * float(np.percentile(response, 99.5)))
-    mask = (response >= level).astype(np.uint8)
-    weights = np.where(response >= level, response, 0.0).astype(np.float64)
-    floor_corners = np.array([[0, 0], [cols, 0], [cols, rows], [0, rows]], dtype=np.float32)
-    best: tuple[np.ndarray, list[tuple[int, int]], list[tuple[float, float]], np.ndarray] | None = (
-        None
-    )
-    needed = min(MIN_CROSSINGS, max(4, (rows - 1) * (cols - 1)))
-    for corners in _corner_guesses(mask):
-        homography = cv2.getPerspectiveTransform(floor_corners, corners.astype(np.float32))
-        cell_px = float(np.linalg.norm(corners[1] - corners[0])) / cols
-        half = max(2.0, cell_px * 0.2)
-        for _ in range(3):
-            floor_pts, image_pts = _fit_grid(weights, homography, rows, cols, half, level)
-            if len(floor_pts) < needed:
-                break
-            fitted, inliers = cv2.findHomography(
-                np.array(floor_pts, np.float64), np.array(image_pts, np.float64), cv2.RANSAC, 1.5
-            )
-            if fitted is None:
-                break
-            homography = fitted
-            if best is None or int(inliers.sum()) > int(best[3].sum()):
-                best = (homography, floor_pts, image_pts, inliers)
+    height, width = frame.shape
+    base_lens = Lens.for_image(width, height)
+    best: tuple[GridModel, list[TracedLine], np.ndarray] | None = None
+    all_crossings = (rows + 1) * (cols + 1)
+    no_tape: CalibrationError | None = None
+    for size in tape_kernels_px(width):
+        weights, mask, level = _tape_weights(frame, size)
+        try:
+            guesses = _corner_guesses(mask)
+        except CalibrationError as exc:
+            no_tape = exc
+            continue
+        for corners in guesses:
+            fitted = _fit(weights, level, corners, rows, cols, base_lens, lens)
+            if fitted is not None and (best is None or fitted[2].sum() > best[2].sum()):
+                best, best_mask = fitted, mask
+        if best is not None and best[2].sum() >= 0.6 * max(4, (rows - 1) * (cols - 1)):
+            break  # sharp enough: the wider top-hat is for defocused tape
+    if best is None and no_tape is not None:
+        raise no_tape
     if best is None:
         raise CalibrationError(
-            f"found too few tape crossings of {(rows + 1) * (cols + 1)} "
+            f"found too few tape crossings of {all_crossings} "
             f"(is it a {rows}x{cols} maze, and is the whole grid in view?)"
         )
-    homography, floor_pts, image_pts, inliers = best
-    keep = inliers.ravel().astype(bool)
-    fp, ip = np.array(floor_pts, np.float64)[keep], np.array(image_pts, np.float64)[keep]
+    model, lines, inliers = best
+    floor_pts, ideal_pts = crossings(lines, model.lens)
+    fp, ip = floor_pts[inliers], ideal_pts[inliers]
     homography, _ = cv2.findHomography(fp, ip, 0)
+    model = GridModel(homography, model.lens)
+    _check_in_view(frame, model, best_mask, rows, cols)
     projected = cv2.perspectiveTransform(fp.reshape(-1, 1, 2), homography).reshape(-1, 2)
     rms = float(np.sqrt(np.mean(np.sum((projected - ip) ** 2, axis=1))))
-    height, width = frame.shape
-    log.info("calibrated on %d crossings, rms %.3f px", len(fp), rms)
+    nadir = camera_floor_point(homography, (width, height), cell_size_m, camera_height_m)
+    log.info(
+        "calibrated on %d crossings, rms %.3f px, lens k1 %.4f k2 %.4f, nadir %s",
+        len(fp), rms, model.lens.k1, model.lens.k2, nadir,
+    )  # fmt: skip
     return Calibration(
         rows=rows,
         cols=cols,
@@ -218,9 +197,90 @@ def calibrate(
         disc_height_m=disc_height_m,
         rms_px=rms,
         points=len(fp),
+        lens=model.lens,
+        camera_floor_xy=nadir,
     )
 
 
-def calibrate_for_maze(frame: np.ndarray, maze: Maze, **kwargs: float) -> Calibration:
+def _edge_share(frame: np.ndarray, model: GridModel, start: np.ndarray, end: np.ndarray) -> float:
+    """Share of the points along the floor line start → end where the image shows an edge
+    (tape or a border against the floor: Michelson contrast over ±0.3 cell above
+    EDGE_CONTRAST) rather than the flat floor beyond a maze."""
+    along = np.linspace(0.05, 0.95, 37)[:, None]
+    floor = start + along * (end - start)
+    direction = (end - start) / np.linalg.norm(end - start)
+    normal = np.array([-direction[1], direction[0]])
+    offsets = np.linspace(-0.3, 0.3, 13)
+    samples = np.stack([model.to_image(floor + normal * o) for o in offsets], axis=1)
+    values = _bilinear_gray(frame, samples[..., 0], samples[..., 1])
+    high, low = values.max(axis=1), values.min(axis=1)
+    contrast = (high - low) / (high + low + 10.0)
+    return float(np.mean(contrast >= EDGE_CONTRAST))
+
+
+def _bilinear_gray(frame: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    height, width = frame.shape
+    x = np.clip(np.rint(xs).astype(int), 0, width - 1)
+    y = np.clip(np.rint(ys).astype(int), 0, height - 1)
+    values: np.ndarray = frame[y, x].astype(np.float64)
+    return values
+
+
+def _check_in_view(
+    frame: np.ndarray, model: GridModel, mask: np.ndarray, rows: int, cols: int
+) -> None:
+    """Refuse a grid that is not all in view, or whose outer lines lie on flat floor (a
+    grid fitted a row or a column off, because the real edge is out of the frame)."""
+    height, width = frame.shape
+    edges = {
+        "north": (np.array([0.0, 0.0]), np.array([cols * 1.0, 0.0])),
+        "south": (np.array([0.0, rows * 1.0]), np.array([cols * 1.0, rows * 1.0])),
+        "west": (np.array([0.0, 0.0]), np.array([0.0, rows * 1.0])),
+        "east": (np.array([cols * 1.0, 0.0]), np.array([cols * 1.0, rows * 1.0])),
+    }
+    for name, (start, end) in edges.items():
+        along = np.linspace(0, 1, 41)[:, None]
+        image = model.to_image(start + along * (end - start))
+        outside = (image[:, 0] < 1) | (image[:, 0] > width - 2)
+        outside |= (image[:, 1] < 1) | (image[:, 1] > height - 2)
+        if outside.any():
+            raise CalibrationError(
+                f"the grid's {name} edge is not in view (it runs off the {SIDES[name]} of the "
+                "frame): move or widen the camera so the whole maze shows"
+            )
+    for name, (start, end) in edges.items():
+        share = _edge_share(frame, model, start, end)
+        if share < MIN_EDGE_SHARE:
+            touching = _sides_touched(mask)
+            cut = [f"{side} edge" for side, image_side in SIDES.items() if image_side in touching]
+            runs_off = ", ".join(sorted(touching))
+            seen = f"tape runs off the {runs_off} of the frame" if touching else (
+                "no tape runs off the frame"
+            )  # fmt: skip
+            guess = f" (is the {' and '.join(cut)} out of view?)" if cut else (
+                f" (is it a {rows}x{cols} maze?)"
+            )  # fmt: skip
+            raise CalibrationError(
+                f"the fitted grid's {name} edge lies on flat floor along "
+                f"{100 * (1 - share):.0f}% of its length, so the grid found is not the whole "
+                f"maze; {seen}{guess}"
+            )
+
+
+def _sides_touched(mask: np.ndarray, margin_px: int = 2, min_px: int = 4) -> set[str]:
+    """The frame's sides that tape (pieces longer than a speck) reaches."""
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    pieces = [k for k in range(1, count) if stats[k, cv2.CC_STAT_AREA] >= MIN_PIECE_PX]
+    mask = np.isin(labels, pieces)
+    sides = {
+        "top": mask[:margin_px],
+        "bottom": mask[-margin_px:],
+        "left": mask[:, :margin_px],
+        "right": mask[:, -margin_px:],
+    }
+    return {name for name, part in sides.items() if np.count_nonzero(part) >= min_px}
+
+
+def calibrate_for_maze(frame: np.ndarray, maze: Maze, **kwargs: Any) -> Calibration:
     """`calibrate` with the maze's size."""
     return calibrate(frame, maze.rows, maze.cols, maze.cell_size_m, **kwargs)

@@ -3,33 +3,41 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
 from mazelab.vision.detect_blob import detect_blob
+from mazelab.vision.detect_disc import detect_disc
 from mazelab.vision.types import Calibration, Detection
+
+RegionDetector = Callable[[np.ndarray, Calibration, tuple[int, int, int, int] | None], Detection]
 
 WINDOW_CELLS = 1.6  # half-width of the window: one move away, plus the disc and some slack
 
 
 class TrackingDetector:
-    """The blob detector on a window around the last detection (the robot moves at most one
-    cell between looks); falls back to the whole grid when the window holds no disc."""
+    """A detector on a window around the last detection (the robot moves at most one cell
+    between looks); falls back to the whole grid when the window holds no disc. By default
+    the runs' detector (`detect_disc`); `detect_blob` for the earlier one."""
 
-    def __init__(self, window_cells: float = WINDOW_CELLS) -> None:
+    def __init__(
+        self, window_cells: float = WINDOW_CELLS, detect: RegionDetector = detect_disc
+    ) -> None:
         self.window_cells = window_cells
+        self.detect = detect
         self.last: tuple[float, float] | None = None
         self.full_searches = 0
 
     def __call__(self, frame: np.ndarray, calibration: Calibration) -> Detection:
         """Detect the disc in `frame`."""
         if self.last is not None:
-            found = detect_blob(frame, calibration, self._window(frame, calibration, *self.last))
+            found = self.detect(frame, calibration, self._window(frame, calibration, *self.last))
             if found.found:
                 self.last = (found.u, found.v)
                 return found
         self.full_searches += 1
-        found = detect_blob(frame, calibration)
+        found = self.detect(frame, calibration, None)
         self.last = (found.u, found.v) if found.found else None
         return found
 
@@ -44,3 +52,8 @@ class TrackingDetector:
             max(0, math.floor(v - half)),
             min(height, math.ceil(v + half) + 1),
         )
+
+
+def blob_tracker() -> TrackingDetector:
+    """The earlier tracking detector (a global white threshold, `detect_blob`)."""
+    return TrackingDetector(detect=detect_blob)

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from mazelab.directions import Cell
 from mazelab.maze.model import INCH_M
+from mazelab.vision.lens import Lens
 
 CAMERA_HEIGHT_M = 120 * INCH_M  # paper 3.2: 10 feet above the centre of the maze
 DISC_HEIGHT_M = 6 * INCH_M  # the white disc on top of the 6-inch robot
@@ -37,9 +38,11 @@ class Calibration:
     """Image ↔ maze-floor mapping found from the image itself.
 
     Floor coordinates are in cells: x east from the west edge, y south from the north edge.
-    `floor_to_image` is a 3×3 homography; pixels follow OpenCV (pixel centres at integers).
-    The disc sits `disc_height_m` above the floor, seen from `camera_height_m`: its floor
-    position is pulled toward the camera's nadir by (H − h) / H.
+    `floor_to_image` is a 3×3 homography to ideal (undistorted) pixels, which `lens` maps to
+    the image's; pixels follow OpenCV (pixel centres at integers). The disc sits
+    `disc_height_m` above the floor, seen from `camera_height_m`: its floor position is pulled
+    toward the camera's nadir by (H − h) / H. The nadir is `camera_floor_xy` when the
+    calibration found the camera's pose, else the floor point at the image centre.
     """
 
     rows: int
@@ -51,6 +54,8 @@ class Calibration:
     disc_height_m: float = DISC_HEIGHT_M
     rms_px: float = 0.0
     points: int = 0
+    lens: Lens = field(default_factory=Lens)
+    camera_floor_xy: tuple[float, float] | None = None
 
     @functools.cached_property
     def image_to_floor(self) -> np.ndarray:
@@ -61,19 +66,29 @@ class Calibration:
     def to_image(self, x: float, y: float) -> tuple[float, float]:
         """Floor point (cells) → image pixel."""
         p = self.floor_to_image @ np.array([x, y, 1.0])
-        return float(p[0] / p[2]), float(p[1] / p[2])
+        u, v = float(p[0] / p[2]), float(p[1] / p[2])
+        if self.lens.is_pinhole:
+            return u, v
+        d = self.lens.distort(np.array([u, v]))
+        return float(d[0]), float(d[1])
 
     def to_floor(self, u: float, v: float) -> tuple[float, float]:
         """Image pixel → floor point (cells), for something lying on the floor."""
+        if not self.lens.is_pinhole:
+            ideal = self.lens.undistort(np.array([u, v]))
+            u, v = float(ideal[0]), float(ideal[1])
         p = self.image_to_floor @ np.array([u, v, 1.0])
         return float(p[0] / p[2]), float(p[1] / p[2])
 
     def nadir(self) -> tuple[float, float]:
-        """The floor point under the camera, taken where the image centre looks."""
+        """The floor point under the camera: from its pose, else where the image centre
+        looks."""
         return self._nadir
 
     @functools.cached_property
     def _nadir(self) -> tuple[float, float]:
+        if self.camera_floor_xy is not None:
+            return self.camera_floor_xy
         width, height = self.image_size
         return self.to_floor((width - 1) / 2, (height - 1) / 2)
 
@@ -83,6 +98,31 @@ class Calibration:
         nx, ny = self.nadir()
         k = (self.camera_height_m - self.disc_height_m) / self.camera_height_m
         return nx + (x - nx) * k, ny + (y - ny) * k
+
+    def disc_floor_points(self, us: np.ndarray, vs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """`disc_floor_point` for arrays of pixels."""
+        points = np.stack([np.ravel(us), np.ravel(vs)], axis=1).astype(np.float64)
+        ideal = self.lens.undistort(points)
+        homo = np.column_stack([ideal, np.ones(len(ideal))]) @ self.image_to_floor.T
+        x, y = homo[:, 0] / homo[:, 2], homo[:, 1] / homo[:, 2]
+        nx, ny = self.nadir()
+        k = (self.camera_height_m - self.disc_height_m) / self.camera_height_m
+        shape = np.shape(us)
+        return (nx + (x - nx) * k).reshape(shape), (ny + (y - ny) * k).reshape(shape)
+
+    @functools.cached_property
+    def disc_on_grid(self) -> np.ndarray:
+        """Per pixel of the image, whether a disc seen there stands over the grid (a bool
+        image; the detector looks for the disc only there)."""
+        width, height = self.image_size
+        us, vs = np.meshgrid(
+            np.arange(width, dtype=np.float64), np.arange(height, dtype=np.float64)
+        )
+        x, y = self.disc_floor_points(us, vs)
+        margin = 0.05
+        inside: np.ndarray = (x > -margin) & (x < self.cols + margin)
+        inside &= (y > -margin) & (y < self.rows + margin)
+        return inside
 
     def cell_of_disc(self, u: float, v: float) -> Cell | None:
         """The maze cell under a disc seen at (u, v), or None outside the grid."""
@@ -135,6 +175,14 @@ class Calibration:
     def _disc_radius_px(self) -> float:
         scale = self.camera_height_m / (self.camera_height_m - self.disc_height_m)
         return self.pixels_per_cell() * DISC_DIAMETER_M / 2 / self.cell_size_m * scale
+
+    def disc_radius_px_at(self, x: float, y: float) -> float:
+        """Expected radius in the image of the disc standing on floor point (x, y) [cells]
+        (tilt and lens make it vary across the image)."""
+        a, b, c = self.to_image(x, y), self.to_image(x + 0.1, y), self.to_image(x, y + 0.1)
+        cell_px = (math.dist(a, b) + math.dist(a, c)) / 2 / 0.1
+        scale = self.camera_height_m / (self.camera_height_m - self.disc_height_m)
+        return cell_px * DISC_DIAMETER_M / 2 / self.cell_size_m * scale
 
 
 def white_threshold(frame: np.ndarray, share: float = 0.8) -> float:

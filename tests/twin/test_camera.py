@@ -9,6 +9,7 @@ import pytest
 from mazelab.directions import Direction
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import INCH_M
+from mazelab.vision.camera_profile import CameraProfile
 from twin.world import TwinConfig, TwinWorld
 
 
@@ -99,7 +100,8 @@ def test_noise_changes_frames_but_not_their_mean() -> None:
 
 
 def test_resolution_is_configurable() -> None:
-    world = TwinWorld(load_maze("lab-6x6-6"), TwinConfig(camera_width=256, camera_height=240))
+    small = CameraProfile(width_px=256, height_px=240)
+    world = TwinWorld(load_maze("lab-6x6-6"), TwinConfig(camera=small))
     try:
         assert world.camera_frame().shape == (240, 256)
     finally:

@@ -1,0 +1,205 @@
+"""The runs' detector: the disc by its local contrast, sized where it stands, with a
+confidence the loop can trust.
+
+Uneven light, vignetting and flicker scale the disc and its surroundings alike, so the disc
+is looked for by the ratio of a box inside it to the ring around it (box filters, any
+lighting); its outline is the half-way level between the two, found around the peak; its
+centre the weighted centroid of that outline. The confidence multiplies what a disc must be —
+much brighter than its surroundings, the area the calibration predicts at that place in the
+image, round, alone (no second candidate nearly as good), and not on a cell border (within
+the detector's error of one) — and a detection the loop should not trust is reported as not
+found: a wrong cell is worse than none.
+"""
+
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+
+from mazelab.vision.types import Calibration, Detection
+
+TRUSTED_CONFIDENCE = 0.5  # below this a detection is reported as not found
+INNER_SIDE = 1.2  # box sides in disc radii: inside the disc,
+MIDDLE_SIDE = 2.4  # clear of it,
+OUTER_SIDE = 3.4  # and the ring's outer edge
+CONTRAST_FLOOR = 0.3  # contrast of the box against the ring: no disc below this,
+CONTRAST_FULL = 0.55  # full marks above this (tape crossings reach about 0.5)
+BRIGHT_SHARE = 0.6  # a candidate's inner box is at least this share of the brightest one
+MARGIN_NONE_CELLS = 0.01  # a disc this near a cell border could be either side: not trusted
+MARGIN_FULL_CELLS = 0.04  # (the detector's errors measured on twin frames stay below 0.03)
+OUTLINE_LEVEL = 0.65  # of the way from the ring's gray to the disc's white
+HALF_RES_ABOVE_PX = 120  # larger regions are searched at half resolution first
+CIRCLE_RADII = 1.15  # the centroid is refined inside this many disc radii of itself
+CANDIDATES = 3  # the best few peaks are outlined and rated; the best must stand out
+
+
+def _odd(value: float) -> int:
+    return max(3, round(value) | 1)
+
+
+def _box_sums(table: np.ndarray, pad: int, side: int, shape: tuple[int, int]) -> np.ndarray:
+    """Sum over a side × side box centred on each pixel, from the integral image of the
+    frame padded by `pad` on every side."""
+    height, width = shape
+    h = side // 2
+    lo, hi = pad - h, pad + h + 1
+    sums: np.ndarray = (
+        table[hi : hi + height, hi : hi + width] - table[lo : lo + height, hi : hi + width]
+        - table[hi : hi + height, lo : lo + width] + table[lo : lo + height, lo : lo + width]
+    )  # fmt: skip
+    return sums
+
+
+def contrast_map(
+    pixels: np.ndarray, radius_px: float, black: float = 0.0
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(contrast, inner mean, ring mean) per pixel for a disc of `radius_px` centred there:
+    contrast = (inner − ring) / (inner − black), unchanged by the light's gain and offset."""
+    a, b, c = (_odd(radius_px * s) for s in (INNER_SIDE, MIDDLE_SIDE, OUTER_SIDE))
+    pad = c // 2 + 1
+    padded = cv2.copyMakeBorder(pixels, pad, pad, pad, pad, cv2.BORDER_REFLECT)
+    table = cv2.integral(padded, sdepth=cv2.CV_32S).astype(np.float32)
+    shape = (pixels.shape[0], pixels.shape[1])
+    inner = _box_sums(table, pad, a, shape) / float(a * a)
+    ring = (_box_sums(table, pad, c, shape) - _box_sums(table, pad, b, shape)) / float(
+        c * c - b * b
+    )
+    contrast = (inner - ring) / (np.maximum(inner - black, 0.0) + 10.0)
+    return contrast, inner, ring
+
+
+def detect_disc(
+    frame: np.ndarray,
+    calibration: Calibration,
+    region: tuple[int, int, int, int] | None = None,
+    trusted: float = TRUSTED_CONFIDENCE,
+) -> Detection:
+    """The disc in `region` (x0, x1, y0, y1; default where a disc on the grid can appear),
+    or not found — also when the best candidate's confidence is below `trusted`."""
+    x0, x1, y0, y1 = calibration.search_region() if region is None else region
+    pixels = frame[y0:y1, x0:x1]
+    radius = calibration.disc_radius_px()
+    if pixels.shape[0] < 2 * radius or pixels.shape[1] < 2 * radius:
+        return Detection.not_found()
+    step = 2 if min(pixels.shape) > HALF_RES_ABOVE_PX and radius >= 6 else 1
+    coarse = pixels if step == 1 else cv2.resize(
+        pixels, (pixels.shape[1] // 2, pixels.shape[0] // 2), interpolation=cv2.INTER_LINEAR
+    )  # fmt: skip
+    sample = coarse[::4, ::4].ravel()
+    black = float(np.partition(sample, sample.size // 50)[sample.size // 50])  # 2nd percentile
+    contrast, inner, ring = contrast_map(coarse, radius / step, black)
+    # only disc-bright candidates: a tape crossing between dark cubes has contrast too
+    # a border's corner outside the grid is bright and disc-sized too: only over the grid
+    on_grid = calibration.disc_on_grid[y0:y1:step, x0:x1:step][: coarse.shape[0], : coarse.shape[1]]
+    inner_on_grid = np.where(on_grid, inner, 0.0)
+    bright_enough = inner_on_grid >= BRIGHT_SHARE * float(inner_on_grid.max())
+    scores = np.where(bright_enough & on_grid, contrast, -1.0)
+    rated = []
+    for cy, cx in _peaks(scores, radius / step, CANDIDATES):
+        px = min(cx * step + step // 2, pixels.shape[1] - 1)
+        py = min(cy * step + step // 2, pixels.shape[0] - 1)
+        bright, dark = float(inner[cy, cx]), float(ring[cy, cx])
+        found = _outline(pixels, px, py, bright, dark, radius)
+        if found is None:
+            continue
+        u_local, v_local, area_px, fill, aspect = found
+        u, v = x0 + u_local, y0 + v_local
+        floor = calibration.disc_floor_point(u, v)
+        expected = math.pi * calibration.disc_radius_px_at(*floor) ** 2
+        quality = (
+            _ramp(float(scores[cy, cx]), CONTRAST_FLOOR, CONTRAST_FULL)
+            * (1.0 - _ramp(abs(area_px / expected - 1.0), 0.25, 0.7))
+            * (1.0 - _ramp(abs(fill - math.pi / 4), 0.1, 0.3))
+            * (1.0 - _ramp(aspect - 1.0, 0.3, 0.8))
+        )
+        rated.append((quality, u, v, floor))
+    if not rated:
+        return Detection.not_found()
+    rated.sort(key=lambda r: -r[0])
+    quality, u, v, floor = rated[0]
+    second = rated[1][0] if len(rated) > 1 else 0.0
+    confidence = (
+        quality
+        * _ramp(quality - second, 0.1, 0.3)  # alone: no other candidate nearly as disc-like
+        * _ramp(_border_margin(floor), MARGIN_NONE_CELLS, MARGIN_FULL_CELLS)
+    )
+    if confidence < trusted:
+        return Detection(False, u, v, None, confidence)
+    return Detection(True, u, v, calibration.cell_of_disc(u, v), confidence)
+
+
+def _peaks(scores: np.ndarray, radius: float, count: int) -> list[tuple[int, int]]:
+    """Up to `count` best positions at least two radii apart, each above CONTRAST_FLOOR."""
+    work = scores.copy()
+    reach = math.ceil(2 * radius)
+    peaks = []
+    for _ in range(count):
+        cy, cx = np.unravel_index(int(np.argmax(work)), work.shape)
+        if work[cy, cx] < CONTRAST_FLOOR:
+            break
+        peaks.append((int(cy), int(cx)))
+        work[max(0, cy - reach) : cy + reach + 1, max(0, cx - reach) : cx + reach + 1] = -1.0
+    return peaks
+
+
+def _border_margin(floor: tuple[float, float]) -> float:
+    """Distance [cells] from a floor point to the nearest cell border."""
+    x, y = floor
+    return min(abs(x - round(x)), abs(y - round(y)))
+
+
+def _ramp(value: float, low: float, high: float) -> float:
+    """0 at or below `low`, 1 at or above `high`, linear between."""
+    return min(1.0, max(0.0, (value - low) / (high - low)))
+
+
+def _outline(
+    pixels: np.ndarray, px: int, py: int, bright: float, dark: float, radius: float
+) -> tuple[float, float, float, float, float] | None:
+    """(u, v, area, fill, aspect) of the disc around the contrast peak (px, py): the pixels
+    above OUTLINE_LEVEL of the way from the ring to the disc's own white (which keeps out a
+    grey border the disc stands beside), opened (tape is thinner than the kernel), the piece
+    at the peak; its centre weighted by how far each pixel is above that level (any weight
+    that grows with the gray keeps a blurred disc's centre where it was)."""
+    half = math.ceil(OUTER_SIDE / 2 * radius)
+    height, width = pixels.shape
+    wx0, wy0 = max(0, px - half), max(0, py - half)
+    window = pixels[wy0 : min(height, py + half + 1), wx0 : min(width, px + half + 1)]
+    window = window.astype(np.float32)
+    cx, cy = px - wx0, py - wy0
+    white = bright  # the inner box lies inside the disc: its mean is the disc's white
+    level = dark + OUTLINE_LEVEL * (white - dark)
+    mask = (window >= level).astype(np.uint8)
+    size = _odd(radius * 0.8)  # wider than tape and than a 2x4 border seen from above
+    kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (size, size))
+    mask = np.asarray(cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel), np.uint8)
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    if count < 2:
+        return None
+    label = int(labels[cy, cx])
+    if label == 0:  # the peak fell between pieces: take the largest
+        label = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+    piece = (labels == label).astype(np.uint8)
+    grown = cv2.dilate(piece, np.ones((3, 3), np.uint8))
+    weights = np.clip((window - level) / max(white - level, 1.0), 0.0, 1.0) * grown
+    total = float(weights.sum())
+    if total <= 0:
+        return None
+    columns, rows = weights.sum(axis=0), weights.sum(axis=1)
+    u = float(columns @ np.arange(columns.size)) / total
+    v = float(rows @ np.arange(rows.size)) / total
+    ys, xs = np.ogrid[: window.shape[0], : window.shape[1]]
+    for _ in range(2):  # tape touching the disc's edge: keep only a disc-sized circle
+        circle = (xs - u) ** 2 + (ys - v) ** 2 <= (CIRCLE_RADII * radius) ** 2
+        kept = weights * circle
+        total = float(kept.sum())
+        if total <= 0:
+            return None
+        u = float(kept.sum(axis=0) @ np.arange(window.shape[1])) / total
+        v = float(kept.sum(axis=1) @ np.arange(window.shape[0])) / total
+    u, v = wx0 + u, wy0 + v
+    w, h = float(stats[label, cv2.CC_STAT_WIDTH]), float(stats[label, cv2.CC_STAT_HEIGHT])
+    area = float(stats[label, cv2.CC_STAT_AREA])
+    return u, v, area, area / (w * h), max(w, h) / max(min(w, h), 1.0)

@@ -1,0 +1,113 @@
+"""The vision's public entry point: calibrate from frames of a maze, then locate the robot in
+each frame — the same calibration and tracking detector the runs use.
+
+    from mazelab.vision import RobotLocator
+    locator = RobotLocator(rows=15, cols=15, cell_size_m=0.1524)
+    locator.calibrate(frames)            # one gray frame or several (their median is used)
+    detection = locator.locate(frame)    # .found, .cell (row, col), .u, .v, .confidence
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from mazelab.maze.model import Maze
+from mazelab.vision.calibrate import calibrate
+from mazelab.vision.detect_disc import TRUSTED_CONFIDENCE, detect_disc
+from mazelab.vision.detect_paper import detect_paper
+from mazelab.vision.track import TrackingDetector, blob_tracker
+from mazelab.vision.types import CAMERA_HEIGHT_M, DISC_HEIGHT_M, Calibration, Detection
+
+
+def to_gray(frame: np.ndarray) -> np.ndarray:
+    """An 8-bit gray frame from gray or BGR(A) 8-bit pixels (ITU-R 601 weights)."""
+    pixels = np.asarray(frame)
+    if pixels.dtype != np.uint8:
+        raise ValueError(f"expected 8-bit pixels, got {pixels.dtype}")
+    if pixels.ndim == 2:
+        return pixels
+    if pixels.ndim == 3 and pixels.shape[2] in (3, 4):
+        b, g, r = (pixels[..., k].astype(np.uint16) for k in range(3))
+        gray: np.ndarray = ((29 * b + 150 * g + 77 * r) >> 8).astype(np.uint8)
+        return gray
+    raise ValueError(f"expected a gray or colour frame, got shape {pixels.shape}")
+
+
+class RobotLocator:
+    """Where the robot is, from an overhead camera's frames of its maze."""
+
+    def __init__(
+        self,
+        rows: int,
+        cols: int,
+        cell_size_m: float,
+        *,
+        camera_height_m: float = CAMERA_HEIGHT_M,
+        disc_height_m: float = DISC_HEIGHT_M,
+        trusted_confidence: float = TRUSTED_CONFIDENCE,
+        lens: bool = True,
+    ) -> None:
+        self.rows, self.cols, self.cell_size_m = rows, cols, cell_size_m
+        self.camera_height_m, self.disc_height_m = camera_height_m, disc_height_m
+        self.lens = lens
+        self.trusted = trusted_confidence
+        self.tracker = TrackingDetector(detect=self._detect)
+        self._calibration: Calibration | None = None
+
+    @classmethod
+    def for_maze(cls, maze: Maze, **options: float) -> RobotLocator:
+        """A locator for a maze's size."""
+        return cls(maze.rows, maze.cols, maze.cell_size_m, **options)  # type: ignore[arg-type]
+
+    @property
+    def calibration(self) -> Calibration:
+        """The calibration `calibrate` found (ValueError before it ran)."""
+        if self._calibration is None:
+            raise ValueError("RobotLocator: call calibrate(frames) first")
+        return self._calibration
+
+    def calibrate(self, frames: np.ndarray | Sequence[np.ndarray]) -> Calibration:
+        """Find the grid, the lens and the camera's nadir from one frame or several (their
+        median: a robot that moved between them, flicker and noise drop out); raises
+        CalibrationError in one line when the whole grid is not in view."""
+        stack = [to_gray(frames)] if isinstance(frames, np.ndarray) else [
+            to_gray(f) for f in frames
+        ]  # fmt: skip
+        if not stack:
+            raise ValueError("RobotLocator.calibrate: no frames")
+        frame = stack[0] if len(stack) == 1 else np.median(np.stack(stack), axis=0).astype(np.uint8)
+        self._calibration = calibrate(
+            frame, self.rows, self.cols, self.cell_size_m,
+            camera_height_m=self.camera_height_m, disc_height_m=self.disc_height_m,
+            lens=self.lens,
+        )  # fmt: skip
+        self.tracker.last = None
+        return self._calibration
+
+    def locate(self, frame: np.ndarray) -> Detection:
+        """The robot in `frame` (tracking from the last detection); not found when no disc
+        shows or the best one is below the trusted confidence."""
+        return self.tracker(to_gray(frame), self.calibration)
+
+    def _detect(
+        self, frame: np.ndarray, calibration: Calibration, region: tuple[int, int, int, int] | None
+    ) -> Detection:
+        return detect_disc(frame, calibration, region, trusted=self.trusted)
+
+
+def calibrated_detector(
+    name: str, frame: np.ndarray, maze: Maze
+) -> tuple[Calibration, Callable[[np.ndarray, Calibration], Detection]]:
+    """The calibration from `frame` and the detector a run uses: `disc` (a RobotLocator's
+    tracker), `blob` (the earlier tracker) or `paper` (the paper's scan)."""
+    if name == "disc":
+        locator = RobotLocator.for_maze(maze)
+        return locator.calibrate(frame), locator.tracker
+    calibration = calibrate(frame, maze.rows, maze.cols, maze.cell_size_m)
+    if name == "blob":
+        return calibration, blob_tracker()
+    if name == "paper":
+        return calibration, detect_paper
+    raise ValueError(f"unknown detector {name!r} (allowed: disc, blob, paper)")
