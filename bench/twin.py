@@ -12,6 +12,7 @@ from bench.common import best_of, machine
 from mazelab.directions import Direction
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import INCH_M
+from mazelab.vision.camera_profile import CameraProfile
 from twin._pybullet import p
 from twin.core_firmware import CoreFirmware
 from twin.world import TwinConfig, TwinWorld
@@ -33,7 +34,8 @@ def moves(
 
 def camera_figures(width: int, height: int, frames: int) -> None:
     """Composited frame (with noise) against a full render, same process, same scene."""
-    world = TwinWorld(load_maze(MAZE), TwinConfig(seed=0, camera_width=width, camera_height=height))
+    camera = CameraProfile(width_px=width, height_px=height)
+    world = TwinWorld(load_maze(MAZE), TwinConfig(seed=0, camera=camera))
     rng = np.random.default_rng(1)
     cells = [(int(rng.integers(15)), int(rng.integers(15))) for _ in range(frames)]
     free = [c for c in cells if world.maze.is_free(c)]

@@ -1,103 +1,244 @@
-"""Vision speed and accuracy on twin frames, next to the paper's 0.10 s per image.
-Run: python -m bench.vision [--quick]"""
+"""Vision under a lab camera's flaws, on twin frames: right, wrong and not-found cells per
+camera condition for the earlier pipeline (0.4.0's calibration and blob detector, loaded from
+git in this process) and today's (lens-aware calibration, the disc detector); calibration's
+refusals; detection and calibration times; a picture per camera profile.
+Run: python -m bench.vision [--quick] [--poses N] [--pictures DIR]"""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import importlib.util
+import subprocess
+import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from types import ModuleType
+from typing import Any
 
 import numpy as np
 
 from bench.common import machine
 from mazelab.directions import Direction
 from mazelab.maze.io import load_maze
-from mazelab.maze.model import INCH_M
-from mazelab.vision.calibrate import calibrate_for_maze
+from mazelab.maze.model import INCH_M, Maze
+from mazelab.vision.annotate import annotate, write_image
+from mazelab.vision.calibrate import CalibrationError, calibrate_for_maze
+from mazelab.vision.camera_profile import CameraProfile, load_camera_profile
 from mazelab.vision.detect_blob import detect_blob
-from mazelab.vision.detect_paper import detect_paper
+from mazelab.vision.detect_disc import detect_disc
 from mazelab.vision.track import TrackingDetector
 from mazelab.vision.types import Calibration, Detection
 from twin.world import TwinConfig, TwinWorld
 
-PAPER_S_PER_IMAGE = 0.10
+BASELINE_COMMIT = "f27724c"  # the last commit with 0.4.0's calibration
+CLEAR_CELLS = 0.05  # poses whose robot settled at least this far from a cell border
+Detector = Callable[[np.ndarray, Calibration], Detection]
 
 
-def main() -> None:
-    """Time calibration and both detectors; count right cells on random poses."""
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--quick", action="store_true")
-    args = parser.parse_args()
-    poses = 100 if args.quick else 500
-    print(f"machine: {machine()}")
-    maze = load_maze("lab-15x15")
-    world = TwinWorld(maze, TwinConfig(seed=2))
-    first = world.camera_frame()
-    started = time.perf_counter()
-    repeats = 10
-    for _ in range(repeats):
-        calibration = calibrate_for_maze(first, maze)
-    calibrate_ms = 1e3 * (time.perf_counter() - started) / repeats
-    rng = np.random.default_rng(7)
+def conditions() -> dict[str, CameraProfile]:
+    """The issue's conditions, each on a supersampled sensor (as a real one integrates)."""
+    base = CameraProfile(supersample=2)
+    r = dataclasses.replace
+    return {
+        "ideal (0.4.0's camera)": CameraProfile(),
+        "supersampled sensor": base,
+        "blur 1 px": r(base, blur_px=1.0),
+        "blur 2 px": r(base, blur_px=2.0),
+        "light gradient 40% + vignetting 30%": r(base, gradient=0.4, vignetting=0.3),
+        "tilt 4 deg, aimed at the centre": r(
+            base, tilt_deg=4, tilt_toward_deg=30, field_margin=0.1
+        ).aimed_at_centre(),
+        "tilt 10 deg, aimed at the centre": r(
+            base, tilt_deg=10, tilt_toward_deg=120, field_margin=0.15
+        ).aimed_at_centre(),
+        "k1 -0.25 (barrel)": r(base, k1=-0.25),
+        "k1 +0.25 (pincushion)": r(base, k1=0.25, field_margin=0.15),
+        "JPEG quality 30": r(base, jpeg_quality=30),
+        "320x240": r(base, width_px=320, height_px=240),
+        "noise 8 gray levels": r(base, noise_counts=8.0),
+        "flicker 10%": r(base, flicker=0.1),
+        "webcam profile": load_camera_profile("webcam"),
+        "poor profile": load_camera_profile("poor"),
+    }
+
+
+def refusals() -> dict[str, CameraProfile]:
+    """Frames calibration must refuse: part of the maze out of view."""
+    base = CameraProfile(supersample=2)
+    r = dataclasses.replace
+    return {
+        "tilted 6 deg north, not re-aimed": r(base, tilt_deg=6, tilt_toward_deg=0),
+        "moved 0.4 m south": r(base, offset_north_m=-0.4),
+        "moved 0.3 m east, zoomed in": r(base, offset_east_m=0.3, field_margin=0.0),
+    }
+
+
+def baseline_calibrate() -> Callable[[np.ndarray, Maze], Calibration] | None:
+    """0.4.0's calibrate_for_maze, from git (None when the history is not there)."""
+    for revision in (BASELINE_COMMIT,):
+        try:
+            source = subprocess.run(
+                ["git", "show", f"{revision}:mazelab/vision/calibrate.py"],
+                capture_output=True, text=True, check=True,
+            ).stdout  # fmt: skip
+        except (OSError, subprocess.CalledProcessError):
+            continue
+        spec = importlib.util.spec_from_loader("baseline_calibrate", loader=None)
+        assert spec is not None
+        module: ModuleType = importlib.util.module_from_spec(spec)
+        sys.modules["baseline_calibrate"] = module
+        exec(compile(source, f"{revision}:calibrate.py", "exec"), module.__dict__)
+        return module.calibrate_for_maze  # type: ignore[no-any-return]
+    return None
+
+
+def poses(world: TwinWorld, rng: np.random.Generator, n: int) -> Iterator[tuple[Any, ...]]:
+    """(frame, true cell, margin [cells] of the settled robot from a cell border)."""
+    maze = world.maze
     free = [c for c in np.ndindex(maze.rows, maze.cols) if maze.is_free(c)]
-    frames, truths, margins = [], [], []
-    for _ in range(poses):
+    for _ in range(n):
         cell = free[int(rng.integers(len(free)))]
         offset = rng.uniform(-2.9, 2.9, 2) * INCH_M
         world.place_robot(cell, Direction(int(rng.integers(4))), offset_m=(offset[0], offset[1]))
         x, y, _ = world.true_pose()
-        truth = world.true_cell()
-        assert truth is not None
-        cx, cy = maze.cell_centre_m(truth)
-        margins.append(maze.cell_size_m / 2 - max(abs(x - cx), abs(y - cy)))
-        truths.append(truth)
-        frames.append(world.camera_frame())
-    walk = _walk_frames(world, rng, poses)
-    world.close()
-    print(
-        f"calibration from one 512x480 frame: {calibrate_ms:.1f} ms, {calibration.points} crossings"
-    )
-    for name, detect in (("paper scan", detect_paper), ("robust blob", detect_blob)):
-        started = time.perf_counter()
-        found = [detect(frame, calibration) for frame in frames]
-        ms = 1e3 * (time.perf_counter() - started) / len(frames)
-        far = [d.cell == t for d, t, m in zip(found, truths, margins, strict=True) if m >= INCH_M]
-        near = [d.cell == t for d, t, m in zip(found, truths, margins, strict=True) if m < INCH_M]
-        speedup = 1e3 * PAPER_S_PER_IMAGE / ms
-        print(
-            f"{name:12s}: {ms:6.3f} ms a frame (x{speedup:,.0f} faster than the "
-            f"paper's 0.10 s); right cell {sum(far)}/{len(far)} at >= 1 in from a border, "
-            f"{sum(near)}/{len(near)} nearer"
+        fx, fy = (
+            (x + maze.width_m / 2) / maze.cell_size_m,
+            (maze.height_m / 2 - y) / maze.cell_size_m,
         )
-    print("targets: robust <= 1 ms, paper scan <= 2 ms, both 100% at >= 1 in from a border")
-    tracker = TrackingDetector()
-    walk_frames, walk_truths = zip(*walk, strict=True)
-    detectors: dict[str, Callable[[np.ndarray, Calibration], Detection]] = {
-        "blob, whole grid": detect_blob,
-        "blob, tracking": tracker,
-    }
-    for name, detector in detectors.items():
-        started = time.perf_counter()
-        found = [detector(frame, calibration) for frame in walk_frames]
-        ms = 1e3 * (time.perf_counter() - started) / len(walk_frames)
-        right = sum(d.cell == t for d, t in zip(found, walk_truths, strict=True))
-        print(f"{name:16s} on a {len(walk_frames)}-move walk: {ms:.3f} ms a frame, right "
-              f"{right}/{len(walk_frames)}")  # fmt: skip
-    print(f"tracking fell back to the whole grid {tracker.full_searches} time(s)")
+        margin = min(abs(fx - round(fx)), abs(fy - round(fy)))
+        yield world.camera_frame(), world.true_cell(), margin
 
 
-def _walk_frames(
-    world: TwinWorld, rng: np.random.Generator, moves: int
-) -> list[tuple[np.ndarray, tuple[int, int]]]:
-    """Frames of a random walk of one-cell moves (as the loop sees them), centred poses."""
-    maze = world.maze
-    cell, out = maze.start, []
-    for _ in range(moves):
+def tally(found: list[Detection], truths: list[Any]) -> tuple[int, int, int]:
+    """(right, wrong, not found)."""
+    right = sum(d.found and d.cell == t for d, t in zip(found, truths, strict=True))
+    wrong = sum(d.found and d.cell is not None and d.cell != t
+                for d, t in zip(found, truths, strict=True))  # fmt: skip
+    return right, wrong, len(found) - right - wrong
+
+
+def calibrate_or_say(
+    calibrate: Callable[[np.ndarray, Maze], Calibration], frame: np.ndarray, maze: Maze
+) -> Calibration | str:
+    """A calibration, or why there is none (one line)."""
+    try:
+        return calibrate(frame, maze)
+    except CalibrationError as exc:
+        return str(exc)
+    except Exception as exc:  # the baseline's own failures are reported, not raised
+        return f"{type(exc).__name__}: {exc}"
+
+
+def run_condition(
+    name: str, profile: CameraProfile, maze: Maze, n: int, before: Any, pictures: Path | None
+) -> None:
+    """One row of the table."""
+    world = TwinWorld(maze, TwinConfig(seed=2, camera=profile))
+    first = world.camera_frame()
+    started = time.perf_counter()
+    after_cal = calibrate_or_say(calibrate_for_maze, first, maze)
+    calibrate_s = time.perf_counter() - started
+    before_cal = calibrate_or_say(before, first, maze) if before is not None else "no baseline"
+    frames, truths, margins = [], [], []
+    for frame, truth, margin in poses(world, np.random.default_rng(7), n):
+        frames.append(frame)
+        truths.append(truth)
+        margins.append(margin)
+    world.close()
+    clear = [m >= CLEAR_CELLS for m in margins]
+    cells = {}
+    for label, cal, detect in (
+        ("before", before_cal, detect_blob),
+        ("after", after_cal, detect_disc),
+    ):
+        if isinstance(cal, str):
+            cells[label] = f"calibration failed: {cal[:70]}"
+            continue
+        found = [detect(f, cal) for f in frames]
+        picked = [(d, t) for d, t, c in zip(found, truths, clear, strict=True) if c]
+        near = [(d, t) for d, t, c in zip(found, truths, clear, strict=True) if not c]
+        r, w, m = tally([d for d, _ in picked], [t for _, t in picked])
+        share = 100 * r / max(len(picked), 1)
+        text = f"right {r}/{len(picked)} ({share:.1f}%), wrong {w}, not found {m}"
+        if label == "after":
+            nr, nw, nm = tally([d for d, _ in near], [t for _, t in near])
+            text += f"; near a border: {nr} right, {nw} wrong, {nm} not found"
+            text += f"; calibration {calibrate_s:.2f} s, lens k1 {cal.lens.k1:+.3f}"
+        cells[label] = text
+    print(f"{name}:\n  before: {cells['before']}\n  after:  {cells['after']}", flush=True)
+    if pictures is not None and name.endswith("profile") and not isinstance(after_cal, str):
+        picture = annotate(frames[0], after_cal, {"disc": detect_disc(frames[0], after_cal)})
+        write_image(pictures / f"camera-{name.split(maxsplit=1)[0]}.png", picture)
+
+
+def timings(maze: Maze) -> None:
+    """Detection and calibration times at 512x480 on the ideal camera, hot loops."""
+    world = TwinWorld(maze, TwinConfig(seed=2))
+    first = world.camera_frame()
+    started = time.perf_counter()
+    calibration = calibrate_for_maze(first, maze)
+    calibrate_ms = 1e3 * (time.perf_counter() - started)
+    rng = np.random.default_rng(3)
+    walk = []
+    cell = maze.start
+    for _ in range(200):
         options = [d.step(cell) for d in Direction if maze.is_free(d.step(cell))]
         cell = options[int(rng.integers(len(options)))]
         world.place_robot(cell, Direction.N)
-        out.append((world.camera_frame(), cell))
-    return out
+        walk.append(world.camera_frame())
+    world.close()
+    rows: dict[str, Detector] = {
+        "disc, whole grid": detect_disc,
+        "disc, tracking": TrackingDetector(),
+        "blob (0.4.0), whole grid": detect_blob,
+        "blob (0.4.0), tracking": TrackingDetector(detect=detect_blob),
+    }
+    print(f"calibration (ideal camera, 512x480): {calibrate_ms:.0f} ms")
+    for name, detector in rows.items():
+        for frame in walk[:5]:
+            detector(frame, calibration)
+        started = time.perf_counter()
+        for frame in walk:
+            detector(frame, calibration)
+        ms = 1e3 * (time.perf_counter() - started) / len(walk)
+        print(f"{name:26s}: {ms:.2f} ms a frame over a {len(walk)}-move walk")
+    print("targets: tracking <= 1 ms, whole grid <= 3 ms")
+
+
+def main() -> None:
+    """Print the table, the refusals and the times."""
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--quick", action="store_true", help="100 poses per condition")
+    parser.add_argument("--poses", type=int, default=None)
+    parser.add_argument("--only", help="conditions whose name contains this")
+    parser.add_argument("--pictures", type=Path, default=None, help="write camera-*.png here")
+    args = parser.parse_args()
+    n = args.poses or (100 if args.quick else 500)
+    maze = load_maze("lab-15x15")
+    print(f"machine: {machine()}")
+    print(f"{n} random poses per condition on lab-15x15 (offsets up to 2.9 in from a centre); "
+          f"'right' counts poses at least {CLEAR_CELLS} cells from a border")  # fmt: skip
+    before = baseline_calibrate()
+    if args.pictures is not None:
+        args.pictures.mkdir(parents=True, exist_ok=True)
+    for name, profile in conditions().items():
+        if args.only is None or args.only in name:
+            run_condition(name, profile, maze, n, before, args.pictures)
+    print("refusals (part of the maze out of view):")
+    for name, profile in refusals().items():
+        world = TwinWorld(maze, TwinConfig(seed=2, camera=profile))
+        frame = world.camera_frame()
+        world.close()
+        after = calibrate_or_say(calibrate_for_maze, frame, maze)
+        old = calibrate_or_say(before, frame, maze) if before is not None else "no baseline"
+        said = after if isinstance(after, str) else "NOT REFUSED"
+        was = old if isinstance(old, str) else f"fitted a grid ({old.points} crossings)"
+        print(f"  {name}:\n    before: {was}\n    after:  {said}")
+    blank = calibrate_or_say(calibrate_for_maze, np.full((480, 512), 40, np.uint8), maze)
+    print(f"  a frame with no maze: {blank}")
+    timings(maze)
 
 
 if __name__ == "__main__":

@@ -90,8 +90,36 @@ class SnapshotCamera:
         """Nothing held between frames."""
 
 
-def open_camera(text: str) -> OpenCVCamera | SnapshotCamera:
-    """`--camera` as given: `snapshot:URL`, a device index, a stream URL or a video file."""
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff")
+
+
+class ImageFileCamera:
+    """A still image of the maze as a camera: every grab returns it (8-bit gray, its own
+    size: the vision works at any resolution)."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        image = cv2.imread(path, cv2.IMREAD_GRAYSCALE)
+        if image is None:
+            raise DeviceError(
+                f"field '--camera': image {path!r} cannot be read "
+                f"(allowed: an existing {', '.join(IMAGE_SUFFIXES)} file)"
+            )
+        self.image: np.ndarray = np.asarray(image, np.uint8)
+
+    def grab(self) -> np.ndarray:
+        """The image (a copy)."""
+        return self.image.copy()
+
+    def close(self) -> None:
+        """Nothing held."""
+
+
+def open_camera(text: str) -> OpenCVCamera | SnapshotCamera | ImageFileCamera:
+    """`--camera` as given: `snapshot:URL`, an image file, a device index, a stream URL or
+    a video file."""
     if text.startswith(SNAPSHOT_PREFIX):
         return SnapshotCamera(text[len(SNAPSHOT_PREFIX) :])
+    if text.lower().endswith(IMAGE_SUFFIXES):
+        return ImageFileCamera(text)
     return OpenCVCamera(parse_camera(text))

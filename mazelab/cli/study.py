@@ -1,8 +1,9 @@
-"""`mazelab study surfaces`: rough against smooth obstacles, over learners and seeds."""
+"""`mazelab study surfaces`, `transfer` and `camera`: many twin runs compared with statistics."""
 
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -49,6 +50,20 @@ def register(sub: Any) -> None:
     t.add_argument("--retry-failed", action="store_true", help="rerun runs that failed")
     t.add_argument("--out", type=Path, required=True)
     t.set_defaults(handler=_transfer)
+    c = kinds.add_parser("camera", help="what a lab camera's flaws cost the vision and learning")
+    c.add_argument("--maze", default="lab-6x6-6")
+    add_list_option(c, "--profiles", "ideal,webcam,poor", "camera profiles (names or .yaml)")
+    c.add_argument("--seeds", type=positive_int, default=5)
+    c.add_argument("--first-seed", type=int, default=0)
+    c.add_argument("--learner", default="env-dyna", help="(%(default)s)")
+    c.add_argument("--trials", type=positive_int, default=10, help="trials of each run")
+    c.add_argument("--walk", type=positive_int, default=200, help="moves of each seed's walk")
+    c.add_argument("--preset", default="lab")
+    c.add_argument("--jobs", type=positive_int, default=1, help="worker processes (or Ray CPUs)")
+    c.add_argument("--ray", default=None, help="'local', 'auto' or a cluster address")
+    c.add_argument("--retry-failed", action="store_true", help="rerun pieces that failed")
+    c.add_argument("--out", type=Path, required=True)
+    c.set_defaults(handler=_camera)
 
 
 def _floats(values: list[str], option: str) -> tuple[float, ...]:
@@ -66,13 +81,18 @@ def _ints(values: list[str], option: str) -> tuple[int, ...]:
 
 
 def _executor(args: argparse.Namespace) -> Any:
+    from mazelab.study.camera import execute_camera
     from mazelab.study.executors import LocalPool, RayExecutor
     from mazelab.study.transfer import execute_transfer
 
-    if args.kind == "transfer":
+    kinds: dict[str, Callable[[Any], dict[str, Any]]] = {
+        "transfer": execute_transfer, "camera": execute_camera,
+    }  # fmt: skip
+    work = kinds.get(args.kind)
+    if work is not None:
         if args.ray is None:
-            return LocalPool(args.jobs, execute_transfer)
-        return RayExecutor(args.ray, args.jobs, execute_transfer)
+            return LocalPool(args.jobs, work)
+        return RayExecutor(args.ray, args.jobs, work)
     return LocalPool(args.jobs) if args.ray is None else RayExecutor(args.ray, args.jobs)
 
 
@@ -103,6 +123,24 @@ def _transfer(args: argparse.Namespace) -> int:
     print((args.out / "report.md").read_text(encoding="utf-8"))
     print(f"{summary['runs']} runs ({summary['failed']} failed); wrote {args.out}/runs.csv, "
           "summary.json, transfer.png, report.md")  # fmt: skip
+    return 0
+
+
+def _camera(args: argparse.Namespace) -> int:
+    from mazelab.study.camera_study import CameraStudy, run_camera
+
+    study = CameraStudy(
+        maze=args.maze, profiles=tuple(list_items(args.profiles)), seeds=args.seeds,
+        first_seed=args.first_seed, learner=args.learner, trials=args.trials, walk=args.walk,
+        preset=args.preset,
+    )  # fmt: skip
+    progress, state = _bar()
+    summary = run_camera(study, args.out, _executor(args), progress, args.retry_failed)
+    if "bar" in state:
+        state["bar"].close()
+    print((args.out / "report.md").read_text(encoding="utf-8"))
+    print(f"{summary['runs']} pieces ({summary['failed']} failed); wrote {args.out}/runs.csv, "
+          "summary.json, report.md")  # fmt: skip
     return 0
 
 

@@ -9,6 +9,7 @@ from typing import Any
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import lab_camera, twin_camera, twin_world
 from mazelab.maze.io import load_maze
+from mazelab.vision.camera_profile import camera_profile_names
 
 
 def register(sub: Any) -> None:
@@ -19,8 +20,17 @@ def register(sub: Any) -> None:
     check.add_argument("--backend", choices=["twin", "real"], default="twin")
     check.add_argument("--maze", default="lab-15x15")
     check.add_argument(
-        "--camera", default="0", help="real backend: device index, URL or video file"
-    )
+        "--camera", default="0",
+        help="real backend: device index, stream URL, video file or image file",
+    )  # fmt: skip
+    check.add_argument(
+        "--camera-profile", default="ideal", metavar="PROFILE",
+        help=f"twin: {', '.join(camera_profile_names())} or a .yaml file (%(default)s)",
+    )  # fmt: skip
+    check.add_argument(
+        "--frames", type=int, default=1,
+        help="calibrate on the median of this many frames (%(default)s)",
+    )  # fmt: skip
     check.add_argument("--seed", type=int, default=0)
     check.add_argument("--out", type=Path, default=Path("runs/vision-check"))
     check.set_defaults(handler=_check)
@@ -28,36 +38,47 @@ def register(sub: Any) -> None:
 
 def _check(args: argparse.Namespace) -> int:
     from mazelab.vision.annotate import annotate, write_image
-    from mazelab.vision.calibrate import calibrate_for_maze
     from mazelab.vision.detect_blob import detect_blob
     from mazelab.vision.detect_paper import detect_paper
+    from mazelab.vision.locator import RobotLocator
 
+    if args.frames < 1:
+        raise ConfigError("--frames", f"{args.frames}", allowed=">= 1")
     maze = load_maze(args.maze)
     camera: Any
     if args.backend == "twin":
-        world = twin_world(maze, args.seed)
+        world = twin_world(maze, args.seed, args.camera_profile)
         camera = twin_camera(world)
     else:
         camera = lab_camera(args.camera)
     try:
-        frame = camera.grab()
+        frames = [camera.grab() for _ in range(args.frames)]
     finally:
         camera.close()
-    calibration = calibrate_for_maze(frame, maze)
+    locator = RobotLocator.for_maze(maze)
+    calibration = locator.calibrate(frames)
+    frame = frames[-1]
     detections = {
-        "paper": detect_paper(frame, calibration),
+        "disc": locator.locate(frame),
         "blob": detect_blob(frame, calibration),
+        "paper": detect_paper(frame, calibration),
     }
     args.out.mkdir(parents=True, exist_ok=True)
     path = args.out / "vision-check.png"
     write_image(path, annotate(frame, calibration, detections))
+    lens = calibration.lens
+    nadir = calibration.camera_floor_xy
     print(
         f"calibration: {calibration.points} tape crossings, rms {calibration.rms_px:.2f} px, "
-        f"{calibration.pixels_per_cell():.1f} px a cell"
-    )
+        f"{calibration.pixels_per_cell():.1f} px a cell, lens k1 {lens.k1:+.3f} k2 {lens.k2:+.3f}"
+        + ("" if nadir is None else f", camera above floor point ({nadir[0]:.2f}, {nadir[1]:.2f}) "
+           "cells from the north-west corner (x east, y south)")
+    )  # fmt: skip
     for name, det in detections.items():
         where = f"cell {det.cell} at ({det.u:.1f}, {det.v:.1f}) px, confidence {det.confidence:.2f}"
-        print(f"{name:5s} detector: {where if det.found else 'no robot found'}")
+        best = det.confidence
+        untrusted = "" if best <= 0 else f" (the best candidate's confidence {best:.2f})"
+        print(f"{name:5s} detector: {where if det.found else 'no robot found' + untrusted}")
     if args.backend == "twin":
         print(f"true cell: {world.true_cell()}")
         world.close()

@@ -103,7 +103,7 @@ def _pretrain(spec: TransferSpec) -> dict[str, Any]:
         )  # fmt: skip
         grid = run_one(config, spec.learner, spec.seed)
         return {"total_actions": grid.total_steps, "final_path": grid.final_path}
-    summary = _run(spec.source(), RunConfig(
+    summary = run_or_resume(spec.source(), RunConfig(
         maze=spec.maze, learner=spec.learner, trials=spec.pretrain_trials, seed=spec.seed,
         preset=spec.preset,
     ))  # fmt: skip
@@ -117,7 +117,7 @@ def _twin_run(spec: TransferSpec) -> dict[str, Any]:
         seed=spec.seed + 1000,  # the robot's run draws other numbers than its pretraining
         preset=spec.preset, init_from=str(spec.source()) if spec.mode == "warm" else None,
     )  # fmt: skip
-    summary = _run(spec.folder / "run", config)
+    summary = run_or_resume(spec.folder / "run", config)
     shortest = shortest_path_length(load_maze(str(maze_file)))
     actions = summary["actions_per_trial"]
     return {
@@ -133,7 +133,7 @@ def _twin_run(spec: TransferSpec) -> dict[str, Any]:
     }
 
 
-def _run(folder: Path, config: RunConfig) -> dict[str, Any]:
+def run_or_resume(folder: Path, config: RunConfig) -> dict[str, Any]:
     """A finished run's summary, or the run (resumed if a checkpoint is there)."""
     if (folder / SUMMARY).exists():
         summary: dict[str, Any] = json.loads((folder / SUMMARY).read_text(encoding="utf-8"))

@@ -25,12 +25,14 @@ def annotate(
     """A BGR copy of the frame with the grid, every cell's (row, col) (with `labels`) and
     each detection."""
     image = cv2.cvtColor(frame, cv2.COLOR_GRAY2BGR)
-    for k in range(calibration.cols + 1):
-        a, b = calibration.to_image(k, 0), calibration.to_image(k, calibration.rows)
-        cv2.line(image, _pt(a), _pt(b), GRID_COLOUR, 1, cv2.LINE_AA)
-    for j in range(calibration.rows + 1):
-        a, b = calibration.to_image(0, j), calibration.to_image(calibration.cols, j)
-        cv2.line(image, _pt(a), _pt(b), GRID_COLOUR, 1, cv2.LINE_AA)
+    steps = 1 if calibration.lens.is_pinhole else 12  # a lens bends the lines: draw curves
+    ts = [t / steps for t in range(steps + 1)]
+    rows, cols = float(calibration.rows), float(calibration.cols)
+    lines = [[(float(k), rows * t) for t in ts] for k in range(calibration.cols + 1)]
+    lines += [[(cols * t, float(j)) for t in ts] for j in range(calibration.rows + 1)]
+    for floor_points in lines:
+        points = np.round([calibration.to_image(x, y) for x, y in floor_points]).astype(np.int32)
+        cv2.polylines(image, [points], False, GRID_COLOUR, 1, cv2.LINE_AA)
     scale = max(0.22, calibration.pixels_per_cell() / 95)
     for r in range(calibration.rows if labels else 0):
         for c in range(calibration.cols):

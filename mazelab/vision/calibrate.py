@@ -238,16 +238,21 @@ def _check_in_view(
         "west": (np.array([0.0, 0.0]), np.array([0.0, rows * 1.0])),
         "east": (np.array([cols * 1.0, 0.0]), np.array([cols * 1.0, rows * 1.0])),
     }
+    cut = []
     for name, (start, end) in edges.items():
         along = np.linspace(0, 1, 41)[:, None]
         image = model.to_image(start + along * (end - start))
         outside = (image[:, 0] < 1) | (image[:, 0] > width - 2)
         outside |= (image[:, 1] < 1) | (image[:, 1] > height - 2)
         if outside.any():
-            raise CalibrationError(
-                f"the grid's {name} edge is not in view (it runs off the {SIDES[name]} of the "
-                "frame): move or widen the camera so the whole maze shows"
-            )
+            cut.append(name)
+    if cut:
+        verb = "edges are" if len(cut) > 1 else "edge is"
+        where = " and ".join(SIDES[name] for name in cut)
+        raise CalibrationError(
+            f"the grid's {' and '.join(cut)} {verb} not in view (past the {where} of the "
+            "frame): move or widen the camera so the whole maze shows"
+        )
     for name, (start, end) in edges.items():
         share = _edge_share(frame, model, start, end)
         if share < MIN_EDGE_SHARE:

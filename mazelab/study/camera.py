@@ -1,0 +1,121 @@
+"""The camera study's work: for one camera profile and seed, a walk of the robot that counts
+right, wrong and not-found cells, then a twin run seen through that camera."""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from mazelab.directions import Direction
+from mazelab.interface.backends import twin_world
+from mazelab.maze.graph import shortest_path_length
+from mazelab.maze.io import load_maze
+from mazelab.maze.model import INCH_M
+from mazelab.runs.config import RunConfig
+from mazelab.runs.folder import write_json_atomic
+from mazelab.seeding import make_rng
+from mazelab.study.transfer import run_or_resume, settled_trial
+from mazelab.vision.calibrate import CalibrationError
+from mazelab.vision.locator import RobotLocator
+
+log = logging.getLogger(__name__)
+RESULT = "result.json"
+WALK_OFFSET_IN = 1.5  # where a move ends: up to this far from the cell centre, any heading
+
+
+@dataclass(frozen=True)
+class CameraSpec:
+    """One profile × seed of a camera study."""
+
+    study_dir: str
+    maze: str
+    profile: str
+    seed: int
+    learner: str = "env-dyna"
+    trials: int = 10
+    walk: int = 200
+    preset: str = "lab"
+
+    @property
+    def key(self) -> str:
+        """Its name, also its folder's."""
+        return f"{self.profile}-seed{self.seed}"
+
+    @property
+    def folder(self) -> Path:
+        """Where its files go."""
+        return Path(self.study_dir) / "runs" / self.key
+
+
+def walk_counts(spec: CameraSpec) -> dict[str, Any]:
+    """Right, wrong and not-found cells over a random walk of `spec.walk` moves (each ending
+    up to WALK_OFFSET_IN from a cell centre, any heading), through the profile's camera."""
+    maze = load_maze(spec.maze)
+    world = twin_world(maze, spec.seed, spec.profile)
+    rng = make_rng(spec.seed, "study/camera-walk")
+    counts = {"right": 0, "wrong": 0, "not_found": 0}
+    try:
+        locator = RobotLocator.for_maze(maze)
+        started = time.perf_counter()
+        locator.calibrate(world.camera_frame())
+        calibrate_s = time.perf_counter() - started
+        cell = maze.start
+        for _ in range(spec.walk):
+            options = [d.step(cell) for d in Direction if maze.is_free(d.step(cell))]
+            cell = options[int(rng.integers(len(options)))]
+            offset = rng.uniform(-WALK_OFFSET_IN, WALK_OFFSET_IN, 2) * INCH_M
+            world.place_robot(cell, Direction(int(rng.integers(4))), offset_m=tuple(offset))
+            found = locator.locate(world.camera_frame())
+            truth = world.true_cell()
+            kind = "not_found" if not found.found else "right" if found.cell == truth else "wrong"
+            counts[kind] += 1
+    finally:
+        world.close()
+    return {**counts, "calibrate_s": round(calibrate_s, 3)}
+
+
+def execute_camera(spec: CameraSpec) -> dict[str, Any]:
+    """Do `spec` (or finish it); returns its record, with the error if it failed."""
+    started = time.perf_counter()
+    spec.folder.mkdir(parents=True, exist_ok=True)
+    try:
+        walk = walk_counts(spec)
+        config = RunConfig(
+            maze=spec.maze, learner=spec.learner, trials=spec.trials, seed=spec.seed,
+            preset=spec.preset, camera_profile=spec.profile,
+        )  # fmt: skip
+        summary = run_or_resume(spec.folder / "run", config)
+        shortest = shortest_path_length(load_maze(spec.maze))
+        actions = summary["actions_per_trial"]
+        result = {
+            "walk": walk,
+            "total_actions": summary["total_actions"],
+            "final_path": summary["final_path_length"],
+            "shortest_path": shortest,
+            "on_shortest": summary["final_path_length"] == shortest,
+            "settled_trial": settled_trial(actions, shortest),
+            "corrections": summary["corrections"],
+            "not_seen": _not_seen(spec.folder / "run"),
+        }
+        record: dict[str, Any] = {"key": spec.key, "status": "ok", "result": result}
+    except (CalibrationError, Exception) as exc:  # a failed run is reported, not lost
+        log.warning("%s failed: %s", spec.key, exc)
+        record = {"key": spec.key, "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
+    record.update(profile=spec.profile, seed=spec.seed,
+                  seconds=round(time.perf_counter() - started, 2))  # fmt: skip
+    write_json_atomic(spec.folder / RESULT, record)
+    return record
+
+
+def _not_seen(folder: Path) -> int:
+    """Result records of the run's step log whose camera did not see the robot."""
+    count = 0
+    with (folder / "steps.jsonl").open(encoding="utf-8") as handle:
+        for line in handle:
+            record = json.loads(line)
+            count += record.get("kind") == "result" and record.get("seen") is None
+    return count

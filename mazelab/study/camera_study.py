@@ -1,0 +1,198 @@
+"""`mazelab study camera`: what a lab camera's flaws cost the vision and the learning.
+
+Per camera profile and seed: a walk of the robot through the profile's camera (right, wrong
+and not-found cells) and a twin run seen through it (corrections, whether it ends on a
+shortest path, actions); aggregated per profile with 95% intervals into runs.csv,
+summary.json and report.md. Finished pieces are kept: an interrupted study resumes.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from learners.registry import learner_names
+from mazelab.errors import ConfigError
+from mazelab.maze.io import load_maze
+from mazelab.runs.folder import write_json_atomic
+from mazelab.stats import mean_ci95
+from mazelab.study.aggregate import Record
+from mazelab.study.camera import RESULT, CameraSpec
+from mazelab.study.executors import Executor
+from mazelab.study.run_study import Progress, claim_folder, finished_record
+from mazelab.vision.camera_profile import load_camera_profile
+
+
+@dataclass(frozen=True)
+class CameraStudy:
+    """The study's options."""
+
+    maze: str = "lab-6x6-6"
+    profiles: tuple[str, ...] = ("ideal", "webcam", "poor")
+    seeds: int = 5
+    first_seed: int = 0
+    learner: str = "env-dyna"
+    trials: int = 10
+    walk: int = 200
+    preset: str = "lab"
+
+    def __post_init__(self) -> None:
+        if self.learner not in learner_names():
+            raise ConfigError("--learner", repr(self.learner), allowed=", ".join(learner_names()))
+        for profile in self.profiles:
+            load_camera_profile(profile)  # an unknown profile fails now, in one line
+        load_maze(self.maze)
+
+    def as_dict(self) -> dict[str, Any]:
+        """Plain data for study.json."""
+        return json.loads(json.dumps(dataclasses.asdict(self)))  # type: ignore[no-any-return]
+
+    def plan(self, folder: Path) -> list[CameraSpec]:
+        """One piece of work per profile and seed."""
+        return [
+            CameraSpec(
+                str(folder),
+                self.maze,
+                profile,
+                seed,
+                self.learner,
+                self.trials,
+                self.walk,
+                self.preset,
+            )
+            for profile in self.profiles
+            for seed in range(self.first_seed, self.first_seed + self.seeds)
+        ]
+
+
+def run_camera(
+    study: CameraStudy,
+    folder: Path,
+    executor: Executor,
+    progress: Progress | None = None,
+    retry_failed: bool = False,
+) -> dict[str, Any]:
+    """Every piece of `study` into `folder`; the report at the end."""
+    claim_folder(folder, study.as_dict())
+    specs = study.plan(folder)
+    records: dict[str, Record] = {}
+    todo = []
+    for spec in specs:
+        old = finished_record(spec.folder / RESULT, retry_failed)
+        if old is None:
+            todo.append(spec)
+        else:
+            records[spec.key] = old
+    for record in executor.run(todo):
+        records[record["key"]] = record
+        if progress is not None:
+            failed = sum(r["status"] != "ok" for r in records.values())
+            progress(len(records), executor.running, failed, len(specs))
+    ordered = [records[s.key] for s in specs]
+    groups = group_by_profile(ordered, study.profiles)
+    summary = {
+        "study": {**study.as_dict(), "executor": executor.name},
+        "runs": len(specs),
+        "failed": sum(r["status"] != "ok" for r in ordered),
+        "groups": groups,
+    }
+    write_runs_csv(ordered, folder / "runs.csv")
+    write_json_atomic(folder / "summary.json", summary, indent=2)
+    (folder / "report.md").write_text(markdown(study, groups, ordered), encoding="utf-8")
+    return summary
+
+
+def _stat(values: Sequence[float]) -> dict[str, Any]:
+    if not values:
+        return {"mean": None, "ci95": None, "n": 0}
+    mean, half = mean_ci95(values)
+    return {"mean": round(mean, 4), "ci95": round(half, 4), "n": len(values)}
+
+
+def group_by_profile(records: Sequence[Record], profiles: Sequence[str]) -> dict[str, Any]:
+    """Per profile: the walk's right / wrong / not-found shares, corrections, actions, the
+    share of runs ending on a shortest path (each mean ± 95% CI over seeds)."""
+    groups: dict[str, Any] = {}
+    for profile in profiles:
+        ok = [r["result"] for r in records if r["profile"] == profile and r["status"] == "ok"]
+        walks = [w["walk"] for w in ok]
+        moves = [max(1, w["right"] + w["wrong"] + w["not_found"]) for w in walks]
+        groups[profile] = {
+            "runs": len(ok),
+            "failed": sum(r["profile"] == profile and r["status"] != "ok" for r in records),
+            **{
+                f"walk_{kind}": _stat([w[kind] / n for w, n in zip(walks, moves, strict=True)])
+                for kind in ("right", "wrong", "not_found")
+            },
+            "walk_wrong_total": sum(w["wrong"] for w in walks),
+            "corrections": _stat([r["corrections"] for r in ok]),
+            "not_seen": _stat([r["not_seen"] for r in ok]),
+            "total_actions": _stat([r["total_actions"] for r in ok]),
+            "on_shortest": _stat([float(r["on_shortest"]) for r in ok]),
+        }
+    return groups
+
+
+CSV_COLUMNS = ("right", "wrong", "not_found")
+
+
+def write_runs_csv(records: Sequence[Record], path: Path) -> None:
+    """One row per profile and seed."""
+    with path.open("w", newline="", encoding="utf-8") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["profile", "seed", "status", "walk_right", "walk_wrong",
+                         "walk_not_found", "corrections", "not_seen", "total_actions",
+                         "final_path", "shortest_path", "seconds"])  # fmt: skip
+        for r in records:
+            res = r.get("result", {})
+            walk = res.get("walk", {})
+            writer.writerow([
+                r["profile"], r["seed"], r["status"], *(walk.get(k) for k in CSV_COLUMNS),
+                res.get("corrections"), res.get("not_seen"), res.get("total_actions"),
+                res.get("final_path"), res.get("shortest_path"), r["seconds"],
+            ])  # fmt: skip
+
+
+def _pct(stat: dict[str, Any]) -> str:
+    if stat["mean"] is None:
+        return "–"
+    return f"{100 * stat['mean']:.1f}% ± {100 * stat['ci95']:.1f}"
+
+
+def _num(stat: dict[str, Any]) -> str:
+    if stat["mean"] is None:
+        return "–"
+    return f"{stat['mean']:.1f} ± {stat['ci95']:.1f}"
+
+
+def markdown(study: CameraStudy, groups: dict[str, Any], records: Sequence[Record]) -> str:
+    """The report: one row per profile; failures with their errors."""
+    lines = [
+        f"# Camera study: {study.maze}",
+        "",
+        f"Per profile, {study.seeds} seeds: a {study.walk}-move walk of the robot seen through "
+        f"the profile's camera (each move ending up to 1.5 in from a cell centre, any heading), "
+        f"then a {study.trials}-trial `{study.learner}` twin run through it; mean ± 95% CI "
+        "over seeds. Not found: below the confidence the loop trusts.",
+        "",
+        "| profile | runs | walk right | walk wrong | walk not found | corrections "
+        "| steps unseen | actions | on a shortest path |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for profile, g in groups.items():
+        lines.append(
+            f"| {profile} | {g['runs']} ({g['failed']} failed) | {_pct(g['walk_right'])} | "
+            f"{_pct(g['walk_wrong'])} ({g['walk_wrong_total']} cells) | "
+            f"{_pct(g['walk_not_found'])} | {_num(g['corrections'])} | {_num(g['not_seen'])} "
+            f"| {_num(g['total_actions'])} | {_pct(g['on_shortest'])} |"
+        )
+    failures = [r for r in records if r["status"] != "ok"]
+    if failures:
+        lines += ["", "Failed:", ""]
+        lines += [f"- {r['key']}: {r['error']}" for r in failures]
+    return "\n".join(lines) + "\n"
