@@ -120,6 +120,13 @@ class OverheadCamera:
         v = (1 - ndc[:, 1]) / 2 * self.height - 1.0
         return np.stack([u, v], axis=1)
 
+    def project_to_frame(self, points_m: np.ndarray) -> np.ndarray:
+        """`project`, in the delivered frame's pixels (a supersampled render is averaged
+        down) and before any lens distortion."""
+        scale = self.profile.supersample
+        out: np.ndarray = (self.project(points_m) + 0.5) / scale - 0.5
+        return out
+
     def _window_projection(self, x0: int, x1: int, y0: int, y1: int) -> tuple[float, ...]:
         xl, xr = 2 * x0 / self.width - 1, 2 * x1 / self.width - 1
         yb, yt = 1 - 2 * y1 / self.height, 1 - 2 * y0 / self.height

@@ -238,15 +238,16 @@ def _check_in_view(
         "west": (np.array([0.0, 0.0]), np.array([0.0, rows * 1.0])),
         "east": (np.array([cols * 1.0, 0.0]), np.array([cols * 1.0, rows * 1.0])),
     }
-    cut = []
+    out_share = {}
     for name, (start, end) in edges.items():
         along = np.linspace(0, 1, 41)[:, None]
         image = model.to_image(start + along * (end - start))
         outside = (image[:, 0] < 1) | (image[:, 0] > width - 2)
         outside |= (image[:, 1] < 1) | (image[:, 1] > height - 2)
-        if outside.any():
-            cut.append(name)
-    if cut:
+        out_share[name] = float(outside.mean())
+    if max(out_share.values()) > 0:  # name the edges mostly out, not those a corner clips
+        worst = max(out_share.values())
+        cut = [name for name, share in out_share.items() if share >= min(0.25, worst)]
         verb = "edges are" if len(cut) > 1 else "edge is"
         where = " and ".join(SIDES[name] for name in cut)
         raise CalibrationError(

@@ -1,0 +1,49 @@
+"""Camera profiles: the bundled ones load, and a bad one is refused in one line that names
+the file, the field and what is allowed."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from mazelab.errors import ConfigError
+from mazelab.vision.camera_profile import (
+    CameraProfile,
+    camera_profile_names,
+    load_camera_profile,
+)
+
+
+def test_the_bundled_profiles_load_and_ideal_is_the_default_camera() -> None:
+    assert {"ideal", "webcam", "poor"} <= set(camera_profile_names())
+    assert load_camera_profile("ideal") == CameraProfile()
+    webcam = load_camera_profile("webcam")
+    assert webcam.tilt_deg > 0 and webcam.jpeg_quality is not None  # noqa: PT018
+    assert not webcam.ideal_pose
+
+
+def test_an_unknown_profile_lists_the_bundled_ones() -> None:
+    with pytest.raises(ConfigError, match=r"allowed: .*ideal.*webcam"):
+        load_camera_profile("fisheye")
+
+
+def test_a_bad_field_names_the_file_and_the_field(tmp_path: Path) -> None:
+    path = tmp_path / "lab.yaml"
+    path.write_text("tilt_deg: 45\n")
+    with pytest.raises(ConfigError) as error:
+        load_camera_profile(str(path))
+    text = str(error.value)
+    assert str(path) in text and "tilt_deg" in text and "0..30" in text, text  # noqa: PT018
+    path.write_text("blur: 2\n")
+    with pytest.raises(ConfigError, match="field 'blur': unknown field"):
+        load_camera_profile(str(path))
+    path.write_text("k1: strong\n")
+    with pytest.raises(ConfigError, match="is not a number"):
+        load_camera_profile(str(path))
+
+
+def test_aiming_at_the_centre_offsets_the_camera_away_from_its_lean() -> None:
+    leaning_east = CameraProfile(tilt_deg=10, tilt_toward_deg=90).aimed_at_centre()
+    assert leaning_east.offset_east_m == pytest.approx(-3.048 * 0.17633, rel=1e-3)
+    assert abs(leaning_east.offset_north_m) < 1e-9

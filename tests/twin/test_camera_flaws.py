@@ -1,0 +1,154 @@
+"""The twin's camera with a lab camera's flaws: the ideal profile is the old camera pixel for
+pixel, the pose is rendered (the tape lands where the tilted camera's projection puts it),
+the flaws are seeded, and the vision holds under them — right cells, never a wrong trusted
+one, and a refusal in one line when part of the maze is out of view."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from mazelab.directions import Direction
+from mazelab.maze.io import load_maze
+from mazelab.maze.model import INCH_M
+from mazelab.vision.calibrate import CalibrationError, calibrate_for_maze
+from mazelab.vision.camera_profile import CameraProfile, load_camera_profile
+from mazelab.vision.locator import RobotLocator
+from tests.conftest import REPO_ROOT
+from twin.world import TwinConfig, TwinWorld
+
+MAZE = load_maze("lab-15x15")
+SENSOR = CameraProfile(supersample=2)
+TILTED = dataclasses.replace(
+    SENSOR, tilt_deg=10, tilt_toward_deg=120, field_margin=0.15
+).aimed_at_centre()
+
+
+def _frames(profile: CameraProfile, seed: int, count: int = 3) -> list[np.ndarray]:
+    world = TwinWorld(load_maze("lab-6x6-6"), TwinConfig(seed=seed, camera=profile))
+    try:
+        return [world.camera_frame() for _ in range(count)]
+    finally:
+        world.close()
+
+
+def test_the_ideal_profile_is_the_default_camera_pixel_for_pixel() -> None:
+    default = _frames(CameraProfile(), 4)
+    ideal = _frames(load_camera_profile("ideal"), 4)
+    assert all(np.array_equal(a, b) for a, b in zip(default, ideal, strict=True))
+
+
+def test_flaws_are_seeded() -> None:
+    webcam = load_camera_profile("webcam")
+    first, again, other = _frames(webcam, 1), _frames(webcam, 1), _frames(webcam, 2)
+    assert all(np.array_equal(a, b) for a, b in zip(first, again, strict=True)), "same seed"
+    assert not np.array_equal(first[1], other[1]), "another seed gave the same flicker and noise"
+
+
+def test_tilt_is_rendered_by_the_cameras_pose() -> None:
+    world = TwinWorld(MAZE, TwinConfig(seed=0, camera=TILTED))
+    try:
+        frame = world.camera_frame()
+        calibration = calibrate_for_maze(frame, MAZE)
+        worst = 0.0
+        for r in (0, 7, 14):
+            for c in (0, 7, 14):
+                x, y = MAZE.cell_centre_m((r, c))
+                ((u, v),) = world.camera.project_to_frame(np.array([[x, y, 0.0]]))
+                pu, pv = calibration.to_image(c + 0.5, r + 0.5)
+                worst = max(worst, math.hypot(pu - u, pv - v))
+        eye_x, eye_y, _ = world.camera.eye_m
+        nadir = calibration.nadir()
+    finally:
+        world.close()
+    assert worst < 1.0, f"a cell centre is {worst:.2f} px from the tilted camera's projection"
+    true_nadir = ((eye_x + MAZE.width_m / 2) / MAZE.cell_size_m,
+                  (MAZE.height_m / 2 - eye_y) / MAZE.cell_size_m)  # fmt: skip
+    assert math.dist(nadir, true_nadir) < 0.1, f"nadir {nadir}, camera above {true_nadir}"
+
+
+CONDITIONS = {
+    "blur 2 px": dataclasses.replace(SENSOR, blur_px=2.0),
+    "light 40% + vignetting 30%": dataclasses.replace(SENSOR, gradient=0.4, vignetting=0.3),
+    "tilt 10 deg": TILTED,
+    "k1 -0.25": dataclasses.replace(SENSOR, k1=-0.25),
+    "JPEG 30": dataclasses.replace(SENSOR, jpeg_quality=30),
+    "320x240": dataclasses.replace(SENSOR, width_px=320, height_px=240),
+    "webcam": load_camera_profile("webcam"),
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", CONDITIONS)
+def test_the_runs_vision_finds_the_right_cell_and_never_trusts_a_wrong_one(name: str) -> None:
+    world = TwinWorld(MAZE, TwinConfig(seed=3, camera=CONDITIONS[name]))
+    rng = np.random.default_rng(11)
+    free = [c for c in np.ndindex(MAZE.rows, MAZE.cols) if MAZE.is_free(c)]
+    right = wrong = missed = 0
+    try:
+        locator = RobotLocator.for_maze(MAZE)
+        locator.calibrate(world.camera_frame())
+        for _ in range(40):
+            cell = free[int(rng.integers(len(free)))]
+            offset = rng.uniform(-2.0, 2.0, 2) * INCH_M  # a move ends near the centre
+            world.place_robot(cell, Direction(int(rng.integers(4))), offset_m=tuple(offset))
+            found = locator.locate(world.camera_frame())
+            truth = world.true_cell()
+            if not found.found:
+                missed += 1
+            elif found.cell == truth:
+                right += 1
+            else:
+                wrong += 1
+    finally:
+        world.close()
+    assert wrong == 0, f"{name}: {wrong} wrong cells reported as trusted"
+    assert right >= 39, f"{name}: {right} right of 40 ({missed} not found)"
+
+
+@pytest.mark.parametrize(
+    ("profile", "edge"),
+    [
+        (dataclasses.replace(SENSOR, offset_north_m=-0.4), "north"),
+        (dataclasses.replace(SENSOR, tilt_deg=6, tilt_toward_deg=0), "south"),
+    ],
+)
+def test_a_maze_partly_out_of_view_is_refused_in_one_line(
+    profile: CameraProfile, edge: str
+) -> None:
+    world = TwinWorld(MAZE, TwinConfig(seed=0, camera=profile))
+    try:
+        frame = world.camera_frame()
+    finally:
+        world.close()
+    with pytest.raises(CalibrationError) as error:
+        calibrate_for_maze(frame, MAZE)
+    message = str(error.value)
+    assert "\n" not in message
+    assert f"{edge} edge" in message and "not in view" in message, message  # noqa: PT018
+
+
+def test_a_frame_with_no_maze_is_refused() -> None:
+    with pytest.raises(CalibrationError, match="no tape grid"):
+        calibrate_for_maze(np.full((480, 512), 60, np.uint8), MAZE)
+
+
+def test_vision_check_reads_an_image_file(tmp_path: Path) -> None:
+    frame = _frames(load_camera_profile("webcam"), 0, 1)[0]
+    image = tmp_path / "lab.png"
+    cv2.imwrite(str(image), frame)
+    done = subprocess.run(
+        [sys.executable, "-m", "mazelab", "vision", "check", "--backend", "real", "--maze",
+         "lab-6x6-6", "--camera", str(image), "--out", str(tmp_path / "out")],
+        cwd=REPO_ROOT, capture_output=True, text=True, timeout=120, check=False,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert "disc  detector: cell (5, 0)" in done.stdout, done.stdout
+    assert (tmp_path / "out" / "vision-check.png").is_file()
