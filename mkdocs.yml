@@ -30,6 +30,7 @@ nav:
       - mazelab.maze: api/maze.md
       - mazelab.link: api/link.md
       - mazelab.envs: api/envs.md
+      - mazelab.vision: api/vision.md
   - Changelog: changelog.md
 markdown_extensions:
   - tables

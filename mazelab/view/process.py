@@ -9,6 +9,7 @@ import multiprocessing
 import os
 import signal
 import socket
+import time
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +17,8 @@ from mazelab.view.server import ViewServer, ViewSource
 from mazelab.view.shared_feed import SharedFeedReader, SharedFeedWriter
 
 log = logging.getLogger(__name__)
-STOP_WAIT_S = 5.0
+END_GRACE_S = 5.0  # how long a stopping server lets open event streams send their end
+STOP_WAIT_S = END_GRACE_S + 5.0
 
 
 def _serve(folder: Path, feed_name: str, sock: socket.socket, stop: Any) -> None:
@@ -25,11 +27,15 @@ def _serve(folder: Path, feed_name: str, sock: socket.socket, stop: Any) -> None
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the run's: it then says why
     parent = os.getppid()
     reader = SharedFeedReader(feed_name)
-    server = ViewServer(ViewSource(folder, reader), sock).start()
+    source = ViewSource(folder, reader)
+    server = ViewServer(source, sock).start()
     try:
         while not stop.wait(0.2):
             if os.getppid() != parent:  # the run was killed: do not serve on alone
                 break
+        deadline = time.monotonic() + END_GRACE_S
+        while source.streams and time.monotonic() < deadline:
+            time.sleep(0.1)  # open pages hear how the run ended (a stalled one is not waited)
     finally:
         server.stop()
         reader.close()

@@ -58,6 +58,7 @@ class ViewSource:
         self.folder = folder
         self.feed = feed
         self._view: RunFolderView | None = None
+        self.streams = 0  # event streams open now (a stopping server lets them end)
 
     def view(self) -> RunFolderView | None:
         """The folder's view, once `mazelab run` has written its config."""
@@ -161,6 +162,16 @@ def _inside(folder: Path, relative: str) -> Path | None:
 async def _event_stream(source: ViewSource, offset: int, gone: Any) -> AsyncIterator[str]:
     """Server-sent events: `records` as the log grows, `learner` when a checkpoint lands,
     `status` when it changes (with the latest frame's number), `end` once finished."""
+    source.streams += 1
+    try:
+        async for event in _events(source, offset, gone):
+            yield event
+    finally:
+        source.streams -= 1
+
+
+async def _events(source: ViewSource, offset: int, gone: Any) -> AsyncIterator[str]:
+    """`_event_stream`'s events."""
     last_status: dict[str, Any] | None = None
     last_learner: int | None = None
     frame_sent = 0.0

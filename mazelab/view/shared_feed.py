@@ -9,6 +9,7 @@ calibration (rare) travel pickled in a small second area with a sequence number 
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import pickle
 import struct
@@ -109,12 +110,14 @@ class SharedFeedWriter(LiveFeed):
         )  # fmt: skip
 
     def _write_meta(self) -> None:
-        data = pickle.dumps(
-            {"status": self.status, "reason": self.reason, "calibration": self._calibration}
-        )
+        calibration = self._calibration
+        # its fields only: cached per-pixel masks would not fit (and the reader rebuilds them)
+        slim = None if calibration is None else dataclasses.replace(calibration)
+        meta = {"status": self.status, "reason": self.reason, "calibration": slim}
+        data = pickle.dumps(meta)
         if len(data) > META_BYTES:
             log.warning("view: calibration too large to share (%d bytes)", len(data))
-            return
+            data = pickle.dumps({**meta, "calibration": None})
         buf = _buffer(self.block)
         self._meta_seq += 1
         _META.pack_into(buf, _META_AT, self._meta_seq, 0)

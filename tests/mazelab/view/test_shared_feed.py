@@ -30,7 +30,9 @@ def test_a_look_status_and_calibration_reach_another_process() -> None:
     writer = SharedFeedWriter()
     try:
         frame = np.arange(480 * 512, dtype=np.uint32).reshape(480, 512).astype(np.uint8)
-        writer.calibration = _calibration()
+        calibration = _calibration()
+        assert calibration.disc_on_grid.any()  # a cached per-pixel mask the block cannot hold
+        writer.calibration = calibration
         writer.publish_frame(frame)
         writer.publish_detection(Detection(True, 100.5, 200.25, (3, 4), 0.9))
         writer.set_status("stopped", "interrupted; continue with: mazelab run --resume x")
