@@ -96,8 +96,11 @@ def detect_disc(
     inner_on_grid = np.where(on_grid, inner, 0.0)
     bright_enough = inner_on_grid >= BRIGHT_SHARE * float(inner_on_grid.max())
     scores = np.where(bright_enough & on_grid, contrast, -1.0)
-    rated = []
+    rated: list[tuple[float, float, float, tuple[float, float]]] = []
     for cy, cx in _peaks(scores, radius / step, CANDIDATES):
+        bound = _ramp(float(scores[cy, cx]), CONTRAST_FLOOR, CONTRAST_FULL)
+        if rated and bound <= max(r[0] for r in rated) - 0.3:
+            break  # neither better than the best nor close enough to make it doubtful
         px = min(cx * step + step // 2, pixels.shape[1] - 1)
         py = min(cy * step + step // 2, pixels.shape[0] - 1)
         bright, dark = float(inner[cy, cx]), float(ring[cy, cx])
@@ -167,7 +170,6 @@ def _outline(
     height, width = pixels.shape
     wx0, wy0 = max(0, px - half), max(0, py - half)
     window = pixels[wy0 : min(height, py + half + 1), wx0 : min(width, px + half + 1)]
-    window = window.astype(np.float32)
     cx, cy = px - wx0, py - wy0
     white = bright  # the inner box lies inside the disc: its mean is the disc's white
     level = dark + OUTLINE_LEVEL * (white - dark)
@@ -181,24 +183,21 @@ def _outline(
     label = int(labels[cy, cx])
     if label == 0:  # the peak fell between pieces: take the largest
         label = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    piece = (labels == label).astype(np.uint8)
-    grown = cv2.dilate(piece, np.ones((3, 3), np.uint8))
-    weights = np.clip((window - level) / max(white - level, 1.0), 0.0, 1.0) * grown
-    total = float(weights.sum())
-    if total <= 0:
+    grown = cv2.dilate((labels == label).astype(np.uint8), np.ones((3, 3), np.uint8))
+    scale = 1.0 / max(white - level, 1.0)
+    weights = np.clip((window.astype(np.float32) - level) * scale, 0.0, 1.0) * grown
+    moments = cv2.moments(weights)
+    if moments["m00"] <= 0:
         return None
-    columns, rows = weights.sum(axis=0), weights.sum(axis=1)
-    u = float(columns @ np.arange(columns.size)) / total
-    v = float(rows @ np.arange(rows.size)) / total
-    ys, xs = np.ogrid[: window.shape[0], : window.shape[1]]
-    for _ in range(2):  # tape touching the disc's edge: keep only a disc-sized circle
-        circle = (xs - u) ** 2 + (ys - v) ** 2 <= (CIRCLE_RADII * radius) ** 2
-        kept = weights * circle
-        total = float(kept.sum())
-        if total <= 0:
-            return None
-        u = float(kept.sum(axis=0) @ np.arange(window.shape[1])) / total
-        v = float(kept.sum(axis=1) @ np.arange(window.shape[0])) / total
+    u, v = moments["m10"] / moments["m00"], moments["m01"] / moments["m00"]
+    # tape touching the disc's edge: keep only a disc-sized circle round that centre
+    circle = np.zeros(weights.shape, np.uint8)
+    cv2.circle(circle, (round(u * 16), round(v * 16)), round(CIRCLE_RADII * radius * 16), 1, -1,
+               shift=4)  # fmt: skip
+    moments = cv2.moments(weights * circle)
+    if moments["m00"] <= 0:
+        return None
+    u, v = moments["m10"] / moments["m00"], moments["m01"] / moments["m00"]
     u, v = wx0 + u, wy0 + v
     w, h = float(stats[label, cv2.CC_STAT_WIDTH]), float(stats[label, cv2.CC_STAT_HEIGHT])
     area = float(stats[label, cv2.CC_STAT_AREA])
