@@ -82,6 +82,7 @@ def execute_camera(spec: CameraSpec) -> dict[str, Any]:
     """Do `spec` (or finish it); returns its record, with the error if it failed."""
     started = time.perf_counter()
     spec.folder.mkdir(parents=True, exist_ok=True)
+    walk: dict[str, Any] | None = None
     try:
         walk = walk_counts(spec)
         config = RunConfig(
@@ -105,6 +106,8 @@ def execute_camera(spec: CameraSpec) -> dict[str, Any]:
     except (CalibrationError, Exception) as exc:  # a failed run is reported, not lost
         log.warning("%s failed: %s", spec.key, exc)
         record = {"key": spec.key, "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
+        if walk is not None:  # the walk's tally stands even when the run could not finish
+            record["walk"] = walk
     record.update(profile=spec.profile, seed=spec.seed,
                   seconds=round(time.perf_counter() - started, 2))  # fmt: skip
     write_json_atomic(spec.folder / RESULT, record)

@@ -120,7 +120,7 @@ def group_by_profile(records: Sequence[Record], profiles: Sequence[str]) -> dict
     groups: dict[str, Any] = {}
     for profile in profiles:
         ok = [r["result"] for r in records if r["profile"] == profile and r["status"] == "ok"]
-        walks = [w["walk"] for w in ok]
+        walks = [_walk(r) for r in records if r["profile"] == profile and _walk(r)]
         moves = [max(1, w["right"] + w["wrong"] + w["not_found"]) for w in walks]
         groups[profile] = {
             "runs": len(ok),
@@ -138,6 +138,12 @@ def group_by_profile(records: Sequence[Record], profiles: Sequence[str]) -> dict
     return groups
 
 
+def _walk(record: Record) -> dict[str, Any]:
+    """A piece's walk tally (kept when its run failed too; empty when there is none)."""
+    walk: dict[str, Any] = record.get("result", {}).get("walk") or record.get("walk") or {}
+    return walk
+
+
 CSV_COLUMNS = ("right", "wrong", "not_found")
 
 
@@ -150,7 +156,7 @@ def write_runs_csv(records: Sequence[Record], path: Path) -> None:
                          "final_path", "shortest_path", "seconds"])  # fmt: skip
         for r in records:
             res = r.get("result", {})
-            walk = res.get("walk", {})
+            walk = _walk(r)
             writer.writerow([
                 r["profile"], r["seed"], r["status"], *(walk.get(k) for k in CSV_COLUMNS),
                 res.get("corrections"), res.get("not_seen"), res.get("total_actions"),
