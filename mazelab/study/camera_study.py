@@ -24,7 +24,7 @@ from mazelab.stats import mean_ci95
 from mazelab.study.aggregate import Record
 from mazelab.study.camera import RESULT, CameraSpec
 from mazelab.study.executors import Executor
-from mazelab.study.run_study import Progress, claim_folder, finished_record
+from mazelab.study.run_study import Progress, claim_folder, run_pieces
 from mazelab.vision.camera_profile import load_camera_profile
 
 
@@ -81,18 +81,7 @@ def run_camera(
     claim_folder(folder, study.as_dict())
     specs = study.plan(folder)
     records: dict[str, Record] = {}
-    todo = []
-    for spec in specs:
-        old = finished_record(spec.folder / RESULT, retry_failed)
-        if old is None:
-            todo.append(spec)
-        else:
-            records[spec.key] = old
-    for record in executor.run(todo):
-        records[record["key"]] = record
-        if progress is not None:
-            failed = sum(r["status"] != "ok" for r in records.values())
-            progress(len(records), executor.running, failed, len(specs))
+    run_pieces(specs, RESULT, executor, records, len(specs), progress, retry_failed)
     ordered = [records[s.key] for s in specs]
     groups = group_by_profile(ordered, study.profiles)
     summary = {

@@ -76,6 +76,31 @@ def _finished(run: RunSpec, retry_failed: bool) -> Record | None:
     return finished_record(run.folder / RESULT, retry_failed)
 
 
+def run_pieces(
+    specs: list[Any],
+    result_name: str,
+    executor: Executor,
+    records: dict[str, Record],
+    total: int,
+    progress: Progress | None = None,
+    retry_failed: bool = False,
+) -> None:
+    """Run every spec (with `.key`, `.folder`) whose `result_name` record is not there yet;
+    finished and new records go into `records`; progress over `total`."""
+    todo = []
+    for spec in specs:
+        old = finished_record(spec.folder / result_name, retry_failed)
+        if old is None:
+            todo.append(spec)
+        else:
+            records[spec.key] = old
+    for record in executor.run(todo):
+        records[record["key"]] = record
+        if progress is not None:
+            failed = sum(r["status"] != "ok" for r in records.values())
+            progress(len(records), executor.running, failed, total)
+
+
 def finished_record(path: Path, retry_failed: bool) -> Record | None:
     """A run's result record if it finished (a failed one only without `retry_failed`)."""
     if not path.exists():

@@ -27,7 +27,7 @@ from mazelab.runs.folder import write_json_atomic
 from mazelab.stats import mean_ci95
 from mazelab.study.aggregate import Record
 from mazelab.study.executors import Executor
-from mazelab.study.run_study import Progress, claim_folder, finished_record
+from mazelab.study.run_study import Progress, claim_folder, run_pieces
 from mazelab.study.transfer import PRETRAIN_PLACES, RESULT, TransferSpec
 
 METRICS = ("total_actions", "settled_trial", "corrections", "refused_moves")
@@ -94,18 +94,7 @@ def run_transfer(
     records: dict[str, Record] = {}
     total = len(pre) + len(runs)
     for phase in (pre, runs):
-        todo = []
-        for spec in phase:
-            old = finished_record(spec.folder / RESULT, retry_failed)
-            if old is None:
-                todo.append(spec)
-            else:
-                records[spec.key] = old
-        for record in executor.run(todo):
-            records[record["key"]] = record
-            if progress is not None:
-                failed = sum(r["status"] != "ok" for r in records.values())
-                progress(len(records), executor.running, failed, total)
+        run_pieces(phase, RESULT, executor, records, total, progress, retry_failed)
     ordered = [records[s.key] for s in runs]
     groups = group_transfer(ordered)
     summary = {
