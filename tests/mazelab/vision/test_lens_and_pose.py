@@ -57,7 +57,8 @@ def _homography(
     tilt = np.array([[1, 0, 0], [0, math.cos(t), -math.sin(t)], [0, math.sin(t), math.cos(t)]])
     rotation = tilt @ down
     translation = -rotation @ eye
-    return k @ np.column_stack([rotation[:, 0], rotation[:, 1], translation])
+    homography: np.ndarray = k @ np.column_stack([rotation[:, 0], rotation[:, 1], translation])
+    return homography
 
 
 @pytest.mark.parametrize("tilt_deg", [0.0, 4.0, 10.0])
