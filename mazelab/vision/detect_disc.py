@@ -39,33 +39,17 @@ def _odd(value: float) -> int:
     return max(3, round(value) | 1)
 
 
-def _box_sums(table: np.ndarray, pad: int, side: int, shape: tuple[int, int]) -> np.ndarray:
-    """Sum over a side × side box centred on each pixel, from the integral image of the
-    frame padded by `pad` on every side."""
-    height, width = shape
-    h = side // 2
-    lo, hi = pad - h, pad + h + 1
-    sums: np.ndarray = (
-        table[hi : hi + height, hi : hi + width] - table[lo : lo + height, hi : hi + width]
-        - table[hi : hi + height, lo : lo + width] + table[lo : lo + height, lo : lo + width]
-    )  # fmt: skip
-    return sums
-
-
 def contrast_map(
     pixels: np.ndarray, radius_px: float, black: float = 0.0
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(contrast, inner mean, ring mean) per pixel for a disc of `radius_px` centred there:
     contrast = (inner − ring) / (inner − black), unchanged by the light's gain and offset."""
     a, b, c = (_odd(radius_px * s) for s in (INNER_SIDE, MIDDLE_SIDE, OUTER_SIDE))
-    pad = c // 2 + 1
-    padded = cv2.copyMakeBorder(pixels, pad, pad, pad, pad, cv2.BORDER_REFLECT)
-    table = cv2.integral(padded, sdepth=cv2.CV_32S).astype(np.float32)
-    shape = (pixels.shape[0], pixels.shape[1])
-    inner = _box_sums(table, pad, a, shape) / float(a * a)
-    ring = (_box_sums(table, pad, c, shape) - _box_sums(table, pad, b, shape)) / float(
-        c * c - b * b
-    )
+    edge = cv2.BORDER_REFLECT
+    inner = cv2.boxFilter(pixels, cv2.CV_32F, (a, a), borderType=edge)
+    middle = cv2.boxFilter(pixels, cv2.CV_32F, (b, b), normalize=False, borderType=edge)
+    outer = cv2.boxFilter(pixels, cv2.CV_32F, (c, c), normalize=False, borderType=edge)
+    ring = (outer - middle) * (1.0 / float(c * c - b * b))
     contrast = (inner - ring) / (np.maximum(inner - black, 0.0) + 10.0)
     return contrast, inner, ring
 
@@ -183,6 +167,15 @@ def _outline(
     label = int(labels[cy, cx])
     if label == 0:  # the peak fell between pieces: take the largest
         label = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+    left, top = int(stats[label, cv2.CC_STAT_LEFT]), int(stats[label, cv2.CC_STAT_TOP])
+    right = left + int(stats[label, cv2.CC_STAT_WIDTH])
+    bottom = top + int(stats[label, cv2.CC_STAT_HEIGHT])
+    rows, cols = window.shape
+    if (
+        (left == 0 and wx0 > 0) or (top == 0 and wy0 > 0)
+        or (right == cols and wx0 + cols < width) or (bottom == rows and wy0 + rows < height)
+    ):  # fmt: skip
+        return None  # it runs on past a disc's reach: a border or the tape, not the disc
     grown = cv2.dilate((labels == label).astype(np.uint8), np.ones((3, 3), np.uint8))
     scale = 1.0 / max(white - level, 1.0)
     weights = np.clip((window.astype(np.float32) - level) * scale, 0.0, 1.0) * grown

@@ -112,16 +112,18 @@ class Calibration:
 
     @functools.cached_property
     def disc_on_grid(self) -> np.ndarray:
-        """Per pixel of the image, whether a disc seen there stands over the grid (a bool
-        image; the detector looks for the disc only there)."""
+        """Per pixel of the image, whether a disc seen there stands where the robot can be
+        (over the grid, clear of its walls; a bool image: the detector looks only there)."""
         width, height = self.image_size
         us, vs = np.meshgrid(
             np.arange(width, dtype=np.float64), np.arange(height, dtype=np.float64)
         )
         x, y = self.disc_floor_points(us, vs)
-        margin = 0.05
-        inside: np.ndarray = (x > -margin) & (x < self.cols + margin)
-        inside &= (y > -margin) & (y < self.rows + margin)
+        # the walls keep the robot's centre a body radius (wider than the disc's) from the
+        # edge: a bright thing nearer the edge is the border, not the disc (0.1 cell slack)
+        margin = DISC_DIAMETER_M / 2 / self.cell_size_m - 0.1
+        inside: np.ndarray = (x > margin) & (x < self.cols - margin)
+        inside &= (y > margin) & (y < self.rows - margin)
         return inside
 
     def cell_of_disc(self, u: float, v: float) -> Cell | None:

@@ -152,3 +152,21 @@ def test_vision_check_reads_an_image_file(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     assert "disc  detector: cell (5, 0)" in done.stdout, done.stdout
     assert (tmp_path / "out" / "vision-check.png").is_file()
+
+
+def test_tracking_does_not_take_a_border_corner_for_the_disc() -> None:
+    # the robot lifted from the start cell to the far side: the tracking window round its
+    # last place holds only the border's corner, bright and compact; it must fall back to the
+    # whole grid rather than report the corner's cell
+    maze = load_maze("lab-6x6-6")
+    world = TwinWorld(maze, TwinConfig(seed=0, camera=load_camera_profile("webcam")))
+    try:
+        locator = RobotLocator.for_maze(maze)
+        first = world.camera_frame()
+        locator.calibrate(first)
+        assert locator.locate(first).cell == (5, 0)
+        world.place_robot((3, 4), Direction.N)
+        found = locator.locate(world.camera_frame())
+    finally:
+        world.close()
+    assert found.cell == (3, 4), f"after the lift the locator said {found}"
