@@ -19,7 +19,6 @@ from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import write_json_atomic
 from mazelab.seeding import make_rng
 from mazelab.study.transfer import run_or_resume, settled_trial
-from mazelab.vision.calibrate import CalibrationError
 from mazelab.vision.locator import RobotLocator
 
 log = logging.getLogger(__name__)
@@ -103,7 +102,7 @@ def execute_camera(spec: CameraSpec) -> dict[str, Any]:
             "not_seen": _not_seen(spec.folder / "run"),
         }
         record: dict[str, Any] = {"key": spec.key, "status": "ok", "result": result}
-    except (CalibrationError, Exception) as exc:  # a failed run is reported, not lost
+    except Exception as exc:  # a refused calibration or a failed run is reported, not lost
         log.warning("%s failed: %s", spec.key, exc)
         record = {"key": spec.key, "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
         if walk is not None:  # the walk's tally stands even when the run could not finish
