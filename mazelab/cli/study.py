@@ -107,6 +107,26 @@ def _bar() -> Any:
     return progress, state
 
 
+def _run_and_report(
+    run: Callable[..., dict[str, Any]],
+    study: Any,
+    args: argparse.Namespace,
+    unit: str,
+    files: str,
+) -> int:
+    """Run a study with a progress bar, then print its report and what it wrote."""
+    progress, state = _bar()
+    summary = run(study, args.out, _executor(args), progress, args.retry_failed)
+    if "bar" in state:
+        state["bar"].close()
+    print((args.out / "report.md").read_text(encoding="utf-8"))
+    print(
+        f"{summary['runs']} {unit} ({summary['failed']} failed); wrote {args.out}/runs.csv, "
+        f"{files}, report.md"
+    )
+    return 0
+
+
 def _transfer(args: argparse.Namespace) -> int:
     from mazelab.study.transfer_study import TransferStudy, run_transfer
 
@@ -116,14 +136,7 @@ def _transfer(args: argparse.Namespace) -> int:
         pretrain_trials=args.pretrain_trials, trials=args.trials, seeds=args.seeds,
         first_seed=args.first_seed, preset=args.preset,
     )  # fmt: skip
-    progress, state = _bar()
-    summary = run_transfer(study, args.out, _executor(args), progress, args.retry_failed)
-    if "bar" in state:
-        state["bar"].close()
-    print((args.out / "report.md").read_text(encoding="utf-8"))
-    print(f"{summary['runs']} runs ({summary['failed']} failed); wrote {args.out}/runs.csv, "
-          "summary.json, transfer.png, report.md")  # fmt: skip
-    return 0
+    return _run_and_report(run_transfer, study, args, "runs", "summary.json, transfer.png")
 
 
 def _camera(args: argparse.Namespace) -> int:
@@ -134,14 +147,7 @@ def _camera(args: argparse.Namespace) -> int:
         first_seed=args.first_seed, learner=args.learner, trials=args.trials, walk=args.walk,
         preset=args.preset,
     )  # fmt: skip
-    progress, state = _bar()
-    summary = run_camera(study, args.out, _executor(args), progress, args.retry_failed)
-    if "bar" in state:
-        state["bar"].close()
-    print((args.out / "report.md").read_text(encoding="utf-8"))
-    print(f"{summary['runs']} pieces ({summary['failed']} failed); wrote {args.out}/runs.csv, "
-          "summary.json, report.md")  # fmt: skip
-    return 0
+    return _run_and_report(run_camera, study, args, "pieces", "summary.json")
 
 
 def _surfaces(args: argparse.Namespace) -> int:

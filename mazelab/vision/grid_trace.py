@@ -28,13 +28,6 @@ class GridModel:
         ).reshape(-1, 2)
         return self.lens.distort(ideal)
 
-    def tape_share(
-        self, weights: np.ndarray, start: np.ndarray, end: np.ndarray, half_px: float, level: float
-    ) -> float:
-        """Share of the samples along the floor line start → end with tape near them."""
-        _, found = line_points(weights, self, start, end, half_px, level)
-        return float(found.mean()) if found.size else 0.0
-
 
 @dataclass(frozen=True)
 class TracedLine:
