@@ -33,7 +33,9 @@ from mazelab.vision.types import Calibration, Detection
 from twin.world import TwinConfig, TwinWorld
 
 BASELINE_COMMIT = "f27724c"  # the last commit with 0.4.0's calibration
-CLEAR_CELLS = 0.05  # poses whose robot settled at least this far from a cell border
+TIMING_PASSES = 3  # the machine is noisy: the best pass of a few
+ON_BORDER_CELLS = 0.01  # an axle this near a cell border (1.5 mm, 0.3 px) is on it
+SETTLE_STEPS = 60  # physics steps after placing: the robot comes to rest on its caster
 Detector = Callable[[np.ndarray, Calibration], Detection]
 
 
@@ -95,20 +97,42 @@ def baseline_calibrate() -> Callable[[np.ndarray, Maze], Calibration] | None:
 
 
 def poses(world: TwinWorld, rng: np.random.Generator, n: int) -> Iterator[tuple[Any, ...]]:
-    """(frame, true cell, margin [cells] of the settled robot from a cell border)."""
+    """(frame, true cell, margin [cells] of the robot at rest from a cell border, heading):
+    offsets up to 2.9 in from a free cell's centre where the robot's body fits."""
     maze = world.maze
     free = [c for c in np.ndindex(maze.rows, maze.cols) if maze.is_free(c)]
     for _ in range(n):
         cell = free[int(rng.integers(len(free)))]
         offset = rng.uniform(-2.9, 2.9, 2) * INCH_M
-        world.place_robot(cell, Direction(int(rng.integers(4))), offset_m=(offset[0], offset[1]))
+        while not stands_clear(maze, cell, offset, world.params.body_radius_m):
+            offset = rng.uniform(-2.9, 2.9, 2) * INCH_M
+        heading = Direction(int(rng.integers(4)))
+        world.place_robot(cell, heading, offset_m=(offset[0], offset[1]))
+        for _ in range(SETTLE_STEPS):
+            world.step()
         x, y, _ = world.true_pose()
         fx, fy = (
             (x + maze.width_m / 2) / maze.cell_size_m,
             (maze.height_m / 2 - y) / maze.cell_size_m,
         )
         margin = min(abs(fx - round(fx)), abs(fy - round(fy)))
-        yield world.camera_frame(), world.true_cell(), margin
+        yield world.camera_frame(), world.true_cell(), margin, heading
+
+
+def stands_clear(maze: Maze, cell: Any, offset_m: np.ndarray, radius_m: float) -> bool:
+    """Whether a robot of `radius_m` at `offset_m` from the cell's centre stays off every
+    block and the border (a robot cannot stand inside one: the physics would push it out)."""
+    x, y = np.add(maze.cell_centre_m(cell), offset_m)
+    half = maze.cell_size_m / 2
+    for dr, dc in np.ndindex(3, 3):
+        other = (cell[0] + dr - 1, cell[1] + dc - 1)
+        if maze.is_free(other):
+            continue
+        ox, oy = maze.cell_centre_m(other)
+        gap_x, gap_y = max(abs(x - ox) - half, 0.0), max(abs(y - oy) - half, 0.0)
+        if gap_x**2 + gap_y**2 < radius_m**2:
+            return False
+    return True
 
 
 def tally(found: list[Detection], truths: list[Any]) -> tuple[int, int, int]:
@@ -141,33 +165,42 @@ def run_condition(
     after_cal = calibrate_or_say(calibrate_for_maze, first, maze)
     calibrate_s = time.perf_counter() - started
     before_cal = calibrate_or_say(before, first, maze) if before is not None else "no baseline"
-    frames, truths, margins = [], [], []
-    for frame, truth, margin in poses(world, np.random.default_rng(7), n):
+    frames, truths, margins, headings = [], [], [], []
+    for frame, truth, margin, heading in poses(world, np.random.default_rng(7), n):
         frames.append(frame)
         truths.append(truth)
         margins.append(margin)
+        headings.append(heading)
     world.close()
-    clear = [m >= CLEAR_CELLS for m in margins]
+    near = [m < ON_BORDER_CELLS for m in margins]
     cells = {}
     for label, cal, detect in (
         ("before", before_cal, detect_blob),
+        ("after, no heading", after_cal, detect_disc),
         ("after", after_cal, detect_disc),
     ):
         if isinstance(cal, str):
             cells[label] = f"calibration failed: {cal[:70]}"
             continue
-        found = [detect(f, cal) for f in frames]
-        picked = [(d, t) for d, t, c in zip(found, truths, clear, strict=True) if c]
-        near = [(d, t) for d, t, c in zip(found, truths, clear, strict=True) if not c]
-        r, w, m = tally([d for d, _ in picked], [t for _, t in picked])
-        share = 100 * r / max(len(picked), 1)
-        text = f"right {r}/{len(picked)} ({share:.1f}%), wrong {w}, not found {m}"
         if label == "after":
-            nr, nw, nm = tally([d for d, _ in near], [t for _, t in near])
-            text += f"; near a border: {nr} right, {nw} wrong, {nm} not found"
+            found = [
+                detect_disc(f, cal, heading_rad=h.yaw_rad)
+                for f, h in zip(frames, headings, strict=True)
+            ]
+        else:
+            found = [detect(f, cal) for f in frames]
+        r, w, m = tally(found, truths)
+        nr, nw, nm = tally(
+            [d for d, c in zip(found, near, strict=True) if c],
+            [t for t, c in zip(truths, near, strict=True) if c],
+        )
+        text = f"right {r}/{len(found)} ({100 * r / len(found):.1f}%), wrong {w}, not found {m}"
+        text += f"; of them {sum(near)} on a border: {nr} right, {nw} wrong, {nm} not found"
+        if label == "after":
             text += f"; calibration {calibrate_s:.2f} s, lens k1 {cal.lens.k1:+.3f}"
         cells[label] = text
-    print(f"{name}:\n  before: {cells['before']}\n  after:  {cells['after']}", flush=True)
+    lines = [f"  {label}: {text}" for label, text in cells.items()]
+    print(f"{name}:", *lines, sep="\n", flush=True)
     if pictures is not None and name.endswith("profile") and not isinstance(after_cal, str):
         picture = annotate(frames[0], after_cal, {"disc": detect_disc(frames[0], after_cal)})
         write_image(pictures / f"camera-{name.split(maxsplit=1)[0]}.png", picture)
@@ -197,13 +230,16 @@ def timings(maze: Maze) -> None:
     }
     print(f"calibration (ideal camera, 512x480): {calibrate_ms:.0f} ms")
     for name, detector in rows.items():
-        for frame in walk[:5]:
-            detector(frame, calibration)
-        started = time.perf_counter()
-        for frame in walk:
-            detector(frame, calibration)
-        ms = 1e3 * (time.perf_counter() - started) / len(walk)
-        print(f"{name:26s}: {ms:.2f} ms a frame over a {len(walk)}-move walk")
+        passes = []
+        for _ in range(TIMING_PASSES):
+            for frame in walk[:5]:
+                detector(frame, calibration)
+            started = time.perf_counter()
+            for frame in walk:
+                detector(frame, calibration)
+            passes.append(1e3 * (time.perf_counter() - started) / len(walk))
+        print(f"{name:26s}: {min(passes):.2f} ms a frame over a {len(walk)}-move walk "
+              f"(best of {TIMING_PASSES}; worst {max(passes):.2f})")  # fmt: skip
     print("targets: tracking <= 1 ms, whole grid <= 3 ms")
 
 
@@ -218,8 +254,11 @@ def main() -> None:
     n = args.poses or (100 if args.quick else 500)
     maze = load_maze("lab-15x15")
     print(f"machine: {machine()}")
-    print(f"{n} random poses per condition on lab-15x15 (offsets up to 2.9 in from a centre); "
-          f"'right' counts poses at least {CLEAR_CELLS} cells from a border")  # fmt: skip
+    print(
+        f"{n} random poses at rest per condition on lab-15x15 (offsets up to 2.9 in from a "
+        "centre where the body fits, any heading); 'on a border': the axle under "
+        f"{ON_BORDER_CELLS} cells from one; 'after' is given the heading, as the loop knows it"
+    )
     before = baseline_calibrate()
     if args.pictures is not None:
         args.pictures.mkdir(parents=True, exist_ok=True)

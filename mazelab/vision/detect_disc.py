@@ -13,12 +13,16 @@ found: a wrong cell is worse than none.
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import math
+from collections.abc import Iterator
 
 import cv2
 import numpy as np
 
-from mazelab.vision.types import Calibration, Detection
+from mazelab.directions import Cell
+from mazelab.vision.types import DISC_AHEAD_M, Calibration, Detection
 
 TRUSTED_CONFIDENCE = 0.5  # below this a detection is reported as not found
 INNER_SIDE = 1.2  # box sides in disc radii: inside the disc,
@@ -28,9 +32,11 @@ CONTRAST_FLOOR = 0.3  # contrast of the box against the ring: no disc below this
 CONTRAST_FULL = 0.55  # full marks above this (tape crossings reach about 0.5)
 BRIGHT_SHARE = 0.6  # a candidate's inner box is at least this share of the brightest one
 MARGIN_NONE_CELLS = 0.01  # a disc this near a cell border could be either side: not trusted
-MARGIN_FULL_CELLS = 0.04  # (the detector's errors measured on twin frames stay below 0.03)
+MARGIN_FULL_CELLS = 0.04  # (the detector's errors on twin frames stay below 0.03 cells) —
+HEADED_MARGIN_NONE_CELLS = 0.008  # or, with the robot's heading given and the disc's lean
+HEADED_MARGIN_FULL_CELLS = 0.018  # removed, below 0.015 cells
 OUTLINE_LEVEL = 0.65  # of the way from the ring's gray to the disc's white
-HALF_RES_ABOVE_PX = 120  # larger regions are searched at half resolution first
+HALF_RES_ABOVE_PX = 80  # larger regions are searched at half resolution first
 CIRCLE_RADII = 1.15  # the centroid is refined inside this many disc radii of itself
 CANDIDATES = 3  # the best few peaks are outlined and rated; the best must stand out
 
@@ -59,9 +65,40 @@ def detect_disc(
     calibration: Calibration,
     region: tuple[int, int, int, int] | None = None,
     trusted: float = TRUSTED_CONFIDENCE,
+    heading_rad: float | None = None,
+    disc_ahead_m: float = DISC_AHEAD_M,
 ) -> Detection:
     """The disc in `region` (x0, x1, y0, y1; default where a disc on the grid can appear),
-    or not found — also when the best candidate's confidence is below `trusted`."""
+    or not found — also when the best candidate's confidence is below `trusted`. Given the
+    robot's heading (yaw [rad], counter-clockwise from east), the cell is the one under the
+    robot's centre, `disc_ahead_m` behind the disc, and the border margin is narrower."""
+    with _one_opencv_thread():
+        return _detect(frame, calibration, region, trusted, heading_rad, disc_ahead_m)
+
+
+@contextlib.contextmanager
+def _one_opencv_thread() -> Iterator[None]:
+    """OpenCV on one thread meanwhile: on windows this small its thread pool costs more than
+    it saves (a tracking look 0.93 -> 0.68 ms, a whole-grid search 2.8 -> 2.3 ms)."""
+    threads = cv2.getNumThreads()
+    if threads == 1:
+        yield
+        return
+    cv2.setNumThreads(1)
+    try:
+        yield
+    finally:
+        cv2.setNumThreads(threads)
+
+
+def _detect(
+    frame: np.ndarray,
+    calibration: Calibration,
+    region: tuple[int, int, int, int] | None,
+    trusted: float,
+    heading_rad: float | None,
+    disc_ahead_m: float,
+) -> Detection:
     x0, x1, y0, y1 = calibration.search_region() if region is None else region
     pixels = frame[y0:y1, x0:x1]
     radius = calibration.disc_radius_px()
@@ -88,11 +125,11 @@ def detect_disc(
         px = min(cx * step + step // 2, pixels.shape[1] - 1)
         py = min(cy * step + step // 2, pixels.shape[0] - 1)
         bright, dark = float(inner[cy, cx]), float(ring[cy, cx])
-        found = _outline(pixels, px, py, bright, dark, radius)
+        # outlined in the whole frame: a piece that runs on past the region's edge is seen to
+        found = _outline(frame, x0 + px, y0 + py, bright, dark, radius)
         if found is None:
             continue
-        u_local, v_local, area_px, fill, aspect = found
-        u, v = x0 + u_local, y0 + v_local
+        u, v, area_px, fill, aspect = found
         floor = calibration.disc_floor_point(u, v)
         expected = math.pi * calibration.disc_radius_px_at(*floor) ** 2
         quality = (
@@ -107,14 +144,28 @@ def detect_disc(
     rated.sort(key=lambda r: -r[0])
     quality, u, v, floor = rated[0]
     second = rated[1][0] if len(rated) > 1 else 0.0
+    margin = (MARGIN_NONE_CELLS, MARGIN_FULL_CELLS)
+    if heading_rad is not None:
+        ahead_cells = disc_ahead_m / calibration.cell_size_m  # floor cells: x east, y south
+        x, y = floor
+        floor = (x - ahead_cells * math.cos(heading_rad), y + ahead_cells * math.sin(heading_rad))
+        margin = (HEADED_MARGIN_NONE_CELLS, HEADED_MARGIN_FULL_CELLS)
     confidence = (
         quality
         * _ramp(quality - second, 0.1, 0.3)  # alone: no other candidate nearly as disc-like
-        * _ramp(_border_margin(floor), MARGIN_NONE_CELLS, MARGIN_FULL_CELLS)
+        * _ramp(_border_margin(floor), *margin)
     )
     if confidence < trusted:
         return Detection(False, u, v, None, confidence)
-    return Detection(True, u, v, calibration.cell_of_disc(u, v), confidence)
+    return Detection(True, u, v, _cell_at(floor, calibration), confidence)
+
+
+def _cell_at(floor: tuple[float, float], calibration: Calibration) -> Cell | None:
+    """The maze cell at a floor point [cells], or None outside the grid."""
+    row, col = math.floor(floor[1]), math.floor(floor[0])
+    if 0 <= row < calibration.rows and 0 <= col < calibration.cols:
+        return (row, col)
+    return None
 
 
 def _peaks(scores: np.ndarray, radius: float, count: int) -> list[tuple[int, int]]:
@@ -142,10 +193,17 @@ def _ramp(value: float, low: float, high: float) -> float:
     return min(1.0, max(0.0, (value - low) / (high - low)))
 
 
+@functools.lru_cache(maxsize=8)
+def _round_kernel(size: int) -> np.ndarray:
+    """An elliptical structuring element `size` pixels across."""
+    return np.asarray(cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (size, size)), np.uint8)
+
+
 def _outline(
     pixels: np.ndarray, px: int, py: int, bright: float, dark: float, radius: float
 ) -> tuple[float, float, float, float, float] | None:
-    """(u, v, area, fill, aspect) of the disc around the contrast peak (px, py): the pixels
+    """(u, v, area, fill, aspect) of the disc around the contrast peak (px, py) of the frame
+    `pixels`: the pixels
     above OUTLINE_LEVEL of the way from the ring to the disc's own white (which keeps out a
     grey border the disc stands beside), opened (tape is thinner than the kernel), the piece
     at the peak; its centre weighted by how far each pixel is above that level (any weight
@@ -158,8 +216,7 @@ def _outline(
     white = bright  # the inner box lies inside the disc: its mean is the disc's white
     level = dark + OUTLINE_LEVEL * (white - dark)
     mask = (window >= level).astype(np.uint8)
-    size = _odd(radius * 0.8)  # wider than tape and than a 2x4 border seen from above
-    kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (size, size))
+    kernel = _round_kernel(_odd(radius * 0.8))  # wider than tape and a 2x4 border from above
     mask = np.asarray(cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel), np.uint8)
     count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
     if count < 2:
@@ -176,9 +233,14 @@ def _outline(
         or (right == cols and wx0 + cols < width) or (bottom == rows and wy0 + rows < height)
     ):  # fmt: skip
         return None  # it runs on past a disc's reach: a border or the tape, not the disc
-    grown = cv2.dilate((labels == label).astype(np.uint8), np.ones((3, 3), np.uint8))
+    # the piece and a pixel round it (what the dilation can reach): the weights are 0 elsewhere
+    bx0, by0 = max(0, left - 1), max(0, top - 1)
+    bx1, by1 = min(cols, right + 1), min(rows, bottom + 1)
+    piece = (labels[by0:by1, bx0:bx1] == label).astype(np.uint8)
+    grown = cv2.dilate(piece, np.ones((3, 3), np.uint8))
     scale = 1.0 / max(white - level, 1.0)
-    weights = np.clip((window.astype(np.float32) - level) * scale, 0.0, 1.0) * grown
+    gray = window[by0:by1, bx0:bx1].astype(np.float32)
+    weights = np.clip((gray - level) * scale, 0.0, 1.0) * grown
     moments = cv2.moments(weights)
     if moments["m00"] <= 0:
         return None
@@ -191,7 +253,7 @@ def _outline(
     if moments["m00"] <= 0:
         return None
     u, v = moments["m10"] / moments["m00"], moments["m01"] / moments["m00"]
-    u, v = wx0 + u, wy0 + v
+    u, v = wx0 + bx0 + u, wy0 + by0 + v
     w, h = float(stats[label, cv2.CC_STAT_WIDTH]), float(stats[label, cv2.CC_STAT_HEIGHT])
     area = float(stats[label, cv2.CC_STAT_AREA])
     return u, v, area, area / (w * h), max(w, h) / max(min(w, h), 1.0)

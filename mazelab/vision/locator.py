@@ -5,6 +5,7 @@ each frame — the same calibration and tracking detector the runs use.
     locator = RobotLocator(rows=15, cols=15, cell_size_m=0.1524)
     locator.calibrate(frames)            # one gray frame or several (their median is used)
     detection = locator.locate(frame)    # .found, .cell (row, col), .u, .v, .confidence
+    detection = locator.locate(frame, heading_rad=math.pi / 2)  # facing north: surer near borders
 """
 
 from __future__ import annotations
@@ -18,7 +19,13 @@ from mazelab.vision.calibrate import calibrate
 from mazelab.vision.detect_disc import TRUSTED_CONFIDENCE, detect_disc
 from mazelab.vision.detect_paper import detect_paper
 from mazelab.vision.track import TrackingDetector, blob_tracker
-from mazelab.vision.types import CAMERA_HEIGHT_M, DISC_HEIGHT_M, Calibration, Detection
+from mazelab.vision.types import (
+    CAMERA_HEIGHT_M,
+    DISC_AHEAD_M,
+    DISC_HEIGHT_M,
+    Calibration,
+    Detection,
+)
 
 
 def to_gray(frame: np.ndarray) -> np.ndarray:
@@ -46,11 +53,14 @@ class RobotLocator:
         *,
         camera_height_m: float = CAMERA_HEIGHT_M,
         disc_height_m: float = DISC_HEIGHT_M,
+        disc_ahead_m: float = DISC_AHEAD_M,
         trusted_confidence: float = TRUSTED_CONFIDENCE,
         lens: bool = True,
     ) -> None:
         self.rows, self.cols, self.cell_size_m = rows, cols, cell_size_m
         self.camera_height_m, self.disc_height_m = camera_height_m, disc_height_m
+        self.disc_ahead_m = disc_ahead_m
+        self._heading_rad: float | None = None
         self.lens = lens
         self.trusted = trusted_confidence
         self.tracker = TrackingDetector(detect=self._detect)
@@ -86,15 +96,24 @@ class RobotLocator:
         self.tracker.last = None
         return self._calibration
 
-    def locate(self, frame: np.ndarray) -> Detection:
+    def locate(self, frame: np.ndarray, heading_rad: float | None = None) -> Detection:
         """The robot in `frame` (tracking from the last detection); not found when no disc
-        shows or the best one is below the trusted confidence."""
-        return self.tracker(to_gray(frame), self.calibration)
+        shows or the best one is below the trusted confidence. With the robot's heading
+        (yaw [rad], counter-clockwise from east: `Direction.yaw_rad`) the disc's lean is
+        taken off and a robot nearer a cell border is still trusted."""
+        self._heading_rad = heading_rad
+        try:
+            return self.tracker(to_gray(frame), self.calibration)
+        finally:
+            self._heading_rad = None
 
     def _detect(
         self, frame: np.ndarray, calibration: Calibration, region: tuple[int, int, int, int] | None
     ) -> Detection:
-        return detect_disc(frame, calibration, region, trusted=self.trusted)
+        return detect_disc(
+            frame, calibration, region, trusted=self.trusted,
+            heading_rad=self._heading_rad, disc_ahead_m=self.disc_ahead_m,
+        )  # fmt: skip
 
 
 def calibrated_detector(

@@ -15,6 +15,10 @@ from mazelab.vision.lens import Lens
 CAMERA_HEIGHT_M = 120 * INCH_M  # paper 3.2: 10 feet above the centre of the maze
 DISC_HEIGHT_M = 6 * INCH_M  # the white disc on top of the 6-inch robot
 DISC_DIAMETER_M = 4 * INCH_M
+# At rest the robot leans back onto its rear caster, so its disc seen from above stands this
+# far ahead of the robot's centre, its axle (negative: behind). Measured on the twin against
+# its true pose (tests/twin/test_camera_flaws.py); on a lab robot, against a mark under the axle.
+DISC_AHEAD_M = -0.00215
 
 
 @dataclass(frozen=True)
@@ -181,7 +185,12 @@ class Calibration:
     def disc_radius_px_at(self, x: float, y: float) -> float:
         """Expected radius in the image of the disc standing on floor point (x, y) [cells]
         (tilt and lens make it vary across the image)."""
-        a, b, c = self.to_image(x, y), self.to_image(x + 0.1, y), self.to_image(x, y + 0.1)
+        floor = np.array([[x, y, 1.0], [x + 0.1, y, 1.0], [x, y + 0.1, 1.0]])
+        homo = floor @ self.floor_to_image.T
+        points = homo[:, :2] / homo[:, 2:]
+        if not self.lens.is_pinhole:
+            points = self.lens.distort(points)
+        a, b, c = points
         cell_px = (math.dist(a, b) + math.dist(a, c)) / 2 / 0.1
         scale = self.camera_height_m / (self.camera_height_m - self.disc_height_m)
         return cell_px * DISC_DIAMETER_M / 2 / self.cell_size_m * scale

@@ -20,7 +20,9 @@ from mazelab.maze.io import load_maze
 from mazelab.maze.model import INCH_M
 from mazelab.vision.calibrate import CalibrationError, calibrate_for_maze
 from mazelab.vision.camera_profile import CameraProfile, load_camera_profile
+from mazelab.vision.detect_disc import detect_disc
 from mazelab.vision.locator import RobotLocator
+from mazelab.vision.types import DISC_AHEAD_M
 from tests.conftest import REPO_ROOT
 from twin.world import TwinConfig, TwinWorld
 
@@ -170,3 +172,92 @@ def test_tracking_does_not_take_a_border_corner_for_the_disc() -> None:
     finally:
         world.close()
     assert found.cell == (3, 4), f"after the lift the locator said {found}"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("profile", ["ideal", "webcam"])
+def test_a_tracking_window_left_without_the_robot_never_gives_a_wrong_cell(profile: str) -> None:
+    # the robot lifted anywhere between looks: the window round its last place holds cube
+    # edges, tape and border pieces cut by the window's edge; none may pass for the disc
+    # (one did, at the window's edge, before pieces were outlined in the whole frame)
+    world = TwinWorld(MAZE, TwinConfig(seed=1, camera=load_camera_profile(profile)))
+    rng = np.random.default_rng(5)
+    free = [c for c in np.ndindex(MAZE.rows, MAZE.cols) if MAZE.is_free(c)]
+    wrong = []
+    try:
+        locator = RobotLocator.for_maze(MAZE)
+        locator.calibrate(world.camera_frame())
+        for _ in range(120):
+            cell = free[int(rng.integers(len(free)))]
+            offset = rng.uniform(-2.0, 2.0, 2) * INCH_M
+            world.place_robot(cell, Direction(int(rng.integers(4))), offset_m=tuple(offset))
+            found = locator.locate(world.camera_frame())
+            if found.found and found.cell != world.true_cell():
+                wrong.append((found.cell, world.true_cell(), round(found.confidence, 2)))
+    finally:
+        world.close()
+    assert not wrong, f"{profile}: trusted wrong cells (said, true, confidence): {wrong}"
+
+
+@pytest.mark.slow
+def test_the_disc_leans_back_by_the_amount_the_detector_takes_off() -> None:
+    world = TwinWorld(MAZE, TwinConfig(seed=2, camera=SENSOR))
+    ahead_m, left_m = [], []
+    try:
+        calibration = calibrate_for_maze(world.camera_frame(), MAZE)
+        for cell in [(1, 1), (7, 7), (13, 3), (3, 12)]:
+            for heading in Direction:
+                world.place_robot(cell, heading)
+                for _ in range(60):  # at rest on its rear caster
+                    world.step()
+                x_m, y_m, yaw = world.true_pose()
+                found = detect_disc(world.camera_frame(), calibration)
+                fx, fy = calibration.disc_floor_point(found.u, found.v)  # cells, y south
+                east_m = fx * MAZE.cell_size_m - (x_m + MAZE.width_m / 2)
+                north_m = (MAZE.height_m / 2 - y_m) - fy * MAZE.cell_size_m
+                ahead_m.append(east_m * math.cos(yaw) + north_m * math.sin(yaw))
+                left_m.append(-east_m * math.sin(yaw) + north_m * math.cos(yaw))
+    finally:
+        world.close()
+    assert abs(float(np.mean(ahead_m)) - DISC_AHEAD_M) < 0.0004, (
+        f"the disc stands {1e3 * np.mean(ahead_m):+.2f} mm ahead of the axle at rest; "
+        f"DISC_AHEAD_M says {1e3 * DISC_AHEAD_M:+.2f} mm"
+    )
+    assert abs(float(np.mean(left_m))) < 0.0004, f"sideways {1e3 * np.mean(left_m):+.2f} mm"
+
+
+@pytest.mark.slow
+def test_with_the_heading_a_robot_near_a_cell_border_is_found_and_never_wrong() -> None:
+    world = TwinWorld(MAZE, TwinConfig(seed=4, camera=SENSOR))
+    rng = np.random.default_rng(5)
+    free = [c for c in np.ndindex(MAZE.rows, MAZE.cols) if MAZE.is_free(c)]
+    headed = {"right": 0, "wrong": 0}
+    unheaded = {"right": 0, "wrong": 0}
+    poses = 0
+    try:
+        locator = RobotLocator.for_maze(MAZE)
+        locator.calibrate(world.camera_frame())
+        while poses < 30:
+            cell = free[int(rng.integers(len(free)))]
+            heading = Direction(int(rng.integers(4)))
+            offset = rng.choice([-1.0, 1.0], 2) * rng.uniform(0.40, 0.49, 2) * MAZE.cell_size_m
+            world.place_robot(cell, heading, offset_m=(float(offset[0]), float(offset[1])))
+            for _ in range(60):  # at rest
+                world.step()
+            x_m, y_m, _ = world.true_pose()
+            fx = (x_m + MAZE.width_m / 2) / MAZE.cell_size_m
+            fy = (MAZE.height_m / 2 - y_m) / MAZE.cell_size_m
+            if not 0.022 <= min(abs(fx - round(fx)), abs(fy - round(fy))) <= 0.04:
+                continue  # the axle 3.4-6 mm from a border: the lean (2.2 mm) matters
+            poses += 1
+            frame, truth = world.camera_frame(), world.true_cell()
+            for tally, heading_rad in ((headed, heading.yaw_rad), (unheaded, None)):
+                locator.tracker.last = None
+                found = locator.locate(frame, heading_rad=heading_rad)
+                if found.found:
+                    tally["right" if found.cell == truth else "wrong"] += 1
+    finally:
+        world.close()
+    assert headed["wrong"] == unheaded["wrong"] == 0, f"wrong cells trusted: {headed}, {unheaded}"
+    assert headed["right"] >= 28, f"with the heading {headed['right']} of 30 near a border found"
+    assert headed["right"] > unheaded["right"], f"no gain from the heading: {headed}, {unheaded}"

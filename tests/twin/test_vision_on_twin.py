@@ -18,6 +18,7 @@ from mazelab.maze.model import INCH_M, Maze
 from mazelab.vision.calibrate import CalibrationError, calibrate_for_maze
 from mazelab.vision.camera import RecordingCamera
 from mazelab.vision.detect_blob import detect_blob
+from mazelab.vision.detect_disc import detect_disc
 from mazelab.vision.detect_paper import detect_paper
 from mazelab.vision.track import TrackingDetector
 from mazelab.vision.types import Calibration, Detection
@@ -249,3 +250,17 @@ def test_a_second_recording_never_writes_over_the_first(tmp_path: Path, world: T
         count = int(capture.get(cv2.CAP_PROP_FRAME_COUNT))
         capture.release()
         assert count == frames, f"{video.name} holds {count} frames, expected {frames}"
+
+
+def test_the_disc_detector_leaves_opencvs_thread_count_as_it_found_it(
+    world: TwinWorld, calibration: Calibration
+) -> None:
+    before = cv2.getNumThreads()
+    cv2.setNumThreads(2)
+    try:
+        world.place_robot((7, 7), Direction.N)
+        found = detect_disc(world.camera_frame(), calibration)
+        assert found.cell == world.true_cell(), f"found {found}"
+        assert cv2.getNumThreads() == 2, f"OpenCV left on {cv2.getNumThreads()} threads"
+    finally:
+        cv2.setNumThreads(before)
