@@ -107,10 +107,12 @@ def main() -> None:
     print(f"  where the wall time went: physics step calls {s['physics_wall_seconds']:.1f} s, "
           f"rendering {s['render_wall_seconds']:.1f} s, the rest (firmware core, sensors, "
           f"link, host) {other:.1f} s")  # fmt: skip
-    print(f"  host {s['host_ms_per_step']:.2f} ms per step (target <= {HOST_TARGET_MS:g} ms)")
+    print(f"  host {s['host_ms_per_step']:.2f} ms per step (target <= {HOST_TARGET_MS:g} ms); "
+          f"the disk's fsyncs (checkpoints) {s['fsync_ms_per_step']:.2f} ms more")  # fmt: skip
     for other_maze in () if args.quick else HOST_MAZES[1:]:
         o = twin_run(other_maze, args.learner, 10, args.seed)
-        print(f"  host on {other_maze} (10 trials): {o['host_ms_per_step']:.2f} ms per step")
+        print(f"  host on {other_maze} (10 trials): {o['host_ms_per_step']:.2f} ms per step "
+              f"(+ fsyncs {o['fsync_ms_per_step']:.2f} ms)")  # fmt: skip
     print(f"durable intent record (the real robot, before each command): {fsync_ms():.2f} ms")
 
 

@@ -161,7 +161,8 @@ def _format(summary: dict[str, Any]) -> str:
         f"collisions {summary['touches']} (the bumper), timeouts {summary['timeouts']}, "
         f"link retries {summary['link']['retries']}, CRC errors {summary['link']['crc_errors']}",
         f"robot time {summary['robot_seconds']:.0f} s in {summary['wall_seconds']:.1f} s wall; "
-        f"host {summary['host_ms_per_step']:.2f} ms per step",
+        f"host {summary['host_ms_per_step']:.2f} ms per step "
+        f"(+ {summary['fsync_ms_per_step']:.2f} ms waiting on the disk's fsyncs)",
     ]
     warm = summary.get("warm_start")
     if warm:

@@ -36,17 +36,21 @@ def fresh_folder(out: Path | None, parent: Path, name: str, flag: str = "--out")
     return folder
 
 
-def write_json_atomic(path: Path, data: Any, indent: int | None = None) -> None:
+def write_json_atomic(path: Path, data: Any, indent: int | None = None) -> float:
     """Write a temporary file beside `path`, fsync it, rename it over `path`, fsync the folder
-    (`indent` for the files people read, such as summary.json)."""
+    (`indent` for the files people read, such as summary.json); returns the wall time the
+    two fsyncs took [s] (waiting on the disk)."""
     tmp = path.with_name(path.name + ".tmp")
     with tmp.open("w", encoding="utf-8") as handle:
-        json.dump(data, handle, indent=indent)
-        handle.write("\n")
+        handle.write(json.dumps(data, indent=indent) + "\n")  # one string: the C encoder
         handle.flush()
+        started = time.perf_counter()
         os.fsync(handle.fileno())
+        synced_s = time.perf_counter() - started
     os.replace(tmp, path)
+    started = time.perf_counter()
     _fsync_dir(path.parent)
+    return synced_s + time.perf_counter() - started
 
 
 def _fsync_dir(folder: Path) -> None:

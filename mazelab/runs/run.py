@@ -81,6 +81,7 @@ class Run:
         self.session_steps = 0  # steps run by this process (a resumed run counts its own)
         self.loop_wall_s = self.loop_waited_s = 0.0
         self.snapshot_wall_s = 0.0
+        self.checkpoint_sync_s = 0.0  # fsyncs of checkpoint.json: waiting on the disk
 
     # -- set-up ---------------------------------------------------------------------------
     def start(self) -> None:
@@ -156,7 +157,7 @@ class Run:
             previous = self.folder / CHECKPOINT
             if previous.exists():
                 old = read_checkpoint(previous).get("twin_bullet")
-        write_json_atomic(self.folder / CHECKPOINT, data)
+        self.checkpoint_sync_s += write_json_atomic(self.folder / CHECKPOINT, data)
         if old and old != data.get("twin_bullet"):
             (self.folder / old).unlink(missing_ok=True)
 
@@ -202,8 +203,13 @@ class Run:
 
     def _waited_s(self) -> float:
         """Wall time spent waiting on the robot (the twin: simulating it), on the camera (the
-        twin: rendering) and saving the twin's physics."""
-        return self.link.waited_s + self.camera.waited_s + self.snapshot_wall_s
+        twin: rendering), saving the twin's physics and on the disk's fsyncs."""
+        return self.link.waited_s + self.camera.waited_s + self.snapshot_wall_s + self._synced_s()
+
+    def _synced_s(self) -> float:
+        """Wall time in fsync: the step log's before commands and the checkpoints'."""
+        log_s = self.steps_log.fsync_s if self.steps_log is not None else 0.0
+        return log_s + self.checkpoint_sync_s
 
     def finish(self) -> dict[str, Any]:
         """The learner's greedy path, the summary and the plots."""
@@ -233,9 +239,7 @@ class Run:
             host_ms_per_step=1e3
             * (self.loop_wall_s - self.loop_waited_s)
             / max(self.session_steps, 1),
-            fsync_ms_per_step=1e3
-            * (self.steps_log.fsync_s if self.steps_log is not None else 0.0)
-            / max(self.session_steps, 1),
+            fsync_ms_per_step=1e3 * self._synced_s() / max(self.session_steps, 1),
             waited_robot_s=self.link.waited_s,
             waited_camera_s=self.camera.waited_s,
             physics_wall_s=twin.world.physics_wall_s if twin is not None else 0.0,

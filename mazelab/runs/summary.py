@@ -21,7 +21,7 @@ class RunTiming:
 
     wall_s: float
     host_ms_per_step: float
-    fsync_ms_per_step: float  # the part of the host's time spent making intents durable
+    fsync_ms_per_step: float  # waiting on the disk: intent records and checkpoints (not host)
     waited_robot_s: float  # the twin: simulating the robot
     waited_camera_s: float  # the twin: rendering
     physics_wall_s: float

@@ -78,6 +78,9 @@ def test_lab_run_converges_and_every_file_parses(tmp_path: Path) -> None:
     checkpoint = json.loads((folder / "checkpoint.json").read_text())
     assert checkpoint["loop"]["total_actions"] == summary["total_actions"]
     assert json.loads((folder / "summary.json").read_text()) == json.loads(json.dumps(summary))
+    # the checkpoints' fsyncs are waiting on the disk: reported apart, not in the host's time
+    assert summary["fsync_ms_per_step"] > 0, "checkpoints are fsynced, and that is measured"
+    assert 0 < summary["host_ms_per_step"] < 1e3 * summary["wall_seconds"] / len(intents)
     for key in (
         "trials",
         "actions_per_trial",
