@@ -31,6 +31,7 @@ TOPHAT_KERNEL_PX = 5  # wider than tape (1-2 px at 512x480), narrower than a 2x4
 MIN_CROSSINGS = 12  # or every inner crossing of a small maze
 MIN_TAPE_RESPONSE = 10.0  # gray levels above the surroundings: fainter is not tape
 MIN_PIECE_PX = 20  # bright specks smaller than this are noise, not tape
+PIECE_SHARE_OF_LONGEST = 0.1  # tape pieces shorter than this share of the longest are specks
 BANDS_CELLS = (0.4, 0.3, 0.2, 0.2)  # half-width of the tracing band, pass by pass
 MIN_EDGE_SHARE = 0.5  # an outer line must show an edge along at least this share of its length
 EDGE_CONTRAST = 0.3
@@ -91,6 +92,11 @@ def _corner_guesses(mask: np.ndarray) -> list[np.ndarray]:
     pieces = [k for k in range(1, count) if stats[k, cv2.CC_STAT_AREA] >= MIN_PIECE_PX]
     if not pieces:
         raise CalibrationError("no tape grid in the frame (nothing bright and thin)")
+    # a noisy sensor leaves specks past the speck size too: tape pieces are long, so keep
+    # those at least a tenth of the longest (a piece's longer bounding-box side)
+    reach = {k: max(stats[k, cv2.CC_STAT_WIDTH], stats[k, cv2.CC_STAT_HEIGHT]) for k in pieces}
+    longest = max(reach.values())
+    pieces = [k for k in pieces if reach[k] >= PIECE_SHARE_OF_LONGEST * longest]
     points = np.column_stack(np.nonzero(np.isin(labels, pieces))[::-1]).astype(np.float32)
     guesses = [_order(cv2.boxPoints(cv2.minAreaRect(points)))]
     hull = cv2.convexHull(points)

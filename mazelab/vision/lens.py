@@ -118,7 +118,7 @@ def estimate_lens(base: Lens, lines: Sequence[np.ndarray], k_max: float = 0.5) -
 
 
 MIN_BENT_PX2 = 0.05  # lines straighter than this (mean squared px) need no lens model
-KEEP_SHARE = 0.5  # a lens must halve the lines' bending to be kept
+KEEP_SHARE = 0.7  # a lens must take off 30% of the lines' bending to be kept
 
 
 def _descend(packed: _Lines, base: Lens, k_max: float) -> Lens:

@@ -27,6 +27,8 @@ from mazelab.vision.types import (
     Detection,
 )
 
+CONFIRM_BELOW = 0.8  # a tracking window's find less sure than this is checked on the grid
+
 
 def to_gray(frame: np.ndarray) -> np.ndarray:
     """An 8-bit gray frame from gray or BGR(A) 8-bit pixels (ITU-R 601 weights)."""
@@ -63,7 +65,7 @@ class RobotLocator:
         self._heading_rad: float | None = None
         self.lens = lens
         self.trusted = trusted_confidence
-        self.tracker = TrackingDetector(detect=self._detect)
+        self.tracker = TrackingDetector(detect=self._detect, confirm_below=CONFIRM_BELOW)
         self._calibration: Calibration | None = None
 
     @classmethod

@@ -18,14 +18,19 @@ WINDOW_CELLS = 1.6  # half-width of the window: one move away, plus the disc and
 
 class TrackingDetector:
     """A detector on a window around the last detection (the robot moves at most one cell
-    between looks); falls back to the whole grid when the window holds no disc. By default
-    the runs' detector (`detect_disc`); `detect_blob` for the earlier one."""
+    between looks); falls back to the whole grid when the window holds no disc, or none
+    with a confidence of at least `confirm_below`. By default the runs' detector
+    (`detect_disc`); `detect_blob` for the earlier one."""
 
     def __init__(
-        self, window_cells: float = WINDOW_CELLS, detect: RegionDetector = detect_disc
+        self,
+        window_cells: float = WINDOW_CELLS,
+        detect: RegionDetector = detect_disc,
+        confirm_below: float = 0.0,
     ) -> None:
         self.window_cells = window_cells
         self.detect = detect
+        self.confirm_below = confirm_below  # a window's find less sure than this: whole grid
         self.last: tuple[float, float] | None = None
         self.full_searches = 0
 
@@ -33,9 +38,12 @@ class TrackingDetector:
         """Detect the disc in `frame`."""
         if self.last is not None:
             found = self.detect(frame, calibration, self._window(frame, calibration, *self.last))
-            if found.found:
+            if found.found and found.confidence >= self.confirm_below:
                 self.last = (found.u, found.v)
                 return found
+            # nothing in the window, or a doubtful find (a window left without the robot
+            # holds only tape and cube edges, the brightest of which can pass): the whole
+            # grid decides, where the disc outshines them
         self.full_searches += 1
         found = self.detect(frame, calibration, None)
         self.last = (found.u, found.v) if found.found else None

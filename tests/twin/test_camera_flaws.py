@@ -261,3 +261,47 @@ def test_with_the_heading_a_robot_near_a_cell_border_is_found_and_never_wrong() 
     assert headed["wrong"] == unheaded["wrong"] == 0, f"wrong cells trusted: {headed}, {unheaded}"
     assert headed["right"] >= 28, f"with the heading {headed['right']} of 30 near a border found"
     assert headed["right"] > unheaded["right"], f"no gain from the heading: {headed}, {unheaded}"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [1, 2])
+def test_the_poor_camera_calibrates_and_never_gives_a_wrong_cell(seed: int) -> None:
+    # 320x240, tilted 8 deg, soft, barrel distortion, noisy: its specks once pulled the
+    # tape's outline off the grid, and a lens that took off a third of the bending was not
+    # kept; now it calibrates with the lens and the detector either is right or says so
+    world = TwinWorld(MAZE, TwinConfig(seed=seed, camera=load_camera_profile("poor")))
+    rng = np.random.default_rng(seed)
+    free = [c for c in np.ndindex(MAZE.rows, MAZE.cols) if MAZE.is_free(c)]
+    right = wrong = 0
+    try:
+        locator = RobotLocator.for_maze(MAZE)
+        calibration = locator.calibrate(world.camera_frame())
+        assert calibration.lens.k1 < -0.05, f"the barrel lens was not found: {calibration.lens}"
+        for _ in range(40):
+            cell = free[int(rng.integers(len(free)))]
+            offset = rng.uniform(-2.0, 2.0, 2) * INCH_M
+            world.place_robot(cell, Direction(int(rng.integers(4))), offset_m=tuple(offset))
+            found = locator.locate(world.camera_frame())
+            if found.found:
+                right += found.cell == world.true_cell()
+                wrong += found.cell != world.true_cell()
+    finally:
+        world.close()
+    assert wrong == 0, f"poor camera, seed {seed}: {wrong} wrong cells trusted"
+    assert right >= 36, f"poor camera, seed {seed}: only {right} of 40 found"
+
+
+def test_bright_specks_off_the_grid_do_not_move_the_calibration() -> None:
+    world = TwinWorld(load_maze("lab-6x6-6"), TwinConfig(seed=0))
+    try:
+        frame = world.camera_frame()
+    finally:
+        world.close()
+    clean = calibrate_for_maze(frame, load_maze("lab-6x6-6"))
+    speckled = frame.copy()
+    for x, y in [(12, 12), (490, 20), (20, 460), (480, 450), (250, 8)]:
+        speckled[y : y + 6, x : x + 6] = 255  # noise specks on the floor, past the border
+    noisy = calibrate_for_maze(speckled, load_maze("lab-6x6-6"))
+    corners = np.array([[0.0, 0.0], [6.0, 0.0], [6.0, 6.0], [0.0, 6.0]])
+    moved = max(math.dist(clean.to_image(*c), noisy.to_image(*c)) for c in corners)
+    assert moved < 0.5, f"specks moved a grid corner by {moved:.2f} px"
