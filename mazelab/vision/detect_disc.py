@@ -21,7 +21,6 @@ from collections.abc import Iterator
 import cv2
 import numpy as np
 
-from mazelab.directions import Cell
 from mazelab.vision.types import DISC_AHEAD_M, Calibration, Detection
 
 TRUSTED_CONFIDENCE = 0.5  # below this a detection is reported as not found
@@ -157,15 +156,7 @@ def _detect(
     )
     if confidence < trusted:
         return Detection(False, u, v, None, confidence)
-    return Detection(True, u, v, _cell_at(floor, calibration), confidence)
-
-
-def _cell_at(floor: tuple[float, float], calibration: Calibration) -> Cell | None:
-    """The maze cell at a floor point [cells], or None outside the grid."""
-    row, col = math.floor(floor[1]), math.floor(floor[0])
-    if 0 <= row < calibration.rows and 0 <= col < calibration.cols:
-        return (row, col)
-    return None
+    return Detection(True, u, v, calibration.cell_at_floor(*floor), confidence)
 
 
 def _peaks(scores: np.ndarray, radius: float, count: int) -> list[tuple[int, int]]:

@@ -132,7 +132,10 @@ class Calibration:
 
     def cell_of_disc(self, u: float, v: float) -> Cell | None:
         """The maze cell under a disc seen at (u, v), or None outside the grid."""
-        x, y = self.disc_floor_point(u, v)
+        return self.cell_at_floor(*self.disc_floor_point(u, v))
+
+    def cell_at_floor(self, x: float, y: float) -> Cell | None:
+        """The maze cell at floor point (x, y) [cells], or None outside the grid."""
         row, col = math.floor(y), math.floor(x)
         if 0 <= row < self.rows and 0 <= col < self.cols:
             return (row, col)
