@@ -201,7 +201,8 @@ def run_condition(
         cells[label] = text
     lines = [f"  {label}: {text}" for label, text in cells.items()]
     print(f"{name}:", *lines, sep="\n", flush=True)
-    if pictures is not None and name.endswith("profile") and not isinstance(after_cal, str):
+    pictured = name.endswith("profile") or name.startswith("ideal")
+    if pictures is not None and pictured and not isinstance(after_cal, str):
         picture = annotate(frames[0], after_cal, {"disc": detect_disc(frames[0], after_cal)})
         write_image(pictures / f"camera-{name.split(maxsplit=1)[0]}.png", picture)
 
