@@ -16,7 +16,7 @@ from bench.common import best_of, machine
 from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
-from mazelab.runs.run import start_run
+from mazelab.runs.launch import start_run
 from mazelab.simulation.simulate import SimulationConfig, run_one
 from twin._pybullet import p
 from twin.world import TwinConfig, TwinWorld
@@ -68,6 +68,12 @@ def fsync_ms(records: int = 200) -> float:
     return 1e3 * elapsed / records
 
 
+def host_line(summary: dict[str, Any]) -> str:
+    """The host's ms per step, finding the robot in the frames and the rest apart."""
+    host, vision = summary["host_ms_per_step"], summary["vision_ms_per_step"]
+    return f"{host:.2f} ms per step: vision {vision:.2f}, the rest {host - vision:.2f}"
+
+
 def main() -> None:
     """Print the figures."""
     parser = argparse.ArgumentParser(description=__doc__)
@@ -107,11 +113,11 @@ def main() -> None:
     print(f"  where the wall time went: physics step calls {s['physics_wall_seconds']:.1f} s, "
           f"rendering {s['render_wall_seconds']:.1f} s, the rest (firmware core, sensors, "
           f"link, host) {other:.1f} s")  # fmt: skip
-    print(f"  host {s['host_ms_per_step']:.2f} ms per step (target <= {HOST_TARGET_MS:g} ms); "
-          f"the disk's fsyncs (checkpoints) {s['fsync_ms_per_step']:.2f} ms more")  # fmt: skip
+    print(f"  host {host_line(s)} (target <= {HOST_TARGET_MS:g} ms); the disk's fsyncs "
+          f"(checkpoints) {s['fsync_ms_per_step']:.2f} ms more")  # fmt: skip
     for other_maze in () if args.quick else HOST_MAZES[1:]:
         o = twin_run(other_maze, args.learner, 10, args.seed)
-        print(f"  host on {other_maze} (10 trials): {o['host_ms_per_step']:.2f} ms per step "
+        print(f"  host on {other_maze} (10 trials): {host_line(o)} "
               f"(+ fsyncs {o['fsync_ms_per_step']:.2f} ms)")  # fmt: skip
     print(f"durable intent record (the real robot, before each command): {fsync_ms():.2f} ms")
 

@@ -19,7 +19,7 @@ import httpx
 from bench.common import machine
 from mazelab.runs import run as run_module
 from mazelab.runs.config import RunConfig
-from mazelab.runs.run import start_run
+from mazelab.runs.launch import start_run
 from mazelab.view.process import ViewProcess
 from mazelab.view.server import bind
 

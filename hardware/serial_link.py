@@ -61,11 +61,12 @@ class SerialLink:
         except (serial.SerialException, OSError) as exc:
             raise DeviceError(f"serial port {self.port} failed while writing: {exc}") from None
 
-    def read(self, timeout_s: float) -> bytes:
-        """Bytes that arrive within `timeout_s`; returns as soon as any have."""
+    def read(self, timeout_s: float, size: int = 1) -> bytes:
+        """Bytes that arrive within `timeout_s`; returns as soon as `size` have (and with
+        them whatever else is waiting)."""
         try:
             self._serial.timeout = max(0.0, timeout_s)
-            first = self._serial.read(1)
+            first = self._serial.read(max(1, size))
             if not first:
                 return b""
             self._serial.timeout = 0

@@ -113,23 +113,24 @@ class SimulatedLink:
         """Put host bytes on the line."""
         self._transmit(bytes(data), "to_robot")
 
-    def read(self, timeout_s: float) -> bytes:
-        """Run the world until host-bound bytes arrive or `timeout_s` passes."""
+    def read(self, timeout_s: float, size: int = 1) -> bytes:
+        """Run the world until `size` host-bound bytes have arrived or `timeout_s` passes."""
         started = time.perf_counter()
         try:
-            return self._read(timeout_s)
+            return self._read(timeout_s, max(1, size))
         finally:
             self.robot_wall_s += time.perf_counter() - started
 
-    def _read(self, timeout_s: float) -> bytes:
+    def _read(self, timeout_s: float, size: int) -> bytes:
         deadline = self.now_s() + max(0.0, timeout_s)
         clock = self.world.clock
         tick_s = self.world.params.time_step_s
+        got = bytearray()
         while True:
             now = clock.now_s
-            arrived = self._take_arrived(now)
-            if arrived:
-                return arrived
+            got += self._take_arrived(now)
+            if len(got) >= size:
+                return bytes(got)
             events = []
             if self._queues["to_robot"]:
                 events.append(self._queues["to_robot"][0][0])
@@ -141,13 +142,13 @@ class SimulatedLink:
             if self.server.busy and (next_event is None or now + tick_s <= next_event):
                 if now + tick_s > deadline:
                     clock.advance_s(max(0.0, deadline - now))
-                    return b""
+                    return bytes(got)
                 limit = deadline if next_event is None else min(deadline, next_event)
                 self._send_reply(self.server.run_until(limit))
                 continue
             if next_event is None or next_event > deadline:
                 clock.advance_s(max(0.0, deadline - now))
-                return self._take_arrived(clock.now_s)
+                return bytes(got + self._take_arrived(clock.now_s))
             clock.advance_s(max(0.0, next_event - now))
             if self._robot_flush_at is not None and clock.now_s >= self._robot_flush_at:
                 self._robot_flush_at = None

@@ -15,7 +15,7 @@ from mazelab.interface.state import LoopState
 from mazelab.progress import Progress
 from mazelab.runs.config import BACKENDS, DETECTORS, RunConfig
 from mazelab.runs.folder import CHECKPOINT, fresh_folder
-from mazelab.runs.run import resume_run, start_run
+from mazelab.runs.launch import resume_run, start_run
 from mazelab.simulation.presets import PRESETS
 from mazelab.vision.camera_profile import camera_profile_names
 
@@ -162,7 +162,8 @@ def _format(summary: dict[str, Any]) -> str:
         f"link retries {summary['link']['retries']}, CRC errors {summary['link']['crc_errors']}",
         f"robot time {summary['robot_seconds']:.0f} s in {summary['wall_seconds']:.1f} s wall; "
         f"host {summary['host_ms_per_step']:.2f} ms per step "
-        f"(+ {summary['fsync_ms_per_step']:.2f} ms waiting on the disk's fsyncs)",
+        f"({summary.get('vision_ms_per_step', 0.0):.2f} of them finding the robot in the frame; "
+        f"+ {summary['fsync_ms_per_step']:.2f} ms waiting on the disk's fsyncs)",
     ]
     warm = summary.get("warm_start")
     if warm:

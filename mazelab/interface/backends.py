@@ -55,9 +55,9 @@ class PacedLink:
         """Send."""
         self.inner.write(data)
 
-    def read(self, timeout_s: float) -> bytes:
+    def read(self, timeout_s: float, size: int = 1) -> bytes:
         """Read, then sleep until wall time has caught up with simulated time."""
-        data: bytes = self.inner.read(timeout_s)
+        data: bytes = self.inner.read(timeout_s, size)
         ahead = (self.inner.now_s() - self._virtual0) / self.speed - (
             time.monotonic() - self._wall0
         )

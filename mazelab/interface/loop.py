@@ -246,10 +246,14 @@ class InterfaceLoop:
         failures: dict[tuple[Cell, int], int] = {}
         avoid: set[Cell] = set()
         limit = 4 * self.maze.n_cells
+        shape = (self.maze.rows, self.maze.cols)
+        walked: set[Cell] = set()
+        dist = distance_over(walked, self.maze.start, shape)
         while st.cell != self.maze.start and limit > 0:
             limit -= 1
             walkable = (st.known_free - avoid) | {st.cell, self.maze.start}
-            dist = distance_over(walkable, self.maze.start, (self.maze.rows, self.maze.cols))
+            if walkable != walked:  # a new cell seen, or one avoided: the field changes
+                walked, dist = walkable, distance_over(walkable, self.maze.start, shape)
             direction = descend(dist, st.cell)
             if direction is None and avoid:  # the only ways back were refused: try them again
                 avoid.clear()

@@ -1,15 +1,19 @@
 """Wrappers that time how long the host waits on the robot and on the camera, so that the
 host's own time per step can be told apart from the robot's (or the twin's) and the
-camera's (or the renderer's)."""
+camera's (or the renderer's); and how much of the host's own time finding the robot in the
+frames takes."""
 
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import numpy as np
 
+from mazelab.interface.correction import Detector
 from mazelab.link.port import Link
 from mazelab.vision.camera import Camera
+from mazelab.vision.types import Calibration, Detection
 
 
 class TimedLink:
@@ -28,11 +32,11 @@ class TimedLink:
         finally:
             self.waited_s += time.perf_counter() - started
 
-    def read(self, timeout_s: float) -> bytes:
+    def read(self, timeout_s: float, size: int = 1) -> bytes:
         """Receive (timed)."""
         started = time.perf_counter()
         try:
-            return self.inner.read(timeout_s)
+            return self.inner.read(timeout_s, size)
         finally:
             self.waited_s += time.perf_counter() - started
 
@@ -63,3 +67,29 @@ class TimedCamera:
     def close(self) -> None:
         """Close the inner camera."""
         self.inner.close()
+
+
+class TimedDetector:
+    """A detector that adds the wall time spent inside it to `spent_s` (host time, not
+    waiting: it is the host's own work); other attributes are the inner detector's."""
+
+    def __init__(self, inner: Detector) -> None:
+        self.inner = inner
+        self.spent_s = 0.0
+
+    def __call__(self, frame: np.ndarray, calibration: Calibration) -> Detection:
+        """Detect (timed)."""
+        started = time.perf_counter()
+        try:
+            return self.inner(frame, calibration)
+        finally:
+            self.spent_s += time.perf_counter() - started
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.inner, name)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name in ("inner", "spent_s"):
+            object.__setattr__(self, name, value)
+        else:
+            setattr(self.inner, name, value)

@@ -205,9 +205,14 @@ class RobotClient:
                     continue
                 return _GARBLED if self._parser.residue else _SILENT
             # nothing held yet: wait for the first byte in one read (it returns on data);
-            # an answer under way is read a gap at a time, so that its end is noticed
-            window = min(remaining, gap) if self._parser.residue else remaining
-            data = self.link.read(window)
+            # an answer under way is read a gap at a time, so that its end is noticed — the
+            # rest of a frame whose length is known in one read, its airtime and a gap long
+            want = self._parser.missing
+            if want > 1:
+                window = min(remaining, airtime_s(want, baud) + gap)
+            else:
+                window = min(remaining, gap) if self._parser.residue else remaining
+            data = self.link.read(window, max(1, want))
             if data:
                 self.stats.bytes_received += len(data)
                 self.stats.airtime_s += airtime_s(len(data), baud)

@@ -135,6 +135,13 @@ class FrameParser:
         return len(self._buffer)
 
     @property
+    def missing(self) -> int:
+        """Bytes a frame under way still needs at least: the rest of its header (preamble,
+        sync, length), or once its length is read the rest of it; 0 with none under way."""
+        held = len(self._buffer)
+        return 0 if held == 0 else 3 - held if held < 3 else self._need - held
+
+    @property
     def residue(self) -> int:
         """Bytes seen since the last accepted frame (what `flush` may repair)."""
         return len(self._residue)
@@ -245,21 +252,14 @@ def _frame_of(raw: bytes) -> Frame:
 
 
 Role = Literal["request", "reply"]
+# payload bytes of each type
 _REQUEST_SIZES = {
-    MsgType.SENSE: 0,
-    MsgType.MOVE: 2,
-    MsgType.STOP: 0,
-    MsgType.STATUS: 0,
-    MsgType.HELLO: 1,
-}
+    MsgType.SENSE: 0, MsgType.MOVE: 2, MsgType.STOP: 0, MsgType.STATUS: 0, MsgType.HELLO: 1,
+}  # fmt: skip
 _REPLY_SIZES = {
-    MsgType.SENSE: 9,
-    MsgType.MOVE: 3,
-    MsgType.STOP: 0,
-    MsgType.STATUS: 4,
-    MsgType.BUSY: 1,
+    MsgType.SENSE: 9, MsgType.MOVE: 3, MsgType.STOP: 0, MsgType.STATUS: 4, MsgType.BUSY: 1,
     MsgType.ERROR: 1,
-}
+}  # fmt: skip
 
 
 def plausible(frame: Frame, role: Role) -> bool:

@@ -14,8 +14,10 @@ class Link(Protocol):
     def write(self, data: bytes) -> None:
         """Send bytes (returns once they are handed to the line)."""
 
-    def read(self, timeout_s: float) -> bytes:
-        """Whatever arrives within `timeout_s` (possibly nothing); returns early on data."""
+    def read(self, timeout_s: float, size: int = 1) -> bytes:
+        """Whatever arrives within `timeout_s` (possibly nothing); returns early once `size`
+        bytes have arrived (the rest of a frame whose length is known: one call, not one
+        call a byte)."""
 
     def now_s(self) -> float:
         """The link's clock [s]; timeouts are measured on it."""

@@ -3,21 +3,21 @@
 from __future__ import annotations
 
 import logging
-import shutil
 import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from learners.schedule import EpsilonSchedule
-from mazelab.errors import ConfigError, MazelabError
 from mazelab.interface.backends import Backend, open_backend
+from mazelab.interface.correction import Detector
 from mazelab.interface.loop import InterfaceLoop
 from mazelab.interface.state import LoopState
-from mazelab.interface.timed import TimedCamera, TimedLink
+from mazelab.interface.timed import TimedCamera, TimedDetector, TimedLink
 from mazelab.link.client import RobotClient
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
+from mazelab.runs.collector import quiet_collector
 from mazelab.runs.config import RunConfig, read_note
 from mazelab.runs.folder import (
     CHECKPOINT,
@@ -25,7 +25,6 @@ from mazelab.runs.folder import (
     STEPS,
     SUMMARY,
     StepLog,
-    fresh_folder,
     read_checkpoint,
     write_json_atomic,
 )
@@ -79,7 +78,8 @@ class Run:
         self.resume = resume
         self.started_wall = time.perf_counter()
         self.session_steps = 0  # steps run by this process (a resumed run counts its own)
-        self.loop_wall_s = self.loop_waited_s = 0.0
+        self.loop_spent_s = (0.0, 0.0, 0.0)  # the loop's wall time, waited and in vision
+        self.detector: TimedDetector | None = None
         self.snapshot_wall_s = 0.0
         self.checkpoint_sync_s = 0.0  # fsyncs of checkpoint.json: waiting on the disk
 
@@ -88,9 +88,11 @@ class Run:
         """Calibrate, open the run folder and its step log, then greet the robot (or restore
         the checkpoint): every command from the first HELLO on is in the log."""
         frame = self.camera.grab()
-        calibration, detector = calibrated_detector(self.config.detector, frame, self.maze)
-        if self.feed is not None:
-            detector = FeedDetector(detector, self.feed)
+        calibration, found = calibrated_detector(self.config.detector, frame, self.maze)
+        self.detector = TimedDetector(found)
+        detector: Detector = (
+            self.detector if self.feed is None else FeedDetector(self.detector, self.feed)
+        )
         self.loop = InterfaceLoop(
             self.maze,
             self.client,
@@ -187,19 +189,25 @@ class Run:
         assert self.loop is not None
         st = self.loop.state
         since = 0
-        waited0, started = self._waited_s(), time.perf_counter()
-        while st.trial < self.config.trials:
-            ended = self.loop.step()
-            since += 1
-            self.session_steps += 1
-            if progress is not None:
-                progress(st, self.config.trials)
-            if ended or since >= self.config.checkpoint_every:
-                self.checkpoint()
-                since = 0
-        self.loop_wall_s += time.perf_counter() - started
-        self.loop_waited_s += self._waited_s() - waited0
+        before = self._spent_s()
+        with quiet_collector():
+            while st.trial < self.config.trials:
+                ended = self.loop.step()
+                since += 1
+                self.session_steps += 1
+                if progress is not None:
+                    progress(st, self.config.trials)
+                if ended or since >= self.config.checkpoint_every:
+                    self.checkpoint()
+                    since = 0
+        spent = zip(self.loop_spent_s, self._spent_s(), before, strict=True)
+        self.loop_spent_s = tuple(total + now - was for total, now, was in spent)  # type: ignore[assignment]
         return self.finish()
+
+    def _spent_s(self) -> tuple[float, float, float]:
+        """The wall clock, the time waited so far and the host's time in the detector."""
+        vision_s = self.detector.spent_s if self.detector is not None else 0.0
+        return time.perf_counter(), self._waited_s(), vision_s
 
     def _waited_s(self) -> float:
         """Wall time spent waiting on the robot (the twin: simulating it), on the camera (the
@@ -234,12 +242,13 @@ class Run:
 
     def _timing(self) -> RunTiming:
         twin = self.backend.twin
+        wall_s, waited_s, vision_s = self.loop_spent_s
+        ms_per_step = 1e3 / max(self.session_steps, 1)
         return RunTiming(
             wall_s=time.perf_counter() - self.started_wall,
-            host_ms_per_step=1e3
-            * (self.loop_wall_s - self.loop_waited_s)
-            / max(self.session_steps, 1),
-            fsync_ms_per_step=1e3 * self._synced_s() / max(self.session_steps, 1),
+            host_ms_per_step=ms_per_step * (wall_s - waited_s),
+            vision_ms_per_step=ms_per_step * vision_s,
+            fsync_ms_per_step=ms_per_step * self._synced_s(),
             waited_robot_s=self.link.waited_s,
             waited_camera_s=self.camera.waited_s,
             physics_wall_s=twin.world.physics_wall_s if twin is not None else 0.0,
@@ -253,45 +262,3 @@ class Run:
         if self.steps_log is not None:
             self.steps_log.close()
         self.backend.close()
-
-
-def start_run(
-    config: RunConfig,
-    out: Path | None,
-    progress: Progress | None = None,
-    feed: LiveFeed | None = None,
-) -> tuple[Path, dict[str, Any]]:
-    """A new run; the folder appears only once the robot and camera are up."""
-    folder = fresh_folder(out, Path("runs"), config.name or f"{config.maze}-{config.learner}")
-    if folder.exists():
-        folder.rmdir()
-    run = Run(config, folder, feed=feed)
-    try:
-        run.start()
-        summary = run.run(progress)
-    except BaseException:
-        run.close()
-        if folder.exists() and not (folder / CHECKPOINT).exists():
-            shutil.rmtree(folder)  # nothing worth resuming: leave no half run behind
-        raise
-    run.close()
-    return folder, summary
-
-
-def resume_run(
-    folder: Path, progress: Progress | None = None, feed: LiveFeed | None = None
-) -> dict[str, Any]:
-    """Continue a run from its checkpoint (from the start if it has none)."""
-    if not (folder / CONFIG).exists():
-        raise ConfigError("--resume", f"{folder} has no {CONFIG}", allowed="a run folder")
-    if (folder / SUMMARY).exists():
-        raise ConfigError("--resume", f"{folder} is already complete ({SUMMARY} exists)")
-    config = RunConfig.read(folder / CONFIG)
-    run = Run(config, folder, resume=True, feed=feed)
-    try:
-        run.start()
-        return run.run(progress)
-    except MazelabError:
-        raise
-    finally:
-        run.close()

@@ -21,6 +21,7 @@ class RunTiming:
 
     wall_s: float
     host_ms_per_step: float
+    vision_ms_per_step: float  # the part of host_ms_per_step that finds the robot in frames
     fsync_ms_per_step: float  # waiting on the disk: intent records and checkpoints (not host)
     waited_robot_s: float  # the twin: simulating the robot
     waited_camera_s: float  # the twin: rendering
@@ -91,6 +92,7 @@ def run_summary(
         "sim_seconds": timing.sim_s,
         "wall_seconds": timing.wall_s,
         "host_ms_per_step": timing.host_ms_per_step,
+        "vision_ms_per_step": timing.vision_ms_per_step,
         "fsync_ms_per_step": timing.fsync_ms_per_step,
         "waited_robot_seconds": timing.waited_robot_s,
         "waited_camera_seconds": timing.waited_camera_s,

@@ -18,7 +18,7 @@ from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze, save_maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import CHECKPOINT, CONFIG, SUMMARY, write_json_atomic
-from mazelab.runs.run import resume_run, start_run
+from mazelab.runs.launch import resume_run, start_run
 from mazelab.seeding import make_rng
 from mazelab.simulation.simulate import SimulationConfig, run_one
 

@@ -15,7 +15,7 @@ from mazelab.maze.io import load_maze
 from mazelab.maze.model import Maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import CHECKPOINT, SUMMARY, StepLog, write_json_atomic
-from mazelab.runs.run import resume_run, start_run
+from mazelab.runs.launch import resume_run, start_run
 from mazelab.study.plan import RunSpec
 
 log = logging.getLogger(__name__)

@@ -81,8 +81,14 @@ class Calibration:
         if not self.lens.is_pinhole:
             ideal = self.lens.undistort(np.array([u, v]))
             u, v = float(ideal[0]), float(ideal[1])
-        p = self.image_to_floor @ np.array([u, v, 1.0])
-        return float(p[0] / p[2]), float(p[1] / p[2])
+        a, b, c, d, e, f, g, h, i = self._image_to_floor_entries
+        w = g * u + h * v + i
+        return (a * u + b * v + c) / w, (d * u + e * v + f) / w
+
+    @functools.cached_property
+    def _image_to_floor_entries(self) -> tuple[float, ...]:
+        """The inverse homography's entries as floats (one point's sums without numpy)."""
+        return tuple(float(x) for x in self.image_to_floor.ravel())
 
     def nadir(self) -> tuple[float, float]:
         """The floor point under the camera: from its pose, else where the image centre

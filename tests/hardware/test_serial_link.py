@@ -36,6 +36,22 @@ def test_loop_url_round_trips_bytes() -> None:
         link.close()
 
 
+def test_read_waits_for_size_bytes_on_a_pty() -> None:
+    main_fd, robot_fd = os.openpty()
+    link = SerialLink(os.ttyname(robot_fd), 300)
+    try:
+        os.write(main_fd, b"abc")
+        assert link.read(1.0, 3) == b"abc"
+        os.write(main_fd, b"de")
+        started = time.monotonic()
+        assert link.read(0.3, 5) == b"de", "fewer than size: what came by the timeout"
+        assert time.monotonic() - started >= 0.25
+    finally:
+        link.close()
+        os.close(main_fd)
+        os.close(robot_fd)
+
+
 def test_missing_port_is_one_clear_line() -> None:
     with pytest.raises(
         DeviceError, match=r"field '--port': serial port /dev/ttyNOPE0 does not exist"

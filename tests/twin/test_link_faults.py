@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
+from typing import Any
 
 import numpy as np
 import pytest
@@ -14,6 +15,7 @@ from mazelab.link.frames import (
     Frame,
     FrameParser,
     MsgType,
+    airtime_s,
     encode,
     make_flags,
 )
@@ -198,3 +200,52 @@ def test_every_move_executed_exactly_once_in_order_under_10_percent_byte_loss() 
         assert client.stats.retries > 100, "10% loss should have forced retries"
     finally:
         bot.close()
+
+
+class CountingLink:
+    """The twin's link, counting the host's reads."""
+
+    def __init__(self, inner: Any) -> None:
+        self.inner, self.baud, self.reads = inner, inner.baud, 0
+
+    def write(self, data: bytes) -> None:
+        self.inner.write(data)
+
+    def read(self, timeout_s: float, size: int = 1) -> bytes:
+        self.reads += 1
+        data: bytes = self.inner.read(timeout_s, size)
+        return data
+
+    def now_s(self) -> float:
+        now: float = self.inner.now_s()
+        return now
+
+    def close(self) -> None:
+        self.inner.close()
+
+
+def test_read_returns_once_size_bytes_arrived(robot: TwinRobot) -> None:
+    link = robot.link
+    link.write(encode(Frame(make_flags(), 0, int(MsgType.HELLO), hello_payload())))
+    first = link.read(5.0)
+    assert len(first) == 1, "size 1 returns on the first byte"
+    byte_s = airtime_s(1, link.baud)
+    started = link.now_s()
+    rest = link.read(5.0, 6)
+    assert len(rest) == 6, f"got {len(rest)} bytes, asked for 6"
+    assert link.now_s() - started == pytest.approx(6 * byte_s, abs=0.5 * byte_s)
+    started = link.now_s()
+    tail = link.read(0.2, 10_000)  # more than will come: what arrived by the timeout
+    assert 0 < len(tail) < 10_000
+    assert link.now_s() - started == pytest.approx(0.2, abs=1e-9)
+
+
+def test_a_clean_reply_is_read_in_three_reads(robot: TwinRobot) -> None:
+    counting = CountingLink(robot.link)
+    client = RobotClient(counting)
+    client.hello()
+    before = counting.reads
+    client.sense()
+    # the first byte, the rest of the header, the rest of the frame
+    assert counting.reads - before == 3, f"{counting.reads - before} reads for one SENSE"
+    assert client.stats.crc_errors == 0

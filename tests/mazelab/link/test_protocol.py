@@ -228,3 +228,16 @@ def test_the_docs_give_the_silent_timeouts_the_client_allows() -> None:
     stated = [int(n) for n in re.findall(r"after (\d+) silent timeouts", text, re.IGNORECASE)]
     assert stated, "docs/protocol.md no longer says when LinkDown comes"
     assert set(stated) == {RetryPolicy().retries + 1}, f"docs say {stated}"
+
+
+def test_missing_counts_the_header_then_the_rest_of_the_frame() -> None:
+    raw = encode(Frame(make_flags(), 7, int(MsgType.SENSE), b""))
+    parser = FrameParser()
+    seen = []
+    for byte in raw:
+        seen.append(parser.missing)
+        parser.feed(bytes([byte]))
+    assert parser.missing == 0, "a complete frame leaves nothing missing"
+    # nothing held; after the preamble 2 header bytes; after the length, the rest of the frame
+    assert seen[:4] == [0, 2, 1, len(raw) - 3], seen
+    assert seen[3:] == list(range(len(raw) - 3, 0, -1)), seen

@@ -14,7 +14,7 @@ from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze, save_maze
 from mazelab.maze.model import Maze
 from mazelab.runs.config import RunConfig
-from mazelab.runs.run import start_run
+from mazelab.runs.launch import start_run
 from mazelab.simulation.simulate import SimulationConfig, run_one
 from tests.test_readme import readme_commands
 

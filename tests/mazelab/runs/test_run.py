@@ -23,7 +23,7 @@ from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
-from mazelab.runs.run import resume_run, start_run
+from mazelab.runs.launch import resume_run, start_run
 from mazelab.simulation.simulate import SimulationConfig, run_one
 
 NEAR_MAZE = """\

@@ -11,7 +11,7 @@ import pytest
 
 from mazelab.runs.config import RunConfig, read_note
 from mazelab.runs.folder import StepLog
-from mazelab.runs.run import resume_run, start_run
+from mazelab.runs.launch import resume_run, start_run
 from mazelab.simulation.simulate import SimulationConfig, run_one
 
 

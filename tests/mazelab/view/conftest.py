@@ -11,7 +11,7 @@ import pytest
 from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import CHECKPOINT, CONFIG, STEPS, SUMMARY
-from mazelab.runs.run import start_run
+from mazelab.runs.launch import start_run
 from mazelab.simulation.factory import build_learner
 from mazelab.simulation.presets import get_preset
 

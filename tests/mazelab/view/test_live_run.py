@@ -20,7 +20,7 @@ import pytest
 
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import CHECKPOINT, STEPS
-from mazelab.runs.run import start_run
+from mazelab.runs.launch import start_run
 from mazelab.view.server import ViewServer, ViewSource, bind
 from tests.conftest import REPO_ROOT
 from tests.mazelab.view.conftest import TRIALS

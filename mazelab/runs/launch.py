@@ -1,0 +1,55 @@
+"""Starting a run in a new folder and resuming one from its folder."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+from typing import Any
+
+from mazelab.errors import ConfigError, MazelabError
+from mazelab.runs.config import RunConfig
+from mazelab.runs.folder import CHECKPOINT, CONFIG, SUMMARY, fresh_folder
+from mazelab.runs.run import Progress, Run
+from mazelab.view.live import LiveFeed
+
+
+def start_run(
+    config: RunConfig,
+    out: Path | None,
+    progress: Progress | None = None,
+    feed: LiveFeed | None = None,
+) -> tuple[Path, dict[str, Any]]:
+    """A new run; the folder appears only once the robot and camera are up."""
+    folder = fresh_folder(out, Path("runs"), config.name or f"{config.maze}-{config.learner}")
+    if folder.exists():
+        folder.rmdir()
+    run = Run(config, folder, feed=feed)
+    try:
+        run.start()
+        summary = run.run(progress)
+    except BaseException:
+        run.close()
+        if folder.exists() and not (folder / CHECKPOINT).exists():
+            shutil.rmtree(folder)  # nothing worth resuming: leave no half run behind
+        raise
+    run.close()
+    return folder, summary
+
+
+def resume_run(
+    folder: Path, progress: Progress | None = None, feed: LiveFeed | None = None
+) -> dict[str, Any]:
+    """Continue a run from its checkpoint (from the start if it has none)."""
+    if not (folder / CONFIG).exists():
+        raise ConfigError("--resume", f"{folder} has no {CONFIG}", allowed="a run folder")
+    if (folder / SUMMARY).exists():
+        raise ConfigError("--resume", f"{folder} is already complete ({SUMMARY} exists)")
+    config = RunConfig.read(folder / CONFIG)
+    run = Run(config, folder, resume=True, feed=feed)
+    try:
+        run.start()
+        return run.run(progress)
+    except MazelabError:
+        raise
+    finally:
+        run.close()
