@@ -24,10 +24,11 @@ from mazelab.directions import Direction
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import INCH_M, Maze
 from mazelab.vision.annotate import annotate, write_image
-from mazelab.vision.calibrate import CalibrationError, calibrate_for_maze
+from mazelab.vision.calibrate import calibrate_for_maze
 from mazelab.vision.camera_profile import CameraProfile, load_camera_profile
 from mazelab.vision.detect_blob import detect_blob
 from mazelab.vision.detect_disc import detect_disc
+from mazelab.vision.grid_view import CalibrationError
 from mazelab.vision.track import TrackingDetector
 from mazelab.vision.types import Calibration, Detection
 from twin.world import TwinConfig, TwinWorld

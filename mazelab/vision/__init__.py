@@ -8,7 +8,7 @@ are), camera sources and the recorder, and drawing on frames. Imports numpy, cv2
 `Camera`s defined in `twin/` and `hardware/`. `RobotLocator` is the public entry point.
 """
 
-from mazelab.vision.calibrate import CalibrationError
+from mazelab.vision.grid_view import CalibrationError
 from mazelab.vision.locator import RobotLocator
 from mazelab.vision.types import Calibration, Detection
 

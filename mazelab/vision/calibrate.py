@@ -19,10 +19,10 @@ from typing import Any
 import cv2
 import numpy as np
 
-from mazelab.errors import MazelabError
 from mazelab.maze.model import Maze
 from mazelab.vision.camera_pose import camera_floor_point
 from mazelab.vision.grid_trace import GridModel, TracedLine, crossings, trace_grid
+from mazelab.vision.grid_view import MIN_PIECE_PX, CalibrationError, check_in_view
 from mazelab.vision.lens import Lens, estimate_lens
 from mazelab.vision.types import CAMERA_HEIGHT_M, DISC_HEIGHT_M, Calibration
 
@@ -30,16 +30,8 @@ log = logging.getLogger(__name__)
 TOPHAT_KERNEL_PX = 5  # wider than tape (1-2 px at 512x480), narrower than a 2x4 border
 MIN_CROSSINGS = 12  # or every inner crossing of a small maze
 MIN_TAPE_RESPONSE = 10.0  # gray levels above the surroundings: fainter is not tape
-MIN_PIECE_PX = 20  # bright specks smaller than this are noise, not tape
 PIECE_SHARE_OF_LONGEST = 0.1  # tape pieces shorter than this share of the longest are specks
 BANDS_CELLS = (0.4, 0.3, 0.2, 0.2)  # half-width of the tracing band, pass by pass
-MIN_EDGE_SHARE = 0.5  # an outer line must show an edge along at least this share of its length
-EDGE_CONTRAST = 0.3
-SIDES = {"north": "top", "south": "bottom", "west": "left", "east": "right"}
-
-
-class CalibrationError(MazelabError):
-    """The grid could not be found in the frame."""
 
 
 def tape_kernels_px(width: int) -> tuple[int, ...]:
@@ -185,7 +177,7 @@ def calibrate(
     fp, ip = floor_pts[inliers], ideal_pts[inliers]
     homography, _ = cv2.findHomography(fp, ip, 0)
     model = GridModel(homography, model.lens)
-    _check_in_view(frame, model, best_mask, rows, cols)
+    check_in_view(frame, model, best_mask, rows, cols)
     projected = cv2.perspectiveTransform(fp.reshape(-1, 1, 2), homography).reshape(-1, 2)
     rms = float(np.sqrt(np.mean(np.sum((projected - ip) ** 2, axis=1))))
     nadir = camera_floor_point(homography, (width, height), cell_size_m, camera_height_m)
@@ -206,92 +198,6 @@ def calibrate(
         lens=model.lens,
         camera_floor_xy=nadir,
     )
-
-
-def _edge_share(frame: np.ndarray, model: GridModel, start: np.ndarray, end: np.ndarray) -> float:
-    """Share of the points along the floor line start → end where the image shows an edge
-    (tape or a border against the floor: Michelson contrast over ±0.3 cell above
-    EDGE_CONTRAST) rather than the flat floor beyond a maze."""
-    along = np.linspace(0.05, 0.95, 37)[:, None]
-    floor = start + along * (end - start)
-    direction = (end - start) / np.linalg.norm(end - start)
-    normal = np.array([-direction[1], direction[0]])
-    offsets = np.linspace(-0.3, 0.3, 13)
-    samples = np.stack([model.to_image(floor + normal * o) for o in offsets], axis=1)
-    values = _nearest_gray(frame, samples[..., 0], samples[..., 1])
-    high, low = values.max(axis=1), values.min(axis=1)
-    contrast = (high - low) / (high + low + 10.0)
-    return float(np.mean(contrast >= EDGE_CONTRAST))
-
-
-def _nearest_gray(frame: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
-    """The frame's gray at the nearest pixel of each point (clamped to the frame)."""
-    height, width = frame.shape
-    x = np.clip(np.rint(xs).astype(int), 0, width - 1)
-    y = np.clip(np.rint(ys).astype(int), 0, height - 1)
-    values: np.ndarray = frame[y, x].astype(np.float64)
-    return values
-
-
-def _check_in_view(
-    frame: np.ndarray, model: GridModel, mask: np.ndarray, rows: int, cols: int
-) -> None:
-    """Refuse a grid that is not all in view, or whose outer lines lie on flat floor (a
-    grid fitted a row or a column off, because the real edge is out of the frame)."""
-    height, width = frame.shape
-    edges = {
-        "north": (np.array([0.0, 0.0]), np.array([cols * 1.0, 0.0])),
-        "south": (np.array([0.0, rows * 1.0]), np.array([cols * 1.0, rows * 1.0])),
-        "west": (np.array([0.0, 0.0]), np.array([0.0, rows * 1.0])),
-        "east": (np.array([cols * 1.0, 0.0]), np.array([cols * 1.0, rows * 1.0])),
-    }
-    out_share = {}
-    for name, (start, end) in edges.items():
-        along = np.linspace(0, 1, 41)[:, None]
-        image = model.to_image(start + along * (end - start))
-        outside = (image[:, 0] < 1) | (image[:, 0] > width - 2)
-        outside |= (image[:, 1] < 1) | (image[:, 1] > height - 2)
-        out_share[name] = float(outside.mean())
-    if max(out_share.values()) > 0:  # name the edges mostly out, not those a corner clips
-        worst = max(out_share.values())
-        cut = [name for name, share in out_share.items() if share >= min(0.25, worst)]
-        verb = "edges are" if len(cut) > 1 else "edge is"
-        where = " and ".join(SIDES[name] for name in cut)
-        raise CalibrationError(
-            f"the grid's {' and '.join(cut)} {verb} not in view (past the {where} of the "
-            "frame): move or widen the camera so the whole maze shows"
-        )
-    for name, (start, end) in edges.items():
-        share = _edge_share(frame, model, start, end)
-        if share < MIN_EDGE_SHARE:
-            touching = _sides_touched(mask)
-            cut = [f"{side} edge" for side, image_side in SIDES.items() if image_side in touching]
-            runs_off = ", ".join(sorted(touching))
-            seen = f"tape runs off the {runs_off} of the frame" if touching else (
-                "no tape runs off the frame"
-            )  # fmt: skip
-            guess = f" (is the {' and '.join(cut)} out of view?)" if cut else (
-                f" (is it a {rows}x{cols} maze?)"
-            )  # fmt: skip
-            raise CalibrationError(
-                f"the fitted grid's {name} edge lies on flat floor along "
-                f"{100 * (1 - share):.0f}% of its length, so the grid found is not the whole "
-                f"maze; {seen}{guess}"
-            )
-
-
-def _sides_touched(mask: np.ndarray, margin_px: int = 2, min_px: int = 4) -> set[str]:
-    """The frame's sides that tape (pieces longer than a speck) reaches."""
-    count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
-    pieces = [k for k in range(1, count) if stats[k, cv2.CC_STAT_AREA] >= MIN_PIECE_PX]
-    mask = np.isin(labels, pieces)
-    sides = {
-        "top": mask[:margin_px],
-        "bottom": mask[-margin_px:],
-        "left": mask[:, :margin_px],
-        "right": mask[:, -margin_px:],
-    }
-    return {name for name, part in sides.items() if np.count_nonzero(part) >= min_px}
 
 
 def calibrate_for_maze(frame: np.ndarray, maze: Maze, **kwargs: Any) -> Calibration:

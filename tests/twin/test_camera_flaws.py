@@ -18,9 +18,10 @@ import pytest
 from mazelab.directions import Direction
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import INCH_M
-from mazelab.vision.calibrate import CalibrationError, calibrate_for_maze
+from mazelab.vision.calibrate import calibrate_for_maze
 from mazelab.vision.camera_profile import CameraProfile, load_camera_profile
 from mazelab.vision.detect_disc import detect_disc
+from mazelab.vision.grid_view import CalibrationError
 from mazelab.vision.locator import RobotLocator
 from mazelab.vision.types import DISC_AHEAD_M
 from tests.conftest import REPO_ROOT
@@ -135,6 +136,21 @@ def test_a_maze_partly_out_of_view_is_refused_in_one_line(
     message = str(error.value)
     assert "\n" not in message
     assert f"{edge} edge" in message and "not in view" in message, message  # noqa: PT018
+
+
+def test_a_maze_in_view_that_cannot_be_fitted_is_not_called_out_of_view() -> None:
+    maze = load_maze("lab-6x6-6")  # through `poor`, 7 px a cell: seed 0's fit is far off
+    world = TwinWorld(maze, TwinConfig(seed=0, camera=load_camera_profile("poor")))
+    try:
+        frame = world.camera_frame()
+    finally:
+        world.close()
+    with pytest.raises(CalibrationError) as error:
+        calibrate_for_maze(frame, maze)
+    message = str(error.value)
+    assert "\n" not in message
+    assert "not in view" not in message, f"the maze is in view, yet: {message}"
+    assert "but no tape does (the tape seen spans x " in message, message
 
 
 def test_a_frame_with_no_maze_is_refused() -> None:

@@ -15,11 +15,12 @@ from mazelab.directions import Direction
 from mazelab.errors import DeviceError
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import INCH_M, Maze
-from mazelab.vision.calibrate import CalibrationError, calibrate_for_maze
+from mazelab.vision.calibrate import calibrate_for_maze
 from mazelab.vision.camera import RecordingCamera
 from mazelab.vision.detect_blob import detect_blob
 from mazelab.vision.detect_disc import detect_disc
 from mazelab.vision.detect_paper import detect_paper
+from mazelab.vision.grid_view import CalibrationError
 from mazelab.vision.track import TrackingDetector
 from mazelab.vision.types import Calibration, Detection
 from twin.camera_source import TwinCamera
