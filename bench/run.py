@@ -69,9 +69,15 @@ def fsync_ms(records: int = 200) -> float:
 
 
 def host_line(summary: dict[str, Any]) -> str:
-    """The host's ms per step, finding the robot in the frames and the rest apart."""
+    """The host's ms per learning step, finding the robot in the frames and the rest apart,
+    and per move (the return to the start and corrections move and look too)."""
     host, vision = summary["host_ms_per_step"], summary["vision_ms_per_step"]
-    return f"{host:.2f} ms per step: vision {vision:.2f}, the rest {host - vision:.2f}"
+    steps = summary["total_actions"]
+    moves = steps + summary["return_moves"] + summary["corrections"] + 2 * summary["recentres"]
+    return (
+        f"{host:.2f} ms per step: vision {vision:.2f}, the rest {host - vision:.2f}; "
+        f"{host * steps / moves:.2f} ms per move ({moves / steps:.2f} moves a step)"
+    )
 
 
 def main() -> None:

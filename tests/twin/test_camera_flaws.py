@@ -17,7 +17,7 @@ import pytest
 
 from mazelab.directions import Direction
 from mazelab.maze.io import load_maze
-from mazelab.maze.model import INCH_M
+from mazelab.maze.model import INCH_M, Maze
 from mazelab.vision.calibrate import calibrate_for_maze
 from mazelab.vision.camera_profile import CameraProfile, load_camera_profile
 from mazelab.vision.detect_disc import detect_disc
@@ -116,6 +116,20 @@ def test_the_runs_vision_finds_the_right_cell_and_never_trusts_a_wrong_one(name:
     assert right >= 39, f"{name}: {right} right of 40 ({missed} not found)"
 
 
+def _refusal(maze: Maze, profile: CameraProfile, seed: int) -> str:
+    """The one-line message calibration refuses the twin's frame with."""
+    world = TwinWorld(maze, TwinConfig(seed=seed, camera=profile))
+    try:
+        frame = world.camera_frame()
+    finally:
+        world.close()
+    with pytest.raises(CalibrationError) as error:
+        calibrate_for_maze(frame, maze)
+    message = str(error.value)
+    assert "\n" not in message, message
+    return message
+
+
 @pytest.mark.parametrize(
     ("profile", "edge"),
     [
@@ -126,29 +140,13 @@ def test_the_runs_vision_finds_the_right_cell_and_never_trusts_a_wrong_one(name:
 def test_a_maze_partly_out_of_view_is_refused_in_one_line(
     profile: CameraProfile, edge: str
 ) -> None:
-    world = TwinWorld(MAZE, TwinConfig(seed=0, camera=profile))
-    try:
-        frame = world.camera_frame()
-    finally:
-        world.close()
-    with pytest.raises(CalibrationError) as error:
-        calibrate_for_maze(frame, MAZE)
-    message = str(error.value)
-    assert "\n" not in message
+    message = _refusal(MAZE, profile, 0)
     assert f"{edge} edge" in message and "not in view" in message, message  # noqa: PT018
 
 
 def test_a_maze_in_view_that_cannot_be_fitted_is_not_called_out_of_view() -> None:
-    maze = load_maze("lab-6x6-6")  # through `poor`, 7 px a cell: seed 0's fit is far off
-    world = TwinWorld(maze, TwinConfig(seed=0, camera=load_camera_profile("poor")))
-    try:
-        frame = world.camera_frame()
-    finally:
-        world.close()
-    with pytest.raises(CalibrationError) as error:
-        calibrate_for_maze(frame, maze)
-    message = str(error.value)
-    assert "\n" not in message
+    # through `poor` the 6x6 maze has 7 px a cell: seed 0's fit is far off
+    message = _refusal(load_maze("lab-6x6-6"), load_camera_profile("poor"), 0)
     assert "not in view" not in message, f"the maze is in view, yet: {message}"
     assert "but no tape does (the tape seen spans x " in message, message
 
