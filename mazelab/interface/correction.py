@@ -289,7 +289,11 @@ class Corrector:
         """The IR's blocked flags for N, E, S, W on the floor (belief rotated by the offset)."""
         believed = readings.blocked()
         k = self.state.heading_offset
-        out = [False] * 4
-        for d in range(4):
-            out[(d + k) % 4] = believed[d]
-        return (out[0], out[1], out[2], out[3])
+        if k == 0:
+            return believed
+        return (
+            believed[-k % 4],
+            believed[(1 - k) % 4],
+            believed[(2 - k) % 4],
+            believed[(3 - k) % 4],
+        )

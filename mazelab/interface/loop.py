@@ -74,6 +74,7 @@ class InterfaceLoop:
             max_interventions=max_interventions,
         )
         self.readings: Readings | None = None
+        self._next_states: dict[Cell, tuple[int, ...]] = {}  # per cell, N E S W (the maze is fixed)
 
     @property
     def state(self) -> LoopState:
@@ -113,16 +114,17 @@ class InterfaceLoop:
     # -- learning -------------------------------------------------------------------------
     def env_info(self, cell: Cell, readings: Readings, bumped: bool) -> dict[str, Any]:
         """What the robot knows of its surroundings: IR-blocked directions and neighbours."""
-        here = self.maze.state(cell)
-        next_states = tuple(
-            self.maze.state(d.step(cell)) if self.maze.in_bounds(d.step(cell)) else here
-            for d in Direction
-        )
-        known = self.state.known_blocked.get(cell, set())
-        blocked = tuple(
-            b or int(d) in known
-            for b, d in zip(self.corrector.physical_blocked(readings), Direction, strict=True)
-        )
+        next_states = self._next_states.get(cell)
+        if next_states is None:
+            here = self.maze.state(cell)
+            next_states = self._next_states[cell] = tuple(
+                self.maze.state(d.step(cell)) if self.maze.in_bounds(d.step(cell)) else here
+                for d in Direction
+            )
+        blocked: tuple[bool, ...] = self.corrector.physical_blocked(readings)
+        known = self.state.known_blocked.get(cell)
+        if known:
+            blocked = tuple(b or d in known for d, b in enumerate(blocked))
         return {"blocked": blocked, "next_states": next_states, "bumped": bumped}
 
     def begin_trial(self) -> None:

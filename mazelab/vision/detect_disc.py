@@ -38,6 +38,7 @@ OUTLINE_LEVEL = 0.65  # of the way from the ring's gray to the disc's white
 HALF_RES_ABOVE_PX = 80  # larger regions are searched at half resolution first
 CIRCLE_RADII = 1.15  # the centroid is refined inside this many disc radii of itself
 CANDIDATES = 3  # the best few peaks are outlined and rated; the best must stand out
+_SQUARE_3 = np.ones((3, 3), np.uint8)
 
 
 def _odd(value: float) -> int:
@@ -113,9 +114,8 @@ def _detect(
     # only disc-bright candidates: a tape crossing between dark cubes has contrast too
     # a border's corner outside the grid is bright and disc-sized too: only over the grid
     on_grid = calibration.disc_on_grid[y0:y1:step, x0:x1:step][: coarse.shape[0], : coarse.shape[1]]
-    inner_on_grid = np.where(on_grid, inner, 0.0)
-    bright_enough = inner_on_grid >= BRIGHT_SHARE * float(inner_on_grid.max())
-    scores = np.where(bright_enough & on_grid, contrast, -1.0)
+    brightest = float(np.max(inner, where=on_grid, initial=0.0))
+    scores = np.where(on_grid & (inner >= BRIGHT_SHARE * brightest), contrast, -1.0)
     rated: list[tuple[float, float, float, tuple[float, float]]] = []
     for cy, cx in _peaks(scores, radius / step, CANDIDATES):
         bound = _ramp(float(scores[cy, cx]), CONTRAST_FLOOR, CONTRAST_FULL)
@@ -159,18 +159,19 @@ def _detect(
     return Detection(True, u, v, calibration.cell_at_floor(*floor), confidence)
 
 
-def _peaks(scores: np.ndarray, radius: float, count: int) -> list[tuple[int, int]]:
-    """Up to `count` best positions at least two radii apart, each above CONTRAST_FLOOR."""
-    work = scores.copy()
+def _peaks(scores: np.ndarray, radius: float, count: int) -> Iterator[tuple[int, int]]:
+    """Up to `count` best positions at least two radii apart, each above CONTRAST_FLOOR, best
+    first (found as they are asked for: a caller that stops early pays for no more)."""
+    work = scores
     reach = math.ceil(2 * radius)
-    peaks = []
-    for _ in range(count):
+    for k in range(count):
         cy, cx = np.unravel_index(int(np.argmax(work)), work.shape)
         if work[cy, cx] < CONTRAST_FLOOR:
-            break
-        peaks.append((int(cy), int(cx)))
-        work[max(0, cy - reach) : cy + reach + 1, max(0, cx - reach) : cx + reach + 1] = -1.0
-    return peaks
+            return
+        yield int(cy), int(cx)
+        if k + 1 < count:
+            work = work if work is not scores else scores.copy()
+            work[max(0, cy - reach) : cy + reach + 1, max(0, cx - reach) : cx + reach + 1] = -1.0
 
 
 def _border_margin(floor: tuple[float, float]) -> float:
@@ -228,10 +229,12 @@ def _outline(
     bx0, by0 = max(0, left - 1), max(0, top - 1)
     bx1, by1 = min(cols, right + 1), min(rows, bottom + 1)
     piece = (labels[by0:by1, bx0:bx1] == label).astype(np.uint8)
-    grown = cv2.dilate(piece, np.ones((3, 3), np.uint8))
-    scale = 1.0 / max(white - level, 1.0)
-    gray = window[by0:by1, bx0:bx1].astype(np.float32)
-    weights = np.clip((gray - level) * scale, 0.0, 1.0) * grown
+    grown = cv2.dilate(piece, _SQUARE_3)
+    weights = window[by0:by1, bx0:bx1].astype(np.float32)
+    weights -= level
+    weights *= 1.0 / max(white - level, 1.0)
+    np.clip(weights, 0.0, 1.0, out=weights)
+    weights *= grown
     moments = cv2.moments(weights)
     if moments["m00"] <= 0:
         return None

@@ -85,6 +85,17 @@ class Calibration:
         w = g * u + h * v + i
         return (a * u + b * v + c) / w, (d * u + e * v + f) / w
 
+    def _to_ideal_pixel(self, x: float, y: float) -> tuple[float, float]:
+        """Floor point (cells) → pixel of an ideal (pinhole) lens, without numpy."""
+        a, b, c, d, e, f, g, h, i = self._floor_to_image_entries
+        w = g * x + h * y + i
+        return (a * x + b * y + c) / w, (d * x + e * y + f) / w
+
+    @functools.cached_property
+    def _floor_to_image_entries(self) -> tuple[float, ...]:
+        """The homography's entries as floats."""
+        return tuple(float(v) for v in np.asarray(self.floor_to_image).ravel())
+
     @functools.cached_property
     def _image_to_floor_entries(self) -> tuple[float, ...]:
         """The inverse homography's entries as floats (one point's sums without numpy)."""
@@ -194,12 +205,9 @@ class Calibration:
     def disc_radius_px_at(self, x: float, y: float) -> float:
         """Expected radius in the image of the disc standing on floor point (x, y) [cells]
         (tilt and lens make it vary across the image)."""
-        floor = np.array([[x, y, 1.0], [x + 0.1, y, 1.0], [x, y + 0.1, 1.0]])
-        homo = floor @ self.floor_to_image.T
-        points = homo[:, :2] / homo[:, 2:]
+        a, b, c = (self._to_ideal_pixel(px, py) for px, py in ((x, y), (x + 0.1, y), (x, y + 0.1)))
         if not self.lens.is_pinhole:
-            points = self.lens.distort(points)
-        a, b, c = points
+            a, b, c = self.lens.distort(np.array([a, b, c]))
         cell_px = (math.dist(a, b) + math.dist(a, c)) / 2 / 0.1
         scale = self.camera_height_m / (self.camera_height_m - self.disc_height_m)
         return cell_px * DISC_DIAMETER_M / 2 / self.cell_size_m * scale
