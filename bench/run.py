@@ -2,7 +2,7 @@
 run's wall time over the bare `stepSimulation` time of the same number of physics steps,
 measured in the same process; the host's own time per step on three mazes; the cost of
 making a command's intent durable (what the real robot pays, the twin does not).
-Run: python -m bench.run [--maze lab-15x15] [--learner env-dyna] [--trials 25] [--quick]"""
+Run: python -m bench.run [--maze lab-15x15] [--learner env-dyna] [--trials 10] [--quick]"""
 
 from __future__ import annotations
 
@@ -85,7 +85,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--maze", default="lab-15x15")
     parser.add_argument("--learner", default="env-dyna")
-    parser.add_argument("--trials", type=int, default=25)
+    parser.add_argument("--trials", type=int, default=10)  # the README's first command
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--quick", action="store_true", help="lab-6x6-6, host time on it only")
     args = parser.parse_args()

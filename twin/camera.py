@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 
+import cv2
 import numpy as np
 
 from mazelab.maze.model import INCH_M
@@ -95,12 +96,17 @@ class OverheadCamera:
         self._background: np.ndarray | None = None
         self._background_depth: np.ndarray | None = None
         self.robot_layer: RobotLayer | None = None
-        self._noise_bank: np.ndarray | None = None
+        self._noise_bank: tuple[np.ndarray, np.ndarray] | None = None  # (brighter, darker)
         self._noise = noise
         if noise is not None and noise_counts > 0:
             shape = (_NOISE_BANK, self.out_height + 16, self.out_width + 16)
-            bank = noise.rng.normal(0.0, noise_counts, shape)
-            self._noise_bank = np.round(bank).astype(np.int16)
+            bank = np.round(noise.rng.normal(0.0, noise_counts, shape))
+            # as two saturating 8-bit parts: adding one and subtracting the other clips as
+            # the sum would (a pixel's noise is one or the other), in two fast passes
+            self._noise_bank = (
+                np.clip(bank, 0, 255).astype(np.uint8),
+                np.clip(-bank, 0, 255).astype(np.uint8),
+            )
         self.renders = 0
 
     # -- geometry ----------------------------------------------------------------------
@@ -240,6 +246,9 @@ class OverheadCamera:
         k = int(self._noise.uniform() * _NOISE_BANK)
         dy = int(self._noise.uniform() * 16)
         dx = int(self._noise.uniform() * 16)
-        noise = self._noise_bank[k, dy : dy + self.out_height, dx : dx + self.out_width]
-        noisy: np.ndarray = np.clip(frame.astype(np.int16) + noise, 0, 255).astype(np.uint8)
+        brighter, darker = (
+            part[k, dy : dy + self.out_height, dx : dx + self.out_width]
+            for part in self._noise_bank
+        )
+        noisy: np.ndarray = cv2.subtract(cv2.add(frame, brighter), darker)
         return noisy

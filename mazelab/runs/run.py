@@ -82,6 +82,7 @@ class Run:
         self.detector: TimedDetector | None = None
         self.snapshot_wall_s = 0.0
         self.checkpoint_sync_s = 0.0  # fsyncs of checkpoint.json: waiting on the disk
+        self.bullet_name: str | None = None  # the twin's physics file beside the checkpoint
 
     # -- set-up ---------------------------------------------------------------------------
     def start(self) -> None:
@@ -120,6 +121,7 @@ class Run:
         self.steps_log = StepLog(self.folder / STEPS, fsync=durable)
         self.steps_log.records = len(StepLog.read(self.folder / STEPS))
         if saved is not None:
+            self.bullet_name = saved.get("twin_bullet")
             self._restore(saved)
         else:
             self.loop.initialise()
@@ -149,16 +151,13 @@ class Run:
             "vision": self.loop.corrector.vision_state_dict(),
             "readings": None,
         }
-        old = None
+        old = self.bullet_name  # the physics file the checkpoint on disk names
         if self.backend.snapshot is not None:
             bullet = self.folder / f"twin-{self.steps_log.records:08d}.bullet"
             started = time.perf_counter()
             data["twin"] = self.backend.snapshot(bullet)
             self.snapshot_wall_s += time.perf_counter() - started
-            data["twin_bullet"] = bullet.name
-            previous = self.folder / CHECKPOINT
-            if previous.exists():
-                old = read_checkpoint(previous).get("twin_bullet")
+            data["twin_bullet"] = self.bullet_name = bullet.name
         self.checkpoint_sync_s += write_json_atomic(self.folder / CHECKPOINT, data)
         if old and old != data.get("twin_bullet"):
             (self.folder / old).unlink(missing_ok=True)

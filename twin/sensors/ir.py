@@ -64,6 +64,7 @@ class IrSensors:
         self.rays_cast = 0
         self._last_pose: tuple[float, float, float] | None = None
         self._last_hits: list[tuple] = []  # type: ignore[type-arg]
+        self._last_dirs: list[tuple[float, float, float]] = []
 
     def reference_signal(self, surface: SurfaceParams, distance_m: float) -> float:
         """Noise-free signal from a flat wall facing the sensor at `distance_m`."""
@@ -87,7 +88,32 @@ class IrSensors:
         return returned / (d + self.params.distance_offset_m) ** 2
 
     def read(self, x_m: float, y_m: float, yaw_rad: float) -> IrReading:
-        """Cast every ray from the robot at the given pose and form the four readings."""
+        """Cast every ray from the robot at the given pose and form the four readings (the
+        rays again only when the robot has moved since the last cast: the maze does not
+        move, so the same pose meets the same surfaces — a SENSE right after a move's reply
+        costs no rays; the noise is drawn afresh every time)."""
+        prm = self.params
+        pose = (x_m, y_m, yaw_rad)
+        if pose != self._last_pose:
+            self._last_hits, self._last_dirs = self._cast(x_m, y_m, yaw_rad)
+            self._last_pose = pose
+        hits, dirs = self._last_hits, self._last_dirs
+        n = len(self.pattern)
+        counts, detected = [], []
+        for k in range(4):
+            signal = self._signal(hits[k * n : (k + 1) * n], dirs[k * n : (k + 1) * n])
+            value = round(max(0.0, min(MAX_COUNTS, signal)))
+            counts.append(value)
+            detected.append(value >= prm.threshold_counts)
+        return IrReading(
+            (counts[0], counts[1], counts[2], counts[3]),
+            (detected[0], detected[1], detected[2], detected[3]),
+        )
+
+    def _cast(
+        self, x_m: float, y_m: float, yaw_rad: float
+    ) -> tuple[list[tuple], list[tuple[float, float, float]]]:  # type: ignore[type-arg]
+        """Every ray's hit and direction from the robot at the given pose."""
         prm = self.params
         froms, tos, dirs = [], [], []
         for azimuth in SENSOR_AZIMUTHS_RAD:
@@ -112,33 +138,8 @@ class IrSensors:
                     )
                 )
                 dirs.append(direction)
-        hits = self._cast(froms, tos, (x_m, y_m, yaw_rad))
-        n = len(self.pattern)
-        counts, detected = [], []
-        for k in range(4):
-            signal = self._signal(hits[k * n : (k + 1) * n], dirs[k * n : (k + 1) * n])
-            value = round(max(0.0, min(MAX_COUNTS, signal)))
-            counts.append(value)
-            detected.append(value >= prm.threshold_counts)
-        return IrReading(
-            (counts[0], counts[1], counts[2], counts[3]),
-            (detected[0], detected[1], detected[2], detected[3]),
-        )
-
-    def _cast(
-        self,
-        froms: list[tuple[float, float, float]],
-        tos: list[tuple[float, float, float]],
-        pose: tuple[float, float, float],
-    ) -> list[tuple]:  # type: ignore[type-arg]
-        """The rays' hits; cast again only when the robot has moved since the last cast (the
-        maze does not move, so the same pose meets the same surfaces: a SENSE right after a
-        move's reply costs no rays)."""
-        if pose != self._last_pose:
-            self._last_hits = p.rayTestBatch(froms, tos, physicsClientId=self.client)
-            self._last_pose = pose
-            self.rays_cast += len(froms)
-        return self._last_hits
+        self.rays_cast += len(froms)
+        return p.rayTestBatch(froms, tos, physicsClientId=self.client), dirs
 
     def _signal(self, hits: list[tuple], dirs: list[tuple[float, float, float]]) -> float:  # type: ignore[type-arg]
         scale = self.noise_scale

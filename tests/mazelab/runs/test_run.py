@@ -40,6 +40,7 @@ map: |
 TIMING_KEYS = {
     "wall_seconds", "host_ms_per_step", "timing", "waited_robot_seconds",
     "waited_camera_seconds", "physics_wall_seconds", "render_wall_seconds", "fsync_ms_per_step",
+    "vision_ms_per_step",
 }  # fmt: skip
 
 
@@ -81,6 +82,9 @@ def test_lab_run_converges_and_every_file_parses(tmp_path: Path) -> None:
     # the checkpoints' fsyncs are waiting on the disk: reported apart, not in the host's time
     assert summary["fsync_ms_per_step"] > 0, "checkpoints are fsynced, and that is measured"
     assert 0 < summary["host_ms_per_step"] < 1e3 * summary["wall_seconds"] / len(intents)
+    assert 0 < summary["vision_ms_per_step"] < summary["host_ms_per_step"], (
+        "finding the robot in the frames is part of the host's own time"
+    )
     for key in (
         "trials",
         "actions_per_trial",
@@ -259,6 +263,10 @@ def test_resume_after_sigkill_equals_the_uninterrupted_run(
     q_resumed = json.loads((killed / "checkpoint.json").read_text())["learner"]
     assert q_resumed == q_whole, "the Q table after resuming differs"
     assert StepLog.read(killed / "steps.jsonl") == StepLog.read(tmp_path / "whole" / "steps.jsonl")
+    for folder in (tmp_path / "whole", killed):  # earlier physics files are removed
+        named = json.loads((folder / "checkpoint.json").read_text())["twin_bullet"]
+        left = sorted(f.name for f in folder.glob("twin-*.bullet"))
+        assert left == [named], f"{folder.name}: {left}, the checkpoint names {named}"
 
 
 @pytest.mark.slow
