@@ -147,18 +147,31 @@ class FrameParser:
         return len(self._residue)
 
     def feed(self, data: bytes | bytearray) -> list[Frame]:
-        """Consume `data`; return the frames it completed, in order."""
+        """Consume `data`; return the frames it completed, in order. A frame's body but for
+        its last byte is taken in one slice; the last byte, and bytes scanned again after a
+        bad frame, go through the state machine one at a time."""
         frames: list[Frame] = []
-        pending = deque((byte, True) for byte in data)
-        while pending:
-            byte, original = pending.popleft()
-            if original:
-                self._residue.append(byte)
-                if len(self._residue) > MAX_FRAME_BYTES:
-                    del self._residue[0]
-            rescan = self._step(byte, frames)
+        rescan: deque[int] = deque()  # bytes to scan again (already in the residue)
+        new = bytes(data)
+        i, end = 0, len(new)
+        while rescan or i < end:
             if rescan:
-                pending.extendleft((b, False) for b in reversed(rescan))
+                again = self._step(rescan.popleft(), frames)
+            else:
+                buf = self._buffer
+                take = min(self._need - len(buf) - 1, end - i) if len(buf) >= 3 else 0
+                take = max(take, 1)
+                chunk = new[i : i + take]
+                i += take
+                self._residue += chunk
+                if len(self._residue) > MAX_FRAME_BYTES:
+                    del self._residue[: len(self._residue) - MAX_FRAME_BYTES]
+                if take > 1 or (len(buf) >= 3 and len(buf) + 1 < self._need):
+                    buf += chunk  # body bytes: nothing to check until the frame is whole
+                    continue
+                again = self._step(chunk[0], frames)
+            if again:
+                rescan.extendleft(reversed(again))
         return frames
 
     def _step(self, byte: int, frames: list[Frame]) -> bytes:
