@@ -24,8 +24,8 @@ from typing import Any
 import numpy as np
 
 from mazelab.directions import Direction
-from mazelab.link.frames import ParserStats
 from mazelab.link.messages import decode_readings
+from mazelab.link.parser import ParserStats
 from mazelab.link.results import MoveOutcome, MoveResult, Readings
 from twin.core_build import load_core
 from twin.world import TwinWorld

@@ -23,7 +23,6 @@ from mazelab.link.frames import (
     SOURCE_ROBOT,
     ErrorCode,
     Frame,
-    FrameParser,
     MsgType,
     airtime_s,
     encode,
@@ -40,6 +39,7 @@ from mazelab.link.messages import (
     hello_payload,
     move_payload,
 )
+from mazelab.link.parser import FrameParser
 from mazelab.link.port import Link, LinkStats
 from mazelab.link.results import MoveResult, Readings
 

@@ -21,8 +21,9 @@ from pathlib import Path
 
 import pytest
 
-from mazelab.link.frames import ErrorCode, Frame, FrameParser, MsgType
+from mazelab.link.frames import ErrorCode, Frame, MsgType
 from mazelab.link.messages import decode_hello_reply, decode_move_reply, decode_status_reply
+from mazelab.link.parser import FrameParser
 from mazelab.link.results import MoveOutcome
 from tests.conftest import REPO_ROOT
 

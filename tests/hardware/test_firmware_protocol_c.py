@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mazelab.link.frames import Frame, FrameParser, encode
+from mazelab.link.frames import Frame, encode
+from mazelab.link.parser import FrameParser
 from tests.conftest import REPO_ROOT
 from tests.mazelab.link.test_protocol import vectors
 

@@ -18,7 +18,8 @@ from mazelab.cli.main import main
 from mazelab.directions import Direction
 from mazelab.errors import DeviceError, LinkDown
 from mazelab.link.client import RetryPolicy, RobotClient
-from mazelab.link.frames import Frame, FrameParser, MsgType, encode, make_flags
+from mazelab.link.frames import Frame, MsgType, encode, make_flags
+from mazelab.link.parser import FrameParser
 from mazelab.link.results import MoveOutcome
 
 

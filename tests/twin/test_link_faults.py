@@ -11,18 +11,12 @@ import pytest
 from mazelab.directions import Direction
 from mazelab.errors import LinkDown
 from mazelab.link.client import RobotClient
-from mazelab.link.frames import (
-    Frame,
-    FrameParser,
-    MsgType,
-    airtime_s,
-    encode,
-    make_flags,
-)
+from mazelab.link.frames import Frame, MsgType, airtime_s, encode, make_flags
 from mazelab.link.messages import (
     hello_payload,
     move_payload,
 )
+from mazelab.link.parser import FrameParser
 from mazelab.link.results import MoveOutcome
 from mazelab.maze.io import load_maze
 from twin.link_factory import TwinRobot, twin_robot

@@ -1,7 +1,7 @@
 /* The robot command protocol for the Handy Board (Interactive C) and for gcc.
  *
  * Frames, CRC-16/CCITT-FALSE, an incremental parser with rescans, and single-erasure repair,
- * byte for byte what mazelab/link/frames.py does (see docs/protocol.md).
+ * byte for byte what mazelab/link/frames.py and parser.py do (see docs/protocol.md).
  *
  * Written in the subset of C that Interactive C and gcc both accept: int only (16 bits in
  * IC, so every value is masked to 16 or 8 bits), global arrays, no structs, no pointers, no

@@ -18,9 +18,7 @@ from mazelab.link.frames import (
     MAX_PAYLOAD,
     MIN_LEN,
     Frame,
-    FrameParser,
     MsgType,
-    Role,
     encode,
     make_flags,
 )
@@ -29,6 +27,7 @@ from mazelab.link.messages import (
     decode_move_request,
     decode_readings,
 )
+from mazelab.link.parser import FrameParser, Role
 from mazelab.link.repair import repair_single_erasure
 from tests.conftest import REPO_ROOT
 
