@@ -35,6 +35,7 @@ from mazelab.simulation.factory import build_learner
 from mazelab.simulation.presets import get_preset
 from mazelab.simulation.warm_start import init_learner
 from mazelab.view.live import FeedCamera, FeedDetector, LiveFeed
+from mazelab.vision.detect_disc import one_opencv_thread
 from mazelab.vision.locator import calibrated_detector
 
 log = logging.getLogger(__name__)
@@ -189,7 +190,7 @@ class Run:
         st = self.loop.state
         since = 0
         before = self._spent_s()
-        with quiet_collector():
+        with quiet_collector(), one_opencv_thread():
             while st.trial < self.config.trials:
                 ended = self.loop.step()
                 since += 1

@@ -72,14 +72,16 @@ def detect_disc(
     or not found — also when the best candidate's confidence is below `trusted`. Given the
     robot's heading (yaw [rad], counter-clockwise from east), the cell is the one under the
     robot's centre, `disc_ahead_m` behind the disc, and the border margin is narrower."""
-    with _one_opencv_thread():
+    with one_opencv_thread():
         return _detect(frame, calibration, region, trusted, heading_rad, disc_ahead_m)
 
 
 @contextlib.contextmanager
-def _one_opencv_thread() -> Iterator[None]:
+def one_opencv_thread() -> Iterator[None]:
     """OpenCV on one thread meanwhile: on windows this small its thread pool costs more than
-    it saves (a tracking look 0.93 -> 0.68 ms, a whole-grid search 2.8 -> 2.3 ms)."""
+    it saves (a tracking look 0.93 -> 0.68 ms, a whole-grid search 2.8 -> 2.3 ms). Changing
+    the count costs too (the pool is rebuilt: about 0.45 ms when frames are worked on between
+    looks), so a run holds it at one for its whole loop and each look then changes nothing."""
     threads = cv2.getNumThreads()
     if threads == 1:
         yield

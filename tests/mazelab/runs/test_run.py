@@ -58,7 +58,13 @@ def _learning(summary: dict[str, Any]) -> dict[str, Any]:
 @pytest.mark.slow
 def test_lab_run_converges_and_every_file_parses(tmp_path: Path) -> None:
     config = RunConfig(maze="lab-6x6-6", trials=25, seed=0)
-    folder, summary = start_run(config, tmp_path / "run")
+    threads_before, threads_in_loop = cv2.getNumThreads(), set()
+    folder, summary = start_run(
+        config, tmp_path / "run", lambda *_: threads_in_loop.add(cv2.getNumThreads())
+    )
+    # OpenCV on one thread for the whole loop (changing it each look rebuilt its pool)
+    assert threads_in_loop == {1}, f"OpenCV threads during the loop: {threads_in_loop}"
+    assert cv2.getNumThreads() == threads_before, "the run leaves OpenCV as it found it"
     shortest = shortest_path_length(load_maze("lab-6x6-6"))
     assert summary["final_path_length"] == shortest == 12, summary["final_path"]
     assert summary["actions_per_trial"][-3:] == [shortest] * 3
