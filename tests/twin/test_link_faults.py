@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import Any
 
 import numpy as np
 import pytest
 
 from mazelab.directions import Direction
 from mazelab.errors import LinkDown
+from mazelab.interface.timed import TimedLink
 from mazelab.link.client import RobotClient
 from mazelab.link.frames import Frame, MsgType, airtime_s, encode, make_flags
 from mazelab.link.messages import (
@@ -196,26 +196,14 @@ def test_every_move_executed_exactly_once_in_order_under_10_percent_byte_loss() 
         bot.close()
 
 
-class CountingLink:
+class CountingLink(TimedLink):
     """The twin's link, counting the host's reads."""
 
-    def __init__(self, inner: Any) -> None:
-        self.inner, self.baud, self.reads = inner, inner.baud, 0
-
-    def write(self, data: bytes) -> None:
-        self.inner.write(data)
+    reads = 0
 
     def read(self, timeout_s: float, size: int = 1) -> bytes:
         self.reads += 1
-        data: bytes = self.inner.read(timeout_s, size)
-        return data
-
-    def now_s(self) -> float:
-        now: float = self.inner.now_s()
-        return now
-
-    def close(self) -> None:
-        self.inner.close()
+        return super().read(timeout_s, size)
 
 
 def test_read_returns_once_size_bytes_arrived(robot: TwinRobot) -> None:
