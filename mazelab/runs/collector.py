@@ -20,12 +20,15 @@ YOUNG_THRESHOLD = 20_000  # allocations between passes over the youngest generat
 @contextlib.contextmanager
 def quiet_collector() -> Iterator[None]:
     """Freeze what exists now out of the collector's passes and collect the youngest
-    generation every YOUNG_THRESHOLD allocations; both restored on leaving."""
+    generation every YOUNG_THRESHOLD allocations; both restored on leaving (a caller that
+    had frozen objects itself keeps them, and these, frozen)."""
     thresholds = gc.get_threshold()
+    frozen_before = gc.get_freeze_count()
     gc.freeze()
     gc.set_threshold(YOUNG_THRESHOLD, thresholds[1], thresholds[2])
     try:
         yield
     finally:
         gc.set_threshold(*thresholds)
-        gc.unfreeze()
+        if not frozen_before:
+            gc.unfreeze()
