@@ -81,24 +81,16 @@ class Calibration:
         if not self.lens.is_pinhole:
             ideal = self.lens.undistort(np.array([u, v]))
             u, v = float(ideal[0]), float(ideal[1])
-        a, b, c, d, e, f, g, h, i = self._image_to_floor_entries
-        w = g * u + h * v + i
-        return (a * u + b * v + c) / w, (d * u + e * v + f) / w
-
-    def _to_ideal_pixel(self, x: float, y: float) -> tuple[float, float]:
-        """Floor point (cells) → pixel of an ideal (pinhole) lens, without numpy."""
-        a, b, c, d, e, f, g, h, i = self._floor_to_image_entries
-        w = g * x + h * y + i
-        return (a * x + b * y + c) / w, (d * x + e * y + f) / w
+        return _project(self._image_to_floor_entries, u, v)
 
     @functools.cached_property
     def _floor_to_image_entries(self) -> tuple[float, ...]:
-        """The homography's entries as floats."""
+        """The homography's entries as floats (one point's sums without numpy)."""
         return tuple(float(v) for v in np.asarray(self.floor_to_image).ravel())
 
     @functools.cached_property
     def _image_to_floor_entries(self) -> tuple[float, ...]:
-        """The inverse homography's entries as floats (one point's sums without numpy)."""
+        """The inverse homography's entries as floats."""
         return tuple(float(x) for x in self.image_to_floor.ravel())
 
     def nadir(self) -> tuple[float, float]:
@@ -205,12 +197,20 @@ class Calibration:
     def disc_radius_px_at(self, x: float, y: float) -> float:
         """Expected radius in the image of the disc standing on floor point (x, y) [cells]
         (tilt and lens make it vary across the image)."""
-        a, b, c = (self._to_ideal_pixel(px, py) for px, py in ((x, y), (x + 0.1, y), (x, y + 0.1)))
+        h = self._floor_to_image_entries  # pixels of an ideal (pinhole) lens first
+        a, b, c = (_project(h, px, py) for px, py in ((x, y), (x + 0.1, y), (x, y + 0.1)))
         if not self.lens.is_pinhole:
             a, b, c = self.lens.distort(np.array([a, b, c]))
         cell_px = (math.dist(a, b) + math.dist(a, c)) / 2 / 0.1
         scale = self.camera_height_m / (self.camera_height_m - self.disc_height_m)
         return cell_px * DISC_DIAMETER_M / 2 / self.cell_size_m * scale
+
+
+def _project(h: tuple[float, ...], x: float, y: float) -> tuple[float, float]:
+    """The point (x, y) through the homography with row-major entries `h`."""
+    a, b, c, d, e, f, g, k, i = h
+    w = g * x + k * y + i
+    return (a * x + b * y + c) / w, (d * x + e * y + f) / w
 
 
 def white_threshold(frame: np.ndarray, share: float = 0.8) -> float:
