@@ -35,10 +35,10 @@ def twin_run(maze: str, learner: str, trials: int, seed: int) -> dict[str, Any]:
     return summary
 
 
-def bare_physics_s(maze: str, steps: int, turning: bool = False) -> float:
-    """Wall time of `steps` bare stepSimulation calls on the same scene (best of three): the
-    robot at rest, or `turning` in place at the firmware's turn command (its wheels rolling
-    on the floor, as during a move)."""
+def bare_step_s(maze: str, turning: bool = False, chunk: int = 2000) -> float:
+    """Wall time of one bare stepSimulation call on the same scene (best of three chunks):
+    the robot at rest, or `turning` in place at the firmware's turn command (its wheels
+    rolling on the floor, as during a move)."""
     world = TwinWorld(load_maze(maze), TwinConfig(seed=0))
     try:
         client = world.client
@@ -47,11 +47,10 @@ def bare_physics_s(maze: str, steps: int, turning: bool = False) -> float:
             world.robot.set_commands(command, -command)
             for _ in range(20):
                 world.step()
-        chunk = min(steps, 2000)
         chunk_s, _ = best_of(
             3, lambda: [p.stepSimulation(physicsClientId=client) for _ in range(chunk)]
         )
-        return chunk_s * steps / chunk
+        return chunk_s / chunk
     finally:
         world.close()
 
@@ -99,9 +98,13 @@ def main() -> None:
         args.learner,
         args.seed,
     )
+    # the bare step's cost before and after the run: on a machine whose load changes, the
+    # floor is their mean, and their gap says how far to trust it
+    before_s = bare_step_s(maze), bare_step_s(maze, turning=True)
     s = twin_run(maze, args.learner, args.trials, args.seed)
-    floor_s = bare_physics_s(maze, s["physics_steps"])
-    moving_s = bare_physics_s(maze, s["physics_steps"], turning=True)
+    after_s = bare_step_s(maze), bare_step_s(maze, turning=True)
+    steps = s["physics_steps"]
+    floor_s, moving_s = (steps * (b + a) / 2 for b, a in zip(before_s, after_s, strict=True))
     wall = s["wall_seconds"]
     print(f"  actions {s['total_actions']} (+{s['return_moves']} return moves, "
           f"{s['corrections']} corrections); the grid run's actions: "
@@ -110,7 +113,8 @@ def main() -> None:
     hours, factor = s["sim_seconds"] / 3600, s["sim_seconds"] / wall
     print(f"  wall {wall:.1f} s (target <= {WALL_TARGET_S:.0f} s); simulated {hours:.2f} h, "
           f"real-time factor {factor:.0f} x")  # fmt: skip
-    print(f"  physics floor: {s['physics_steps']} bare stepSimulation calls take {floor_s:.1f} s; "
+    print(f"  physics floor: {steps} bare stepSimulation calls take {floor_s:.1f} s "
+          f"({1e6 * before_s[0]:.0f} us a call before the run, {1e6 * after_s[0]:.0f} after); "
           f"the run takes x{wall / floor_s:.2f} of that (target <= x{FLOOR_TARGET})")  # fmt: skip
     print(f"  with the robot turning in place they take {moving_s:.1f} s (x{wall / moving_s:.2f}); "
           f"inside the run they took {s['physics_wall_seconds']:.1f} s "
