@@ -249,8 +249,7 @@ class InterfaceLoop:
         avoid: set[Cell] = set()
         limit = 4 * self.maze.n_cells
         shape = (self.maze.rows, self.maze.cols)
-        walked: set[Cell] = set()
-        dist = distance_over(walked, self.maze.start, shape)
+        walked: set[Cell] | None = None  # the cells the distance field was computed over
         while st.cell != self.maze.start and limit > 0:
             limit -= 1
             walkable = (st.known_free - avoid) | {st.cell, self.maze.start}

@@ -79,7 +79,8 @@ class Run:
         self.resume = resume
         self.started_wall = time.perf_counter()
         self.session_steps = 0  # steps run by this process (a resumed run counts its own)
-        self.loop_spent_s = (0.0, 0.0, 0.0)  # the loop's wall time, waited and in vision
+        self.loop_wall_s = self.loop_waited_s = 0.0
+        self.loop_vision_s = 0.0  # the host's time in the detector during the loop
         self.detector: TimedDetector | None = None
         self.snapshot_wall_s = 0.0
         self.checkpoint_sync_s = 0.0  # fsyncs of checkpoint.json: waiting on the disk
@@ -189,7 +190,7 @@ class Run:
         assert self.loop is not None
         st = self.loop.state
         since = 0
-        before = self._spent_s()
+        waited0, vision0, started = self._waited_s(), self._vision_s(), time.perf_counter()
         with quiet_collector(), one_opencv_thread():
             while st.trial < self.config.trials:
                 ended = self.loop.step()
@@ -200,14 +201,14 @@ class Run:
                 if ended or since >= self.config.checkpoint_every:
                     self.checkpoint()
                     since = 0
-        spent = zip(self.loop_spent_s, self._spent_s(), before, strict=True)
-        self.loop_spent_s = tuple(total + now - was for total, now, was in spent)  # type: ignore[assignment]
+        self.loop_wall_s += time.perf_counter() - started
+        self.loop_waited_s += self._waited_s() - waited0
+        self.loop_vision_s += self._vision_s() - vision0
         return self.finish()
 
-    def _spent_s(self) -> tuple[float, float, float]:
-        """The wall clock, the time waited so far and the host's time in the detector."""
-        vision_s = self.detector.spent_s if self.detector is not None else 0.0
-        return time.perf_counter(), self._waited_s(), vision_s
+    def _vision_s(self) -> float:
+        """The host's time so far in the detector."""
+        return self.detector.spent_s if self.detector is not None else 0.0
 
     def _waited_s(self) -> float:
         """Wall time spent waiting on the robot (the twin: simulating it), on the camera (the
@@ -242,12 +243,11 @@ class Run:
 
     def _timing(self) -> RunTiming:
         twin = self.backend.twin
-        wall_s, waited_s, vision_s = self.loop_spent_s
         ms_per_step = 1e3 / max(self.session_steps, 1)
         return RunTiming(
             wall_s=time.perf_counter() - self.started_wall,
-            host_ms_per_step=ms_per_step * (wall_s - waited_s),
-            vision_ms_per_step=ms_per_step * vision_s,
+            host_ms_per_step=ms_per_step * (self.loop_wall_s - self.loop_waited_s),
+            vision_ms_per_step=ms_per_step * self.loop_vision_s,
             fsync_ms_per_step=ms_per_step * self._synced_s(),
             waited_robot_s=self.link.waited_s,
             waited_camera_s=self.camera.waited_s,
