@@ -14,6 +14,9 @@ BORDER_THICKNESS_M = 1.5 * INCH_M  # a 2×4 standing on its narrow edge
 BORDER_HEIGHT_M = 3.5 * INCH_M
 TAPE_HEIGHT_M = 0.0002
 _SHAPES_PER_BODY = 12  # PyBullet's visual shape arrays hold only a few shapes
+# The maze's bodies never move: as static rigid bodies (maximal coordinates) a physics step
+# skips them; as fixed-base multibodies every step visits each one (about 1 µs a cube).
+STATIC_RIGID = True
 
 FLOOR_RGBA = (0.04, 0.04, 0.04, 1.0)
 TAPE_RGBA = (1.0, 1.0, 1.0, 1.0)
@@ -51,6 +54,7 @@ def build_scene(client: int, maze: Maze) -> Scene:
             p.GEOM_BOX, halfExtents=half, rgbaColor=FLOOR_RGBA, physicsClientId=client
         ),
         basePosition=[0, 0, -PLYWOOD_THICKNESS_M / 2],
+        useMaximalCoordinates=STATIC_RIGID,
         physicsClientId=client,
     )
     scene = Scene(floor_id=floor_id, floor_side_m=side, pattern=FloorPattern.for_maze(maze))
@@ -62,8 +66,9 @@ def build_scene(client: int, maze: Maze) -> Scene:
         physicsClientId=client,
     )
     p.createMultiBody(
-        0, -1, room, basePosition=[0, 0, -PLYWOOD_THICKNESS_M - 0.002], physicsClientId=client
-    )
+        0, -1, room, basePosition=[0, 0, -PLYWOOD_THICKNESS_M - 0.002],
+        useMaximalCoordinates=STATIC_RIGID, physicsClientId=client,
+    )  # fmt: skip
     _add_tape(client, maze)
     _add_borders(client, maze, scene)
     _add_cubes(client, maze, scene)
@@ -91,7 +96,7 @@ def _add_tape(client: int, maze: Maze) -> None:
             rgbaColors=[TAPE_RGBA] * len(chunk),
             physicsClientId=client,
         )
-        p.createMultiBody(0, -1, visual, physicsClientId=client)
+        p.createMultiBody(0, -1, visual, useMaximalCoordinates=STATIC_RIGID, physicsClientId=client)
 
 
 def _add_borders(client: int, maze: Maze, scene: Scene) -> None:
@@ -128,4 +133,8 @@ def _solid_box(
     vis = p.createVisualShape(
         p.GEOM_BOX, halfExtents=half_extents, rgbaColor=rgba, physicsClientId=client
     )
-    return int(p.createMultiBody(0, col, vis, basePosition=position, physicsClientId=client))
+    body = p.createMultiBody(
+        0, col, vis, basePosition=position, useMaximalCoordinates=STATIC_RIGID,
+        physicsClientId=client,
+    )  # fmt: skip
+    return int(body)

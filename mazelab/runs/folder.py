@@ -64,34 +64,42 @@ def _fsync_dir(folder: Path) -> None:
 COMMAND_INTENTS = frozenset({"hello", "intent", "correction", "recentre", "return"})
 """Record kinds written just before a command goes to the robot."""
 
+_COMPACT = json.JSONEncoder(separators=(",", ":"))  # one encoder: dumps() builds one a call
+
 
 class StepLog:
-    """steps.jsonl: one JSON object a line, flushed as it is written; fsynced before every
-    command (a command's intent record, and with it the previous command's result, is on
-    disk before the command leaves) and on close."""
+    """steps.jsonl: one JSON object a line. Before every command (its intent record) the log
+    reaches the file, and with `fsync` the disk: a command's intent, and with it the previous
+    command's result, is written before the command leaves; `flush` does the same for a
+    checkpoint, and `close` at the end."""
 
     def __init__(self, path: Path, fsync: bool = True) -> None:
         self.path = path
         self.fsync = fsync
         self._handle = path.open("a", encoding="utf-8")
         self.records = 0
-        self.fsync_s = 0.0  # wall time spent in fsync before commands
+        self.fsync_s = 0.0  # wall time spent in fsync
 
     def append(self, record: dict[str, Any]) -> None:
         """Write one record; make the log durable if a command follows it."""
-        self._handle.write(json.dumps(record, separators=(",", ":")) + "\n")
+        self._handle.write(_COMPACT.encode(record) + "\n")
+        self.records += 1
+        if record.get("kind") in COMMAND_INTENTS:
+            self.flush()
+
+    def flush(self) -> None:
+        """Every record so far to the file, and with `fsync` to the disk."""
         self._handle.flush()
-        if self.fsync and record.get("kind") in COMMAND_INTENTS:
+        if self.fsync:
             started = time.perf_counter()
             os.fsync(self._handle.fileno())
             self.fsync_s += time.perf_counter() - started
-        self.records += 1
 
     def close(self) -> None:
         """Make everything durable and close the file."""
-        if self.fsync and not self._handle.closed:
-            os.fsync(self._handle.fileno())
-        self._handle.close()
+        if not self._handle.closed:
+            self.flush()
+            self._handle.close()
 
     @staticmethod
     def read(path: Path) -> list[dict[str, Any]]:
@@ -121,7 +129,7 @@ class StepLog:
         tmp = path.with_name(path.name + ".tmp")
         with tmp.open("w", encoding="utf-8") as handle:
             for record in kept:
-                handle.write(json.dumps(record, separators=(",", ":")) + "\n")
+                handle.write(_COMPACT.encode(record) + "\n")
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(tmp, path)

@@ -141,9 +141,11 @@ class Run:
 
     # -- checkpoints ----------------------------------------------------------------------
     def checkpoint(self) -> None:
-        """checkpoint.json (and the twin's physics beside it), atomically."""
+        """checkpoint.json (and the twin's physics beside it), atomically; the step log's
+        records it counts are in the file first."""
         assert self.loop is not None
         assert self.steps_log is not None
+        self.steps_log.flush()
         data: dict[str, Any] = {
             "records": self.steps_log.records,
             "loop": self.loop.state.state_dict(),

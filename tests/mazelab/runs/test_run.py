@@ -261,6 +261,10 @@ def test_resume_after_sigkill_equals_the_uninterrupted_run(
     killed = tmp_path / "killed"
     _kill_after(_cli_run([*common, "--out", str(killed)]), killed / "steps.jsonl", kill_at)
     assert not (killed / "summary.json").exists(), "the run was meant to die before the end"
+    if (killed / "checkpoint.json").exists():  # the log holds every record it counts
+        counted = json.loads((killed / "checkpoint.json").read_text())["records"]
+        logged = len(StepLog.read(killed / "steps.jsonl"))
+        assert logged >= counted, f"checkpoint counts {counted} records, the log has {logged}"
     resumed = _cli_run(["--resume", str(killed)])
     assert resumed.wait(timeout=300) == 0, resumed.stderr.read() if resumed.stderr else ""
     got = json.loads((killed / "summary.json").read_text())

@@ -30,6 +30,23 @@ def test_step_log_names_the_file_and_line_of_a_bad_record(tmp_path: Path) -> Non
         StepLog.read(path)
 
 
+def test_step_log_reaches_the_file_before_each_command_and_on_flush(tmp_path: Path) -> None:
+    path = tmp_path / "steps.jsonl"
+    log = StepLog(path, fsync=False)
+    log.append({"kind": "intent", "step": 1})
+    assert len(StepLog.read(path)) == 1, "an intent record must be in the file at once"
+    log.append({"kind": "result", "step": 1})
+    assert len(StepLog.read(path)) == 1, "a result waits for the next command (or a flush)"
+    log.append({"kind": "intent", "step": 2})
+    assert [r["kind"] for r in StepLog.read(path)] == ["intent", "result", "intent"]
+    log.append({"kind": "result", "step": 2})
+    log.flush()  # what a checkpoint does before it counts the records
+    assert len(StepLog.read(path)) == log.records == 4
+    log.append({"kind": "trial_end"})
+    log.close()
+    assert len(StepLog.read(path)) == 5, "close must write what is still buffered"
+
+
 def test_truncate_keeps_what_the_checkpoint_covers(tmp_path: Path) -> None:
     path = tmp_path / "steps.jsonl"
     log = StepLog(path, fsync=False)
