@@ -1,6 +1,8 @@
 """The README's first command on the twin, headless, against its physics floor: the whole
 run's wall time over the bare `stepSimulation` time of the same number of physics steps,
-measured in the same process; the host's own time per step on three mazes; the cost of
+measured in the same process — in short chunks between the run's steps, on a second copy of
+the scene, so that floor and run see the machine's same load (its time is taken off the
+run's), and before and after the run; the host's own time per step on three mazes; the cost of
 making a command's intent durable (what the real robot pays, the twin does not).
 Run: python -m bench.run [--maze lab-15x15] [--learner env-dyna] [--trials 10] [--quick]"""
 
@@ -13,10 +15,12 @@ from pathlib import Path
 from typing import Any
 
 from bench.common import best_of, machine
+from mazelab.interface.state import LoopState
 from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
 from mazelab.runs.launch import start_run
+from mazelab.runs.run import Progress
 from mazelab.simulation.simulate import SimulationConfig, run_one
 from twin._pybullet import p
 from twin.world import TwinConfig, TwinWorld
@@ -27,11 +31,46 @@ HOST_TARGET_MS = 1.0
 HOST_MAZES = ("lab-15x15", "lab-6x6-6", "lab-6x6-12")
 
 
-def twin_run(maze: str, learner: str, trials: int, seed: int) -> dict[str, Any]:
+class FloorSampler:
+    """Bare stepSimulation calls on a second copy of the scene (the robot at rest), `chunk`
+    at a time after every `every` learning steps of a run: the floor at the load of the
+    moment. `spent_s` is all the time it took (to take off the run's)."""
+
+    def __init__(self, maze: str, every: int = 10, chunk: int = 200) -> None:
+        self.world = TwinWorld(load_maze(maze), TwinConfig(seed=0))
+        self.every, self.chunk = every, chunk
+        self.steps_seen = self.calls = 0
+        self.bare_s = self.spent_s = 0.0
+
+    def __call__(self, state: LoopState, trials: int) -> None:
+        """A run's progress hook: a chunk of bare calls every `every` steps."""
+        started = time.perf_counter()
+        self.steps_seen += 1
+        if self.steps_seen % self.every == 0:
+            client = self.world.client
+            timed = time.perf_counter()
+            for _ in range(self.chunk):
+                p.stepSimulation(physicsClientId=client)
+            self.bare_s += time.perf_counter() - timed
+            self.calls += self.chunk
+        self.spent_s += time.perf_counter() - started
+
+    def call_s(self) -> float:
+        """Mean wall time of one bare call over the chunks."""
+        return self.bare_s / max(self.calls, 1)
+
+    def close(self) -> None:
+        """Disconnect the second scene."""
+        self.world.close()
+
+
+def twin_run(
+    maze: str, learner: str, trials: int, seed: int, progress: Progress | None = None
+) -> dict[str, Any]:
     """One `mazelab run` on the twin (vision on every step) in a scratch folder."""
     with tempfile.TemporaryDirectory() as scratch:
         config = RunConfig(maze=maze, learner=learner, trials=trials, seed=seed)
-        _, summary = start_run(config, Path(scratch) / "run")
+        _, summary = start_run(config, Path(scratch) / "run", progress)
     return summary
 
 
@@ -101,23 +140,33 @@ def main() -> None:
     # the bare step's cost before and after the run: on a machine whose load changes, the
     # floor is their mean, and their gap says how far to trust it
     before_s = bare_step_s(maze), bare_step_s(maze, turning=True)
-    s = twin_run(maze, args.learner, args.trials, args.seed)
+    sampler = FloorSampler(maze)
+    try:
+        s = twin_run(maze, args.learner, args.trials, args.seed, sampler)
+    finally:
+        sampler.close()
     after_s = bare_step_s(maze), bare_step_s(maze, turning=True)
     steps = s["physics_steps"]
-    floor_s, moving_s = (steps * (b + a) / 2 for b, a in zip(before_s, after_s, strict=True))
-    wall = s["wall_seconds"]
+    wall = s["wall_seconds"] - sampler.spent_s  # the run's own time
+    s["host_ms_per_step"] -= 1e3 * sampler.spent_s / s["total_actions"]  # inside the loop
+    floor_s = steps * sampler.call_s()
+    around_s, moving_s = (steps * (b + a) / 2 for b, a in zip(before_s, after_s, strict=True))
     print(f"  actions {s['total_actions']} (+{s['return_moves']} return moves, "
           f"{s['corrections']} corrections); the grid run's actions: "
           f"{s['actions_per_trial'] == grid.steps_per_trial}; final path "
           f"{s['final_path_length']} (shortest {s['shortest_path']})")  # fmt: skip
     hours, factor = s["sim_seconds"] / 3600, s["sim_seconds"] / wall
-    print(f"  wall {wall:.1f} s (target <= {WALL_TARGET_S:.0f} s); simulated {hours:.2f} h, "
+    print(f"  wall {wall:.1f} s (target <= {WALL_TARGET_S:.0f} s; the floor's chunks, "
+          f"{sampler.spent_s:.1f} s, taken off); simulated {hours:.2f} h, "
           f"real-time factor {factor:.0f} x")  # fmt: skip
-    print(f"  physics floor: {steps} bare stepSimulation calls take {floor_s:.1f} s "
-          f"({1e6 * before_s[0]:.0f} us a call before the run, {1e6 * after_s[0]:.0f} after); "
-          f"the run takes x{wall / floor_s:.2f} of that (target <= x{FLOOR_TARGET})")  # fmt: skip
-    print(f"  with the robot turning in place they take {moving_s:.1f} s (x{wall / moving_s:.2f}); "
-          f"inside the run they took {s['physics_wall_seconds']:.1f} s "
+    print(f"  physics floor: {steps} bare stepSimulation calls take {floor_s:.1f} s at "
+          f"{1e6 * sampler.call_s():.0f} us a call, timed in {sampler.calls} calls between the "
+          f"run's steps; the run takes x{wall / floor_s:.2f} of that "
+          f"(target <= x{FLOOR_TARGET})")  # fmt: skip
+    print(f"  timed around the run instead: {1e6 * before_s[0]:.0f} us a call before it, "
+          f"{1e6 * after_s[0]:.0f} after, floor {around_s:.1f} s (x{wall / around_s:.2f}); "
+          f"with the robot turning in place {moving_s:.1f} s (x{wall / moving_s:.2f})")  # fmt: skip
+    print(f"  inside the run its own physics calls took {s['physics_wall_seconds']:.1f} s "
           f"(x{wall / s['physics_wall_seconds']:.2f})")  # fmt: skip
     other = wall - s["physics_wall_seconds"] - s["render_wall_seconds"]
     print(f"  where the wall time went: physics step calls {s['physics_wall_seconds']:.1f} s, "
