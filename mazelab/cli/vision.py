@@ -9,6 +9,7 @@ from typing import Any
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import lab_camera, twin_camera, twin_world
 from mazelab.maze.io import load_maze
+from mazelab.runs.folder import fresh_folder
 from mazelab.vision.camera_profile import camera_profile_names
 
 
@@ -17,8 +18,11 @@ def register(sub: Any) -> None:
     vision = sub.add_parser("vision", help="the overhead camera")
     actions = vision.add_subparsers(dest="action", required=True, parser_class=type(vision))
     check = actions.add_parser("check", help="calibrate, detect the robot, write an annotated PNG")
-    check.add_argument("--backend", choices=["twin", "real"], default="twin")
-    check.add_argument("--maze", default="lab-15x15")
+    check.add_argument(
+        "--backend", choices=["twin", "real"], default="twin",
+        help="the twin's camera or the lab's (%(default)s)",
+    )  # fmt: skip
+    check.add_argument("--maze", default="lab-15x15", help="bundled name or .yaml (%(default)s)")
     check.add_argument(
         "--camera", default="0",
         help="real backend: device index, stream URL, video file or image file",
@@ -31,8 +35,11 @@ def register(sub: Any) -> None:
         "--frames", type=int, default=1,
         help="calibrate on the median of this many frames (%(default)s)",
     )  # fmt: skip
-    check.add_argument("--seed", type=int, default=0)
-    check.add_argument("--out", type=Path, default=Path("runs/vision-check"))
+    check.add_argument("--seed", type=int, default=0, help="twin: its seed (%(default)s)")
+    check.add_argument(
+        "--out", type=Path, default=None,
+        help="a new or empty folder for vision-check.png (default: runs/<time>-vision-check)",
+    )  # fmt: skip
     check.set_defaults(handler=_check)
 
 
@@ -45,6 +52,7 @@ def _check(args: argparse.Namespace) -> int:
     if args.frames < 1:
         raise ConfigError("--frames", f"{args.frames}", allowed=">= 1")
     maze = load_maze(args.maze)
+    out = fresh_folder(args.out, Path("runs"), "vision-check")  # never over an earlier check
     camera: Any
     if args.backend == "twin":
         world = twin_world(maze, args.seed, args.camera_profile)
@@ -63,8 +71,8 @@ def _check(args: argparse.Namespace) -> int:
         "blob": detect_blob(frame, calibration),
         "paper": detect_paper(frame, calibration),
     }
-    args.out.mkdir(parents=True, exist_ok=True)
-    path = args.out / "vision-check.png"
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "vision-check.png"
     write_image(path, annotate(frame, calibration, detections))
     lens = calibration.lens
     nadir = calibration.camera_floor_xy

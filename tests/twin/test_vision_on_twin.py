@@ -221,6 +221,21 @@ def test_vision_check_writes_an_annotated_png(
     assert image.shape == (480, 512, 3)
 
 
+def test_vision_check_never_writes_over_an_earlier_check(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from mazelab.cli.main import main
+
+    earlier = tmp_path / "vision-check.png"
+    earlier.write_bytes(b"an earlier check")
+    assert main(["vision", "check", "--maze", "lab-6x6-12", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1, err
+    assert "--out" in err, err
+    assert "not empty" in err, err
+    assert earlier.read_bytes() == b"an earlier check", "the earlier file was written over"
+
+
 def test_tracking_searches_the_whole_grid_only_when_the_window_misses(
     world: TwinWorld, calibration: Calibration
 ) -> None:
