@@ -7,7 +7,7 @@ from __future__ import annotations
 import json
 import logging
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -26,6 +26,7 @@ from mazelab.simulation.simulate import SimulationConfig, run_simulation, summar
 from mazelab.stats import band_ci95, mean_ci95
 from mazelab.study.executors import Executor
 from mazelab.study.plan import RunSpec
+from mazelab.study.run_study import claim_folder
 from mazelab.study.worker import RESULT
 
 log = logging.getLogger(__name__)
@@ -64,8 +65,10 @@ class ReproduceSpec:
 def reproduce(
     spec: ReproduceSpec, out: Path, executor: Executor, progress: Callable[[str], None]
 ) -> dict[str, Any]:
-    """Run both parts into `out/grid` and `out/twin`; write the figures and report.md."""
-    out.mkdir(parents=True, exist_ok=True)
+    """Run both parts into `out/grid` and `out/twin`; write the figures and report.md. A
+    folder of an earlier reproduce with other options is refused (its twin runs would be
+    taken for this one's); with the same options the twin runs already done are kept."""
+    claim_folder(out, {"reproduce": {k: v for k, v in asdict(spec).items() if k != "grid_jobs"}})
     progress("grid: Fig. 5")
     grid_config = SimulationConfig(
         maze=PAPER_SETTING[0], seeds=spec.grid_seeds, trials=spec.grid_trials, preset="paper"

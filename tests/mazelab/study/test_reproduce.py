@@ -27,3 +27,11 @@ def test_reproduce_writes_the_grid_table_the_twin_figures_and_a_report(
     assert summary["twin"]["lab-6x6-6/q-lambda"]["runs"] == 1
     assert (tmp_path / "grid" / "curves.png").exists()
     assert "wrote" in capsys.readouterr().out
+    # the same folder with another twin setting: refused in one line, nothing touched
+    again = list(argv)
+    again[argv.index("--twin-trials") + 1] = "3"
+    assert main(again) == 2, "a rerun with --twin-trials 3 must be refused"
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1, err
+    assert "holds another study" in err, err
+    assert (tmp_path / "report.md").read_text() == report
