@@ -21,6 +21,7 @@ from twin.noise import NoiseStream
 from twin.params import RobotParams, load_robot_params, load_surfaces
 from twin.robot_body import RobotBody
 from twin.robot_layer import RobotLayer
+from twin.ray_scene import RayScene
 from twin.scene import Scene, build_scene
 from twin.sensors.ir import IrReading, IrSensors
 from twin.sensors.line import LineReading, LineSensor
@@ -92,6 +93,7 @@ class TwinWorld:
             physicsClientId=self.client,
         )
         self.scene: Scene = build_scene(self.client, self.maze)
+        self.ray_scene = RayScene(self.maze)  # where the IR casts its rays
         self._seed_streams(self.config.seed)
         self.camera = OverheadCamera(
             self.client,
@@ -153,11 +155,10 @@ class TwinWorld:
 
     def _build_sensors(self) -> None:
         self.ir = IrSensors(
-            self.client,
-            self.robot.body_id,
+            self.ray_scene.client,
             self.params.ir,
             load_surfaces(),
-            self.scene.surface_of_body,
+            self.ray_scene.scene.surface_of_body,
             self.ir_noise,
             self.config.noise_scale,
             self.config.roughness_scale,
@@ -250,9 +251,10 @@ class TwinWorld:
             self.step()
 
     def close(self) -> None:
-        """Disconnect the client."""
+        """Disconnect the clients."""
         if self.camera.robot_layer is not None:
             self.camera.robot_layer.close()
+        self.ray_scene.close()
         if self.client >= 0:
             p.disconnect(physicsClientId=self.client)
             self.client = -1

@@ -35,12 +35,13 @@ def ray_pattern(params: IrParams) -> list[tuple[float, float, float]]:
 
 
 class IrSensors:
-    """The four IR sensors of one robot, cast together in one `rayTestBatch`."""
+    """The four IR sensors of one robot, cast together in one `rayTestBatch` in `client`: the
+    maze without the robot (`twin.ray_scene`; the robot never blocks its own rays), whose
+    bodies `surface_of_body` names."""
 
     def __init__(
         self,
         client: int,
-        robot_id: int,
         params: IrParams,
         surfaces: dict[str, SurfaceParams],
         surface_of_body: dict[int, str],
@@ -49,7 +50,6 @@ class IrSensors:
         roughness_scale: float = 1.0,
     ) -> None:
         self.client = client
-        self.robot_id = robot_id
         self.params = params
         self.surfaces = surfaces
         self.surface_of_body = surface_of_body
@@ -148,7 +148,7 @@ class IrSensors:
         for (uid, _, fraction, _, normal), direction, (_, _, w) in zip(
             hits, dirs, self.pattern, strict=True
         ):
-            if uid < 0 or uid == self.robot_id:
+            if uid < 0:
                 continue
             surface = self.surfaces.get(self.surface_of_body.get(uid, ""), None)
             if surface is None:
