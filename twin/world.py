@@ -19,9 +19,9 @@ from twin.camera_flaws import CameraFlaws
 from twin.clock import VirtualClock
 from twin.noise import NoiseStream
 from twin.params import RobotParams, load_robot_params, load_surfaces
+from twin.ray_scene import RayScene
 from twin.robot_body import RobotBody
 from twin.robot_layer import RobotLayer
-from twin.ray_scene import RayScene
 from twin.scene import Scene, build_scene
 from twin.sensors.ir import IrReading, IrSensors
 from twin.sensors.line import LineReading, LineSensor
