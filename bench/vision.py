@@ -31,12 +31,14 @@ from mazelab.vision.detect_disc import detect_disc
 from mazelab.vision.grid_view import CalibrationError
 from mazelab.vision.track import TrackingDetector
 from mazelab.vision.types import Calibration, Detection
+from twin._pybullet import p
 from twin.world import TwinConfig, TwinWorld
 
 BASELINE_COMMIT = "f27724c"  # the last commit with 0.4.0's calibration
 TIMING_PASSES = 3  # the machine is noisy: the best pass of a few
 ON_BORDER_CELLS = 0.01  # an axle this near a cell border (1.5 mm, 0.3 px) is on it
 SETTLE_STEPS = 60  # physics steps after placing: the robot comes to rest on its caster
+COLD_STEPS = 60  # bare physics steps before each look of the cold-cache timing
 Detector = Callable[[np.ndarray, Calibration], Detection]
 
 
@@ -223,7 +225,6 @@ def timings(maze: Maze) -> None:
         cell = options[int(rng.integers(len(options)))]
         world.place_robot(cell, Direction.N)
         walk.append(world.camera_frame())
-    world.close()
     rows: dict[str, Detector] = {
         "disc, whole grid": detect_disc,
         "disc, tracking": TrackingDetector(),
@@ -242,7 +243,26 @@ def timings(maze: Maze) -> None:
             passes.append(1e3 * (time.perf_counter() - started) / len(walk))
         print(f"{name:26s}: {min(passes):.2f} ms a frame over a {len(walk)}-move walk "
               f"(best of {TIMING_PASSES}; worst {max(passes):.2f})")  # fmt: skip
+    cold = cold_tracking_ms(world, walk, calibration)
+    world.close()
+    print(f"disc, tracking, {COLD_STEPS} physics steps before each look (caches cold, as in a "
+          f"run): {cold:.2f} ms a frame (median over {TIMING_PASSES} walks)")  # fmt: skip
     print("targets: tracking <= 1 ms, whole grid <= 3 ms")
+
+
+def cold_tracking_ms(world: TwinWorld, walk: list[np.ndarray], calibration: Calibration) -> float:
+    """The tracking detector's median time a frame [ms] with COLD_STEPS bare physics steps
+    before each look: the physics evicts the detector's code and data, as between a run's
+    looks."""
+    tracker, times = TrackingDetector(), []
+    for _ in range(TIMING_PASSES):
+        for frame in walk:
+            for _ in range(COLD_STEPS):
+                p.stepSimulation(physicsClientId=world.client)
+            started = time.perf_counter()
+            tracker(frame, calibration)
+            times.append(time.perf_counter() - started)
+    return 1e3 * float(np.median(times))
 
 
 def main() -> None:

@@ -50,13 +50,21 @@ def contrast_map(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(contrast, inner mean, ring mean) per pixel for a disc of `radius_px` centred there:
     contrast = (inner − ring) / (inner − black), unchanged by the light's gain and offset."""
-    a, b, c = (_odd(radius_px * s) for s in (INNER_SIDE, MIDDLE_SIDE, OUTER_SIDE))
+    a, b, c = (
+        _odd(radius_px * INNER_SIDE),
+        _odd(radius_px * MIDDLE_SIDE),
+        _odd(radius_px * OUTER_SIDE),
+    )
     edge = cv2.BORDER_REFLECT
     inner = cv2.boxFilter(pixels, cv2.CV_32F, (a, a), borderType=edge)
     middle = cv2.boxFilter(pixels, cv2.CV_32F, (b, b), normalize=False, borderType=edge)
-    outer = cv2.boxFilter(pixels, cv2.CV_32F, (c, c), normalize=False, borderType=edge)
-    ring = (outer - middle) * (1.0 / float(c * c - b * b))
-    contrast = (inner - ring) / (np.maximum(inner - black, 0.0) + 10.0)
+    ring = cv2.boxFilter(pixels, cv2.CV_32F, (c, c), normalize=False, borderType=edge)
+    np.subtract(ring, middle, out=ring)  # in place: each temporary costs a call and a pass
+    np.multiply(ring, 1.0 / float(c * c - b * b), out=ring)
+    contrast = np.subtract(inner, black, out=middle)
+    np.maximum(contrast, 0.0, out=contrast)
+    contrast += 10.0
+    np.divide(inner - ring, contrast, out=contrast)
     return contrast, inner, ring
 
 
@@ -72,6 +80,8 @@ def detect_disc(
     or not found — also when the best candidate's confidence is below `trusted`. Given the
     robot's heading (yaw [rad], counter-clockwise from east), the cell is the one under the
     robot's centre, `disc_ahead_m` behind the disc, and the border margin is narrower."""
+    if cv2.getNumThreads() == 1:  # a run holds it there: no context manager to pay for
+        return _detect(frame, calibration, region, trusted, heading_rad, disc_ahead_m)
     with one_opencv_thread():
         return _detect(frame, calibration, region, trusted, heading_rad, disc_ahead_m)
 
@@ -116,7 +126,7 @@ def _detect(
     # only disc-bright candidates: a tape crossing between dark cubes has contrast too
     # a border's corner outside the grid is bright and disc-sized too: only over the grid
     on_grid = calibration.disc_on_grid[y0:y1:step, x0:x1:step][: coarse.shape[0], : coarse.shape[1]]
-    brightest = float(np.max(inner, where=on_grid, initial=0.0))
+    brightest = cv2.minMaxLoc(inner, mask=on_grid.view(np.uint8))[1] if on_grid.any() else 0.0
     scores = np.where(on_grid & (inner >= BRIGHT_SHARE * brightest), contrast, -1.0)
     rated: list[tuple[float, float, float, tuple[float, float]]] = []
     for cy, cx in _peaks(scores, radius / step, CANDIDATES):
@@ -167,10 +177,10 @@ def _peaks(scores: np.ndarray, radius: float, count: int) -> Iterator[tuple[int,
     work = scores
     reach = math.ceil(2 * radius)
     for k in range(count):
-        cy, cx = np.unravel_index(int(np.argmax(work)), work.shape)
-        if work[cy, cx] < CONTRAST_FLOOR:
+        _, best, _, (cx, cy) = cv2.minMaxLoc(work)  # the first best in row order, as argmax
+        if best < CONTRAST_FLOOR:
             return
-        yield int(cy), int(cx)
+        yield cy, cx
         if k + 1 < count:
             work = work if work is not scores else scores.copy()
             work[max(0, cy - reach) : cy + reach + 1, max(0, cx - reach) : cx + reach + 1] = -1.0
@@ -209,7 +219,8 @@ def _outline(
     cx, cy = px - wx0, py - wy0
     white = bright  # the inner box lies inside the disc: its mean is the disc's white
     level = dark + OUTLINE_LEVEL * (white - dark)
-    mask = (window >= level).astype(np.uint8)
+    # a pixel is at least `level` when it is above the whole number just below it
+    mask = cv2.threshold(window, math.ceil(level) - 1, 1, cv2.THRESH_BINARY)[1]
     kernel = _round_kernel(_odd(radius * 0.8))  # wider than tape and a 2x4 border from above
     mask = np.asarray(cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel), np.uint8)
     count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
@@ -235,7 +246,8 @@ def _outline(
     weights = window[by0:by1, bx0:bx1].astype(np.float32)
     weights -= level
     weights *= 1.0 / max(white - level, 1.0)
-    np.clip(weights, 0.0, 1.0, out=weights)
+    cv2.max(weights, 0.0, dst=weights)  # clipped to 0..1 (np.clip's wrapper costs more)
+    cv2.min(weights, 1.0, dst=weights)
     weights *= grown
     moments = cv2.moments(weights)
     if moments["m00"] <= 0:
@@ -245,7 +257,8 @@ def _outline(
     circle = np.zeros(weights.shape, np.uint8)
     cv2.circle(circle, (round(u * 16), round(v * 16)), round(CIRCLE_RADII * radius * 16), 1, -1,
                shift=4)  # fmt: skip
-    moments = cv2.moments(weights * circle)
+    weights *= circle
+    moments = cv2.moments(weights)
     if moments["m00"] <= 0:
         return None
     u, v = moments["m10"] / moments["m00"], moments["m01"] / moments["m00"]
