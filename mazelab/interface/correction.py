@@ -17,7 +17,7 @@ from typing import Any
 
 from mazelab.directions import Cell, Direction
 from mazelab.errors import MazelabError
-from mazelab.interface.routes import first_step
+from mazelab.interface.routes import first_step, off_border
 from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
 from mazelab.link.port import Link
@@ -68,6 +68,7 @@ class Corrector:
         self.max_interventions = max_interventions if place is not None else 0
         self.last_detection: Detection | None = None
         self.fresh_look = False  # no command since last_detection was taken
+        self.refused: Detection | None = None  # the last look that placed the robot in no cell
 
     def timed(self, phase: str, action: Callable[[], Any]) -> Any:
         """Run `action`, adding its simulated and wall time to `phase`."""
@@ -84,7 +85,7 @@ class Corrector:
         if self.fresh_look and self.last_detection is not None:
             return self.last_detection.cell
         for _ in range(LOOK_ATTEMPTS):
-            detection = self.detector(self.camera.grab(), self.calibration)
+            detection = self.refused = self.detector(self.camera.grab(), self.calibration)
             if detection.found and detection.cell is not None:
                 self.last_detection = detection
                 self.fresh_look = True
@@ -126,18 +127,12 @@ class Corrector:
 
     def load_vision_state_dict(self, data: dict[str, Any]) -> None:
         """Inverse of `vision_state_dict`."""
-        last = data["last"]
-        self.last_detection = (
-            None
-            if last is None
-            else Detection(
-                True,
-                float(last[0]),
-                float(last[1]),
-                None if last[2] is None else (int(last[2][0]), int(last[2][1])),
-                float(last[3]),
+        last, self.last_detection = data["last"], None
+        if last is not None:
+            cell = None if last[2] is None else (int(last[2][0]), int(last[2][1]))
+            self.last_detection = Detection(
+                True, float(last[0]), float(last[1]), cell, float(last[3])
             )
-        )
         self.fresh_look = bool(data["fresh"])
         if hasattr(self.detector, "last"):
             tracker = data["tracker"]
@@ -205,6 +200,7 @@ class Corrector:
                 )
             made += 1
             if seen is None:
+                self._off_border(target)
                 continue
             avoid = {edge for edge, n in refused.items() if n >= 2}
             direction = first_step(seen, target, self.state.known_free, avoid)
@@ -233,6 +229,17 @@ class Corrector:
                         f"cell {list(target)} refuses the robot and the camera has never "
                         "seen it there"
                     )
+
+    def _off_border(self, target: Cell) -> None:
+        """A disc the camera saw on a cell border but would not place (a robot stopped on
+        the tape): drive it off the tape into a cell, where it can be placed (a correction)."""
+        det = self.refused
+        if det is not None and det.u == det.u:  # a disc was seen (u is NaN when none was)
+            floor = self.calibration.disc_floor_point(det.u, det.v)
+            edge = off_border(floor, target, self.state.known_free)
+            if edge is not None:
+                self.timed("correction", partial(self.drive, *edge, "correction", target))
+                self.state.corrections += 1
 
     # -- heading --------------------------------------------------------------------------
     def drive(
@@ -287,13 +294,4 @@ class Corrector:
 
     def physical_blocked(self, readings: Readings) -> tuple[bool, bool, bool, bool]:
         """The IR's blocked flags for N, E, S, W on the floor (belief rotated by the offset)."""
-        believed = readings.blocked()
-        k = self.state.heading_offset
-        if k == 0:
-            return believed
-        return (
-            believed[-k % 4],
-            believed[(1 - k) % 4],
-            believed[(2 - k) % 4],
-            believed[(3 - k) % 4],
-        )
+        return readings.blocked(self.state.heading_offset)

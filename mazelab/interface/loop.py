@@ -74,6 +74,9 @@ class InterfaceLoop:
             max_interventions=max_interventions,
         )
         self.readings: Readings | None = None
+        # readings taken since the robot last moved (a MOVE's reply, the SENSE after a return):
+        # they answer the next step's query for its surroundings without a SENSE over the link
+        self.fresh_readings: Readings | None = None
         self._next_states: dict[Cell, tuple[int, ...]] = {}  # per cell, N E S W (the maze is fixed)
 
     @property
@@ -109,7 +112,10 @@ class InterfaceLoop:
         from."""
         self.greet()
         self.readings = self.client.sense()
+        sent = self.client.stats.frames_sent
         self.corrector.bring_to(self.state.cell)
+        if self.client.stats.frames_sent == sent:  # not moved since: the first step's answer
+            self.fresh_readings = self.readings
 
     # -- learning -------------------------------------------------------------------------
     def env_info(self, cell: Cell, readings: Readings, bumped: bool) -> dict[str, Any]:
@@ -137,7 +143,10 @@ class InterfaceLoop:
     def step(self) -> bool:
         """One learning step; True when a trial ended with it."""
         st = self.state
-        self.readings = readings = self.corrector.timed("sense", self.client.sense)
+        readings, self.fresh_readings = self.fresh_readings, None
+        if readings is None:  # the robot may have moved since the last reply: ask it
+            readings = self.corrector.timed("sense", self.client.sense)
+        self.readings = readings
         self.corrector.bring_to(st.cell)
         state = self.maze.state(st.cell)
         info = self.env_info(st.cell, readings, False)
@@ -156,7 +165,9 @@ class InterfaceLoop:
             }
         )
         result = self._move(st.cell, direction)
+        sent, placed = self.client.stats.frames_sent, st.interventions
         nxt = self._verified_next(st.cell, direction, result)
+        still = self.client.stats.frames_sent == sent and st.interventions == placed
         bumped = result.outcome in (MoveOutcome.BLOCKED, MoveOutcome.BUMPED)
         st.bumps += bumped
         st.blocked += result.outcome is MoveOutcome.BLOCKED
@@ -203,6 +214,8 @@ class InterfaceLoop:
             self.corrector.timed("return", self.return_to_start)
             self.begin_trial()
             return terminated
+        if still and result.outcome is not MoveOutcome.TIMEOUT:  # no command since the reply
+            self.fresh_readings = result.readings
         return False
 
     def _seen_cell(self) -> list[int] | None:
@@ -276,4 +289,4 @@ class InterfaceLoop:
             if failures[key] >= 6:
                 avoid.add(claimed)
             self.corrector.bring_to(st.cell)
-        self.readings = self.client.sense()
+        self.readings = self.fresh_readings = self.client.sense()

@@ -72,3 +72,34 @@ def distance_over(cells: Set[Cell], target: Cell, shape: tuple[int, int]) -> np.
         if 0 <= row < rows and 0 <= col < cols:
             dist[row, col] = steps
     return dist
+
+
+def off_border(
+    floor_xy: tuple[float, float], target: Cell, free: Set[Cell], near_cells: float = 0.1
+) -> Edge | None:
+    """A robot the camera sees standing on a cell border (floor point [cells] within
+    `near_cells` of one, so that it will not say which cell): the cell on one side and the
+    move that drives the robot off the tape into the other, a known-free one, the target's
+    side first. Once it stands in a cell again the camera can place it. None when it is not on
+    a border or neither side is known free."""
+    x, y = floor_xy
+    if abs(y - round(y)) <= min(abs(x - round(x)), near_cells):  # between two rows
+        col, north = int(x // 1), round(y) - 1
+        sides = [
+            ((north + 1, col), Direction.N, (north, col)),
+            ((north, col), Direction.S, (north + 1, col)),
+        ]
+        sides.sort(key=lambda side: abs(side[2][0] - target[0]))
+    elif abs(x - round(x)) <= near_cells:  # between two columns
+        row, west = int(y // 1), round(x) - 1
+        sides = [
+            ((row, west + 1), Direction.W, (row, west)),
+            ((row, west), Direction.E, (row, west + 1)),
+        ]
+        sides.sort(key=lambda side: abs(side[2][1] - target[1]))
+    else:
+        return None
+    for start, direction, into in sides:
+        if into in free:
+            return start, direction
+    return None

@@ -122,7 +122,7 @@ def encode_move_reply(reply: MoveReply) -> bytes:
     """MOVE reply payload (3 bytes): command id, outcome | heading << 4, detection bits.
 
     Detection bits as in SENSE: 0-3 IR, 4-6 line, 7 touch. Counts are left out to keep the
-    exchange short on a 300-baud line; the loop's SENSE carries them.
+    exchange short on a 300-baud line (a SENSE carries them); the loop needs only these.
     """
     bits = _bits(reply.ir_detected) | _bits(reply.line_detected) << 4 | int(reply.touch) << 7
     return bytes([reply.command_id & 0xFF, int(reply.outcome) | int(reply.heading) << 4, bits])

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from enum import IntEnum
+from typing import Any
 
 from mazelab.directions import Direction
 
@@ -28,11 +30,32 @@ class Readings:
     touch: bool
     heading: Direction
 
-    def blocked(self) -> tuple[bool, bool, bool, bool]:
-        """Which compass directions (N, E, S, W) the IR sensors see blocked."""
+    def as_list(self) -> list[Any]:
+        """The reading as JSON-ready lists (for checkpoints)."""
+        return [
+            list(self.ir_counts), list(self.ir_detected), list(self.line_counts),
+            list(self.line_detected), self.touch, int(self.heading),
+        ]  # fmt: skip
+
+    @classmethod
+    def from_list(cls, data: Sequence[Any]) -> Readings:
+        """Inverse of `as_list`."""
+        ir, ir_seen, line, line_seen, touch, heading = data
+        return cls(
+            (int(ir[0]), int(ir[1]), int(ir[2]), int(ir[3])),
+            (bool(ir_seen[0]), bool(ir_seen[1]), bool(ir_seen[2]), bool(ir_seen[3])),
+            (int(line[0]), int(line[1]), int(line[2])),
+            (bool(line_seen[0]), bool(line_seen[1]), bool(line_seen[2])),
+            bool(touch),
+            Direction(int(heading)),
+        )
+
+    def blocked(self, heading_offset: int = 0) -> tuple[bool, bool, bool, bool]:
+        """Which compass directions (N, E, S, W) the IR sensors see blocked — with the robot
+        facing `heading_offset` quarter turns clockwise of the heading it reports."""
         out = [False] * 4
         for k, detected in enumerate(self.ir_detected):
-            out[self.heading.turned(k)] = detected
+            out[self.heading.turned(k + heading_offset)] = detected
         return (out[0], out[1], out[2], out[3])
 
 

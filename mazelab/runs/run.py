@@ -15,6 +15,7 @@ from mazelab.interface.loop import InterfaceLoop
 from mazelab.interface.state import LoopState
 from mazelab.interface.timed import TimedCamera, TimedDetector, TimedLink
 from mazelab.link.client import RobotClient
+from mazelab.link.results import Readings
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
 from mazelab.runs.collector import quiet_collector
@@ -146,6 +147,7 @@ class Run:
         assert self.loop is not None
         assert self.steps_log is not None
         self.steps_log.flush()
+        fresh = self.loop.fresh_readings  # the next step's answer, if it needs no SENSE
         data: dict[str, Any] = {
             "records": self.steps_log.records,
             "loop": self.loop.state.state_dict(),
@@ -153,7 +155,7 @@ class Run:
             "schedule": self.schedule.state_dict(),
             "client": self.client.state_dict(),
             "vision": self.loop.corrector.vision_state_dict(),
-            "readings": None,
+            "readings": None if fresh is None else fresh.as_list(),
         }
         old = self.bullet_name  # the physics file the checkpoint on disk names
         if self.backend.snapshot is not None:
@@ -175,6 +177,8 @@ class Run:
         self.client.load_state_dict(data["client"])
         if self.backend.restore is not None:
             self.backend.restore(data["twin"], self.folder / data["twin_bullet"])
+            readings = data.get("readings")  # the twin stands as it did: they still hold
+            self.loop.fresh_readings = None if readings is None else Readings.from_list(readings)
         else:  # the real robot is wherever it is: greet it and bring it to the learner's cell
             self.loop.corrector.fresh_look = False
             self.loop.greet()

@@ -29,6 +29,7 @@ from mazelab.link.messages import (
 )
 from mazelab.link.parser import FrameParser, Role
 from mazelab.link.repair import repair_single_erasure
+from mazelab.link.results import Readings
 from tests.conftest import REPO_ROOT
 
 
@@ -73,6 +74,13 @@ def test_sense_vector_decodes_to_the_documented_readings() -> None:
     assert readings.line_detected == (False, False, True)
     assert readings.heading is Direction.E
     assert readings.blocked() == (True, False, False, True), "facing E: back is W, left is N"
+    # believed facing E but really facing S (one quarter turn clockwise): back is N, left is E
+    assert readings.blocked(1) == (True, True, False, False)
+    # the old rotation of the believed flags, for every offset
+    believed = readings.blocked()
+    for k in range(4):
+        assert readings.blocked(k) == tuple(believed[(i - k) % 4] for i in range(4)), k
+    assert Readings.from_list(readings.as_list()) == readings, "checkpoint round trip"
 
 
 def test_move_vectors_decode() -> None:

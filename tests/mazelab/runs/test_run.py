@@ -82,6 +82,17 @@ def test_lab_run_converges_and_every_file_parses(tmp_path: Path) -> None:
     results = [r for r in records if r["kind"] == "result"]
     assert len(intents) == len(results) == summary["total_actions"]
     assert [r["step"] for r in intents[:3]] == [1, 2, 3]
+    # a MOVE's reply answers the next step's query: a SENSE goes out only at the start (the
+    # robot left where it stood), after each return to the start and after a step whose move
+    # was followed by other commands
+    drives = ("intent", "correction", "recentre", "return")
+    moves = sum(r["kind"] in drives for r in records)
+    link = summary["link"]
+    senses = link["frames_sent"] - link["retries"] - 1 - moves  # less the HELLO
+    assert summary["gave_up"] == summary["timeouts"] == 0
+    assert senses == 1 + len(summary["actions_per_trial"]) + _steps_moved_after(records), (
+        f"{senses} SENSE commands"
+    )
     checkpoint = json.loads((folder / "checkpoint.json").read_text())
     assert checkpoint["loop"]["total_actions"] == summary["total_actions"]
     assert json.loads((folder / "summary.json").read_text()) == json.loads(json.dumps(summary))
@@ -147,6 +158,20 @@ def test_servo_drift_is_caught_by_vision_and_the_run_still_converges(tmp_path: P
     assert summary["corrections"] == sum(r["kind"] == "correction" for r in records)
     assert summary["interventions"] == 0, "1 % drift needs no hand"
     assert summary["final_path_length"] == 12, "the run should still converge"
+
+
+def _steps_moved_after(records: list[dict[str, Any]]) -> int:
+    """Learning steps not ending a trial whose move was followed by another command before
+    the step's result (a recentre or a correction while the camera checked it)."""
+    count, moved = 0, False
+    for record in records:
+        if record["kind"] == "intent":
+            moved = False
+        elif record["kind"] in ("correction", "recentre"):
+            moved = True
+        elif record["kind"] == "result":
+            count += moved and record["reward"] == 0
+    return count
 
 
 def _following(records: list[dict[str, Any]], kind: str) -> list[dict[str, Any]]:
