@@ -20,6 +20,7 @@ def test_a_robot_on_the_tape_is_driven_off_it_and_brought_to_its_cell(tmp_path: 
     run = Run(config, tmp_path / "run")
     run.start()
     try:
+        assert run.loop is not None, "started"
         world = run.backend.twin.world
         corrector = run.loop.corrector
         corrector.record = records.append
