@@ -10,6 +10,7 @@ assistant's hand (the twin only) may lift the robot where it belongs.
 from __future__ import annotations
 
 import logging
+import math
 import time
 from collections.abc import Callable
 from functools import partial
@@ -68,7 +69,7 @@ class Corrector:
         self.max_interventions = max_interventions if place is not None else 0
         self.last_detection: Detection | None = None
         self.fresh_look = False  # no command since last_detection was taken
-        self.refused: Detection | None = None  # the last look that placed the robot in no cell
+        self.refused: Detection | None = None  # the last frame's (why a look found no cell)
 
     def timed(self, phase: str, action: Callable[[], Any]) -> Any:
         """Run `action`, adding its simulated and wall time to `phase`."""
@@ -234,7 +235,7 @@ class Corrector:
         """A disc the camera saw on a cell border but would not place (a robot stopped on
         the tape): drive it off the tape into a cell, where it can be placed (a correction)."""
         det = self.refused
-        if det is not None and det.u == det.u:  # a disc was seen (u is NaN when none was)
+        if det is not None and not math.isnan(det.u):  # a disc was seen, but not trusted
             floor = self.calibration.disc_floor_point(det.u, det.v)
             edge = off_border(floor, target, self.state.known_free)
             if edge is not None:
