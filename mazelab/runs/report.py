@@ -12,7 +12,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.patches import Rectangle
 from matplotlib.ticker import MaxNLocator, NullFormatter, ScalarFormatter
 
 from learners.base import Learner
@@ -20,6 +19,9 @@ from mazelab.directions import Cell, Direction
 from mazelab.interface.state import PHASES, LoopState
 from mazelab.maze.graph import shortest_path
 from mazelab.maze.model import Maze
+
+CUBE_COLOURS = {"smooth": (0.2, 0.2, 0.2), "rough": (0.54, 0.416, 0.275)}  # path.png's cubes,
+ENTERED = (0.875, 0.918, 0.969)  # the cells the robot entered (the rest white)
 
 
 def final_path(learner: Learner, maze: Maze, state: LoopState) -> list[Cell] | None:
@@ -128,19 +130,17 @@ def _path(
     folder: Path, maze: Maze, summary: dict[str, Any], state: LoopState, learner: Learner
 ) -> Path:
     fig, ax = plt.subplots(figsize=(5.2, 5.2 * maze.rows / maze.cols + 0.4))
+    colours = np.ones((maze.rows, maze.cols, 3))  # one image, not a patch a cell: 3 s -> 0.5
     for r in range(maze.rows):
         for c in range(maze.cols):
             surface = maze.surface_at((r, c))
-            colour = (
-                "#333333"
-                if surface == "smooth"
-                else "#8a6a46"
-                if surface == "rough"
-                else ("#dfeaf7" if (r, c) in state.known_free else "white")
-            )
-            ax.add_patch(
-                Rectangle((c, r), 1, 1, facecolor=colour, edgecolor="#bbbbbb", linewidth=0.5)
-            )
+            if surface is not None:
+                colours[r, c] = CUBE_COLOURS[surface]
+            elif (r, c) in state.known_free:
+                colours[r, c] = ENTERED
+    ax.imshow(colours, extent=(0, maze.cols, maze.rows, 0), interpolation="nearest")
+    ax.vlines(range(maze.cols + 1), 0, maze.rows, colors="#bbbbbb", linewidth=0.5)
+    ax.hlines(range(maze.rows + 1), 0, maze.cols, colors="#bbbbbb", linewidth=0.5)
     optimal = shortest_path(maze)
     ax.plot(
         [c + 0.5 for _, c in optimal],
@@ -150,12 +150,17 @@ def _path(
         alpha=0.6,
         label=f"a shortest path ({len(optimal) - 1})",
     )
-    for (r, c), direction in greedy_arrows(learner, maze, state).items():
-        dr, dc = direction.delta
-        ax.annotate(
-            "", xy=(c + 0.5 + 0.3 * dc, r + 0.5 + 0.3 * dr),
-            xytext=(c + 0.5 - 0.2 * dc, r + 0.5 - 0.2 * dr),
-            arrowprops={"arrowstyle": "->", "color": "#5a6f8a", "lw": 0.8},
+    arrows = [
+        (cell, direction.delta) for cell, direction in greedy_arrows(learner, maze, state).items()
+    ]
+    if arrows:  # one quiver, not an annotation an arrow
+        ax.quiver(
+            [c + 0.5 - 0.2 * dc for (_, c), (_, dc) in arrows],
+            [r + 0.5 - 0.2 * dr for (r, _), (dr, _) in arrows],
+            [0.5 * dc for _, (_, dc) in arrows],
+            [0.5 * dr for _, (dr, _) in arrows],
+            angles="xy", scale_units="xy", scale=1, color="#5a6f8a", width=0.004,
+            headwidth=4, headlength=4, headaxislength=3.5,
         )  # fmt: skip
     if summary["final_path"]:
         cells = summary["final_path"]
