@@ -37,10 +37,10 @@ class FloorPattern:
     def white_fractions(self, points: Sequence[tuple[float, float]], half_m: float) -> list[float]:
         """`white_fraction` of a square spot of half-side `half_m` at each (x, y) point.
 
-        A spot narrower than a cell can overlap only the nearest strip of each direction, so
-        each share is the vertical and the horizontal strip's, combined as independent
-        coverings; the grid's outer extent clips both. Written out inline: the line sensor
-        calls it every control tick of a drive.
+        A spot narrower than a cell can overlap only the nearest strip of each direction: its
+        share is the vertical strip's piece (clipped to the grid's extent in y) plus the
+        horizontal one's (clipped in x) less their crossing, which lies inside both extents.
+        Written out inline: the line sensor calls it every control tick of a drive.
         """
         half_w = self.tape_width_m / 2
         side = 2 * half_m
@@ -48,18 +48,26 @@ class FloorPattern:
         x_min, y_min = self.x_min_m, self.y_min_m
         x_lo, x_hi = x_min - half_w, x_min + cols * cell + half_w
         y_lo, y_hi = y_min - half_w, y_min + rows * cell + half_w
+        reach = half_w + half_m + 1e-12  # a spot centred farther from a strip misses it
         shares = []
         for x, y in points:
-            x0, x1, y0, y1 = x - half_m, x + half_m, y - half_m, y + half_m
-            in_x = _overlap(x0, x1, x_lo, x_hi) / side
-            in_y = _overlap(y0, y1, y_lo, y_hi) / side
             k = round((x - x_min) / cell)
-            centre = x_min + (0 if k < 0 else cols if k > cols else k) * cell
-            vertical = _overlap(x0, x1, centre - half_w, centre + half_w) / side * in_y
+            centre_x = x_min + (0 if k < 0 else cols if k > cols else k) * cell
             k = round((y - y_min) / cell)
-            centre = y_min + (0 if k < 0 else rows if k > rows else k) * cell
-            horizontal = _overlap(y0, y1, centre - half_w, centre + half_w) / side * in_x
-            share = vertical + horizontal - vertical * horizontal
+            centre_y = y_min + (0 if k < 0 else rows if k > rows else k) * cell
+            near_x, near_y = abs(x - centre_x) < reach, abs(y - centre_y) < reach
+            if not (near_x or near_y):  # most ticks: bare floor, no overlaps to work out
+                shares.append(0.0)
+                continue
+            x0, x1, y0, y1 = x - half_m, x + half_m, y - half_m, y + half_m
+            across = along = vertical = horizontal = 0.0  # the strips' widths in the spot
+            if near_x:
+                across = _overlap(x0, x1, centre_x - half_w, centre_x + half_w) / side
+                vertical = across * _overlap(y0, y1, y_lo, y_hi) / side
+            if near_y:
+                along = _overlap(y0, y1, centre_y - half_w, centre_y + half_w) / side
+                horizontal = along * _overlap(x0, x1, x_lo, x_hi) / side
+            share = vertical + horizontal - across * along
             shares.append(1.0 if share > 1.0 else share)
         return shares
 
