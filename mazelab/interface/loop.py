@@ -112,10 +112,14 @@ class InterfaceLoop:
         from."""
         self.greet()
         self.readings = self.client.sense()
-        sent = self.client.stats.frames_sent
+        mark = self._commands_so_far()
         self.corrector.bring_to(self.state.cell)
-        if self.client.stats.frames_sent == sent:  # not moved since: the first step's answer
+        if self._commands_so_far() == mark:  # not moved since: the first step's answer
             self.fresh_readings = self.readings
+
+    def _commands_so_far(self) -> tuple[int, int]:
+        """Frames sent and hands lent: while both stand still, nothing moved the robot."""
+        return self.client.stats.frames_sent, self.state.interventions
 
     # -- learning -------------------------------------------------------------------------
     def env_info(self, cell: Cell, readings: Readings, bumped: bool) -> dict[str, Any]:
@@ -165,9 +169,9 @@ class InterfaceLoop:
             }
         )
         result = self._move(st.cell, direction)
-        sent, placed = self.client.stats.frames_sent, st.interventions
+        mark = self._commands_so_far()
         nxt = self._verified_next(st.cell, direction, result)
-        still = self.client.stats.frames_sent == sent and st.interventions == placed
+        still = self._commands_so_far() == mark
         bumped = result.outcome in (MoveOutcome.BLOCKED, MoveOutcome.BUMPED)
         st.bumps += bumped
         st.blocked += result.outcome is MoveOutcome.BLOCKED
