@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import argparse
 import time
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -30,6 +32,51 @@ def moves(
     for _ in range(count):
         firmware.move(Direction(int(rng.integers(4))))
     return time.perf_counter() - started, world.clock.now_s - sim0, world.steps - steps0
+
+
+class SensorTimer:
+    """Wall time of a world's sensor reads (IR, line, touch), wrapped on the instance."""
+
+    def __init__(self, world: TwinWorld) -> None:
+        self.spent_s = {"ir": 0.0, "line": 0.0, "touch": 0.0}
+        for name in self.spent_s:
+            setattr(world, f"read_{name}", self._timed(name, getattr(world, f"read_{name}")))
+
+    def _timed(self, name: str, read: Callable[[], Any]) -> Callable[[], Any]:
+        def timed() -> Any:
+            started = time.perf_counter()
+            try:
+                return read()
+            finally:
+                self.spent_s[name] += time.perf_counter() - started
+
+        return timed
+
+
+def tick_budget(world: TwinWorld, sensors: SensorTimer, wall_s: float, steps: int) -> None:
+    """Where a control tick's wall time went, against a bare step at rest and turning."""
+    client = world.client
+    bare = {}
+    for label, command in (("at rest", 0.0), ("turning", world.params.firmware.turn_command)):
+        world.robot.set_commands(command, -command)
+        for _ in range(20):
+            world.step()
+        chunk_s, _ = best_of(
+            3, lambda: [p.stepSimulation(physicsClientId=client) for _ in range(1000)]
+        )
+        bare[label] = 1e3 * chunk_s  # µs a call
+    world.robot.stop_now()
+    tick, physics = 1e6 * wall_s / steps, 1e6 * world.physics_wall_s / steps
+    read = {name: 1e6 * s / steps for name, s in sensors.spent_s.items()}
+    rest = tick - physics - sum(read.values())
+    print(
+        f"  a tick: {tick:.1f} µs = physics {physics:.1f} (a bare call {bare['at rest']:.1f} "
+        f"at rest, {bare['turning']:.1f} turning) + sensors IR {read['ir']:.1f}, line "
+        f"{read['line']:.1f}, touch {read['touch']:.1f} + firmware core and platform layer "
+        f"{rest:.1f}; x{tick / bare['at rest']:.2f} of a bare call at rest, its physics alone "
+        f"x{physics / bare['at rest']:.2f} (the run's target, x1.3, also holds the camera and "
+        "the host)"
+    )
 
 
 def camera_figures(width: int, height: int, frames: int) -> None:
@@ -76,12 +123,14 @@ def main() -> None:
     print(f"machine: {machine()}")
     world = TwinWorld(load_maze(MAZE), TwinConfig(seed=0))
     firmware = CoreFirmware(world, np.random.default_rng(0))
+    sensors = SensorTimer(world)  # about 0.1 µs a read of its own
     wall, sim, steps = moves(world, firmware, count, seed=0)
     print(
         f"{MAZE}, {count} random moves, all sensors, default noise: {count / wall:6.1f} moves/s, "
         f"real-time factor {sim / wall:5.0f}x, {steps / count:.0f} physics steps per move, "
         f"{1e6 * wall / steps:.1f} µs per control tick (targets: >= 100 moves/s, >= 100x)"
     )
+    tick_budget(world, sensors, wall, steps)
     client = world.client
     step_s, _ = best_of(3, lambda: [p.stepSimulation(physicsClientId=client) for _ in range(1000)])
     per_move_ms = step_s * steps / count

@@ -279,7 +279,7 @@ class CoreFirmware:
         with self.active() as core:
             core.lib.core_start_move(int(direction), self._direct_id, -1)
             while core.phase.value != 0:
-                self.tick()
+                self._tick(core)  # the core is ours already: no lock a tick
             core.tx_len.value = 0
             outcome = MoveOutcome(core.outcome.value)
             core.lib.sense_payload()  # the readings the reply was made from
