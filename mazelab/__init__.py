@@ -19,6 +19,6 @@ __all__ = [
     "Obstacle",
     "load_maze",
 ]
-__version__ = "0.8.0"
+__version__ = "0.8.1"
 
 register_envs()

@@ -114,8 +114,8 @@ class InterfaceLoop:
         self.readings = self.client.sense()
         mark = self._commands_so_far()
         self.corrector.bring_to(self.state.cell)
-        if self._commands_so_far() == mark:  # not moved since: the first step's answer
-            self.fresh_readings = self.readings
+        # not moved since: the first step's answer; else the first step asks again
+        self.fresh_readings = self.readings if self._commands_so_far() == mark else None
 
     def _commands_so_far(self) -> tuple[int, int]:
         """Frames sent and hands lent: while both stand still, nothing moved the robot."""
