@@ -123,7 +123,7 @@ def main() -> None:
     print(f"machine: {machine()}")
     world = TwinWorld(load_maze(MAZE), TwinConfig(seed=0))
     firmware = CoreFirmware(world, np.random.default_rng(0))
-    sensors = SensorTimer(world)  # about 0.1 µs a read of its own
+    sensors = SensorTimer(world)  # its wrapper's own cost lands in the platform layer's share
     wall, sim, steps = moves(world, firmware, count, seed=0)
     print(
         f"{MAZE}, {count} random moves, all sensors, default noise: {count / wall:6.1f} moves/s, "

@@ -20,8 +20,8 @@ from mazelab.interface.state import PHASES, LoopState
 from mazelab.maze.graph import shortest_path
 from mazelab.maze.model import Maze
 
-CUBE_COLOURS = {"smooth": (0.2, 0.2, 0.2), "rough": (0.54, 0.416, 0.275)}  # path.png's cubes,
-ENTERED = (0.875, 0.918, 0.969)  # the cells the robot entered (the rest white)
+CUBE_COLOURS = {"smooth": (0.2, 0.2, 0.2), "rough": (0.54, 0.416, 0.275)}  # path.png: cubes
+ENTERED = (0.875, 0.918, 0.969)  # and the cells the robot entered (the rest are white)
 
 
 def final_path(learner: Learner, maze: Maze, state: LoopState) -> list[Cell] | None:
@@ -130,7 +130,7 @@ def _path(
     folder: Path, maze: Maze, summary: dict[str, Any], state: LoopState, learner: Learner
 ) -> Path:
     fig, ax = plt.subplots(figsize=(5.2, 5.2 * maze.rows / maze.cols + 0.4))
-    colours = np.ones((maze.rows, maze.cols, 3))  # one image, not a patch a cell: 3 s -> 0.5
+    colours = np.ones((maze.rows, maze.cols, 3))  # one image, not a patch a cell (3 s)
     for r in range(maze.rows):
         for c in range(maze.cols):
             surface = maze.surface_at((r, c))
