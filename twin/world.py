@@ -43,9 +43,9 @@ class TwinConfig:
     line_miss: float = 0.0
     camera: CameraProfile = field(default_factory=CameraProfile)  # its mounting and flaws
     camera_fps: float = 30.0  # a frame is ready every 1/fps s; a grab waits for the next
-    detection_cost_s: float = 0.0004  # the host's detection per frame (bench.vision's tracking
-    # detector, with cold caches in a run), charged to the virtual clock as a constant so
-    # that a seed still gives the same run bit for bit
+    detection_cost_s: float = 0.0004  # the host's detection per frame, charged to the virtual
+    # clock as a constant so that a seed still gives the same run bit for bit (0.4 ms: the
+    # tracking detector when it was set; 0.8-1.3 ms with cold caches now: 1 s of 4,101 s)
     gui: bool = False
 
     def __post_init__(self) -> None:
