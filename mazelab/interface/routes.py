@@ -84,21 +84,14 @@ def off_border(
     a border or neither side is known free."""
     x, y = floor_xy
     if abs(y - round(y)) <= min(abs(x - round(x)), near_cells):  # between two rows
-        col, north = int(x // 1), round(y) - 1
-        sides = [
-            ((north + 1, col), Direction.N, (north, col)),
-            ((north, col), Direction.S, (north + 1, col)),
-        ]
-        sides.sort(key=lambda side: abs(side[2][0] - target[0]))
+        axis, north, south = 0, (round(y) - 1, int(x // 1)), (round(y), int(x // 1))
+        sides = [(south, Direction.N, north), (north, Direction.S, south)]
     elif abs(x - round(x)) <= near_cells:  # between two columns
-        row, west = int(y // 1), round(x) - 1
-        sides = [
-            ((row, west + 1), Direction.W, (row, west)),
-            ((row, west), Direction.E, (row, west + 1)),
-        ]
-        sides.sort(key=lambda side: abs(side[2][1] - target[1]))
+        axis, west, east = 1, (int(y // 1), round(x) - 1), (int(y // 1), round(x))
+        sides = [(east, Direction.W, west), (west, Direction.E, east)]
     else:
         return None
+    sides.sort(key=lambda side: abs(side[2][axis] - target[axis]))  # the target's side first
     for start, direction, into in sides:
         if into in free:
             return start, direction
