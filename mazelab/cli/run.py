@@ -15,7 +15,6 @@ from mazelab.interface.state import LoopState
 from mazelab.progress import Progress
 from mazelab.runs.config import BACKENDS, DETECTORS, RunConfig
 from mazelab.runs.folder import CHECKPOINT, fresh_folder
-from mazelab.runs.launch import resume_run, start_run
 from mazelab.simulation.presets import PRESETS
 from mazelab.vision.camera_profile import camera_profile_names
 
@@ -97,6 +96,8 @@ def _run(args: argparse.Namespace) -> int:
             f"trial {min(state.trial + 1, trials)}, {state.steps_in_trial} actions in it, "
             f"{state.total_actions} in all"
         )
+
+    from mazelab.runs.launch import resume_run, start_run  # the run's modules: only for a run
 
     config = None if args.resume is not None else _config_from_args(args)
     if config is None:

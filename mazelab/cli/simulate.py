@@ -13,7 +13,6 @@ from mazelab.errors import ConfigError
 from mazelab.progress import Progress
 from mazelab.runs.folder import fresh_folder
 from mazelab.simulation.presets import PRESETS
-from mazelab.simulation.report import format_table, write_outputs
 from mazelab.simulation.simulate import RunResult, SimulationConfig, run_simulation, summarize
 
 OVERRIDES: dict[str, type] = {
@@ -132,6 +131,8 @@ def _simulate(args: argparse.Namespace) -> int:
     results = run_simulation(config, jobs=args.jobs, on_result=on_result)
     progress.close()
     summary = summarize(config, results)
+    from mazelab.simulation.report import format_table, write_outputs  # matplotlib: late
+
     paths = write_outputs(out, config, results, summary)
     print(format_table(summary))
     print("wrote " + ", ".join(str(p) for p in paths))

@@ -15,8 +15,9 @@ from mazelab.study.plan import RunSpec, StudySpec
 from mazelab.study.run_study import run_study
 from mazelab.study.worker import execute, ir_errors, settle_trial
 
+LEARNER = "env-dyna"  # which learner does not matter here; this one needs the fewest moves
 SMALL = StudySpec(
-    maze="lab-6x6-6", surfaces=("smooth", "rough"), learners=("q",), seeds=2, trials=3,
+    maze="lab-6x6-6", surfaces=("smooth", "rough"), learners=(LEARNER,), seeds=2, trials=3,
     probe_readings=60,
 )  # fmt: skip
 
@@ -37,10 +38,10 @@ def test_local_pool_and_ray_give_identical_runs_and_rough_is_seen_less(tmp_path:
     finally:
         ray.shutdown()
     a, b = _results(tmp_path / "local"), _results(tmp_path / "ray")
-    assert sorted(a) == ["rough-q-s0", "rough-q-s1", "smooth-q-s0", "smooth-q-s1"]
+    assert sorted(a) == [f"{s}-{LEARNER}-s{k}" for s in ("rough", "smooth") for k in (0, 1)]
     assert a == b, "the executor changed a run's result"
-    smooth = local["groups"]["smooth/q"]["detection"]["smooth"]
-    rough = local["groups"]["rough/q"]["detection"]["rough"]
+    smooth = local["groups"][f"smooth/{LEARNER}"]["detection"]["smooth"]
+    rough = local["groups"][f"rough/{LEARNER}"]["detection"]["rough"]
     at = smooth["distances_in"].index(2.5)
     assert rough["mean"][at] < smooth["mean"][at] - 0.3, (rough["mean"], smooth["mean"])
     for name in ("runs.csv", "summary.json", "detection.png", "learning.png", "report.md"):
@@ -79,7 +80,7 @@ def test_an_interrupted_study_resumes_without_redoing_finished_runs(tmp_path: Pa
         run_study(spec, tmp_path, _Interrupted(stop_after=2))
     counting = _Counting()
     summary = run_study(spec, tmp_path, counting)
-    assert counting.keys == ["smooth-q-s2"], "only the unfinished run should run again"
+    assert counting.keys == [f"smooth-{LEARNER}-s2"], "only the unfinished run should run again"
     assert summary["resumed_finished"] == 2
     assert summary["runs"] == 3
 

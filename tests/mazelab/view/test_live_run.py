@@ -48,10 +48,15 @@ def page() -> Iterator[Any]:
         browser.close()
 
 
-def _free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return int(sock.getsockname()[1])
+def _live_url(process: subprocess.Popen[str]) -> str:
+    """The URL a `run --view --view-port 0` prints first: the port the system chose, bound
+    by the run itself (no port picked here and handed on for another process to take)."""
+    assert process.stdout is not None
+    for line in process.stdout:
+        if line.startswith("live view: "):
+            return line.removeprefix("live view: ").strip()
+    _, err = process.communicate(timeout=60)
+    raise AssertionError(f"the run printed no 'live view:' line (exit {process.returncode}): {err}")
 
 
 def _mazelab_run(folder: Path, *extra: str) -> subprocess.Popen[str]:
@@ -84,11 +89,10 @@ def _comparable(summary: dict[str, Any]) -> dict[str, Any]:
 
 @pytest.mark.slow
 def test_the_live_page_follows_a_twin_run_to_its_end(page: Any, tmp_path: Path) -> None:
-    port = _free_port()
     folder = tmp_path / "live"
-    process = _mazelab_run(folder, "--view", "--view-port", str(port))
+    process = _mazelab_run(folder, "--view", "--view-port", "0")
     try:
-        url = f"http://127.0.0.1:{port}/"
+        url = _live_url(process)
         for _ in range(100):  # the server is up before the twin is
             try:
                 page.goto(url)
@@ -112,7 +116,7 @@ def test_the_live_page_follows_a_twin_run_to_its_end(page: Any, tmp_path: Path) 
         )
         status = page.inner_text("#status")
     finally:
-        out, err = process.communicate(timeout=120)
+        _, err = process.communicate(timeout=120)
     assert process.returncode == 0, err
     assert status == "finished"
     greedy = _q_argmax(folder)
@@ -123,7 +127,7 @@ def test_the_live_page_follows_a_twin_run_to_its_end(page: Any, tmp_path: Path) 
         assert action == best, f"cell {cell}: arrow {action}, Q argmax {best}"
     seen = _visited(folder)
     assert seen <= visited | {"0,5"}, f"visited in the log, not on the page: {seen - visited}"
-    assert "live view: http://127.0.0.1:" in out
+    assert url.startswith("http://127.0.0.1:"), url
 
 
 @pytest.mark.slow
@@ -154,9 +158,9 @@ def test_a_stalled_client_neither_blocks_nor_changes_the_run(tmp_path: Path) -> 
     plain, _ = start_run(
         RunConfig(maze="lab-6x6-6", learner="env-dyna", trials=TRIALS, seed=0), tmp_path / "plain"
     )
-    port = _free_port()
     viewed = tmp_path / "viewed"
-    process = _mazelab_run(viewed, "--view", "--view-port", str(port))
+    process = _mazelab_run(viewed, "--view", "--view-port", "0")
+    port = int(_live_url(process).rstrip("/").rsplit(":", 1)[1])
     stalled = None
     for _ in range(100):
         try:
