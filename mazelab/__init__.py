@@ -19,6 +19,6 @@ __all__ = [
     "Obstacle",
     "load_maze",
 ]
-__version__ = "0.8.1"
+__version__ = "0.8.2"
 
 register_envs()
