@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import copy
 import ctypes
-import functools
 import logging
 import threading
 from collections.abc import Iterator
@@ -27,7 +26,7 @@ from mazelab.directions import Direction
 from mazelab.link.messages import decode_readings
 from mazelab.link.parser import ParserStats
 from mazelab.link.results import MoveOutcome, MoveResult, Readings
-from twin.core_build import load_core
+from twin.core_library import CoreLibrary, core_library
 from twin.world import TwinWorld
 
 log = logging.getLogger(__name__)
@@ -44,41 +43,6 @@ class _Owner:
 
 
 _OWNER = _Owner()
-
-
-class _Core:
-    """Typed handles on the core library's functions and globals."""
-
-    def __init__(self) -> None:
-        lib = load_core()
-        self.lib = lib
-        self.ir = (ctypes.c_int * 4).in_dll(lib, "in_ir")
-        self.line = (ctypes.c_int * 3).in_dll(lib, "in_line")
-        self.touch = ctypes.c_int.in_dll(lib, "in_touch")
-        self.pulse_left = ctypes.c_int.in_dll(lib, "out_pulse_left")
-        self.pulse_right = ctypes.c_int.in_dll(lib, "out_pulse_right")
-        self.motion = ctypes.c_int.in_dll(lib, "out_motion")
-        self.tx = (ctypes.c_int * 96).in_dll(lib, "out_tx")
-        self.tx_len = ctypes.c_int.in_dll(lib, "out_tx_len")
-        self.needs = ctypes.c_int.in_dll(lib, "core_needs")
-        self.phase = ctypes.c_int.in_dll(lib, "phase")
-        self.heading = ctypes.c_int.in_dll(lib, "heading")
-        self.outcome = ctypes.c_int.in_dll(lib, "outcome")
-        self.boot_id = ctypes.c_int.in_dll(lib, "boot_id")
-        self.last_command_id = ctypes.c_int.in_dll(lib, "last_command_id")
-        self.payload = (ctypes.c_int * 16).in_dll(lib, "payload_out")
-        self.stats = {
-            name: ctypes.c_int.in_dll(lib, f"stat_{name}")
-            for name in ("frames", "crc_errors", "length_errors", "repaired")
-        }
-        self.rx_count = ctypes.c_int.in_dll(lib, "rx_count")
-        self.queue_count = ctypes.c_int.in_dll(lib, "queue_count")
-        self.stop_left, self.stop_right, self.span = (lib.core_constant(k) for k in (1, 2, 3))
-
-
-@functools.cache
-def _the_core() -> _Core:
-    return _Core()
 
 
 class CoreParserView:
@@ -119,7 +83,7 @@ class CoreFirmware:
         self.boot_rng = boot_rng
         self.move_log: list[int] = []
         self.parser = CoreParserView(self)
-        self._core = _the_core()
+        self._core = core_library()
         self._state = (ctypes.c_int * STATE_INTS)()
         self._commands = (0.0, 0.0)
         self._pulses = (-1, -1)  # the servo pulses last turned into commands
@@ -128,7 +92,7 @@ class CoreFirmware:
 
     # -- the core's state --------------------------------------------------------------------
     @contextmanager
-    def active(self) -> Iterator[_Core]:
+    def active(self) -> Iterator[CoreLibrary]:
         """The core with this firmware's state loaded (saved back by the next owner)."""
         with _OWNER.lock:
             if _OWNER.firmware is not self:
@@ -219,7 +183,7 @@ class CoreFirmware:
         with self.active() as core:
             return self._serve(core, core.lib.core_gap)
 
-    def _serve(self, core: _Core, next_frame: Any) -> bytes:
+    def _serve(self, core: CoreLibrary, next_frame: Any) -> bytes:
         while True:
             needs = next_frame()
             if needs < 0:
@@ -246,7 +210,7 @@ class CoreFirmware:
                     return out
         return b""
 
-    def _tick(self, core: _Core) -> bytes:
+    def _tick(self, core: CoreLibrary) -> bytes:
         while True:
             self._read(core, core.needs.value)
             period = core.lib.core_tick()
@@ -287,7 +251,7 @@ class CoreFirmware:
         return MoveResult(outcome, readings, self.world.clock.now_s - started)
 
     # -- sensors in, servos out ---------------------------------------------------------------
-    def _read(self, core: _Core, needs: int) -> None:
+    def _read(self, core: CoreLibrary, needs: int) -> None:
         world = self.world
         if needs & NEED_IR:
             core.ir[:] = list(world.read_ir().counts)
@@ -313,7 +277,7 @@ class CoreFirmware:
             self._commands = commands
 
     @staticmethod
-    def _take_tx(core: _Core) -> bytes:
+    def _take_tx(core: CoreLibrary) -> bytes:
         n = core.tx_len.value
         if n == 0:
             return b""
