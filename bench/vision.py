@@ -7,12 +7,11 @@ Run: python -m bench.vision [--quick] [--poses N] [--pictures DIR]"""
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import importlib.util
 import subprocess
 import sys
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
 from typing import Any
@@ -20,14 +19,22 @@ from typing import Any
 import numpy as np
 
 from bench.common import machine
+from bench.vision_poses import (
+    ON_BORDER_CELLS,
+    conditions,
+    oracle_margin_right,
+    poses,
+    refusals,
+    tally,
+)
 from mazelab.directions import Direction
 from mazelab.maze.io import load_maze
-from mazelab.maze.model import INCH_M, Maze
+from mazelab.maze.model import Maze
 from mazelab.vision.annotate import annotate, write_image
 from mazelab.vision.calibrate import calibrate_for_maze
-from mazelab.vision.camera_profile import CameraProfile, load_camera_profile
+from mazelab.vision.camera_profile import CameraProfile
 from mazelab.vision.detect_blob import detect_blob
-from mazelab.vision.detect_disc import detect_disc
+from mazelab.vision.detect_disc import border_margin, detect_disc
 from mazelab.vision.grid_view import CalibrationError
 from mazelab.vision.track import TrackingDetector
 from mazelab.vision.types import Calibration, Detection
@@ -36,48 +43,8 @@ from twin.world import TwinConfig, TwinWorld
 
 BASELINE_COMMIT = "f27724c"  # the last commit with 0.4.0's calibration
 TIMING_PASSES = 3  # the machine is noisy: the best pass of a few
-ON_BORDER_CELLS = 0.01  # an axle this near a cell border (1.5 mm, 0.3 px) is on it
-SETTLE_STEPS = 60  # physics steps after placing: the robot comes to rest on its caster
 COLD_STEPS = 60  # bare physics steps before each look of the cold-cache timing
 Detector = Callable[[np.ndarray, Calibration], Detection]
-
-
-def conditions() -> dict[str, CameraProfile]:
-    """The issue's conditions, each on a supersampled sensor (as a real one integrates)."""
-    base = CameraProfile(supersample=2)
-    r = dataclasses.replace
-    return {
-        "ideal (0.4.0's camera)": CameraProfile(),
-        "supersampled sensor": base,
-        "blur 1 px": r(base, blur_px=1.0),
-        "blur 2 px": r(base, blur_px=2.0),
-        "light gradient 40% + vignetting 30%": r(base, gradient=0.4, vignetting=0.3),
-        "tilt 4 deg, aimed at the centre": r(
-            base, tilt_deg=4, tilt_toward_deg=30, field_margin=0.1
-        ).aimed_at_centre(),
-        "tilt 10 deg, aimed at the centre": r(
-            base, tilt_deg=10, tilt_toward_deg=120, field_margin=0.15
-        ).aimed_at_centre(),
-        "k1 -0.25 (barrel)": r(base, k1=-0.25),
-        "k1 +0.25 (pincushion)": r(base, k1=0.25, field_margin=0.15),
-        "JPEG quality 30": r(base, jpeg_quality=30),
-        "320x240": r(base, width_px=320, height_px=240),
-        "noise 8 gray levels": r(base, noise_counts=8.0),
-        "flicker 10%": r(base, flicker=0.1),
-        "webcam profile": load_camera_profile("webcam"),
-        "poor profile": load_camera_profile("poor"),
-    }
-
-
-def refusals() -> dict[str, CameraProfile]:
-    """Frames calibration must refuse: part of the maze out of view."""
-    base = CameraProfile(supersample=2)
-    r = dataclasses.replace
-    return {
-        "tilted 6 deg north, not re-aimed": r(base, tilt_deg=6, tilt_toward_deg=0),
-        "moved 0.4 m south": r(base, offset_north_m=-0.4),
-        "moved 0.3 m east, zoomed in": r(base, offset_east_m=0.3, field_margin=0.0),
-    }
 
 
 def baseline_calibrate() -> Callable[[np.ndarray, Maze], Calibration] | None:
@@ -97,53 +64,6 @@ def baseline_calibrate() -> Callable[[np.ndarray, Maze], Calibration] | None:
         exec(compile(source, f"{revision}:calibrate.py", "exec"), module.__dict__)
         return module.calibrate_for_maze  # type: ignore[no-any-return]
     return None
-
-
-def poses(world: TwinWorld, rng: np.random.Generator, n: int) -> Iterator[tuple[Any, ...]]:
-    """(frame, true cell, margin [cells] of the robot at rest from a cell border, heading):
-    offsets up to 2.9 in from a free cell's centre where the robot's body fits."""
-    maze = world.maze
-    free = [c for c in np.ndindex(maze.rows, maze.cols) if maze.is_free(c)]
-    for _ in range(n):
-        cell = free[int(rng.integers(len(free)))]
-        offset = rng.uniform(-2.9, 2.9, 2) * INCH_M
-        while not stands_clear(maze, cell, offset, world.params.body_radius_m):
-            offset = rng.uniform(-2.9, 2.9, 2) * INCH_M
-        heading = Direction(int(rng.integers(4)))
-        world.place_robot(cell, heading, offset_m=(offset[0], offset[1]))
-        for _ in range(SETTLE_STEPS):
-            world.step()
-        x, y, _ = world.true_pose()
-        fx, fy = (
-            (x + maze.width_m / 2) / maze.cell_size_m,
-            (maze.height_m / 2 - y) / maze.cell_size_m,
-        )
-        margin = min(abs(fx - round(fx)), abs(fy - round(fy)))
-        yield world.camera_frame(), world.true_cell(), margin, heading
-
-
-def stands_clear(maze: Maze, cell: Any, offset_m: np.ndarray, radius_m: float) -> bool:
-    """Whether a robot of `radius_m` at `offset_m` from the cell's centre stays off every
-    block and the border (a robot cannot stand inside one: the physics would push it out)."""
-    x, y = np.add(maze.cell_centre_m(cell), offset_m)
-    half = maze.cell_size_m / 2
-    for dr, dc in np.ndindex(3, 3):
-        other = (cell[0] + dr - 1, cell[1] + dc - 1)
-        if maze.is_free(other):
-            continue
-        ox, oy = maze.cell_centre_m(other)
-        gap_x, gap_y = max(abs(x - ox) - half, 0.0), max(abs(y - oy) - half, 0.0)
-        if gap_x**2 + gap_y**2 < radius_m**2:
-            return False
-    return True
-
-
-def tally(found: list[Detection], truths: list[Any]) -> tuple[int, int, int]:
-    """(right, wrong, not found)."""
-    right = sum(d.found and d.cell == t for d, t in zip(found, truths, strict=True))
-    wrong = sum(d.found and d.cell is not None and d.cell != t
-                for d, t in zip(found, truths, strict=True))  # fmt: skip
-    return right, wrong, len(found) - right - wrong
 
 
 def calibrate_or_say(
@@ -168,12 +88,13 @@ def run_condition(
     after_cal = calibrate_or_say(calibrate_for_maze, first, maze)
     calibrate_s = time.perf_counter() - started
     before_cal = calibrate_or_say(before, first, maze) if before is not None else "no baseline"
-    frames, truths, margins, headings = [], [], [], []
-    for frame, truth, margin, heading in poses(world, np.random.default_rng(7), n):
+    frames, truths, floors, headings = [], [], [], []
+    for frame, truth, floor, heading in poses(world, np.random.default_rng(7), n):
         frames.append(frame)
         truths.append(truth)
-        margins.append(margin)
+        floors.append(floor)
         headings.append(heading)
+    margins = [border_margin(floor) for floor in floors]
     world.close()
     near = [m < ON_BORDER_CELLS for m in margins]
     cells = {}
@@ -201,6 +122,11 @@ def run_condition(
         text += f"; of them {sum(near)} on a border: {nr} right, {nw} wrong, {nm} not found"
         if label == "after":
             text += f"; calibration {calibrate_s:.2f} s, lens k1 {cal.lens.k1:+.3f}"
+            bound, largest = oracle_margin_right(found, floors, headings, cal)
+            text += (
+                f"; trusting every axle at least the largest error ({largest:.4f} cells) "
+                f"from a border: right {bound} ({100 * bound / len(found):.1f}%)"
+            )
         cells[label] = text
     lines = [f"  {label}: {text}" for label, text in cells.items()]
     print(f"{name}:", *lines, sep="\n", flush=True)

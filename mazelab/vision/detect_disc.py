@@ -157,18 +157,30 @@ def _detect(
     second = rated[1][0] if len(rated) > 1 else 0.0
     margin = (MARGIN_NONE_CELLS, MARGIN_FULL_CELLS)
     if heading_rad is not None:
-        ahead_cells = disc_ahead_m / calibration.cell_size_m  # floor cells: x east, y south
-        x, y = floor
-        floor = (x - ahead_cells * math.cos(heading_rad), y + ahead_cells * math.sin(heading_rad))
+        floor = axle_floor_point(floor, calibration.cell_size_m, heading_rad, disc_ahead_m)
         margin = (HEADED_MARGIN_NONE_CELLS, HEADED_MARGIN_FULL_CELLS)
     confidence = (
         quality
         * _ramp(quality - second, 0.1, 0.3)  # alone: no other candidate nearly as disc-like
-        * _ramp(_border_margin(floor), *margin)
+        * _ramp(border_margin(floor), *margin)
     )
     if confidence < trusted:
         return Detection(False, u, v, None, confidence)
     return Detection(True, u, v, calibration.cell_at_floor(*floor), confidence)
+
+
+def axle_floor_point(
+    disc_floor: tuple[float, float],
+    cell_size_m: float,
+    heading_rad: float,
+    disc_ahead_m: float = DISC_AHEAD_M,
+) -> tuple[float, float]:
+    """The floor point [cells: x east, y south] under the robot's axle, given the disc's and
+    the robot's heading (yaw [rad], counter-clockwise from east): the disc stands
+    `disc_ahead_m` ahead of the axle (negative: behind)."""
+    ahead_cells = disc_ahead_m / cell_size_m
+    x, y = disc_floor
+    return x - ahead_cells * math.cos(heading_rad), y + ahead_cells * math.sin(heading_rad)
 
 
 def _peaks(scores: np.ndarray, radius: float, count: int) -> Iterator[tuple[int, int]]:
@@ -186,7 +198,7 @@ def _peaks(scores: np.ndarray, radius: float, count: int) -> Iterator[tuple[int,
             work[max(0, cy - reach) : cy + reach + 1, max(0, cx - reach) : cx + reach + 1] = -1.0
 
 
-def _border_margin(floor: tuple[float, float]) -> float:
+def border_margin(floor: tuple[float, float]) -> float:
     """Distance [cells] from a floor point to the nearest cell border."""
     x, y = floor
     return min(abs(x - round(x)), abs(y - round(y)))
