@@ -44,9 +44,7 @@ def resolve_maze_path(name_or_path: str | os.PathLike[str]) -> Path:
     path = Path(text)
     if path.suffix in (".yaml", ".yml") or os.sep in text or path.exists():
         if path.is_dir():
-            raise ConfigError(
-                "maze", f"{text} is a folder", allowed="a maze YAML file or " + _bundled_text()
-            )
+            raise ConfigError("maze", f"{text} is a folder", allowed=_bundled_text())
         if not path.is_file():
             raise ConfigError("maze", f"file {text} does not exist", allowed=_bundled_text())
         return path
