@@ -168,7 +168,8 @@ def test_missing_file_is_named() -> None:
 
 
 def test_a_folder_given_as_a_maze_is_named_as_a_folder(tmp_path: Path) -> None:
-    with pytest.raises(ConfigError, match=r"is a folder \(allowed: a path to a \.yaml file or one of "):
+    allowed = r"\(allowed: a path to a \.yaml file or one of "
+    with pytest.raises(ConfigError, match=r"is a folder " + allowed):
         load_maze(tmp_path)
 
 
