@@ -28,6 +28,10 @@ def register(sub: Any) -> None:
     p.add_argument("--preset", default="lab")
     p.add_argument("--noise-scale", type=float, default=1.0)
     p.add_argument("--probe-readings", type=int, default=200, help="IR readings per distance")
+    p.add_argument(
+        "--camera-profile", default="ideal", metavar="PROFILE",
+        help="the twin camera of every run: a bundled profile or a .yaml file (%(default)s)",
+    )  # fmt: skip
     p.add_argument("--jobs", type=positive_int, default=1, help="worker processes (or Ray CPUs)")
     p.add_argument("--ray", default=None, help="'local', 'auto' or a cluster address")
     p.add_argument("--retry-failed", action="store_true", help="rerun runs that failed")
@@ -166,6 +170,7 @@ def _surfaces(args: argparse.Namespace) -> int:
         preset=args.preset,
         noise_scale=args.noise_scale,
         probe_readings=args.probe_readings,
+        camera_profile=args.camera_profile,
     )
     executor: Executor = (
         LocalPool(args.jobs) if args.ray is None else RayExecutor(args.ray, args.jobs)

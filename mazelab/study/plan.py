@@ -12,6 +12,7 @@ from learners.registry import learner_names
 from mazelab.errors import ConfigError
 from mazelab.maze.io import load_maze, save_maze
 from mazelab.maze.model import Maze, Obstacle
+from mazelab.vision.camera_profile import load_camera_profile
 
 SURFACE_SETTINGS = ("smooth", "rough", "mixed")
 
@@ -55,6 +56,7 @@ class RunSpec:
     preset: str = "lab"
     noise_scale: float = 1.0
     probe_readings: int = 200
+    camera_profile: str = "ideal"  # a bundled camera profile or a .yaml file of one
 
     @property
     def key(self) -> str:
@@ -81,6 +83,7 @@ class StudySpec:
     preset: str = "lab"
     noise_scale: float = 1.0
     probe_readings: int = 200
+    camera_profile: str = "ideal"  # the twin camera of every run: a bundled profile or a .yaml
     extra: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -100,6 +103,7 @@ class StudySpec:
             raise ConfigError("--seeds/--trials", f"{self.seeds}/{self.trials}", allowed=">= 1")
         if any(scale < 0 for scale in self.roughness_scales):
             raise ConfigError("--roughness-scales", f"{self.roughness_scales}", allowed=">= 0")
+        load_camera_profile(self.camera_profile)  # an unknown one fails here, not in a worker
 
     def settings(self) -> list[Setting]:
         """Every surface at every roughness scale (smooth needs none)."""
@@ -110,8 +114,12 @@ class StudySpec:
         return out
 
     def as_dict(self) -> dict[str, Any]:
-        """Plain data for study.json."""
-        return dataclasses.asdict(self)
+        """Plain data for study.json (which has no `camera_profile` for the ideal camera, as
+        studies from before 0.8.2 have none: they resume as they were)."""
+        data = dataclasses.asdict(self)
+        if data["camera_profile"] == "ideal":
+            del data["camera_profile"]
+        return data
 
 
 def plan_runs(spec: StudySpec, study_dir: Path) -> list[RunSpec]:
@@ -138,6 +146,7 @@ def plan_runs(spec: StudySpec, study_dir: Path) -> list[RunSpec]:
                         preset=spec.preset,
                         noise_scale=spec.noise_scale,
                         probe_readings=spec.probe_readings,
+                        camera_profile=spec.camera_profile,
                     )
                 )
     return runs

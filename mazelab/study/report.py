@@ -80,7 +80,8 @@ def markdown(study: dict[str, Any], groups: dict[str, Any], records: Sequence[Re
         "",
         f"{study['seeds']} seeds × learners {', '.join(study['learners'])} × settings "
         f"{', '.join(sorted({e['setting'] for e in groups.values()}))}; {study['trials']} "
-        f"trials a run, preset `{study['preset']}`, executor: {study['executor']}. "
+        f"trials a run, preset `{study['preset']}`, camera "
+        f"`{study.get('camera_profile', 'ideal')}`, executor: {study['executor']}. "
         "Intervals are 95% (Student t over seeds).",
         "",
         "| setting / learner | runs ok (failed) | " + " | ".join(c[1] for c in COMPARED) + " |",

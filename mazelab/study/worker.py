@@ -58,7 +58,7 @@ def _learning_run(spec: RunSpec) -> dict[str, Any]:
     config = RunConfig(
         maze=spec.maze, learner=spec.learner, trials=spec.trials, seed=spec.seed,
         preset=spec.preset, noise_scale=spec.noise_scale,
-        roughness_scale=spec.roughness_scale, fsync=False,
+        roughness_scale=spec.roughness_scale, camera_profile=spec.camera_profile, fsync=False,
     )  # fmt: skip
     return start_run(config, folder)[1]
 

@@ -9,7 +9,9 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+import yaml
 
+from mazelab.errors import ConfigError
 from mazelab.study.executors import LocalPool, RayExecutor
 from mazelab.study.plan import RunSpec, StudySpec
 from mazelab.study.run_study import run_study
@@ -119,3 +121,22 @@ def test_settle_trial_and_ir_errors_against_the_true_maze() -> None:
     assert (ir["false_positives"], ir["false_negatives"]) == (1, 1)
     assert ir["false_positive_rate"] == 1.0
     assert ir["false_negative_rate"] == 0.5
+
+
+@pytest.mark.slow
+def test_a_study_runs_every_run_through_its_camera_profile(tmp_path: Path) -> None:
+    spec = StudySpec(**{**SMALL.as_dict(), "surfaces": ("smooth",), "seeds": 1, "trials": 1,
+                        "probe_readings": 0, "camera_profile": "webcam"})  # fmt: skip
+    summary = run_study(spec, tmp_path, LocalPool(1))
+    assert (summary["runs"], summary["failed"]) == (1, 0), summary
+    config = yaml.safe_load((tmp_path / "runs" / f"smooth-{LEARNER}-s0" / "run" / "config.yaml")
+                            .read_text("utf-8"))  # fmt: skip
+    assert config["camera_profile"] == "webcam", config
+    assert json.loads((tmp_path / "study.json").read_text())["camera_profile"] == "webcam"
+    assert "camera `webcam`" in (tmp_path / "report.md").read_text()
+
+
+def test_the_ideal_camera_is_left_out_of_study_json_as_before_camera_profiles() -> None:
+    assert "camera_profile" not in SMALL.as_dict(), "a study from 0.8.1 would not resume"
+    with pytest.raises(ConfigError, match="no profile 'nope'"):
+        StudySpec(camera_profile="nope")
