@@ -49,6 +49,10 @@ def register(sub: Any) -> None:
     t.add_argument("--seeds", type=positive_int, default=10)
     t.add_argument("--first-seed", type=int, default=0)
     t.add_argument("--preset", default="lab")
+    t.add_argument(
+        "--camera-profile", default="ideal", metavar="PROFILE",
+        help="the twin camera of every twin run: a bundled profile or a .yaml file (%(default)s)",
+    )  # fmt: skip
     t.add_argument("--jobs", type=positive_int, default=1, help="worker processes (or Ray CPUs)")
     t.add_argument("--ray", default=None, help="'local', 'auto' or a cluster address")
     t.add_argument("--retry-failed", action="store_true", help="rerun runs that failed")
@@ -138,7 +142,7 @@ def _transfer(args: argparse.Namespace) -> int:
         maze=args.maze, learners=parse_learners(args.learners),
         moved=_ints(args.moved, "--moved"), pretrain=args.pretrain,
         pretrain_trials=args.pretrain_trials, trials=args.trials, seeds=args.seeds,
-        first_seed=args.first_seed, preset=args.preset,
+        first_seed=args.first_seed, preset=args.preset, camera_profile=args.camera_profile,
     )  # fmt: skip
     return _run_and_report(run_transfer, study, args, "runs", "summary.json, transfer.png")
 

@@ -42,6 +42,7 @@ class TransferSpec:
     pretrain_trials: int = 25
     trials: int = 25
     preset: str = "lab"
+    camera_profile: str = "ideal"  # the twin camera of its twin runs
 
     @property
     def key(self) -> str:
@@ -105,20 +106,25 @@ def _pretrain(spec: TransferSpec) -> dict[str, Any]:
         return {"total_actions": grid.total_steps, "final_path": grid.final_path}
     summary = run_or_resume(spec.source(), RunConfig(
         maze=spec.maze, learner=spec.learner, trials=spec.pretrain_trials, seed=spec.seed,
-        preset=spec.preset,
+        preset=spec.preset, camera_profile=spec.camera_profile,
     ))  # fmt: skip
     return {"total_actions": summary["total_actions"], "final_path": summary["final_path_length"]}
 
 
-def _twin_run(spec: TransferSpec) -> dict[str, Any]:
-    maze_file = moved_maze(spec)
-    config = RunConfig(
-        maze=str(maze_file), learner=spec.learner, trials=spec.trials,
+def twin_run_config(spec: TransferSpec) -> RunConfig:
+    """The settings of a warm or cold twin run on the seed's maze with k obstacles moved."""
+    return RunConfig(
+        maze=str(moved_maze(spec)), learner=spec.learner, trials=spec.trials,
         seed=spec.seed + 1000,  # the robot's run draws other numbers than its pretraining
         preset=spec.preset, init_from=str(spec.source()) if spec.mode == "warm" else None,
+        camera_profile=spec.camera_profile,
     )  # fmt: skip
+
+
+def _twin_run(spec: TransferSpec) -> dict[str, Any]:
+    config = twin_run_config(spec)
     summary = run_or_resume(spec.folder / "run", config)
-    shortest = shortest_path_length(load_maze(str(maze_file)))
+    shortest = shortest_path_length(load_maze(config.maze))
     actions = summary["actions_per_trial"]
     return {
         "total_actions": summary["total_actions"],

@@ -29,6 +29,7 @@ from mazelab.study.aggregate import Record
 from mazelab.study.executors import Executor
 from mazelab.study.run_study import Progress, claim_folder, run_pieces
 from mazelab.study.transfer import PRETRAIN_PLACES, RESULT, TransferSpec
+from mazelab.vision.camera_profile import load_camera_profile
 
 METRICS = ("total_actions", "settled_trial", "corrections", "refused_moves")
 
@@ -46,6 +47,7 @@ class TransferStudy:
     seeds: int = 10
     first_seed: int = 0
     preset: str = "lab"
+    camera_profile: str = "ideal"  # the twin camera of every twin run
 
     def __post_init__(self) -> None:
         unknown = [name for name in self.learners if name not in learner_names()]
@@ -58,17 +60,22 @@ class TransferStudy:
         obstacles = len(load_maze(self.maze).obstacles)
         if any(not 0 <= k <= obstacles for k in self.moved):
             raise ConfigError("--moved", f"{list(self.moved)}", allowed=f"0 to {obstacles}")
+        load_camera_profile(self.camera_profile)  # an unknown one fails here, not in a worker
 
     def as_dict(self) -> dict[str, Any]:
-        """Plain data for study.json."""
-        return json.loads(json.dumps(dataclasses.asdict(self)))  # type: ignore[no-any-return]
+        """Plain data for study.json (without `camera_profile` for the ideal camera, as
+        studies from before 0.8.2 have none: they resume as they were)."""
+        data: dict[str, Any] = json.loads(json.dumps(dataclasses.asdict(self)))
+        if data["camera_profile"] == "ideal":
+            del data["camera_profile"]
+        return data
 
     def plan(self, folder: Path) -> tuple[list[TransferSpec], list[TransferSpec]]:
         """The pretrainings, then the twin runs (warm and cold per learner, k and seed)."""
         common = {
             "study_dir": str(folder), "maze": self.maze, "pretrain": self.pretrain,
             "pretrain_trials": self.pretrain_trials, "trials": self.trials,
-            "preset": self.preset,
+            "preset": self.preset, "camera_profile": self.camera_profile,
         }  # fmt: skip
         seeds = range(self.first_seed, self.first_seed + self.seeds)
         pre = [TransferSpec(**common, learner=name, seed=s, mode="pretrain")  # type: ignore[arg-type]
@@ -186,7 +193,8 @@ def markdown(study: TransferStudy, groups: dict[str, Any]) -> str:
         "",
         f"Pretrained for {study.pretrain_trials} trials on the {study.pretrain}, then "
         f"{study.trials} trials on the twin on a copy with k obstacles moved, warm (from the "
-        f"pretrained learner) against cold (from scratch), {study.seeds} seeds; mean ± 95% CI. "
+        f"pretrained learner) against cold (from scratch), {study.seeds} seeds; mean ± 95% CI; "
+        f"twin camera `{study.camera_profile}`. "
         "Settled: the first trial from which every trial took at most 1.5× the shortest path.",
         "",
         "| learner | k | actions warm | actions cold | saved | settled warm | settled cold "

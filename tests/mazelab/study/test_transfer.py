@@ -9,7 +9,7 @@ import pytest
 
 from mazelab.errors import ConfigError
 from mazelab.study.executors import LocalPool
-from mazelab.study.transfer import execute_transfer, settled_trial
+from mazelab.study.transfer import execute_transfer, moved_maze, settled_trial, twin_run_config
 from mazelab.study.transfer_study import TransferStudy, group_transfer, run_transfer
 
 
@@ -32,6 +32,20 @@ def test_the_plan_pretrains_once_per_learner_and_seed_and_pairs_warm_with_cold(
                                         and p.seed == warm.seed).folder  # fmt: skip
 
 
+def test_every_twin_run_of_the_plan_goes_through_the_studys_camera(tmp_path: Path) -> None:
+    study = TransferStudy(maze="lab-6x6-6", learners=("q",), moved=(2,), seeds=1,
+                          pretrain="twin", camera_profile="webcam")  # fmt: skip
+    pre, runs = study.plan(tmp_path)
+    assert {s.camera_profile for s in pre + runs} == {"webcam"}
+    for run in runs:
+        config = twin_run_config(run)
+        assert config.camera_profile == "webcam", f"{run.key}: {config.camera_profile}"
+        assert config.maze == str(moved_maze(run)), run.key
+    assert study.as_dict()["camera_profile"] == "webcam"
+    ideal = TransferStudy(maze="lab-6x6-6", learners=("q",), moved=(2,))
+    assert "camera_profile" not in ideal.as_dict(), "a study from 0.8.1 would not resume"
+
+
 def test_bad_options_are_one_line_errors() -> None:
     with pytest.raises(ConfigError, match="--moved"):
         TransferStudy(maze="lab-6x6-6", learners=("q",), moved=(0, 99))
@@ -39,6 +53,8 @@ def test_bad_options_are_one_line_errors() -> None:
         TransferStudy(maze="lab-6x6-6", learners=("q",), pretrain="moon")
     with pytest.raises(ConfigError, match="--learners"):
         TransferStudy(maze="lab-6x6-6", learners=("nope",))
+    with pytest.raises(ConfigError, match="no profile 'nope'"):
+        TransferStudy(maze="lab-6x6-6", learners=("q",), moved=(2,), camera_profile="nope")
 
 
 def test_savings_are_paired_by_seed() -> None:
