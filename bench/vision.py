@@ -122,7 +122,7 @@ def run_condition(
         text += f"; of them {sum(near)} on a border: {nr} right, {nw} wrong, {nm} not found"
         if label == "after":
             text += f"; calibration {calibrate_s:.2f} s, lens k1 {cal.lens.k1:+.3f}"
-            bound, largest = oracle_margin_right(found, floors, headings, cal)
+            bound, largest = oracle_margin_right(found, truths, floors, headings, cal)
             text += (
                 f"; trusting every axle at least the largest error ({largest:.4f} cells) "
                 f"from a border: right {bound} ({100 * bound / len(found):.1f}%)"

@@ -59,9 +59,8 @@ def refusals() -> dict[str, CameraProfile]:
 
 
 def poses(world: TwinWorld, rng: np.random.Generator, n: int) -> Iterator[tuple[Any, ...]]:
-    """(frame, true cell, true floor point of the axle at rest [cells: x east, y south],
-    heading):
-    offsets up to 2.9 in from a free cell's centre where the robot's body fits."""
+    """(frame, true cell, the axle's true floor point [cells: x east, y south], heading) of
+    the robot at rest, placed up to 2.9 in from a free cell's centre where its body fits."""
     maze = world.maze
     free = [c for c in np.ndindex(maze.rows, maze.cols) if maze.is_free(c)]
     for _ in range(n):
@@ -107,7 +106,8 @@ def tally(found: list[Detection], truths: list[Any]) -> tuple[int, int, int]:
 
 def oracle_margin_right(
     found: list[Detection],
-    truths: list[tuple[float, float]],
+    cells: list[Any],
+    floors: list[tuple[float, float]],
     headings: list[Direction],
     calibration: Calibration,
 ) -> tuple[int, float]:
@@ -124,13 +124,12 @@ def oracle_margin_right(
     ]
     errors = [
         max(abs(a[0] - t[0]), abs(a[1] - t[1]))
-        for a, t in zip(axles, truths, strict=True)
+        for a, t in zip(axles, floors, strict=True)
         if a is not None
     ]
     largest = max(errors, default=0.0)
     right = sum(
-        a is not None and border_margin(a) >= largest
-        and (int(a[1] // 1), int(a[0] // 1)) == (int(t[1] // 1), int(t[0] // 1))
-        for a, t in zip(axles, truths, strict=True)
-    )  # fmt: skip
+        a is not None and border_margin(a) >= largest and calibration.cell_at_floor(*a) == cell
+        for a, cell in zip(axles, cells, strict=True)
+    )
     return right, largest

@@ -114,12 +114,16 @@ class StudySpec:
         return out
 
     def as_dict(self) -> dict[str, Any]:
-        """Plain data for study.json (which has no `camera_profile` for the ideal camera, as
-        studies from before 0.8.2 have none: they resume as they were)."""
-        data = dataclasses.asdict(self)
-        if data["camera_profile"] == "ideal":
-            del data["camera_profile"]
-        return data
+        """Plain data for study.json."""
+        return without_ideal_camera(dataclasses.asdict(self))
+
+
+def without_ideal_camera(study: dict[str, Any]) -> dict[str, Any]:
+    """A study's options for study.json, without `camera_profile` when it is the ideal
+    camera: studies from before 0.8.2 have none, and so resume as they were."""
+    if study.get("camera_profile") == "ideal":
+        return {k: v for k, v in study.items() if k != "camera_profile"}
+    return study
 
 
 def plan_runs(spec: StudySpec, study_dir: Path) -> list[RunSpec]:

@@ -27,6 +27,7 @@ from mazelab.runs.folder import write_json_atomic
 from mazelab.stats import mean_ci95
 from mazelab.study.aggregate import Record
 from mazelab.study.executors import Executor
+from mazelab.study.plan import without_ideal_camera
 from mazelab.study.run_study import Progress, claim_folder, run_pieces
 from mazelab.study.transfer import PRETRAIN_PLACES, RESULT, TransferSpec
 from mazelab.vision.camera_profile import load_camera_profile
@@ -63,12 +64,8 @@ class TransferStudy:
         load_camera_profile(self.camera_profile)  # an unknown one fails here, not in a worker
 
     def as_dict(self) -> dict[str, Any]:
-        """Plain data for study.json (without `camera_profile` for the ideal camera, as
-        studies from before 0.8.2 have none: they resume as they were)."""
-        data: dict[str, Any] = json.loads(json.dumps(dataclasses.asdict(self)))
-        if data["camera_profile"] == "ideal":
-            del data["camera_profile"]
-        return data
+        """Plain data for study.json."""
+        return without_ideal_camera(json.loads(json.dumps(dataclasses.asdict(self))))
 
     def plan(self, folder: Path) -> tuple[list[TransferSpec], list[TransferSpec]]:
         """The pretrainings, then the twin runs (warm and cold per learner, k and seed)."""
