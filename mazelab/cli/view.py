@@ -51,8 +51,9 @@ class LiveView:
 
     def __init__(self, args: argparse.Namespace, folder: Path) -> None:
         from mazelab.view.process import ViewProcess
-        from mazelab.view.server import bind
+        from mazelab.view.server import bind, require_view_extra
 
+        require_view_extra()  # else the server's own process would fail after the run began
         if args.view_port < 0:
             raise ConfigError("--view-port", f"{args.view_port}", allowed="0..65535")
         sock = bind(args.view_host, args.view_port)  # a taken port fails before any folder

@@ -1,7 +1,7 @@
 """The web view's server: the page, a snapshot, server-sent events, the latest frame, and the
 run folder's own files — nothing else, and nothing that changes the run.
 
-Starlette and uvicorn come with the optional `view` extra (`pip install 'mazelab[view]'`).
+Starlette and uvicorn come with the optional `view` extra (`pip install '.[view]'` in a checkout).
 The server runs in a thread of its own (for `mazelab run --view`, in a child process:
 `view.process`); the run never waits on it (it reads the step log from disk and the latest
 frame from a one-slot feed).
@@ -36,8 +36,20 @@ MAX_RECORDS_PER_EVENT = 2000
 
 def _missing_extra() -> ConfigError:
     return ConfigError(
-        "--view", "the web view needs Starlette and uvicorn", allowed="pip install 'mazelab[view]'"
+        "--view",
+        "the web view needs Starlette and uvicorn",
+        allowed="pip install '.[view]' in the checkout, or pip install starlette uvicorn",
     )
+
+
+def require_view_extra() -> None:
+    """Refuse in one line when the `view` extra (Starlette, uvicorn) is not installed: in the
+    process that asks for a view, before it binds a port or a run makes its folder."""
+    _web()
+    try:
+        import uvicorn  # noqa: F401 (its presence is the question)
+    except ImportError:
+        raise _missing_extra() from None
 
 
 def _web() -> Any:

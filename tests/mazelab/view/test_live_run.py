@@ -202,6 +202,25 @@ def test_a_taken_port_exits_2_before_any_folder(tmp_path: Path) -> None:
     assert not folder.exists()
 
 
+def test_without_the_view_extra_run_view_exits_2_before_any_folder(tmp_path: Path) -> None:
+    folder = tmp_path / "never"
+    # the real command, with Starlette unimportable as after a plain `pip install .`
+    without_starlette = (
+        "import sys; sys.modules['starlette'] = None; from mazelab.cli.main import main; "
+        "sys.exit(main(sys.argv[1:]))"
+    )
+    process = subprocess.run(
+        [sys.executable, "-c", without_starlette, "run", "--maze", "lab-6x6-6", "--learner",
+         "env-dyna", "--trials", "1", "--out", str(folder), "--view", "--view-port", "0"],
+        cwd=REPO_ROOT, capture_output=True, text=True, timeout=60, check=False,
+    )  # fmt: skip
+    assert process.returncode == 2, process.stderr
+    assert process.stderr.count("\n") == 1, f"not one line: {process.stderr}"
+    assert "pip install '.[view]'" in process.stderr, process.stderr
+    assert "live view:" not in process.stdout, "a view was announced that could not serve"
+    assert not folder.exists(), "the run began although its view could not"
+
+
 def _artifact(name: str) -> Path:
     ARTIFACTS.mkdir(exist_ok=True)
     return ARTIFACTS / name
