@@ -33,8 +33,9 @@ def add_view_options(p: argparse.ArgumentParser) -> None:
 
 def _view(args: argparse.Namespace) -> int:
     from mazelab.view.folder_view import RunFolderView
-    from mazelab.view.server import ViewServer, ViewSource, bind
+    from mazelab.view.server import ViewServer, ViewSource, bind, require_view_extra
 
+    require_view_extra("view")
     RunFolderView(args.folder)  # a folder that is not a run is refused before serving
     server = ViewServer(ViewSource(args.folder), bind(args.host, args.port)).start()
     print(f"view of {args.folder}: {server.url} (Ctrl-C stops serving)", flush=True)

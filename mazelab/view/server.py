@@ -34,22 +34,23 @@ QUIET_S = 20.0  # a log this long unchanged, with no summary, is a stopped run
 MAX_RECORDS_PER_EVENT = 2000
 
 
-def _missing_extra() -> ConfigError:
+def _missing_extra(field: str = "--view") -> ConfigError:
     return ConfigError(
-        "--view",
+        field,
         "the web view needs Starlette and uvicorn",
         allowed="pip install '.[view]' in the checkout, or pip install starlette uvicorn",
     )
 
 
-def require_view_extra() -> None:
-    """Refuse in one line when the `view` extra (Starlette, uvicorn) is not installed: in the
-    process that asks for a view, before it binds a port or a run makes its folder."""
-    _web()
+def require_view_extra(field: str = "--view") -> None:
+    """Refuse in one line, naming `field`, when the `view` extra (Starlette, uvicorn) is not
+    installed: in the process that asks for a view, before it binds a port or a run makes its
+    folder."""
     try:
-        import uvicorn  # noqa: F401 (its presence is the question)
+        import starlette.applications  # noqa: F401 (their presence is the question)
+        import uvicorn  # noqa: F401
     except ImportError:
-        raise _missing_extra() from None
+        raise _missing_extra(field) from None
 
 
 def _web() -> Any:

@@ -202,22 +202,31 @@ def test_a_taken_port_exits_2_before_any_folder(tmp_path: Path) -> None:
     assert not folder.exists()
 
 
-def test_without_the_view_extra_run_view_exits_2_before_any_folder(tmp_path: Path) -> None:
+@pytest.mark.parametrize("command", ["run", "view"])
+def test_without_the_view_extra_a_view_is_one_line_and_exit_2_before_anything(
+    tmp_path: Path, command: str
+) -> None:
     folder = tmp_path / "never"
+    args = {
+        "run": ["run", "--maze", "lab-6x6-6", "--learner", "env-dyna", "--trials", "1",
+                "--out", str(folder), "--view", "--view-port", "0"],
+        "view": ["view", str(tmp_path)],
+    }[command]  # fmt: skip
     # the real command, with Starlette unimportable as after a plain `pip install .`
     without_starlette = (
         "import sys; sys.modules['starlette'] = None; from mazelab.cli.main import main; "
         "sys.exit(main(sys.argv[1:]))"
     )
     process = subprocess.run(
-        [sys.executable, "-c", without_starlette, "run", "--maze", "lab-6x6-6", "--learner",
-         "env-dyna", "--trials", "1", "--out", str(folder), "--view", "--view-port", "0"],
+        [sys.executable, "-c", without_starlette, *args],
         cwd=REPO_ROOT, capture_output=True, text=True, timeout=60, check=False,
     )  # fmt: skip
     assert process.returncode == 2, process.stderr
     assert process.stderr.count("\n") == 1, f"not one line: {process.stderr}"
+    field = "--view" if command == "run" else "view"
+    assert f"field '{field}'" in process.stderr, process.stderr
     assert "pip install '.[view]'" in process.stderr, process.stderr
-    assert "live view:" not in process.stdout, "a view was announced that could not serve"
+    assert "view" not in process.stdout, f"a view was announced that cannot serve: {process.stdout}"
     assert not folder.exists(), "the run began although its view could not"
 
 
