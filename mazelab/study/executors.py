@@ -60,14 +60,16 @@ class LocalPool:
 
 class RayExecutor:
     """Ray tasks, one per run: `address` "local" starts a local cluster of `jobs` CPUs,
-    "auto" or "ray://host:port" joins a running one (`pip install 'mazelab[cluster]'`)."""
+    "auto" or "ray://host:port" joins a running one (`pip install '.[cluster]'` in a checkout)."""
 
     def __init__(self, address: str, jobs: int, work: Callable[[Any], Record] = execute):
         try:
             import ray
         except ImportError:
             raise ConfigError(
-                "--ray", "Ray is not installed", allowed="pip install 'mazelab[cluster]'"
+                "--ray",
+                "Ray is not installed",
+                allowed="pip install '.[cluster]' in the checkout, or pip install ray",
             ) from None
         self.ray = ray
         if not ray.is_initialized():

@@ -4,6 +4,7 @@ often than smooth ones, resume without redoing finished runs, failures reported.
 from __future__ import annotations
 
 import json
+import sys
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
@@ -140,3 +141,15 @@ def test_the_ideal_camera_is_left_out_of_study_json_as_before_camera_profiles() 
     assert "camera_profile" not in SMALL.as_dict(), "a study from 0.8.1 would not resume"
     with pytest.raises(ConfigError, match="no profile 'nope'"):
         StudySpec(camera_profile="nope")
+
+
+def test_without_ray_the_ray_executor_is_one_line_naming_the_install(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setitem(sys.modules, "ray", None)  # as after a plain `pip install .`
+    with pytest.raises(ConfigError) as caught:
+        RayExecutor("local", 1)
+    message = str(caught.value)
+    assert "\n" not in message, message
+    assert "field '--ray'" in message, message
+    assert "pip install '.[cluster]'" in message, message
