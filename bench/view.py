@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-import httpx
+import httpx2
 
 from bench.common import machine
 from mazelab.runs import run as run_module
@@ -32,12 +32,12 @@ def follow(url: str, results: Any) -> None:
     pictures fetched) on `results`."""
     arrived: list[float] = []
     frames = 0
-    with httpx.Client(base_url=url, timeout=None) as client:
+    with httpx2.Client(base_url=url, timeout=None) as client:
         for _ in range(200):
             try:
                 client.get("api/snapshot")
                 break
-            except httpx.TransportError:
+            except httpx2.TransportError:
                 time.sleep(0.05)
         connected = time.perf_counter()
         with client.stream("GET", "api/events?offset=0") as stream:
