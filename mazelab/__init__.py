@@ -19,6 +19,6 @@ __all__ = [
     "Obstacle",
     "load_maze",
 ]
-__version__ = "0.8.2"
+__version__ = "0.8.3"
 
 register_envs()
