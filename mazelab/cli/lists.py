@@ -11,7 +11,9 @@ def add_list_option(
     parser: argparse.ArgumentParser, flag: str, default: str, description: str
 ) -> None:
     """An option whose values are split on commas and spaces; `default` is comma-separated."""
-    parser.add_argument(flag, nargs="+", default=[default], metavar="ITEM", help=description)
+    parser.add_argument(
+        flag, nargs="+", default=[default], metavar="ITEM", help=f"{description} ({default})"
+    )
 
 
 def list_items(values: str | Sequence[str]) -> tuple[str, ...]:

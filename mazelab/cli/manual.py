@@ -14,13 +14,27 @@ def register(sub: Any) -> None:
     p = sub.add_parser(
         "manual", help="drive the robot N/E/S/W, read sensors, see the vision position"
     )
-    p.add_argument("--backend", default="twin", choices=BACKENDS)
-    p.add_argument("--maze", default="lab-15x15")
-    p.add_argument("--seed", type=int, default=0, help="twin: its noise seed")
+    p.add_argument("--backend", default="twin", choices=BACKENDS, help="(%(default)s)")
+    p.add_argument("--maze", default="lab-15x15", help="bundled name or YAML path (%(default)s)")
+    p.add_argument("--seed", type=int, default=0, help="twin: its noise seed (%(default)s)")
     p.add_argument("--port", help="real: serial port or pyserial URL")
-    p.add_argument("--baud", type=int, default=300)
-    p.add_argument("--camera", default="0", help="real: device index, snapshot:URL, URL or file")
-    p.add_argument("--noise-scale", type=float, default=1.0)
+    p.add_argument(
+        "--baud",
+        type=int,
+        default=300,
+        help="the serial link's speed [baud] (%(default)s, the paper's RF link)",
+    )
+    p.add_argument(
+        "--camera",
+        default="0",
+        help="real: device index, snapshot:URL, URL or file (%(default)s)",
+    )
+    p.add_argument(
+        "--noise-scale",
+        type=float,
+        default=1.0,
+        help="twin: every noise source, times its calibrated size (%(default)s; 0: none)",
+    )
     p.set_defaults(handler=_manual)
 
 

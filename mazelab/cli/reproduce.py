@@ -13,14 +13,33 @@ from mazelab.cli.lists import add_list_option, list_items, positive_int
 def register(sub: Any) -> None:
     """Add `reproduce`."""
     p = sub.add_parser("reproduce", help="the paper's experiments, over many seeds")
-    p.add_argument("--grid-seeds", type=positive_int, default=30)
-    p.add_argument("--grid-trials", type=positive_int, default=1000)
-    p.add_argument("--twin-seeds", type=positive_int, default=3)
-    p.add_argument("--twin-trials", type=positive_int, default=25)
+    p.add_argument(
+        "--grid-seeds",
+        type=positive_int,
+        default=30,
+        help="seeds of each learner on the grid (%(default)s)",
+    )
+    p.add_argument(
+        "--grid-trials",
+        type=positive_int,
+        default=1000,
+        help="trials of each grid run (%(default)s)",
+    )
+    p.add_argument(
+        "--twin-seeds", type=positive_int, default=3, help="seeds of each twin figure (%(default)s)"
+    )
+    p.add_argument(
+        "--twin-trials", type=positive_int, default=25, help="trials of each twin run (%(default)s)"
+    )
     add_list_option(p, "--mazes", "lab-15x15,lab-6x6-6,lab-6x6-12", "lab mazes for the twin")
-    p.add_argument("--jobs", type=positive_int, default=1)
+    p.add_argument(
+        "--jobs", type=positive_int, default=1, help="worker processes, or Ray CPUs (%(default)s)"
+    )
     p.add_argument("--ray", default=None, help="'local', 'auto' or a cluster address")
-    p.add_argument("--out", type=Path, default=Path("runs/reproduce"))
+    p.add_argument(
+        "--out", type=Path, default=Path("runs/reproduce"),
+        help="the folder of every figure and the report (%(default)s; twin runs it holds are kept)",
+    )  # fmt: skip
     p.set_defaults(handler=_reproduce)
 
 

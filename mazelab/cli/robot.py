@@ -16,9 +16,17 @@ def register(sub: Any) -> None:
     """Add `robot`."""
     p = sub.add_parser("robot", help="talk to a robot over a serial port")
     p.add_argument("--port", required=True, help="device path or pyserial URL")
-    p.add_argument("--baud", type=int, default=300)
     p.add_argument(
-        "--retries", type=int, default=3, help="retries after a silent timeout before giving up"
+        "--baud",
+        type=int,
+        default=300,
+        help="the serial link's speed [baud] (%(default)s, the paper's RF link)",
+    )
+    p.add_argument(
+        "--retries",
+        type=int,
+        default=3,
+        help="retries after a silent timeout before giving up (%(default)s)",
     )
     p.add_argument("command", choices=["hello", "sense", "move", "stop", "status"])
     p.add_argument("direction", nargs="?", help="N, E, S or W (for move)")

@@ -39,8 +39,15 @@ def register(sub: Any) -> None:
     p.add_argument("--realtime", action="store_true", help="twin: pace to wall time")
     p.add_argument("--gui", action="store_true", help="twin: PyBullet's window (needs a display)")
     p.add_argument("--port", help="real: serial port or pyserial URL")
-    p.add_argument("--baud", type=int, default=300)
-    p.add_argument("--camera", default="0", help="real: device index, URL or video file")
+    p.add_argument(
+        "--baud",
+        type=int,
+        default=300,
+        help="the serial link's speed [baud] (%(default)s, the paper's RF link)",
+    )
+    p.add_argument(
+        "--camera", default="0", help="real: device index, URL or video file (%(default)s)"
+    )
     p.add_argument(
         "--detector", default="disc", choices=DETECTORS,
         help="disc: local contrast, trusted detections only (%(default)s); blob: the earlier "
@@ -52,26 +59,42 @@ def register(sub: Any) -> None:
         "a .yaml file (%(default)s)",
     )  # fmt: skip
     p.add_argument("--record", help="record the camera to FILE.mp4")
-    p.add_argument("--noise-scale", type=float, default=1.0)
-    p.add_argument("--roughness-scale", type=float, default=1.0)
+    p.add_argument(
+        "--noise-scale",
+        type=float,
+        default=1.0,
+        help="twin: every noise source, times its calibrated size (%(default)s; 0: none)",
+    )
+    p.add_argument(
+        "--roughness-scale", type=float, default=1.0,
+        help="twin: rough obstacles' roughness, times their surface file's (%(default)s)",
+    )  # fmt: skip
     p.add_argument(
         "--surface", choices=["smooth", "rough"], help="twin: every obstacle this surface"
     )
-    p.add_argument("--drift", type=float, default=0.0, help="twin: servo gain difference")
+    p.add_argument(
+        "--drift", type=float, default=0.0, help="twin: servo gain difference (%(default)s)"
+    )
     p.add_argument(
         "--line-miss",
         type=float,
         default=0.0,
-        help="twin: chance that a tape crossing goes unseen (the robot loses count)",
+        help="twin: chance that a tape crossing goes unseen (the robot loses count; %(default)s)",
     )
-    p.add_argument("--byte-loss", type=float, default=0.0, help="twin: link byte loss")
+    p.add_argument(
+        "--byte-loss", type=float, default=0.0, help="twin: link byte loss (%(default)s)"
+    )
     p.add_argument(
         "--interventions",
         type=int,
         default=3,
-        help="twin: times a lab assistant may lift the robot back when corrections run out",
+        help="twin: times a lab assistant may lift the robot back when corrections run out "
+        "(%(default)s)",
     )
-    p.add_argument("--checkpoint-every", type=int, default=50)
+    p.add_argument(
+        "--checkpoint-every", type=int, default=50,
+        help="learning steps between checkpoints (%(default)s)",
+    )  # fmt: skip
     p.add_argument(
         "--init-from", metavar="SOURCE",
         help="start the learner from a run folder, a checkpoint.json or a saved learner "

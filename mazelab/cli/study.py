@@ -14,64 +14,87 @@ from mazelab.progress import Progress
 
 
 def register(sub: Any) -> None:
-    """Add `study surfaces`."""
+    """Add `study surfaces`, `study transfer` and `study camera`."""
     study = sub.add_parser("study", help="many twin runs compared with statistics")
     kinds = study.add_subparsers(dest="kind", required=True, parser_class=type(study))
     p = kinds.add_parser("surfaces", help="smooth, rough and mixed obstacles; roughness scale")
-    p.add_argument("--maze", default="lab-6x6-6")
-    add_list_option(p, "--surfaces", "smooth,rough,mixed", "smooth, rough, mixed")
+    _add_study_options(p, seeds=5)
+    add_list_option(
+        p, "--surfaces", "smooth,rough,mixed", "obstacle surfaces: smooth, rough, mixed"
+    )
     add_list_option(p, "--roughness-scales", "1", "roughness scales for rough cubes")
     add_list_option(p, "--learners", "q", "learner names")
-    p.add_argument("--seeds", type=positive_int, default=5)
-    p.add_argument("--first-seed", type=int, default=0)
-    p.add_argument("--trials", type=positive_int, default=25)
-    p.add_argument("--preset", default="lab")
-    p.add_argument("--noise-scale", type=float, default=1.0)
-    p.add_argument("--probe-readings", type=int, default=200, help="IR readings per distance")
+    p.add_argument(
+        "--trials", type=positive_int, default=25, help="trials of each run (%(default)s)"
+    )
+    p.add_argument(
+        "--noise-scale", type=float, default=1.0,
+        help="every noise source of the twin, times its calibrated size (%(default)s; 0: none)",
+    )  # fmt: skip
+    p.add_argument(
+        "--probe-readings", type=int, default=200, help="IR readings per distance (%(default)s)"
+    )
     p.add_argument(
         "--camera-profile", default="ideal", metavar="PROFILE",
         help="the twin camera of every run: a bundled profile or a .yaml file (%(default)s)",
     )  # fmt: skip
-    p.add_argument("--jobs", type=positive_int, default=1, help="worker processes (or Ray CPUs)")
-    p.add_argument("--ray", default=None, help="'local', 'auto' or a cluster address")
-    p.add_argument("--retry-failed", action="store_true", help="rerun runs that failed")
-    p.add_argument("--out", type=Path, required=True)
+    _add_execution_options(p, "runs")
     p.set_defaults(handler=_surfaces)
     t = kinds.add_parser(
         "transfer", help="what pretraining buys a run on a maze with moved obstacles"
     )
-    t.add_argument("--maze", default="lab-6x6-6")
+    _add_study_options(t, seeds=10)
     add_list_option(t, "--learners", "q,dyna,env-dyna", "learner names")
     add_list_option(t, "--moved", "0,2,5,10", "obstacles moved")
     t.add_argument("--pretrain", choices=["grid", "twin"], default="grid", help="(%(default)s)")
-    t.add_argument("--pretrain-trials", type=positive_int, default=25)
-    t.add_argument("--trials", type=positive_int, default=25, help="trials of each twin run")
-    t.add_argument("--seeds", type=positive_int, default=10)
-    t.add_argument("--first-seed", type=int, default=0)
-    t.add_argument("--preset", default="lab")
+    t.add_argument(
+        "--pretrain-trials", type=positive_int, default=25,
+        help="trials of each pretraining (%(default)s)",
+    )  # fmt: skip
+    t.add_argument(
+        "--trials", type=positive_int, default=25, help="trials of each twin run (%(default)s)"
+    )
     t.add_argument(
         "--camera-profile", default="ideal", metavar="PROFILE",
         help="the twin camera of every twin run: a bundled profile or a .yaml file (%(default)s)",
     )  # fmt: skip
-    t.add_argument("--jobs", type=positive_int, default=1, help="worker processes (or Ray CPUs)")
-    t.add_argument("--ray", default=None, help="'local', 'auto' or a cluster address")
-    t.add_argument("--retry-failed", action="store_true", help="rerun runs that failed")
-    t.add_argument("--out", type=Path, required=True)
+    _add_execution_options(t, "runs")
     t.set_defaults(handler=_transfer)
     c = kinds.add_parser("camera", help="what a lab camera's flaws cost the vision and learning")
-    c.add_argument("--maze", default="lab-6x6-6")
+    _add_study_options(c, seeds=5)
     add_list_option(c, "--profiles", "ideal,webcam,poor", "camera profiles (names or .yaml)")
-    c.add_argument("--seeds", type=positive_int, default=5)
-    c.add_argument("--first-seed", type=int, default=0)
     c.add_argument("--learner", default="env-dyna", help="(%(default)s)")
-    c.add_argument("--trials", type=positive_int, default=10, help="trials of each run")
-    c.add_argument("--walk", type=positive_int, default=200, help="moves of each seed's walk")
-    c.add_argument("--preset", default="lab")
-    c.add_argument("--jobs", type=positive_int, default=1, help="worker processes (or Ray CPUs)")
-    c.add_argument("--ray", default=None, help="'local', 'auto' or a cluster address")
-    c.add_argument("--retry-failed", action="store_true", help="rerun pieces that failed")
-    c.add_argument("--out", type=Path, required=True)
+    c.add_argument(
+        "--trials", type=positive_int, default=10, help="trials of each run (%(default)s)"
+    )
+    c.add_argument(
+        "--walk", type=positive_int, default=200, help="moves of each seed's walk (%(default)s)"
+    )
+    _add_execution_options(c, "pieces")
     c.set_defaults(handler=_camera)
+
+
+def _add_study_options(p: argparse.ArgumentParser, seeds: int) -> None:
+    """What every study takes first: the maze, its seeds and the learners' preset."""
+    p.add_argument("--maze", default="lab-6x6-6", help="bundled name or YAML path (%(default)s)")
+    p.add_argument(
+        "--seeds", type=positive_int, default=seeds, help="seeds of each setting (%(default)s)"
+    )
+    p.add_argument("--first-seed", type=int, default=0, help="the first seed (%(default)s)")
+    p.add_argument("--preset", default="lab", help="learner parameters (%(default)s)")
+
+
+def _add_execution_options(p: argparse.ArgumentParser, pieces: str) -> None:
+    """Where a study runs and where it is kept."""
+    p.add_argument(
+        "--jobs", type=positive_int, default=1, help="worker processes, or Ray CPUs (%(default)s)"
+    )
+    p.add_argument("--ray", default=None, help="'local', 'auto' or a cluster address")
+    p.add_argument("--retry-failed", action="store_true", help=f"rerun {pieces} that failed")
+    p.add_argument(
+        "--out", type=Path, required=True,
+        help="the study's folder: a new one, or one of this study to resume",
+    )  # fmt: skip
 
 
 def _floats(values: list[str], option: str) -> tuple[float, ...]:

@@ -25,7 +25,7 @@ def register(sub: Any) -> None:
     check.add_argument("--maze", default="lab-15x15", help="bundled name or .yaml (%(default)s)")
     check.add_argument(
         "--camera", default="0",
-        help="real backend: device index, stream URL, video file or image file",
+        help="real backend: device index, stream URL, video file or image file (%(default)s)",
     )  # fmt: skip
     check.add_argument(
         "--camera-profile", default="ideal", metavar="PROFILE",
