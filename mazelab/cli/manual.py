@@ -6,6 +6,7 @@ import argparse
 import sys
 from typing import Any
 
+from mazelab.cli.lists import add_baud_option, add_maze_option, add_noise_scale_option
 from mazelab.runs.config import BACKENDS, RunConfig
 
 
@@ -15,26 +16,16 @@ def register(sub: Any) -> None:
         "manual", help="drive the robot N/E/S/W, read sensors, see the vision position"
     )
     p.add_argument("--backend", default="twin", choices=BACKENDS, help="(%(default)s)")
-    p.add_argument("--maze", default="lab-15x15", help="bundled name or YAML path (%(default)s)")
+    add_maze_option(p, "lab-15x15")
     p.add_argument("--seed", type=int, default=0, help="twin: its noise seed (%(default)s)")
     p.add_argument("--port", help="real: serial port or pyserial URL")
-    p.add_argument(
-        "--baud",
-        type=int,
-        default=300,
-        help="the serial link's speed [baud] (%(default)s, the paper's RF link)",
-    )
+    add_baud_option(p)
     p.add_argument(
         "--camera",
         default="0",
         help="real: device index, snapshot:URL, URL or file (%(default)s)",
     )
-    p.add_argument(
-        "--noise-scale",
-        type=float,
-        default=1.0,
-        help="twin: every noise source, times its calibrated size (%(default)s; 0: none)",
-    )
+    add_noise_scale_option(p)
     p.set_defaults(handler=_manual)
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from mazelab.cli.lists import add_baud_option
 from mazelab.directions import Direction
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import serial_link
@@ -16,12 +17,7 @@ def register(sub: Any) -> None:
     """Add `robot`."""
     p = sub.add_parser("robot", help="talk to a robot over a serial port")
     p.add_argument("--port", required=True, help="device path or pyserial URL")
-    p.add_argument(
-        "--baud",
-        type=int,
-        default=300,
-        help="the serial link's speed [baud] (%(default)s, the paper's RF link)",
-    )
+    add_baud_option(p)
     p.add_argument(
         "--retries",
         type=int,

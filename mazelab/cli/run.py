@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from learners.registry import learner_names
+from mazelab.cli.lists import add_baud_option, add_maze_option, add_noise_scale_option
 from mazelab.cli.simulate import OVERRIDES, add_override_options, collect_overrides
 from mazelab.cli.view import LiveView, NoView, add_view_options
 from mazelab.interface.state import LoopState
@@ -22,7 +23,7 @@ from mazelab.vision.camera_profile import camera_profile_names
 def register(sub: Any) -> None:
     """Add `run`."""
     p = sub.add_parser("run", help="learn the maze on the twin or the real robot")
-    p.add_argument("--maze", default="lab-15x15", help="bundled name or YAML path (%(default)s)")
+    add_maze_option(p, "lab-15x15")
     p.add_argument(
         "--learner", default="q", help=f"one of {', '.join(learner_names())} (%(default)s)"
     )
@@ -39,12 +40,7 @@ def register(sub: Any) -> None:
     p.add_argument("--realtime", action="store_true", help="twin: pace to wall time")
     p.add_argument("--gui", action="store_true", help="twin: PyBullet's window (needs a display)")
     p.add_argument("--port", help="real: serial port or pyserial URL")
-    p.add_argument(
-        "--baud",
-        type=int,
-        default=300,
-        help="the serial link's speed [baud] (%(default)s, the paper's RF link)",
-    )
+    add_baud_option(p)
     p.add_argument(
         "--camera", default="0", help="real: device index, URL or video file (%(default)s)"
     )
@@ -59,12 +55,7 @@ def register(sub: Any) -> None:
         "a .yaml file (%(default)s)",
     )  # fmt: skip
     p.add_argument("--record", help="record the camera to FILE.mp4")
-    p.add_argument(
-        "--noise-scale",
-        type=float,
-        default=1.0,
-        help="twin: every noise source, times its calibrated size (%(default)s; 0: none)",
-    )
+    add_noise_scale_option(p)
     p.add_argument(
         "--roughness-scale", type=float, default=1.0,
         help="twin: rough obstacles' roughness, times their surface file's (%(default)s)",

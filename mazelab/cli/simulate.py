@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from learners.registry import learner_names
-from mazelab.cli.lists import add_list_option, list_items, positive_int
+from mazelab.cli.lists import add_list_option, add_maze_option, list_items, positive_int
 from mazelab.errors import ConfigError
 from mazelab.progress import Progress
 from mazelab.runs.folder import fresh_folder
@@ -88,7 +88,7 @@ def parse_learners(values: str | Sequence[str]) -> tuple[str, ...]:
 def register(sub: Any) -> None:
     """Add the `simulate` command."""
     p = sub.add_parser("simulate", help="learners x seeds on the grid maze (paper Fig. 5)")
-    p.add_argument("--maze", default="dyna-18x12", help="bundled name or YAML path (%(default)s)")
+    add_maze_option(p, "dyna-18x12")
     add_list_option(
         p, "--learners", "all", f"'all' or names, commas or spaces: {', '.join(learner_names())}"
     )

@@ -7,7 +7,13 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from mazelab.cli.lists import add_list_option, list_items, positive_int
+from mazelab.cli.lists import (
+    add_list_option,
+    add_maze_option,
+    add_noise_scale_option,
+    list_items,
+    positive_int,
+)
 from mazelab.cli.simulate import parse_learners
 from mazelab.errors import ConfigError
 from mazelab.progress import Progress
@@ -27,10 +33,7 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--trials", type=positive_int, default=25, help="trials of each run (%(default)s)"
     )
-    p.add_argument(
-        "--noise-scale", type=float, default=1.0,
-        help="every noise source of the twin, times its calibrated size (%(default)s; 0: none)",
-    )  # fmt: skip
+    add_noise_scale_option(p)
     p.add_argument(
         "--probe-readings", type=int, default=200, help="IR readings per distance (%(default)s)"
     )
@@ -76,7 +79,7 @@ def register(sub: Any) -> None:
 
 def _add_study_options(p: argparse.ArgumentParser, seeds: int) -> None:
     """What every study takes first: the maze, its seeds and the learners' preset."""
-    p.add_argument("--maze", default="lab-6x6-6", help="bundled name or YAML path (%(default)s)")
+    add_maze_option(p, "lab-6x6-6")
     p.add_argument(
         "--seeds", type=positive_int, default=seeds, help="seeds of each setting (%(default)s)"
     )

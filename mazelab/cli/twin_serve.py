@@ -8,6 +8,7 @@ import signal
 import sys
 from typing import Any
 
+from mazelab.cli.lists import add_baud_option, add_maze_option, add_noise_scale_option
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import camera_http_server, twin_pty_server
 from mazelab.maze.io import load_maze
@@ -19,23 +20,13 @@ def register(sub: Any) -> None:
     actions = twin.add_subparsers(dest="action", required=True, parser_class=type(twin))
     serve = actions.add_parser("serve", help="serve a twin robot on a serial device")
     serve.add_argument("--pty", action="store_true", help="on a new pseudo-terminal (required)")
-    serve.add_argument(
-        "--maze", default="lab-15x15", help="bundled name or YAML path (%(default)s)"
-    )
+    add_maze_option(serve, "lab-15x15")
     serve.add_argument("--seed", type=int, default=0, help="its noise seed (%(default)s)")
     serve.add_argument(
         "--speed", type=float, default=1.0, help="times faster than real time (%(default)s)"
     )
-    serve.add_argument(
-        "--baud",
-        type=int,
-        default=300,
-        help="the serial link's speed [baud] (%(default)s, the paper's RF link)",
-    )
-    serve.add_argument(
-        "--noise-scale", type=float, default=1.0,
-        help="every noise source, times its calibrated size (%(default)s; 0: none)",
-    )  # fmt: skip
+    add_baud_option(serve)
+    add_noise_scale_option(serve, scope="")
     serve.add_argument(
         "--camera-port",
         type=int,

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from mazelab.cli.lists import add_maze_option
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import lab_camera, twin_camera, twin_world
 from mazelab.maze.io import load_maze
@@ -22,7 +23,7 @@ def register(sub: Any) -> None:
         "--backend", choices=["twin", "real"], default="twin",
         help="the twin's camera or the lab's (%(default)s)",
     )  # fmt: skip
-    check.add_argument("--maze", default="lab-15x15", help="bundled name or .yaml (%(default)s)")
+    add_maze_option(check, "lab-15x15")
     check.add_argument(
         "--camera", default="0",
         help="real backend: device index, stream URL, video file or image file (%(default)s)",
