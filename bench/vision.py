@@ -22,6 +22,7 @@ from bench.common import machine
 from bench.vision_poses import (
     ON_BORDER_CELLS,
     conditions,
+    error_sources,
     oracle_margin_right,
     poses,
     refusals,
@@ -95,7 +96,6 @@ def run_condition(
         floors.append(floor)
         headings.append(heading)
     margins = [border_margin(floor) for floor in floors]
-    world.close()
     near = [m < ON_BORDER_CELLS for m in margins]
     cells = {}
     for label, cal, detect in (
@@ -127,7 +127,11 @@ def run_condition(
                 f"; trusting every axle at least the largest error ({largest:.4f} cells) "
                 f"from a border: right {bound} ({100 * bound / len(found):.1f}%)"
             )
+            sources = error_sources(world, cal, found, floors, headings)
+            if sources is not None:
+                text += f"; where the error lies: {sources}"
         cells[label] = text
+    world.close()
     lines = [f"  {label}: {text}" for label, text in cells.items()]
     print(f"{name}:", *lines, sep="\n", flush=True)
     pictured = name.endswith("profile") or name.startswith("ideal")

@@ -4,6 +4,7 @@ which camera, and how the detections are counted against the truth."""
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Iterator
 from typing import Any
 
@@ -13,7 +14,7 @@ from mazelab.directions import Direction
 from mazelab.maze.model import INCH_M, Maze
 from mazelab.vision.camera_profile import CameraProfile, load_camera_profile
 from mazelab.vision.detect_disc import axle_floor_point, border_margin
-from mazelab.vision.types import Calibration, Detection
+from mazelab.vision.types import DISC_AHEAD_M, DISC_HEIGHT_M, Calibration, Detection
 from twin.world import TwinWorld
 
 ON_BORDER_CELLS = 0.01  # an axle this near a cell border (1.5 mm, 0.3 px) is on it
@@ -133,3 +134,40 @@ def oracle_margin_right(
         for a, cell in zip(axles, cells, strict=True)
     )
     return right, largest
+
+
+def error_sources(
+    world: TwinWorld,
+    calibration: Calibration,
+    found: list[Detection],
+    floors: list[tuple[float, float]],
+    headings: list[Direction],
+) -> str | None:
+    """Where the error lies, in pixels against the twin camera's own projection: the
+    calibration's grid (a floor point every cell corner) and the disc's detected centre. None
+    for a camera with a lens: that projection leaves the distortion out."""
+    if world.camera.profile.k1 or world.camera.profile.k2:
+        return None
+    maze, size = world.maze, world.maze.cell_size_m
+
+    def on_floor(x: float, y: float, z_m: float = 0.0) -> list[float]:
+        return [x * size - maze.width_m / 2, maze.height_m / 2 - y * size, z_m]
+
+    corners = [(x, y) for x in range(maze.cols + 1) for y in range(maze.rows + 1)]
+    truth = world.camera.project_to_frame(np.array([on_floor(x, y) for x, y in corners]))
+    grid = np.array([calibration.to_image(x, y) for x, y in corners]) - truth
+    seen = [(d, f, h) for d, f, h in zip(found, floors, headings, strict=True) if np.isfinite(d.u)]
+    discs = world.camera.project_to_frame(
+        np.array([
+            np.add(on_floor(*f, DISC_HEIGHT_M), [DISC_AHEAD_M * math.cos(h.yaw_rad),
+                                                 DISC_AHEAD_M * math.sin(h.yaw_rad), 0.0])
+            for _, f, h in seen
+        ])
+    )  # fmt: skip
+    disc = np.array([(d.u, d.v) for d, _, _ in seen]) - discs
+    return (
+        f"calibration's grid mean ({grid[:, 0].mean():+.3f}, {grid[:, 1].mean():+.3f}), "
+        f"largest {np.abs(grid).max():.3f}; the disc's centre mean ({disc[:, 0].mean():+.3f}, "
+        f"{disc[:, 1].mean():+.3f}), spread {disc.std():.3f}, largest {np.abs(disc).max():.3f} "
+        f"(px; a cell is {calibration.pixels_per_cell():.1f} px)"
+    )
