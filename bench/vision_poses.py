@@ -144,8 +144,9 @@ def error_sources(
     headings: list[Direction],
 ) -> str | None:
     """Where the error lies, in pixels against the twin camera's own projection: the
-    calibration's grid (a floor point every cell corner) and the disc's detected centre. None
-    for a camera with a lens: that projection leaves the distortion out."""
+    calibration's grid (at every cell corner), and the disc's detected centre against the
+    disc's point DISC_AHEAD_M ahead of the true axle and DISC_HEIGHT_M up. None for a camera
+    with a lens: that projection leaves the distortion out."""
     if world.camera.profile.k1 or world.camera.profile.k2:
         return None
     maze, size = world.maze, world.maze.cell_size_m
