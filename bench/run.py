@@ -172,6 +172,16 @@ def main() -> None:
     print(f"  where the wall time went: physics step calls {s['physics_wall_seconds']:.1f} s, "
           f"rendering {s['render_wall_seconds']:.1f} s, the rest (firmware core, sensors, "
           f"link, host) {other:.1f} s")  # fmt: skip
+    # what the ratio would be if the twin's own per-tick work cost nothing: the part of the
+    # target no faster firmware core, sensor or link can reach
+    free_s = (
+        s["physics_wall_seconds"]
+        + s["render_wall_seconds"]
+        + 1e-3 * s["host_ms_per_step"] * s["total_actions"]
+    )
+    print(f"  with the twin's own work free (firmware core, sensors, link): its physics "
+          f"calls, rendering and host alone {free_s:.1f} s, x{free_s / floor_s:.2f} of the "
+          "floor")  # fmt: skip
     print(f"  host {host_line(s)} (target <= {HOST_TARGET_MS:g} ms); the disk's fsyncs "
           f"(checkpoints) {s['fsync_ms_per_step']:.2f} ms more")  # fmt: skip
     for other_maze in () if args.quick else HOST_MAZES[1:]:
