@@ -37,10 +37,7 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--probe-readings", type=int, default=200, help="IR readings per distance (%(default)s)"
     )
-    p.add_argument(
-        "--camera-profile", default="ideal", metavar="PROFILE",
-        help="the twin camera of every run: a bundled profile or a .yaml file (%(default)s)",
-    )  # fmt: skip
+    _add_camera_profile_option(p, "run")
     _add_execution_options(p, "runs")
     p.set_defaults(handler=_surfaces)
     t = kinds.add_parser(
@@ -57,10 +54,7 @@ def register(sub: Any) -> None:
     t.add_argument(
         "--trials", type=positive_int, default=25, help="trials of each twin run (%(default)s)"
     )
-    t.add_argument(
-        "--camera-profile", default="ideal", metavar="PROFILE",
-        help="the twin camera of every twin run: a bundled profile or a .yaml file (%(default)s)",
-    )  # fmt: skip
+    _add_camera_profile_option(t, "twin run")
     _add_execution_options(t, "runs")
     t.set_defaults(handler=_transfer)
     c = kinds.add_parser("camera", help="what a lab camera's flaws cost the vision and learning")
@@ -85,6 +79,14 @@ def _add_study_options(p: argparse.ArgumentParser, seeds: int) -> None:
     )
     p.add_argument("--first-seed", type=int, default=0, help="the first seed (%(default)s)")
     p.add_argument("--preset", default="lab", help="learner parameters (%(default)s)")
+
+
+def _add_camera_profile_option(p: argparse.ArgumentParser, runs: str) -> None:
+    """`--camera-profile`: the twin camera every `runs` of the study goes through."""
+    p.add_argument(
+        "--camera-profile", default="ideal", metavar="PROFILE",
+        help=f"the twin camera of every {runs}: a bundled profile or a .yaml file (%(default)s)",
+    )  # fmt: skip
 
 
 def _add_execution_options(p: argparse.ArgumentParser, pieces: str) -> None:
