@@ -19,6 +19,6 @@ __all__ = [
     "Obstacle",
     "load_maze",
 ]
-__version__ = "0.8.3"
+__version__ = "0.9.0"
 
 register_envs()

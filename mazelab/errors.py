@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+EXIT_BAD_INPUT = 2
+"""The exit status of a command refused for bad input (as argparse uses for usage errors)."""
+
 
 class MazelabError(Exception):
     """Base of every error mazelab raises on purpose; the CLI prints it as one line."""

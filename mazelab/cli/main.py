@@ -21,9 +21,8 @@ from mazelab.cli import (
     view,
     vision,
 )
-from mazelab.errors import MazelabError
+from mazelab.errors import EXIT_BAD_INPUT, MazelabError
 
-EXIT_BAD_INPUT = 2
 _COMMANDS = (run, manual, simulate, study, reproduce, mazes, robot, twin_serve, vision, view)
 
 

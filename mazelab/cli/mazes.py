@@ -3,11 +3,16 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
+from mazelab.errors import EXIT_BAD_INPUT
 from mazelab.maze.graph import shortest_path
-from mazelab.maze.io import bundled_maze_names, load_maze, maze_to_map_rows
+from mazelab.maze.io import bundled_maze_names, load_maze, maze_problems
+from mazelab.maze.map_notation import maze_to_map_rows
 from mazelab.maze.model import Maze
+
+SHOWN_PROBLEMS = 20  # validate prints this many problems, then how many more
 
 
 def register(sub: Any) -> None:
@@ -19,7 +24,9 @@ def register(sub: Any) -> None:
     p_show = actions.add_parser("show", help="print a maze with its shortest path")
     p_show.add_argument("maze", help="bundled name or path to a maze YAML")
     p_show.set_defaults(handler=_show)
-    p_check = actions.add_parser("validate", help="check a maze file; exit 2 with the error")
+    p_check = actions.add_parser(
+        "validate", help="check a maze file; exit 2 with every problem found, a line each"
+    )
     p_check.add_argument("file", help="path to a maze YAML (or a bundled name)")
     p_check.set_defaults(handler=_validate)
 
@@ -55,6 +62,14 @@ def _show(args: argparse.Namespace) -> int:
 
 
 def _validate(args: argparse.Namespace) -> int:
+    problems = maze_problems(args.file)
+    if problems:
+        for problem in problems[:SHOWN_PROBLEMS]:
+            print(f"mazelab: error: {problem}", file=sys.stderr)
+        if len(problems) > SHOWN_PROBLEMS:
+            more = len(problems) - SHOWN_PROBLEMS
+            print(f"mazelab: error: and {more} more problems", file=sys.stderr)
+        return EXIT_BAD_INPUT
     maze = load_maze(args.file)
     print(f"{args.file}: ok ({maze.rows}x{maze.cols}, {len(maze.obstacles)} obstacles)")
     return 0

@@ -12,7 +12,8 @@ from gymnasium import spaces
 from mazelab.directions import Cell, Direction
 from mazelab.errors import ConfigError
 from mazelab.maze.graph import blocked_flags, move
-from mazelab.maze.io import load_maze, maze_to_map_rows
+from mazelab.maze.io import load_maze
+from mazelab.maze.map_notation import maze_to_map_rows
 from mazelab.maze.model import Maze
 
 GOAL_REWARD = 100.0

@@ -12,16 +12,9 @@ import yaml
 
 from mazelab.directions import Cell
 from mazelab.errors import ConfigError, MazeError
-from mazelab.maze.model import INCH_M, SURFACES, Maze, Obstacle, Surface
+from mazelab.maze.map_notation import map_problems, maze_from_map, maze_to_map_rows
+from mazelab.maze.model import INCH_M, SURFACES, Maze, Obstacle
 
-MAP_SYMBOLS = {
-    ".": "free",
-    "#": "smooth obstacle",
-    "R": "rough obstacle",
-    "S": "start",
-    "G": "goal",
-}
-_SYMBOLS_TEXT = "'.' free, '#' obstacle, 'R' rough obstacle, 'S' start, 'G' goal"
 _MAP_KEYS = frozenset({"name", "description", "cell_size_m", "cell_size_in", "map"})
 _EXPLICIT_KEYS = frozenset(
     {"name", "description", "cell_size_m", "cell_size_in", "rows", "cols", "start", "goals"}
@@ -66,6 +59,36 @@ def load_maze(name_or_path: str | os.PathLike[str]) -> Maze:
 
 def maze_from_yaml(text: str, source: str = "<string>") -> Maze:
     """Parse maze YAML text; `source` names it in error messages."""
+    data, lines, nodes = _parse(text, source)
+    try:
+        return _maze_from_data(data, lines, nodes)
+    except ConfigError as exc:
+        raise _located(exc, source, lines) from None
+
+
+def maze_problems(name_or_path: str | os.PathLike[str]) -> list[ConfigError]:
+    """Every problem of a maze file that can be told apart, each naming the file and line
+    (empty if the maze loads): all bad keys, and all bad rows and symbols of a map; a maze
+    whose fields parse is then checked as `load_maze` checks it (its first problem)."""
+    try:
+        path = resolve_maze_path(name_or_path)
+        source = str(path)
+        data, lines, nodes = _parse(path.read_text(encoding="utf-8"), source)
+    except ConfigError as exc:
+        return [exc]
+    problems: list[ConfigError] = list(key_problems(data, lines))
+    if "map" in data and not any(p.field == "map" for p in problems):
+        problems += map_problems(data["map"], _first_map_row_line(nodes["map"]))
+    if not problems:
+        try:
+            load_maze(path)
+        except ConfigError as exc:
+            problems.append(exc)
+    return [_located(p, source, lines) for p in problems]
+
+
+def _parse(text: str, source: str) -> tuple[dict[str, Any], dict[str, int], dict[str, Any]]:
+    """The YAML mapping, the line of each key and each key's node."""
     try:
         root = yaml.compose(text, Loader=yaml.SafeLoader)
         data = yaml.safe_load(text)
@@ -78,36 +101,49 @@ def maze_from_yaml(text: str, source: str = "<string>") -> Maze:
         raise MazeError("top level", "expected a mapping of fields", source=source, line=1)
     lines = {str(k.value): k.start_mark.line + 1 for k, _ in root.value}
     nodes = {str(k.value): v for k, v in root.value}
-    try:
-        return _maze_from_data(data, lines, nodes)
-    except ConfigError as exc:
-        if exc.source is not None:
-            raise
-        raise exc.located(source, exc.line or lines.get(exc.field) or lines.get("map")) from None
+    return data, lines, nodes
+
+
+def _located(exc: ConfigError, source: str, lines: dict[str, int]) -> ConfigError:
+    """`exc` naming `source` and a line: its own, its field's, or the map's."""
+    if exc.source is not None:
+        return exc
+    return exc.located(source, exc.line or lines.get(exc.field) or lines.get("map"))
+
+
+def key_problems(data: dict[str, Any], lines: dict[str, int]) -> list[MazeError]:
+    """Every unknown, clashing or missing top-level key of a maze mapping, in file order."""
+    problems = [
+        MazeError(str(k), "unknown key", allowed=", ".join(sorted(_ALL_KEYS)), line=lines.get(k))
+        for k in data
+        if k not in _ALL_KEYS
+    ]
+    if "map" in data:
+        problems += [
+            MazeError(str(k), "cannot be given together with 'map'", line=lines.get(k))
+            for k in data
+            if k in _EXPLICIT_KEYS - _MAP_KEYS
+        ]
+    else:
+        problems += [
+            MazeError(key, "missing", allowed="either 'map' or rows, cols, start, goals")
+            for key in ("rows", "cols", "start", "goals")
+            if key not in data
+        ]
+    return problems
 
 
 def _maze_from_data(data: dict[str, Any], lines: dict[str, int], nodes: dict[str, Any]) -> Maze:
-    unknown = sorted(str(k) for k in data if k not in _ALL_KEYS)
-    if unknown:
-        raise MazeError(
-            unknown[0],
-            "unknown key",
-            allowed=", ".join(sorted(_ALL_KEYS)),
-            line=lines.get(unknown[0]),
-        )
+    problems = key_problems(data, lines)
+    if problems:
+        raise problems[0]
     name = data.get("name", "")
     if not isinstance(name, str):
         raise MazeError("name", f"expected a string, got {name!r}")
     cell_size_m = _cell_size_m(data)
     if "map" in data:
-        mixed = sorted(k for k in data if k in _EXPLICIT_KEYS - _MAP_KEYS)
-        if mixed:
-            raise MazeError(mixed[0], "cannot be given together with 'map'", line=lines[mixed[0]])
         first_row_line = _first_map_row_line(nodes["map"])
-        return _maze_from_map(data["map"], first_row_line, cell_size_m, name)
-    for key in ("rows", "cols", "start", "goals"):
-        if key not in data:
-            raise MazeError(key, "missing", allowed="either 'map' or rows, cols, start, goals")
+        return maze_from_map(data["map"], first_row_line, cell_size_m, name)
     return Maze(
         rows=data["rows"],
         cols=data["cols"],
@@ -138,60 +174,6 @@ def _first_map_row_line(node: Any) -> int:
     return int(node.start_mark.line) + 1
 
 
-def _maze_from_map(raw: Any, first_line: int, cell_size_m: float, name: str) -> Maze:
-    rows_text = _map_rows(raw, first_line)
-    cols = len(rows_text[0])
-    symbols: dict[str, list[Cell]] = {symbol: [] for symbol in MAP_SYMBOLS}
-    for r, row_text in enumerate(rows_text):
-        line = first_line + r
-        if len(row_text) != cols:
-            raise MazeError(
-                "map",
-                f"row {r} has {len(row_text)} columns, expected {cols} like row 0",
-                line=line,
-            )
-        for c, symbol in enumerate(row_text):
-            if symbol not in MAP_SYMBOLS:
-                raise MazeError(
-                    "map",
-                    f"row {r} col {c} has symbol {symbol!r}",
-                    allowed=_SYMBOLS_TEXT,
-                    line=line,
-                )
-            symbols[symbol].append((r, c))
-    starts, goals = symbols["S"], symbols["G"]
-    if len(starts) != 1:
-        found = "no start cell" if not starts else f"{len(starts)} start cells"
-        raise MazeError("map", found, allowed="exactly one 'S'", line=first_line)
-    if not goals:
-        raise MazeError("map", "no goal cell", allowed="one or more 'G'", line=first_line)
-    obstacles = [Obstacle(c, "smooth") for c in symbols["#"]]
-    obstacles += [Obstacle(c, "rough") for c in symbols["R"]]
-    return Maze(
-        rows=len(rows_text),
-        cols=cols,
-        start=starts[0],
-        goals=tuple(goals),
-        obstacles=tuple(obstacles),
-        cell_size_m=cell_size_m,
-        name=name,
-    )
-
-
-def _map_rows(raw: Any, first_line: int) -> list[str]:
-    if isinstance(raw, str):
-        rows_text = [r.strip() for r in raw.strip("\n").splitlines()]
-    elif isinstance(raw, list) and all(isinstance(r, str) for r in raw):
-        rows_text = [r.strip() for r in raw]
-    else:
-        raise MazeError(
-            "map", "expected a block of text rows or a list of strings", line=first_line
-        )
-    if not rows_text or not rows_text[0]:
-        raise MazeError("map", "the map is empty", line=first_line)
-    return rows_text
-
-
 def _list(field_name: str, value: Any) -> list[Any]:
     if not isinstance(value, list):
         raise MazeError(field_name, f"expected a list, got {value!r}")
@@ -220,26 +202,6 @@ def _obstacle(value: Any) -> Obstacle:
             raise MazeError("obstacles", f"surface {surface!r}", allowed=", ".join(SURFACES))
         return Obstacle(_pair("obstacles", value.get("cell")), surface)
     raise MazeError("obstacles", f"expected [row, col] or {{cell, surface}}, got {value!r}")
-
-
-def maze_to_map_rows(maze: Maze) -> list[str]:
-    """The maze as text rows in the map notation."""
-    symbols = {"smooth": "#", "rough": "R"}
-    rows = []
-    for r in range(maze.rows):
-        chars = []
-        for c in range(maze.cols):
-            surface: Surface | None = maze.surface_at((r, c))
-            if surface is not None:
-                chars.append(symbols[surface])
-            elif (r, c) == maze.start:
-                chars.append("S")
-            elif (r, c) in maze.goal_cells:
-                chars.append("G")
-            else:
-                chars.append(".")
-        rows.append("".join(chars))
-    return rows
 
 
 def maze_to_yaml(maze: Maze, comment: str = "") -> str:

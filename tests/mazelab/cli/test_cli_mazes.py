@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from mazelab.cli.main import main
+from mazelab.cli.mazes import SHOWN_PROBLEMS
 
 WriteYaml = Callable[..., Path]
 
@@ -48,3 +49,30 @@ def test_usage_error_is_one_line(capsys: pytest.CaptureFixture[str]) -> None:
         main(["mazes", "frobnicate"])
     assert info.value.code == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_validate_prints_every_problem_a_line_each(
+    write_yaml: WriteYaml, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = write_yaml("foo: 1\nmap: |\n  S.X\n  ..\n  ..G\n")
+    assert main(["mazes", "validate", str(path)]) == 2
+    out, err = capsys.readouterr()
+    lines = err.splitlines()
+    assert out == "", "a refused maze printed 'ok'"
+    assert lines == [
+        f"mazelab: error: {path}:1: field 'foo': unknown key (allowed: cell_size_in, "
+        "cell_size_m, cols, description, goals, map, name, obstacles, rows, start)",
+        f"mazelab: error: {path}:3: field 'map': row 0 col 2 has symbol 'X' (allowed: '.' free, "
+        "'#' obstacle, 'R' rough obstacle, 'S' start, 'G' goal)",
+        f"mazelab: error: {path}:4: field 'map': row 1 has 2 columns, expected 3 like row 0",
+    ], err
+
+
+def test_validate_caps_a_long_list(
+    write_yaml: WriteYaml, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = write_yaml("map: |\n  S" + "x" * 30 + "G\n")
+    assert main(["mazes", "validate", str(path)]) == 2
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == SHOWN_PROBLEMS + 1, lines
+    assert lines[-1] == f"mazelab: error: and {30 - SHOWN_PROBLEMS} more problems", lines[-1]
