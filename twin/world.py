@@ -49,11 +49,11 @@ class TwinConfig:
     gui: bool = False
 
     def __post_init__(self) -> None:
-        if self.noise_scale < 0:
+        if not self.noise_scale >= 0:  # written so that nan fails too
             raise ConfigError(
                 "noise_scale", f"{self.noise_scale}", allowed=">= 0 (0 turns noise off)"
             )
-        if self.roughness_scale < 0:
+        if not self.roughness_scale >= 0:
             raise ConfigError("roughness_scale", f"{self.roughness_scale}", allowed=">= 0")
         if self.surface is not None and self.surface not in SURFACES:
             raise ConfigError("surface", f"{self.surface!r}", allowed=", ".join(SURFACES))
@@ -61,9 +61,9 @@ class TwinConfig:
             raise ConfigError(
                 "line_miss", f"{self.line_miss}", allowed="a probability 0..1 per tape crossing"
             )
-        if self.camera_fps <= 0:
+        if not self.camera_fps > 0:
             raise ConfigError("camera_fps", f"{self.camera_fps}", allowed="> 0 frames per second")
-        if self.detection_cost_s < 0:
+        if not self.detection_cost_s >= 0:
             raise ConfigError("detection_cost_s", f"{self.detection_cost_s}", allowed=">= 0 s")
         if not -0.5 < self.drift < 0.5:
             raise ConfigError(

@@ -1,11 +1,16 @@
 """Options shared by the commands: lists that take `a,b,c`, `a b c` or both
-(`--surfaces smooth,rough mixed`), counts that must be positive, and the maze, the link's
-speed and the twin's noise, which several commands take alike."""
+(`--surfaces smooth,rough mixed`), the types every number option is read with (a count, a
+seed, a port, a finite number: refused at parse time, in one line, before anything is
+written), and the maze, the link's speed and the twin's noise, which several commands take
+alike."""
 
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
+import math
+from collections.abc import Callable, Sequence
+
+MAX_PORT = 65535
 
 
 def add_list_option(
@@ -25,7 +30,7 @@ def add_maze_option(parser: argparse.ArgumentParser, default: str) -> None:
 def add_baud_option(parser: argparse.ArgumentParser) -> None:
     """`--baud`, the serial link's speed."""
     parser.add_argument(
-        "--baud", type=int, default=300,
+        "--baud", type=positive_int, default=300,
         help="the serial link's speed [baud] (%(default)s, the paper's RF link)",
     )  # fmt: skip
 
@@ -33,7 +38,7 @@ def add_baud_option(parser: argparse.ArgumentParser) -> None:
 def add_noise_scale_option(parser: argparse.ArgumentParser, scope: str = "twin: ") -> None:
     """`--noise-scale`, every noise source of the twin at once."""
     parser.add_argument(
-        "--noise-scale", type=float, default=1.0,
+        "--noise-scale", type=finite_float, default=1.0,
         help=f"{scope}every noise source, times its calibrated size (%(default)s; 0: none)",
     )  # fmt: skip
 
@@ -44,12 +49,56 @@ def list_items(values: str | Sequence[str]) -> tuple[str, ...]:
     return tuple(item.strip() for part in parts for item in part.split(",") if item.strip())
 
 
-def positive_int(text: str) -> int:
-    """An argparse type for counts (`--jobs`, `--seeds`, `--trials`): an integer >= 1."""
+def _whole(text: str) -> int:
     try:
-        value = int(text)
+        return int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{value} (allowed: 1 or more)")
+
+
+def _at_least(text: str, low: int, allowed: str) -> int:
+    value = _whole(text)
+    if value < low:
+        raise argparse.ArgumentTypeError(f"{value} (allowed: {allowed})")
     return value
+
+
+def positive_int(text: str) -> int:
+    """An argparse type for counts (`--jobs`, `--seeds`, `--trials`): an integer >= 1."""
+    return _at_least(text, 1, "1 or more")
+
+
+def non_negative_int(text: str) -> int:
+    """An argparse type for counts that may be 0 (`--interventions`, `--retries`)."""
+    return _at_least(text, 0, "0 or more")
+
+
+def seed_int(text: str) -> int:
+    """An argparse type for seeds (`--seed`, `--first-seed`): an integer >= 0."""
+    return _at_least(text, 0, "a whole number, 0 or more")
+
+
+def port_number(text: str) -> int:
+    """An argparse type for TCP ports: 0 (any free one) to 65535."""
+    value = _whole(text)
+    if not 0 <= value <= MAX_PORT:
+        raise argparse.ArgumentTypeError(f"{value} (allowed: 0 to {MAX_PORT}, 0 for any free port)")
+    return value
+
+
+def finite_float(text: str) -> float:
+    """An argparse type for numbers: a finite float (no nan, no inf); ranges are checked
+    where the value is used."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text} (allowed: a finite number)")
+    return value
+
+
+NUMBER_TYPES: frozenset[Callable[[str], object]] = frozenset(
+    {positive_int, non_negative_int, seed_int, port_number, finite_float}
+)
+"""The types every number option uses (a test walks the parsers for any other)."""

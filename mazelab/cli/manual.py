@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from mazelab.cli.lists import add_baud_option, add_maze_option, add_noise_scale_option
+from mazelab.cli.lists import add_baud_option, add_maze_option, add_noise_scale_option, seed_int
 from mazelab.runs.config import BACKENDS, RunConfig
 
 
@@ -17,7 +17,7 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--backend", default="twin", choices=BACKENDS, help="(%(default)s)")
     add_maze_option(p, "lab-15x15")
-    p.add_argument("--seed", type=int, default=0, help="twin: its noise seed (%(default)s)")
+    p.add_argument("--seed", type=seed_int, default=0, help="twin: its noise seed (%(default)s)")
     p.add_argument("--port", help="real: serial port or pyserial URL")
     add_baud_option(p)
     p.add_argument(

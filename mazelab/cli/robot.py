@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from mazelab.cli.lists import add_baud_option
+from mazelab.cli.lists import add_baud_option, non_negative_int
 from mazelab.directions import Direction
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import serial_link
@@ -20,7 +20,7 @@ def register(sub: Any) -> None:
     add_baud_option(p)
     p.add_argument(
         "--retries",
-        type=int,
+        type=non_negative_int,
         default=3,
         help="retries after a silent timeout before giving up (%(default)s)",
     )

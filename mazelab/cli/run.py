@@ -9,7 +9,15 @@ from pathlib import Path
 from typing import Any
 
 from learners.registry import learner_names
-from mazelab.cli.lists import add_baud_option, add_maze_option, add_noise_scale_option
+from mazelab.cli.lists import (
+    add_baud_option,
+    add_maze_option,
+    add_noise_scale_option,
+    finite_float,
+    non_negative_int,
+    positive_int,
+    seed_int,
+)
 from mazelab.cli.simulate import OVERRIDES, add_override_options, collect_overrides
 from mazelab.cli.view import LiveView, NoView, add_view_options
 from mazelab.interface.state import LoopState
@@ -27,8 +35,10 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--learner", default="q", help=f"one of {', '.join(learner_names())} (%(default)s)"
     )
-    p.add_argument("--trials", type=int, default=25, help="trials (%(default)s)")
-    p.add_argument("--seed", type=int, default=0, help="seed of every random stream (%(default)s)")
+    p.add_argument("--trials", type=positive_int, default=25, help="trials (%(default)s)")
+    p.add_argument(
+        "--seed", type=seed_int, default=0, help="seed of every random stream (%(default)s)"
+    )
     p.add_argument(
         "--preset", default="lab", choices=sorted(PRESETS), help="learner parameters (%(default)s)"
     )
@@ -57,33 +67,33 @@ def register(sub: Any) -> None:
     p.add_argument("--record", help="record the camera to FILE.mp4")
     add_noise_scale_option(p)
     p.add_argument(
-        "--roughness-scale", type=float, default=1.0,
+        "--roughness-scale", type=finite_float, default=1.0,
         help="twin: rough obstacles' roughness, times their surface file's (%(default)s)",
     )  # fmt: skip
     p.add_argument(
         "--surface", choices=["smooth", "rough"], help="twin: every obstacle this surface"
     )
     p.add_argument(
-        "--drift", type=float, default=0.0, help="twin: servo gain difference (%(default)s)"
+        "--drift", type=finite_float, default=0.0, help="twin: servo gain difference (%(default)s)"
     )
     p.add_argument(
         "--line-miss",
-        type=float,
+        type=finite_float,
         default=0.0,
         help="twin: chance that a tape crossing goes unseen (the robot loses count; %(default)s)",
     )
     p.add_argument(
-        "--byte-loss", type=float, default=0.0, help="twin: link byte loss (%(default)s)"
+        "--byte-loss", type=finite_float, default=0.0, help="twin: link byte loss (%(default)s)"
     )
     p.add_argument(
         "--interventions",
-        type=int,
+        type=non_negative_int,
         default=3,
         help="twin: times a lab assistant may lift the robot back when corrections run out "
         "(%(default)s)",
     )
     p.add_argument(
-        "--checkpoint-every", type=int, default=50,
+        "--checkpoint-every", type=positive_int, default=50,
         help="learning steps between checkpoints (%(default)s)",
     )  # fmt: skip
     p.add_argument(

@@ -3,36 +3,45 @@
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 from learners.registry import learner_names
-from mazelab.cli.lists import add_list_option, add_maze_option, list_items, positive_int
+from mazelab.cli.lists import (
+    add_list_option,
+    add_maze_option,
+    finite_float,
+    list_items,
+    non_negative_int,
+    positive_int,
+    seed_int,
+)
 from mazelab.errors import ConfigError
 from mazelab.progress import Progress
 from mazelab.runs.folder import fresh_folder
 from mazelab.simulation.presets import PRESETS
 from mazelab.simulation.simulate import RunResult, SimulationConfig, run_simulation, summarize
 
-OVERRIDES: dict[str, type] = {
-    "alpha": float,
-    "gamma": float,
-    "lam": float,
-    "q0": float,
-    "delta": float,
-    "planning_steps": int,
-    "trace_threshold": float,
-    "rescale_threshold": float,
-    "drop_threshold": float,
+OVERRIDES: dict[str, Callable[[str], Any]] = {
+    "alpha": finite_float,
+    "gamma": finite_float,
+    "lam": finite_float,
+    "q0": finite_float,
+    "delta": finite_float,
+    "planning_steps": non_negative_int,
+    "trace_threshold": finite_float,
+    "rescale_threshold": finite_float,
+    "drop_threshold": finite_float,
     "traces": str,
-    "bump_penalty": float,
+    "bump_penalty": finite_float,
     "dead_end": str,
-    "max_steps_per_trial": int,
-    "epsilon_start": float,
-    "epsilon_step": float,
-    "epsilon_floor": float,
+    "max_steps_per_trial": positive_int,
+    "epsilon_start": finite_float,
+    "epsilon_step": finite_float,
+    "epsilon_floor": finite_float,
 }
+_METAVARS = {finite_float: "FLOAT", non_negative_int: "INT", positive_int: "INT", str: "STR"}
 
 
 OVERRIDE_HELP = {
@@ -63,7 +72,7 @@ def add_override_options(parser: argparse.ArgumentParser) -> None:
     for name, kind in OVERRIDES.items():
         group.add_argument(
             f"--{name.replace('_', '-')}", dest=name, type=kind, default=None,
-            help=OVERRIDE_HELP.get(name, "a learner parameter"), metavar=kind.__name__.upper(),
+            help=OVERRIDE_HELP.get(name, "a learner parameter"), metavar=_METAVARS[kind],
         )  # fmt: skip
 
 
@@ -92,9 +101,9 @@ def register(sub: Any) -> None:
     add_list_option(
         p, "--learners", "all", f"'all' or names, commas or spaces: {', '.join(learner_names())}"
     )
-    p.add_argument("--seeds", type=int, default=30, help="seeds (%(default)s)")
-    p.add_argument("--first-seed", type=int, default=0, help="the first seed (%(default)s)")
-    p.add_argument("--trials", type=int, default=1000, help="trials a run (%(default)s)")
+    p.add_argument("--seeds", type=positive_int, default=30, help="seeds (%(default)s)")
+    p.add_argument("--first-seed", type=seed_int, default=0, help="the first seed (%(default)s)")
+    p.add_argument("--trials", type=positive_int, default=1000, help="trials a run (%(default)s)")
     p.add_argument("--jobs", type=positive_int, default=1, help="worker processes (%(default)s)")
     p.add_argument("--preset", default="paper", choices=sorted(PRESETS), help="(%(default)s)")
     p.add_argument(

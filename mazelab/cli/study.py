@@ -13,6 +13,7 @@ from mazelab.cli.lists import (
     add_noise_scale_option,
     list_items,
     positive_int,
+    seed_int,
 )
 from mazelab.cli.simulate import parse_learners
 from mazelab.errors import ConfigError
@@ -35,7 +36,10 @@ def register(sub: Any) -> None:
     )
     add_noise_scale_option(p)
     p.add_argument(
-        "--probe-readings", type=int, default=200, help="IR readings per distance (%(default)s)"
+        "--probe-readings",
+        type=positive_int,
+        default=200,
+        help="IR readings per distance (%(default)s)",
     )
     _add_camera_profile_option(p, "run")
     _add_execution_options(p, "runs")
@@ -77,7 +81,7 @@ def _add_study_options(p: argparse.ArgumentParser, seeds: int) -> None:
     p.add_argument(
         "--seeds", type=positive_int, default=seeds, help="seeds of each setting (%(default)s)"
     )
-    p.add_argument("--first-seed", type=int, default=0, help="the first seed (%(default)s)")
+    p.add_argument("--first-seed", type=seed_int, default=0, help="the first seed (%(default)s)")
     p.add_argument("--preset", default="lab", help="learner parameters (%(default)s)")
 
 

@@ -8,7 +8,14 @@ import signal
 import sys
 from typing import Any
 
-from mazelab.cli.lists import add_baud_option, add_maze_option, add_noise_scale_option
+from mazelab.cli.lists import (
+    add_baud_option,
+    add_maze_option,
+    add_noise_scale_option,
+    finite_float,
+    port_number,
+    seed_int,
+)
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import camera_http_server, twin_pty_server
 from mazelab.maze.io import load_maze
@@ -21,15 +28,15 @@ def register(sub: Any) -> None:
     serve = actions.add_parser("serve", help="serve a twin robot on a serial device")
     serve.add_argument("--pty", action="store_true", help="on a new pseudo-terminal (required)")
     add_maze_option(serve, "lab-15x15")
-    serve.add_argument("--seed", type=int, default=0, help="its noise seed (%(default)s)")
+    serve.add_argument("--seed", type=seed_int, default=0, help="its noise seed (%(default)s)")
     serve.add_argument(
-        "--speed", type=float, default=1.0, help="times faster than real time (%(default)s)"
+        "--speed", type=finite_float, default=1.0, help="times faster than real time (%(default)s)"
     )
     add_baud_option(serve)
     add_noise_scale_option(serve, scope="")
     serve.add_argument(
         "--camera-port",
-        type=int,
+        type=port_number,
         default=None,
         help="also serve the overhead camera at http://127.0.0.1:PORT/frame.png (0: any port)",
     )

@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from mazelab.cli.lists import port_number
 from mazelab.errors import ConfigError
 from mazelab.view.live import LiveFeed
 
@@ -17,7 +18,9 @@ def register(sub: Any) -> None:
     """Add `view`."""
     p = sub.add_parser("view", help="watch a run folder in a browser: live, or as a replay")
     p.add_argument("folder", type=Path, metavar="RUN_FOLDER", help="a folder `mazelab run` wrote")
-    p.add_argument("--port", type=int, default=DEFAULT_PORT, help="(%(default)s; 0: any free)")
+    p.add_argument(
+        "--port", type=port_number, default=DEFAULT_PORT, help="(%(default)s; 0: any free)"
+    )
     p.add_argument(
         "--host", default="127.0.0.1", help="address to serve on (%(default)s: this machine only)"
     )
@@ -27,7 +30,7 @@ def register(sub: Any) -> None:
 def add_view_options(p: argparse.ArgumentParser) -> None:
     """`run`'s --view, --view-port, --view-host."""
     p.add_argument("--view", action="store_true", help="serve a live web view of the run")
-    p.add_argument("--view-port", type=int, default=DEFAULT_PORT, help="(%(default)s)")
+    p.add_argument("--view-port", type=port_number, default=DEFAULT_PORT, help="(%(default)s)")
     p.add_argument("--view-host", default="127.0.0.1", help="(%(default)s: this machine only)")
 
 

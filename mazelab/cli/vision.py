@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from mazelab.cli.lists import add_maze_option
+from mazelab.cli.lists import add_maze_option, positive_int, seed_int
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import lab_camera, twin_camera, twin_world
 from mazelab.maze.io import load_maze
@@ -33,10 +33,10 @@ def register(sub: Any) -> None:
         help=f"twin: {', '.join(camera_profile_names())} or a .yaml file (%(default)s)",
     )  # fmt: skip
     check.add_argument(
-        "--frames", type=int, default=1,
+        "--frames", type=positive_int, default=1,
         help="calibrate on the median of this many frames (%(default)s)",
     )  # fmt: skip
-    check.add_argument("--seed", type=int, default=0, help="twin: its seed (%(default)s)")
+    check.add_argument("--seed", type=seed_int, default=0, help="twin: its seed (%(default)s)")
     check.add_argument(
         "--out", type=Path, default=None,
         help="a new or empty folder for vision-check.png (default: runs/<time>-vision-check)",

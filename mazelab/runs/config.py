@@ -12,6 +12,7 @@ import yaml
 from learners.registry import learner_names
 from mazelab.errors import ConfigError
 from mazelab.maze.model import SURFACES
+from mazelab.seeding import check_seed
 from mazelab.simulation.presets import PRESETS
 from mazelab.vision.camera import VIDEO_SUFFIXES
 from mazelab.vision.camera_profile import load_camera_profile
@@ -79,6 +80,7 @@ class RunConfig:
             raise ConfigError("surface", f"{self.surface!r}", allowed=", ".join(SURFACES))
         if self.trials < 1:
             raise ConfigError("trials", f"{self.trials}", allowed="a positive integer")
+        check_seed("seed", self.seed)
         if self.record is not None and Path(self.record).suffix.lower() not in VIDEO_SUFFIXES:
             raise ConfigError(
                 "record", f"cannot write video {self.record}", allowed=", ".join(VIDEO_SUFFIXES)

@@ -8,7 +8,6 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from learners.schedule import EpsilonSchedule
 from mazelab.interface.backends import Backend, open_backend
 from mazelab.interface.correction import Detector
 from mazelab.interface.loop import InterfaceLoop
@@ -32,7 +31,7 @@ from mazelab.runs.folder import (
 from mazelab.runs.report import final_path, write_plots
 from mazelab.runs.summary import RunTiming, plain_json, robot_record, run_summary
 from mazelab.seeding import make_rng
-from mazelab.simulation.factory import build_learner
+from mazelab.simulation.factory import build_learner, build_schedule
 from mazelab.simulation.presets import get_preset
 from mazelab.simulation.warm_start import init_learner
 from mazelab.view.live import FeedCamera, FeedDetector, LiveFeed
@@ -59,7 +58,7 @@ class Run:
             {k: v for k, v in config.overrides.items() if not k.startswith("epsilon_")},
         )
         eps = preset.epsilon_for(config.learner, config.overrides)
-        self.schedule = EpsilonSchedule(eps["start"], eps["step"], eps["floor"])
+        self.schedule = build_schedule(eps)
         self.learner = build_learner(
             config.learner, self.maze.n_cells, 4, make_rng(config.seed, "learner"), params
         )

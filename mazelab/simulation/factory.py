@@ -1,4 +1,5 @@
-"""Build a registered learner, turning bad names and parameters into ConfigError."""
+"""Build a registered learner and its ε schedule, turning bad names and parameters into
+ConfigError."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import numpy as np
 
 from learners.base import Learner
 from learners.registry import UnknownLearnerError, make_learner
+from learners.schedule import EpsilonSchedule
 from mazelab.errors import ConfigError
 
 
@@ -26,3 +28,12 @@ def build_learner(
         raise ConfigError("learner", str(exc)) from None
     except (TypeError, ValueError) as exc:
         raise ConfigError("learner parameters", f"{name}: {exc}") from None
+
+
+def build_schedule(epsilon: Mapping[str, float]) -> EpsilonSchedule:
+    """An ε schedule from its `start`, `step` and `floor`, with a one-line ConfigError naming
+    the epsilon field when one is out of range."""
+    try:
+        return EpsilonSchedule(epsilon["start"], epsilon["step"], epsilon["floor"])
+    except ValueError as exc:
+        raise ConfigError("epsilon", str(exc)) from None

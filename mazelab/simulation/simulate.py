@@ -18,9 +18,9 @@ from mazelab.errors import ConfigError
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import Maze
-from mazelab.seeding import make_rng
+from mazelab.seeding import check_seed, make_rng
 from mazelab.simulation.exploration_floor import exploration_floor
-from mazelab.simulation.factory import build_learner
+from mazelab.simulation.factory import build_learner, build_schedule
 from mazelab.simulation.fast_grid import FastGrid
 from mazelab.simulation.presets import PAPER_RESULTS, get_preset, paper_comparable
 from mazelab.simulation.training import greedy_path_length, run_trials
@@ -52,6 +52,7 @@ class SimulationConfig:
             raise ConfigError("seeds", f"{self.seeds}", allowed="a positive integer")
         if self.trials < 1:
             raise ConfigError("trials", f"{self.trials}", allowed="a positive integer")
+        check_seed("first_seed", self.first_seed)
         get_preset(self.preset)
 
     def learner_params(self, learner: str) -> dict[str, Any]:
@@ -61,8 +62,7 @@ class SimulationConfig:
 
     def schedule(self, learner: str) -> EpsilonSchedule:
         """A fresh ε schedule for `learner` (preset, per-learner, then epsilon_* overrides)."""
-        eps = get_preset(self.preset).epsilon_for(learner, self.overrides)
-        return EpsilonSchedule(eps["start"], eps["step"], eps["floor"])
+        return build_schedule(get_preset(self.preset).epsilon_for(learner, self.overrides))
 
 
 @dataclass
@@ -116,6 +116,7 @@ def run_simulation(
     """Every learner × seed, in a process pool of `jobs` workers (1: in this process)."""
     for name in config.learners:  # fail fast on bad parameters, before any worker starts
         build_learner(name, 4, 4, make_rng(0, "check"), config.learner_params(name))
+        config.schedule(name)
     load_maze(config.maze)
     tasks = [
         (name, seed)

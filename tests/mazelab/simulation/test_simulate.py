@@ -121,7 +121,7 @@ def test_exploration_floor_matches_a_monte_carlo_estimate() -> None:
     [
         (["--learners", "q,sarsa"], "field '--learners': unknown learner 'sarsa'"),
         (["--maze", "nowhere"], "field 'maze': unknown maze 'nowhere'"),
-        (["--seeds", "0"], "field 'seeds': 0"),
+        (["--epsilon-start", "2"], "field 'epsilon': epsilon start 2.0 is out of range"),
         (["--traces", "dutch", "--learners", "q-lambda"], "traces 'dutch' is unknown"),
     ],
 )
