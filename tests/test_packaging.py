@@ -6,10 +6,13 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+import tomllib
 from pathlib import Path
 
 import pytest
 
+import mazelab
+from mazelab.cli.main import main
 from tests.conftest import REPO_ROOT
 
 PROBE = """
@@ -71,3 +74,18 @@ def test_assets_load_from_an_installed_wheel(tmp_path: Path) -> None:
     assert {"dyna-18x12", "lab-15x15", "lab-6x6-6", "lab-6x6-12"} <= set(names.split(","))
     assert obstacles == "28"
     assert page == "index.html,view.css,view.js", f"the web view's page in the wheel: {page}"
+
+
+def test_version_is_one_number_everywhere(capsys: pytest.CaptureFixture[str]) -> None:
+    """`mazelab --version`, `mazelab.__version__`, pyproject.toml and the CHANGELOG's newest
+    section name the same version."""
+    project = tomllib.loads((REPO_ROOT / "pyproject.toml").read_text(encoding="utf-8"))
+    version = project["project"]["version"]
+    assert mazelab.__version__ == version, f"__version__ {mazelab.__version__}, pyproject {version}"
+    with pytest.raises(SystemExit) as exited:
+        main(["--version"])
+    assert exited.value.code == 0
+    assert capsys.readouterr().out == f"mazelab {version}\n"
+    changelog = (REPO_ROOT / "CHANGELOG.md").read_text(encoding="utf-8")
+    newest = next(line for line in changelog.splitlines() if line.startswith("## "))
+    assert newest.startswith(f"## {version} "), f"the CHANGELOG's newest section is {newest!r}"
