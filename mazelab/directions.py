@@ -48,7 +48,7 @@ class Direction(IntEnum):
         for direction in cls:
             if key in (direction.name, _LONG_NAMES[direction]):
                 return direction
-        raise ValueError(f"unknown direction {text!r}; allowed: N, E, S, W")
+        raise ValueError(f"unknown direction {text!r} (allowed: N, E, S, W)")
 
     @classmethod
     def between(cls, a: Cell, b: Cell) -> Direction:

@@ -7,8 +7,11 @@ alike."""
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+
+from mazelab.errors import ConfigError
 
 MAX_PORT = 65535
 
@@ -102,3 +105,17 @@ NUMBER_TYPES: frozenset[Callable[[str], object]] = frozenset(
     {positive_int, non_negative_int, seed_int, port_number, finite_float}
 )
 """The types every number option uses (a test walks the parsers for any other)."""
+
+
+@contextlib.contextmanager
+def options_named(fields: frozenset[str]) -> Iterator[None]:
+    """A ConfigError raised inside, for a setting in `fields` and naming no file, names the
+    option it came from as the user typed it (`--camera-profile`, not `camera_profile`); one
+    from a file keeps the file's field name."""
+    try:
+        yield
+    except ConfigError as exc:
+        if exc.source is not None or exc.field not in fields:
+            raise
+        option = "--" + exc.field.replace("_", "-")
+        raise ConfigError(option, exc.problem, allowed=exc.allowed) from None

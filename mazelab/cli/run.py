@@ -15,6 +15,7 @@ from mazelab.cli.lists import (
     add_noise_scale_option,
     finite_float,
     non_negative_int,
+    options_named,
     positive_int,
     seed_int,
 )
@@ -107,6 +108,10 @@ def register(sub: Any) -> None:
     p.set_defaults(handler=_run)
 
 
+# a refused setting with one of these names came from the option of that name
+RUN_OPTIONS = frozenset({f.name for f in dataclasses.fields(RunConfig)} | {"noise_scale"})
+
+
 def _run(args: argparse.Namespace) -> int:
 
     bar: Progress | None = None
@@ -136,7 +141,8 @@ def _run(args: argparse.Namespace) -> int:
         if config is None:
             summary = resume_run(folder, progress, view.feed)
         else:
-            folder, summary = start_run(config, folder, progress, view.feed)
+            with options_named(RUN_OPTIONS):
+                folder, summary = start_run(config, folder, progress, view.feed)
     except KeyboardInterrupt:
         if bar is not None:
             bar.close()
@@ -164,7 +170,8 @@ def _config_from_args(args: argparse.Namespace) -> RunConfig:
     """The options that are RunConfig fields, by name, plus learner overrides and fsync."""
     names = {f.name for f in dataclasses.fields(RunConfig)} - set(OVERRIDES)
     values = {k: v for k, v in vars(args).items() if k in names}
-    return RunConfig(**values, overrides=collect_overrides(args), fsync=not args.no_fsync)
+    with options_named(RUN_OPTIONS):
+        return RunConfig(**values, overrides=collect_overrides(args), fsync=not args.no_fsync)
 
 
 def _format(summary: dict[str, Any]) -> str:

@@ -14,6 +14,7 @@ from mazelab.cli.lists import (
     finite_float,
     list_items,
     non_negative_int,
+    options_named,
     positive_int,
     seed_int,
 )
@@ -21,7 +22,13 @@ from mazelab.errors import ConfigError
 from mazelab.progress import Progress
 from mazelab.runs.folder import fresh_folder
 from mazelab.simulation.presets import PRESETS
-from mazelab.simulation.simulate import RunResult, SimulationConfig, run_simulation, summarize
+from mazelab.simulation.simulate import (
+    RunResult,
+    SimulationConfig,
+    check_simulation,
+    run_simulation,
+    summarize,
+)
 
 OVERRIDES: dict[str, Callable[[str], Any]] = {
     "alpha": finite_float,
@@ -41,6 +48,7 @@ OVERRIDES: dict[str, Callable[[str], Any]] = {
     "epsilon_step": finite_float,
     "epsilon_floor": finite_float,
 }
+SIMULATION_OPTIONS = frozenset({"maze", "learners", "seeds", "trials", "preset", "first_seed"})
 _METAVARS = {finite_float: "FLOAT", non_negative_int: "INT", positive_int: "INT", str: "STR"}
 
 
@@ -120,16 +128,18 @@ def register(sub: Any) -> None:
 def _simulate(args: argparse.Namespace) -> int:
     out = fresh_folder(args.out, Path("runs"), f"simulate-{Path(args.maze).stem}")
     saved = out / "learners" if args.save_learners else None
-    config = SimulationConfig(
-        maze=args.maze,
-        learners=parse_learners(args.learners),
-        seeds=args.seeds,
-        trials=args.trials,
-        preset=args.preset,
-        overrides=collect_overrides(args),
-        first_seed=args.first_seed,
-        save_learners=None if saved is None else str(saved),
-    )
+    with options_named(SIMULATION_OPTIONS):
+        config = SimulationConfig(
+            maze=args.maze,
+            learners=parse_learners(args.learners),
+            seeds=args.seeds,
+            trials=args.trials,
+            preset=args.preset,
+            overrides=collect_overrides(args),
+            first_seed=args.first_seed,
+            save_learners=None if saved is None else str(saved),
+        )
+        check_simulation(config)  # before the folder is made: a refusal leaves nothing
     progress = Progress(len(config.learners) * config.seeds, "simulate")
 
     def on_result(result: RunResult) -> None:

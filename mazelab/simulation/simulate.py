@@ -108,16 +108,22 @@ def run_one(config: SimulationConfig, learner: str, seed: int) -> RunResult:
     )
 
 
+def check_simulation(config: SimulationConfig) -> None:
+    """A ConfigError, in one line, if a learner's parameters or ε schedule or the maze is
+    bad: what a simulation would stop on, found before anything runs or is written."""
+    for name in config.learners:
+        build_learner(name, 4, 4, make_rng(0, "check"), config.learner_params(name))
+        config.schedule(name)
+    load_maze(config.maze)
+
+
 def run_simulation(
     config: SimulationConfig,
     jobs: int = 1,
     on_result: Callable[[RunResult], None] | None = None,
 ) -> list[RunResult]:
     """Every learner × seed, in a process pool of `jobs` workers (1: in this process)."""
-    for name in config.learners:  # fail fast on bad parameters, before any worker starts
-        build_learner(name, 4, 4, make_rng(0, "check"), config.learner_params(name))
-        config.schedule(name)
-    load_maze(config.maze)
+    check_simulation(config)  # fail fast on bad parameters, before any worker starts
     tasks = [
         (name, seed)
         for seed in range(config.first_seed, config.first_seed + config.seeds)

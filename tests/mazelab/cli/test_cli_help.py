@@ -30,8 +30,12 @@ def test_every_option_has_help_that_shows_its_default(
     assert action.help, f"`{command} {flag}` has no help"
     assert action.help != argparse.SUPPRESS, f"`{command} {flag}` is hidden from --help"
     text = action.help % {**vars(action), "prog": command}
-    if action.default is None or isinstance(action.default, bool) or action.required:
-        return  # nothing to show: no value unless given, a flag, or one that must be given
+    if (
+        action.default in (None, argparse.SUPPRESS)
+        or isinstance(action.default, bool)
+        or action.required
+    ):
+        return  # nothing to show: no value unless given, a flag, one that must be given, --version
     default = action.default if not isinstance(action.default, Path) else str(action.default)
     for shown in _shown(default):
         assert shown in text, f"`{command} {flag}`: help {text!r} does not show the default {shown}"

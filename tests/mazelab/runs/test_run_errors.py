@@ -64,7 +64,7 @@ def test_record_to_a_file_that_is_not_a_video(
     assert main(["run", "--record", str(tmp_path / "out.txt"), "--out", str(out)]) == 2
     err = capfd.readouterr().err  # capfd: OpenCV would write its warnings to fd 2
     assert err.count("\n") == 1, f"expected one line and no OpenCV warning, got {err!r}"
-    assert "field 'record'" in err
+    assert "field '--record'" in err
     assert ".mp4" in err
     assert not out.exists()
 

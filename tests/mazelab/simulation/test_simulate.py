@@ -120,8 +120,9 @@ def test_exploration_floor_matches_a_monte_carlo_estimate() -> None:
     ("argv", "message"),
     [
         (["--learners", "q,sarsa"], "field '--learners': unknown learner 'sarsa'"),
-        (["--maze", "nowhere"], "field 'maze': unknown maze 'nowhere'"),
+        (["--maze", "nowhere"], "field '--maze': unknown maze 'nowhere'"),
         (["--epsilon-start", "2"], "field 'epsilon': epsilon start 2.0 is out of range"),
+        (["--save-learners", "--alpha", "5"], "q: alpha 5.0 is out of range"),
         (["--traces", "dutch", "--learners", "q-lambda"], "traces 'dutch' is unknown"),
     ],
 )

@@ -1,0 +1,50 @@
+"""A refused setting is named as the user gave it: the option as typed on the command line,
+the field as written in a file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from mazelab.cli.main import main
+from mazelab.runs.config import RunConfig
+
+
+@pytest.mark.parametrize(
+    ("argv", "named"),
+    [
+        (["--camera-profile", "nope"], "field '--camera-profile': no profile 'nope'"),
+        (["--noise-scale", "-1"], "field '--noise-scale': -1.0"),
+        (["--line-miss", "3"], "field '--line-miss': 3.0"),
+        (["--maze", "nowhere"], "field '--maze': unknown maze 'nowhere'"),
+        (["--backend", "real"], "field '--port': missing for --backend real"),
+    ],
+)
+def test_run_names_the_option(
+    argv: list[str], named: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "run"
+    assert main(["run", "--maze", "lab-6x6-6", *argv, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert named in err, err
+    assert err.count("\n") == 1, err
+    assert not out.exists(), "a refused run left a folder"
+
+
+def test_a_field_from_a_resumed_runs_config_keeps_its_file_name(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    folder = tmp_path / "run"
+    folder.mkdir()
+    data = {**RunConfig(maze="lab-6x6-6").as_dict(), "camera_profile": "nope"}
+    (folder / "config.yaml").write_text(yaml.safe_dump(data), encoding="utf-8")
+    assert main(["run", "--resume", str(folder)]) == 2
+    err = capsys.readouterr().err
+    assert f"{folder / 'config.yaml'}: field 'camera_profile': no profile 'nope'" in err, err
+
+
+def test_simulate_names_the_option(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["simulate", "--maze", "nowhere", "--out", str(tmp_path / "sim")]) == 2
+    assert "field '--maze': unknown maze 'nowhere'" in capsys.readouterr().err
