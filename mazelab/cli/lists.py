@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import math
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 
 from mazelab.errors import ConfigError
 
@@ -108,14 +108,17 @@ NUMBER_TYPES: frozenset[Callable[[str], object]] = frozenset(
 
 
 @contextlib.contextmanager
-def options_named(fields: frozenset[str]) -> Iterator[None]:
-    """A ConfigError raised inside, for a setting in `fields` and naming no file, names the
-    option it came from as the user typed it (`--camera-profile`, not `camera_profile`); one
-    from a file keeps the file's field name."""
+def options_named(
+    fields: Iterable[str], renamed: Mapping[str, str] | None = None
+) -> Iterator[None]:
+    """A ConfigError raised inside, for a setting in `fields` (or `renamed`) and naming no
+    file, names the option it came from as the user typed it (`--camera-profile`, not
+    `camera_profile`; `renamed` maps a field to an option of another name); one from a file
+    keeps the file's field name."""
     try:
         yield
     except ConfigError as exc:
-        if exc.source is not None or exc.field not in fields:
+        options = {field: "--" + field.replace("_", "-") for field in fields} | dict(renamed or {})
+        if exc.source is not None or exc.field not in options:
             raise
-        option = "--" + exc.field.replace("_", "-")
-        raise ConfigError(option, exc.problem, allowed=exc.allowed) from None
+        raise ConfigError(options[exc.field], exc.problem, allowed=exc.allowed) from None

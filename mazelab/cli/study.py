@@ -11,13 +11,19 @@ from mazelab.cli.lists import (
     add_list_option,
     add_maze_option,
     add_noise_scale_option,
+    finite_float,
     list_items,
+    options_named,
     positive_int,
     seed_int,
 )
 from mazelab.cli.simulate import parse_learners
 from mazelab.errors import ConfigError
 from mazelab.progress import Progress
+from mazelab.simulation.presets import PRESETS
+
+# the settings each study takes from an option of the same name
+STUDY_OPTIONS = ("maze", "learners", "seeds", "first_seed", "trials", "preset", "camera_profile")
 
 
 def register(sub: Any) -> None:
@@ -49,7 +55,7 @@ def register(sub: Any) -> None:
     )
     _add_study_options(t, seeds=10)
     add_list_option(t, "--learners", "q,dyna,env-dyna", "learner names")
-    add_list_option(t, "--moved", "0,2,5,10", "obstacles moved")
+    add_list_option(t, "--moved", "0,2,5", "obstacles moved (at most the maze's obstacles)")
     t.add_argument("--pretrain", choices=["grid", "twin"], default="grid", help="(%(default)s)")
     t.add_argument(
         "--pretrain-trials", type=positive_int, default=25,
@@ -82,7 +88,9 @@ def _add_study_options(p: argparse.ArgumentParser, seeds: int) -> None:
         "--seeds", type=positive_int, default=seeds, help="seeds of each setting (%(default)s)"
     )
     p.add_argument("--first-seed", type=seed_int, default=0, help="the first seed (%(default)s)")
-    p.add_argument("--preset", default="lab", help="learner parameters (%(default)s)")
+    p.add_argument(
+        "--preset", default="lab", choices=sorted(PRESETS), help="learner parameters (%(default)s)"
+    )
 
 
 def _add_camera_profile_option(p: argparse.ArgumentParser, runs: str) -> None:
@@ -108,9 +116,9 @@ def _add_execution_options(p: argparse.ArgumentParser, pieces: str) -> None:
 
 def _floats(values: list[str], option: str) -> tuple[float, ...]:
     try:
-        return tuple(float(v) for v in list_items(values))
-    except ValueError:
-        raise ConfigError(option, f"{' '.join(values)!r}", allowed="numbers") from None
+        return tuple(finite_float(v) for v in list_items(values))
+    except argparse.ArgumentTypeError:
+        raise ConfigError(option, f"{' '.join(values)!r}", allowed="finite numbers") from None
 
 
 def _ints(values: list[str], option: str) -> tuple[int, ...]:
@@ -170,44 +178,35 @@ def _run_and_report(
 def _transfer(args: argparse.Namespace) -> int:
     from mazelab.study.transfer_study import TransferStudy, run_transfer
 
-    study = TransferStudy(
-        maze=args.maze, learners=parse_learners(args.learners),
-        moved=_ints(args.moved, "--moved"), pretrain=args.pretrain,
-        pretrain_trials=args.pretrain_trials, trials=args.trials, seeds=args.seeds,
-        first_seed=args.first_seed, preset=args.preset, camera_profile=args.camera_profile,
-    )  # fmt: skip
+    with options_named((*STUDY_OPTIONS, "pretrain", "pretrain_trials"), {"moved": "--moved"}):
+        study = TransferStudy(
+            maze=args.maze, learners=parse_learners(args.learners),
+            moved=_ints(args.moved, "--moved"), pretrain=args.pretrain,
+            pretrain_trials=args.pretrain_trials, trials=args.trials, seeds=args.seeds,
+            first_seed=args.first_seed, preset=args.preset, camera_profile=args.camera_profile,
+        )  # fmt: skip
     return _run_and_report(run_transfer, study, args, "runs", "summary.json, transfer.png")
 
 
 def _camera(args: argparse.Namespace) -> int:
     from mazelab.study.camera_study import CameraStudy, run_camera
 
-    study = CameraStudy(
-        maze=args.maze, profiles=tuple(list_items(args.profiles)), seeds=args.seeds,
-        first_seed=args.first_seed, learner=args.learner, trials=args.trials, walk=args.walk,
-        preset=args.preset,
-    )  # fmt: skip
+    with options_named((*STUDY_OPTIONS, "learner", "walk"), {"camera_profile": "--profiles"}):
+        study = CameraStudy(
+            maze=args.maze, profiles=tuple(list_items(args.profiles)), seeds=args.seeds,
+            first_seed=args.first_seed, learner=args.learner, trials=args.trials,
+            walk=args.walk, preset=args.preset,
+        )  # fmt: skip
     return _run_and_report(run_camera, study, args, "pieces", "summary.json")
 
 
 def _surfaces(args: argparse.Namespace) -> int:
     from mazelab.study.executors import Executor, LocalPool, RayExecutor
-    from mazelab.study.plan import StudySpec
     from mazelab.study.run_study import run_study
 
-    spec = StudySpec(
-        maze=args.maze,
-        surfaces=list_items(args.surfaces),
-        roughness_scales=_floats(args.roughness_scales, "--roughness-scales"),
-        learners=parse_learners(args.learners),
-        seeds=args.seeds,
-        first_seed=args.first_seed,
-        trials=args.trials,
-        preset=args.preset,
-        noise_scale=args.noise_scale,
-        probe_readings=args.probe_readings,
-        camera_profile=args.camera_profile,
-    )
+    fields = (*STUDY_OPTIONS, "surfaces", "roughness_scales", "noise_scale", "probe_readings")
+    with options_named(fields):
+        spec = _surfaces_spec(args)
     executor: Executor = (
         LocalPool(args.jobs) if args.ray is None else RayExecutor(args.ray, args.jobs)
     )
@@ -230,3 +229,22 @@ def _surfaces(args: argparse.Namespace) -> int:
         "learning.png, report.md"
     )
     return 0
+
+
+def _surfaces_spec(args: argparse.Namespace) -> Any:
+    """The surfaces study's plan from its options."""
+    from mazelab.study.plan import StudySpec
+
+    return StudySpec(
+        maze=args.maze,
+        surfaces=list_items(args.surfaces),
+        roughness_scales=_floats(args.roughness_scales, "--roughness-scales"),
+        learners=parse_learners(args.learners),
+        seeds=args.seeds,
+        first_seed=args.first_seed,
+        trials=args.trials,
+        preset=args.preset,
+        noise_scale=args.noise_scale,
+        probe_readings=args.probe_readings,
+        camera_profile=args.camera_profile,
+    )

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import logging
 import multiprocessing
+import socket
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from typing import Any, Protocol
@@ -15,6 +16,8 @@ from mazelab.study.worker import execute
 
 log = logging.getLogger(__name__)
 Record = dict[str, Any]
+CONNECT_TIMEOUT_S = 5.0  # a cluster's head that does not take a connection in this long is down
+RAY_ADDRESSES = "local, auto, or host:port / ray://host:port of a running cluster's head"
 
 
 class Executor(Protocol):
@@ -76,6 +79,7 @@ class RayExecutor:
             if address == "local":
                 ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
             else:
+                check_reachable(address)
                 ray.init(address=address, log_to_driver=False)
         self.remote = ray.remote(num_cpus=1)(work)
         self.name = f"Ray at {address}"
@@ -90,3 +94,20 @@ class RayExecutor:
             for ref in done:
                 yield self.ray.get(ref)
         self.running = 0
+
+
+def check_reachable(address: str, timeout_s: float = CONNECT_TIMEOUT_S) -> None:
+    """A ConfigError naming --ray if nothing answers at a cluster `address` ("host:port" or
+    "ray://host:port") within `timeout_s`: Ray itself retries for minutes, printing a warning
+    every few seconds. "auto" is left to Ray (it finds the cluster this machine belongs to)."""
+    if address == "auto":
+        return
+    host, _, port_text = address.removeprefix("ray://").rpartition(":")
+    if not host or not port_text.isdigit():
+        raise ConfigError("--ray", f"{address!r} is not a cluster address", allowed=RAY_ADDRESSES)
+    try:
+        socket.create_connection((host, int(port_text)), timeout=timeout_s).close()
+    except OSError as exc:
+        raise ConfigError(
+            "--ray", f"no Ray cluster answers at {address} ({exc})", allowed=RAY_ADDRESSES
+        ) from None

@@ -4,6 +4,7 @@ independent run with its own folder."""
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -101,9 +102,14 @@ class StudySpec:
                 )
         if self.seeds < 1 or self.trials < 1:
             raise ConfigError("--seeds/--trials", f"{self.seeds}/{self.trials}", allowed=">= 1")
-        if any(scale < 0 for scale in self.roughness_scales):
-            raise ConfigError("--roughness-scales", f"{self.roughness_scales}", allowed=">= 0")
+        if not all(0 <= scale < math.inf for scale in self.roughness_scales):  # nan fails too
+            raise ConfigError(
+                "--roughness-scales", f"{self.roughness_scales}", allowed="finite numbers >= 0"
+            )
+        if not 0 <= self.noise_scale < math.inf:
+            raise ConfigError("--noise-scale", f"{self.noise_scale}", allowed=">= 0 (0: none)")
         load_camera_profile(self.camera_profile)  # an unknown one fails here, not in a worker
+        load_maze(self.maze)  # and an unknown maze before the study's folder is made
 
     def settings(self) -> list[Setting]:
         """Every surface at every roughness scale (smooth needs none)."""

@@ -41,7 +41,7 @@ class TransferStudy:
 
     maze: str
     learners: tuple[str, ...]
-    moved: tuple[int, ...] = (0, 2, 5, 10)
+    moved: tuple[int, ...] = (0, 2, 5)
     pretrain: str = "grid"
     pretrain_trials: int = 25
     trials: int = 25

@@ -48,3 +48,26 @@ def test_a_field_from_a_resumed_runs_config_keeps_its_file_name(
 def test_simulate_names_the_option(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["simulate", "--maze", "nowhere", "--out", str(tmp_path / "sim")]) == 2
     assert "field '--maze': unknown maze 'nowhere'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("argv", "named"),
+    [
+        (["surfaces", "--maze", "nowhere"], "field '--maze': unknown maze 'nowhere'"),
+        (["surfaces", "--roughness-scales", "1,nan"], "field '--roughness-scales': '1,nan'"),
+        (["surfaces", "--noise-scale", "-1"], "field '--noise-scale': -1.0"),
+        (["transfer", "--maze", "nowhere"], "field '--maze': unknown maze 'nowhere'"),
+        (["transfer", "--camera-profile", "nope"], "field '--camera-profile': no profile"),
+        (["camera", "--profiles", "ideal,nope"], "field '--profiles': no profile 'nope'"),
+        (["camera", "--maze", "nowhere"], "field '--maze': unknown maze 'nowhere'"),
+    ],
+)
+def test_a_study_names_the_option_and_writes_nothing(
+    argv: list[str], named: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "study"
+    assert main(["study", *argv, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert named in err, err
+    assert err.count("\n") == 1, err
+    assert not out.exists(), "a refused study left a folder"

@@ -7,6 +7,8 @@ from pathlib import Path
 
 import pytest
 
+from mazelab.cli.lists import list_items
+from mazelab.cli.main import build_parser
 from mazelab.errors import ConfigError
 from mazelab.study.executors import LocalPool
 from mazelab.study.transfer import execute_transfer, moved_maze, settled_trial, twin_run_config
@@ -92,3 +94,14 @@ def test_a_small_study_on_the_twin_saves_actions_and_resumes(tmp_path: Path) -> 
         run_transfer(other, tmp_path, LocalPool(1, execute_transfer))
     record = json.loads(results[0].read_text())
     assert record["status"] == "ok"
+
+
+def test_the_cli_defaults_make_a_valid_study_on_the_default_maze() -> None:
+    """`mazelab study transfer --out X` as it stands: its default --moved fits its default
+    maze (lab-6x6-6 has 6 obstacles; 0.8's default 0,2,5,10 was refused)."""
+    args = build_parser().parse_args(["study", "transfer", "--out", "x"])
+    study = TransferStudy(
+        maze=args.maze, learners=("q",), moved=tuple(int(v) for v in list_items(args.moved))
+    )
+    assert study.moved == (0, 2, 5)
+    assert TransferStudy(maze=args.maze, learners=("q",)).moved == study.moved
