@@ -69,6 +69,9 @@ def read_source(path: Path) -> LearnerSource:
     file = folder_checkpoint if path.is_dir() else path
     if not file.is_file():
         what = f"{path} has no checkpoint.json" if path.is_dir() else f"{path} does not exist"
+        saved = sorted((path / "learners").glob("*.json")) if path.is_dir() else []
+        if saved:  # a `simulate --save-learners` folder: say which files it holds
+            what += f"; it is a simulation's: give one of its learners, such as {saved[0]}"
         raise ConfigError(FIELD, what, allowed="a run folder, a checkpoint.json or a saved learner")
     try:
         data = json.loads(file.read_text(encoding="utf-8"))

@@ -154,3 +154,17 @@ def test_simulate_saves_a_learner_per_seed(tmp_path: Path) -> None:
     source = read_source(tmp_path / "dyna-seed0.json")
     assert source.learner == "dyna"
     assert source.maze["rows"] == 6
+
+
+def test_a_simulation_folder_given_whole_points_at_its_learners(tmp_path: Path) -> None:
+    saved = tmp_path / "sim" / "learners"
+    saved.mkdir(parents=True)  # as `simulate --save-learners` makes it
+    config = SimulationConfig(maze="lab-6x6-6", learners=("q",), seeds=1, trials=2,
+                              preset="lab", save_learners=str(saved))  # fmt: skip
+    run_one(config, "q", 0)
+    with pytest.raises(ConfigError) as raised:
+        read_source(tmp_path / "sim")
+    assert f"give one of its learners, such as {saved / 'q-seed0.json'}" in str(raised.value)
+    with pytest.raises(ConfigError) as raised:
+        read_source(tmp_path)  # a plain folder: no hint
+    assert "such as" not in str(raised.value)
