@@ -10,7 +10,8 @@ from typing import Any
 
 import numpy as np
 
-from twin._pybullet import p
+from mazelab.errors import ConfigError
+from twin._pybullet import c_output_off, p
 from twin.link_factory import TwinRobot
 
 
@@ -55,7 +56,19 @@ def snapshot(robot: TwinRobot, bullet_path: Path) -> dict[str, Any]:
 def restore(robot: TwinRobot, state: dict[str, Any], bullet_path: Path) -> None:
     """Put a freshly built twin robot (same maze and config) into a snapshot's state."""
     world, link = robot.world, robot.link
-    p.restoreState(fileName=str(bullet_path), physicsClientId=world.client)
+    try:
+        if not bullet_path.is_file():
+            raise p.error("missing")
+        with c_output_off(1):  # PyBullet prints "restoreState failed" before it raises
+            p.restoreState(fileName=str(bullet_path), physicsClientId=world.client)
+    except p.error:  # a missing, truncated or foreign .bullet file
+        what = "is missing" if not bullet_path.exists() else "cannot be restored (damaged?)"
+        raise ConfigError(
+            "twin_bullet",
+            f"the twin's physics {what}; this checkpoint cannot be resumed",
+            allowed="the .bullet file the checkpoint names, as the run wrote it",
+            source=str(bullet_path),
+        ) from None
     ticks, tick_s, offset = state["clock"]
     world.clock._ticks, world.clock._tick_s, world.clock._offset_s = (
         int(ticks),

@@ -112,6 +112,9 @@ class Run:
         )
         checkpoint = self.folder / CHECKPOINT
         saved = read_checkpoint(checkpoint) if self.resume and checkpoint.exists() else None
+        if saved is not None:  # first what sends no command: a bad checkpoint cuts nothing
+            self.bullet_name = saved.get("twin_bullet")
+            self._restore(saved)
         if self.resume:  # back to the checkpoint (no checkpoint: start over, log and all)
             StepLog.truncate(self.folder / STEPS, 0 if saved is None else int(saved["records"]))
         else:
@@ -122,12 +125,11 @@ class Run:
         durable = self.config.fsync and self.backend.twin is None
         self.steps_log = StepLog(self.folder / STEPS, fsync=durable)
         self.steps_log.records = len(StepLog.read(self.folder / STEPS))
-        if saved is not None:
-            self.bullet_name = saved.get("twin_bullet")
-            self._restore(saved)
-        else:
+        if saved is None:
             self.loop.initialise()
             self.loop.begin_trial()
+        elif self.backend.restore is None:
+            self._meet_the_robot()
         self.config.write(self.folder / CONFIG, robot=self._notes())
 
     def _notes(self) -> dict[str, Any]:
@@ -178,16 +180,20 @@ class Run:
             self.backend.restore(data["twin"], self.folder / data["twin_bullet"])
             readings = data.get("readings")  # the twin stands as it did: they still hold
             self.loop.fresh_readings = None if readings is None else Readings.from_list(readings)
-        else:  # the real robot is wherever it is: greet it and bring it to the learner's cell
-            self.loop.corrector.fresh_look = False
-            self.loop.greet()
-            self.loop.corrector.bring_to(self.loop.state.cell)
-            self.loop.readings = self.client.sense()
         log.info(
             "resumed at trial %d, %d actions",
             self.loop.state.trial + 1,
             self.loop.state.total_actions,
         )
+
+    def _meet_the_robot(self) -> None:
+        """The real robot, after a resume, is wherever it is: greet it and bring it to the
+        learner's cell (every command in the step log)."""
+        assert self.loop is not None
+        self.loop.corrector.fresh_look = False
+        self.loop.greet()
+        self.loop.corrector.bring_to(self.loop.state.cell)
+        self.loop.readings = self.client.sense()
 
     # -- running --------------------------------------------------------------------------
     def run(self, progress: Progress | None = None) -> dict[str, Any]:

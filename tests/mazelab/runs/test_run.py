@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 import yaml
 
+from mazelab.errors import ConfigError
 from mazelab.interface.correction import CorrectionError
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
@@ -340,3 +341,33 @@ def test_record_writes_the_camera_frames_of_the_run(tmp_path: Path) -> None:
         f"{frames} frames for {summary['total_actions']} actions: a look per step expected"
     )
     assert first.shape[:2] == (480, 512), f"frame shape {first.shape}"
+
+
+@pytest.mark.parametrize("damage", ["missing", "truncated"])
+def test_a_resume_from_bad_physics_is_one_line_and_cuts_nothing(
+    damage: str, near_maze: Path, tmp_path: Path
+) -> None:
+    """The twin's .bullet file gone or cut short: the resume is refused naming it, and the
+    step log (records past the checkpoint too) is as the stopped run left it."""
+    config = RunConfig(maze=str(near_maze), trials=3, seed=0, checkpoint_every=5)
+    folder = tmp_path / "run"
+
+    def stop_after_eight(state: Any, trials: int) -> None:
+        if state.total_actions >= 8:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        start_run(config, folder, stop_after_eight)
+    bullet = folder / json.loads((folder / "checkpoint.json").read_text())["twin_bullet"]
+    if damage == "missing":
+        bullet.unlink()
+    else:
+        bullet.write_bytes(bullet.read_bytes()[:1000])
+    before = (folder / "steps.jsonl").read_bytes()
+    counted = json.loads((folder / "checkpoint.json").read_text())["records"]
+    assert before.count(b"\n") > counted, "the stop should leave records past the checkpoint"
+    with pytest.raises(ConfigError) as raised:
+        resume_run(folder)
+    assert raised.value.field == "twin_bullet"
+    assert str(bullet) in str(raised.value)
+    assert (folder / "steps.jsonl").read_bytes() == before, "the refused resume cut the log"
