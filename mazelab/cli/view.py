@@ -8,7 +8,6 @@ from pathlib import Path
 from typing import Any
 
 from mazelab.cli.lists import port_number
-from mazelab.errors import ConfigError
 from mazelab.view.live import LiveFeed
 
 DEFAULT_PORT = 8765
@@ -40,7 +39,7 @@ def _view(args: argparse.Namespace) -> int:
 
     require_view_extra("view")
     RunFolderView(args.folder)  # a folder that is not a run is refused before serving
-    server = ViewServer(ViewSource(args.folder), bind(args.host, args.port)).start()
+    server = ViewServer(ViewSource(args.folder), bind(args.host, args.port, "--port")).start()
     print(f"view of {args.folder}: {server.url} (Ctrl-C stops serving)", flush=True)
     try:
         while True:
@@ -58,8 +57,6 @@ class LiveView:
         from mazelab.view.server import bind, require_view_extra
 
         require_view_extra()  # else the server's own process would fail after the run began
-        if args.view_port < 0:
-            raise ConfigError("--view-port", f"{args.view_port}", allowed="0..65535")
         sock = bind(args.view_host, args.view_port)  # a taken port fails before any folder
         self.server = ViewProcess(folder, sock).start()
         self.live = self.server.feed

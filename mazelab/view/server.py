@@ -221,8 +221,9 @@ def _event(kind: str, data: dict[str, Any]) -> str:
     return f"event: {kind}\ndata: {json.dumps(data, separators=(',', ':'))}\n\n"
 
 
-def bind(host: str, port: int) -> socket.socket:
-    """A listening socket on host:port, or a one-line error if the port is taken."""
+def bind(host: str, port: int, option: str = "--view-port") -> socket.socket:
+    """A listening socket on host:port, or a one-line error naming `option` if the port is
+    taken."""
     family = socket.AF_INET6 if ":" in host else socket.AF_INET
     sock = socket.socket(family, socket.SOCK_STREAM)
     try:
@@ -230,7 +231,7 @@ def bind(host: str, port: int) -> socket.socket:
     except OSError as exc:
         sock.close()
         raise ConfigError(
-            "--view-port", f"cannot serve on {host}:{port}: {exc.strerror or exc}",
+            option, f"cannot serve on {host}:{port}: {exc.strerror or exc}",
             allowed="a free port (or 0 for any)",
         ) from None  # fmt: skip
     sock.listen(16)

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from starlette.testclient import TestClient
 
+from mazelab.cli.main import main
 from mazelab.errors import ConfigError
 from mazelab.view.live import LiveFeed
 from mazelab.view.server import ViewSource, bind, make_app
@@ -114,3 +115,15 @@ def test_a_taken_port_is_one_line_naming_the_option() -> None:
         assert "\n" not in str(info.value)
     finally:
         taken.close()
+
+
+def test_mazelab_view_on_a_taken_port_names_its_own_option(
+    finished_folder: tuple[Path, np.ndarray], capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`mazelab view` takes `--port` (`run` takes `--view-port`): the refusal names it."""
+    with socket.create_server(("127.0.0.1", 0)) as taken:
+        port = taken.getsockname()[1]
+        assert main(["view", str(finished_folder[0]), "--port", str(port)]) == 2
+    err = capsys.readouterr().err
+    assert f"field '--port': cannot serve on 127.0.0.1:{port}" in err, err
+    assert err.count("\n") == 1, err
