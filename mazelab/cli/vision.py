@@ -50,8 +50,6 @@ def _check(args: argparse.Namespace) -> int:
     from mazelab.vision.detect_paper import detect_paper
     from mazelab.vision.locator import RobotLocator
 
-    if args.frames < 1:
-        raise ConfigError("--frames", f"{args.frames}", allowed=">= 1")
     maze = load_maze(args.maze)
     out = fresh_folder(args.out, Path("runs"), "vision-check")  # never over an earlier check
     camera: Any
@@ -93,5 +91,7 @@ def _check(args: argparse.Namespace) -> int:
         world.close()
     print(f"wrote {path}")
     if not any(d.found for d in detections.values()):
-        raise ConfigError("camera", "no robot in view")
+        raise ConfigError(
+            "--camera", f"no detector found the robot in the frame (what it saw: {path})"
+        )
     return 0

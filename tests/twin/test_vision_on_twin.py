@@ -221,6 +221,26 @@ def test_vision_check_writes_an_annotated_png(
     assert image.shape == (480, 512, 3)
 
 
+def test_vision_check_of_a_frame_without_the_robot_keeps_the_picture_and_says_so(
+    world: TwinWorld, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from mazelab.cli.main import main
+
+    empty = tmp_path / "empty-maze.png"  # the maze as the camera sees it, the robot away
+    cv2.imwrite(str(empty), world.camera.add_noise(world.camera.clean_frame(None)))
+    out = tmp_path / "check"
+    argv = ["vision", "check", "--maze", "lab-15x15", "--backend", "real", "--camera",
+            str(empty), "--out", str(out)]  # fmt: skip
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    picture = out / "vision-check.png"
+    assert err == (
+        f"mazelab: error: field '--camera': no detector found the robot in the frame "
+        f"(what it saw: {picture})\n"
+    ), err
+    assert cv2.imread(str(picture)) is not None, "the picture of what was seen is kept"
+
+
 def test_vision_check_never_writes_over_an_earlier_check(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
