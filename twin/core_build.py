@@ -56,7 +56,13 @@ def library_path() -> Path:
     target = cache / f"mazefw-{source_hash()}.so"
     if target.exists():
         return target
-    cache.mkdir(parents=True, exist_ok=True)
+    try:
+        cache.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise DeviceError(
+            f"cannot make the firmware core's cache {cache} ({exc.strerror or exc}): "
+            "set MAZELAB_CACHE to a folder this user can write"
+        ) from None
     cc = compiler()
     with tempfile.TemporaryDirectory(dir=cache) as tmp:
         built = Path(tmp) / target.name

@@ -29,3 +29,15 @@ def test_the_build_is_cached_under_the_hash_of_its_sources(
     assert built.name == f"mazefw-{core_build.source_hash()}.so"
     assert built.stat().st_size > 10_000
     assert core_build.library_path() == built, "a second call reuses the build"
+
+
+def test_a_cache_that_cannot_be_made_is_one_line_naming_the_variable(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    monkeypatch.setenv("MAZELAB_CACHE", str(blocker / "cache"))  # below a file: mkdir fails
+    with pytest.raises(DeviceError, match="set MAZELAB_CACHE to a folder") as info:
+        core_build.library_path()
+    assert str(blocker / "cache") in str(info.value)
+    assert "\n" not in str(info.value)
