@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import time
@@ -33,7 +34,31 @@ def fresh_folder(out: Path | None, parent: Path, name: str, flag: str = "--out")
     folder = out if out is not None else new_run_dir(parent, name)
     if folder.is_file() or (folder.exists() and any(folder.iterdir())):
         raise ConfigError(flag, f"{folder} is not empty", allowed="a new or empty folder")
+    _check_can_make(folder, flag)
     return folder
+
+
+def _check_can_make(folder: Path, flag: str) -> None:
+    """A ConfigError naming `flag` unless `folder` can be made: found out by making it (and
+    any missing parents) and taking them away again, so that a command refuses a folder it
+    could not write before its work is done, and leaves nothing behind either way."""
+    made: list[Path] = []
+    for path in (folder, *folder.parents):
+        if path.exists():
+            break
+        made.append(path)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(
+            flag,
+            f"cannot make {folder}: {exc.strerror or exc}",
+            allowed="a folder this user can write",
+        ) from None
+    finally:
+        for path in made:  # the innermost first
+            with contextlib.suppress(OSError):
+                path.rmdir()
 
 
 def write_json_atomic(path: Path, data: Any, indent: int | None = None) -> float:

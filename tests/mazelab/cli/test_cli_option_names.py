@@ -71,3 +71,34 @@ def test_a_study_names_the_option_and_writes_nothing(
     assert named in err, err
     assert err.count("\n") == 1, err
     assert not out.exists(), "a refused study left a folder"
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["simulate", "--maze", "lab-6x6-6", "--seeds", "1", "--trials", "2"],
+        ["run", "--maze", "lab-6x6-6", "--trials", "1"],
+        ["vision", "check", "--maze", "lab-6x6-6"],
+    ],
+    ids=["simulate", "run", "vision check"],
+)
+def test_an_out_folder_that_cannot_be_made_is_refused_before_the_work(
+    argv: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    assert main([*argv, "--out", str(blocker / "out")]) == 2
+    out, err = capsys.readouterr()
+    assert err.startswith(f"mazelab: error: field '--out': cannot make {blocker / 'out'}"), err
+    assert err.count("\n") == 1, err
+    assert out == "", f"the work ran first: {out!r}"
+
+
+def test_the_check_of_an_out_folder_leaves_no_folder_behind(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "new" / "deeper" / "sim"
+    argv = ["simulate", "--maze", "nowhere", "--out", str(out)]  # refused after the check
+    assert main(argv) == 2
+    assert "field '--maze'" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == [], "the folders made to check --out were left"
