@@ -68,7 +68,13 @@ def claim_folder(folder: Path, wanted: dict[str, Any]) -> None:
                 allowed="the same options to resume it, or a new folder",
             )  # fmt: skip
         return
-    folder.mkdir(parents=True, exist_ok=True)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(
+            "--out", f"cannot make {folder}: {exc.strerror or exc}",
+            allowed="a folder this user can write",
+        ) from None  # fmt: skip
     write_json_atomic(path, wanted)
 
 

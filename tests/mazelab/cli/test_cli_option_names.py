@@ -102,3 +102,15 @@ def test_the_check_of_an_out_folder_leaves_no_folder_behind(
     assert main(argv) == 2
     assert "field '--maze'" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == [], "the folders made to check --out were left"
+
+
+@pytest.mark.parametrize("kind", ["surfaces", "transfer", "camera"])
+def test_a_study_folder_that_cannot_be_made_names_out(
+    kind: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    assert main(["study", kind, "--out", str(blocker / "study")]) == 2
+    err = capsys.readouterr().err
+    assert f"field '--out': cannot make {blocker / 'study'}" in err, err
+    assert err.count("\n") == 1, err
