@@ -115,6 +115,7 @@ class Run:
         if saved is not None:  # first what sends no command: a bad checkpoint cuts nothing
             self.bullet_name = saved.get("twin_bullet")
             self._restore(saved)
+            self._drop_stray_physics()
         if self.resume:  # back to the checkpoint (no checkpoint: start over, log and all)
             StepLog.truncate(self.folder / STEPS, 0 if saved is None else int(saved["records"]))
         else:
@@ -185,6 +186,14 @@ class Run:
             self.loop.state.trial + 1,
             self.loop.state.total_actions,
         )
+
+    def _drop_stray_physics(self) -> None:
+        """Physics files the checkpoint does not name: a run killed between writing a new
+        one and removing the old (or before the checkpoint named the new) leaves them."""
+        for path in self.folder.glob("twin-*.bullet"):
+            if path.name != self.bullet_name:
+                path.unlink(missing_ok=True)
+                log.info("removed %s: the checkpoint does not name it", path.name)
 
     def _meet_the_robot(self) -> None:
         """The real robot, after a resume, is wherever it is: greet it and bring it to the

@@ -371,3 +371,26 @@ def test_a_resume_from_bad_physics_is_one_line_and_cuts_nothing(
     assert raised.value.field == "twin_bullet"
     assert str(bullet) in str(raised.value)
     assert (folder / "steps.jsonl").read_bytes() == before, "the refused resume cut the log"
+
+
+def test_a_resume_removes_physics_files_the_checkpoint_does_not_name(
+    near_maze: Path, tmp_path: Path
+) -> None:
+    """A run killed between writing a new .bullet and removing the old one leaves a stray
+    file the checkpoint does not name; the resume takes it away (and keeps the named one)."""
+    config = RunConfig(maze=str(near_maze), trials=2, seed=0, checkpoint_every=5)
+    folder = tmp_path / "run"
+
+    def stop_after_eight(state: Any, trials: int) -> None:
+        if state.total_actions >= 8:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        start_run(config, folder, stop_after_eight)
+    named = json.loads((folder / "checkpoint.json").read_text())["twin_bullet"]
+    stray = folder / "twin-00000001.bullet"
+    stray.write_bytes((folder / named).read_bytes())
+    resume_run(folder)
+    assert not stray.exists(), "the stray physics file is still there"
+    final = json.loads((folder / "checkpoint.json").read_text())["twin_bullet"]
+    assert sorted(f.name for f in folder.glob("twin-*.bullet")) == [final]
