@@ -25,9 +25,11 @@ def register(sub: Any) -> None:
     p_show.add_argument("maze", help="bundled name or path to a maze YAML")
     p_show.set_defaults(handler=_show)
     p_check = actions.add_parser(
-        "validate", help="check a maze file; exit 2 with every problem found, a line each"
+        "validate", help="check maze files; exit 2 with every problem found, a line each"
     )
-    p_check.add_argument("file", help="path to a maze YAML (or a bundled name)")
+    p_check.add_argument(
+        "files", nargs="+", metavar="FILE", help="paths to maze YAMLs (or bundled names)"
+    )
     p_check.set_defaults(handler=_validate)
 
 
@@ -62,14 +64,18 @@ def _show(args: argparse.Namespace) -> int:
 
 
 def _validate(args: argparse.Namespace) -> int:
-    problems = maze_problems(args.file)
-    if problems:
+    refused = 0
+    for file in args.files:
+        problems = maze_problems(file)
+        refused += bool(problems)
         for problem in problems[:SHOWN_PROBLEMS]:
             print(f"mazelab: error: {problem}", file=sys.stderr)
         if len(problems) > SHOWN_PROBLEMS:
             more = len(problems) - SHOWN_PROBLEMS
-            print(f"mazelab: error: and {more} more problems", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    maze = load_maze(args.file)
-    print(f"{args.file}: ok ({maze.rows}x{maze.cols}, {len(maze.obstacles)} obstacles)")
-    return 0
+            print(f"mazelab: error: and {more} more problems in {file}", file=sys.stderr)
+        if not problems:
+            maze = load_maze(file)
+            print(f"{file}: ok ({maze.rows}x{maze.cols}, {len(maze.obstacles)} obstacles)")
+    if refused and len(args.files) > 1:
+        print(f"mazelab: error: {refused} of {len(args.files)} mazes refused", file=sys.stderr)
+    return EXIT_BAD_INPUT if refused else 0

@@ -75,4 +75,19 @@ def test_validate_caps_a_long_list(
     assert main(["mazes", "validate", str(path)]) == 2
     lines = capsys.readouterr().err.splitlines()
     assert len(lines) == SHOWN_PROBLEMS + 1, lines
-    assert lines[-1] == f"mazelab: error: and {30 - SHOWN_PROBLEMS} more problems", lines[-1]
+    assert lines[-1] == f"mazelab: error: and {30 - SHOWN_PROBLEMS} more problems in {path}"
+
+
+def test_validate_checks_every_file_given(
+    write_yaml: WriteYaml, capsys: pytest.CaptureFixture[str]
+) -> None:
+    bad = write_yaml("map: |\n  S.X\n  ..G\n", name="bad.yaml")
+    assert main(["mazes", "validate", "lab-6x6-6", str(bad), "lab-15x15"]) == 2
+    out, err = capsys.readouterr()
+    assert out.splitlines() == [
+        "lab-6x6-6: ok (6x6, 6 obstacles)",
+        "lab-15x15: ok (15x15, 28 obstacles)",
+    ], out
+    assert err.splitlines()[-1] == "mazelab: error: 1 of 3 mazes refused", err
+    assert f"{bad}:2: field 'map': row 0 col 2 has symbol 'X'" in err, err
+    assert main(["mazes", "validate", "lab-6x6-6", "lab-15x15"]) == 0
