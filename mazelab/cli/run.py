@@ -8,7 +8,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from learners.registry import learner_names
+from learners.registry import LEARNERS, learner_names
 from mazelab.cli.lists import (
     add_baud_option,
     add_maze_option,
@@ -19,8 +19,14 @@ from mazelab.cli.lists import (
     positive_int,
     seed_int,
 )
-from mazelab.cli.simulate import OVERRIDES, add_override_options, collect_overrides
+from mazelab.cli.simulate import (
+    OVERRIDES,
+    add_override_options,
+    check_overrides_apply,
+    collect_overrides,
+)
 from mazelab.cli.view import LiveView, NoView, add_view_options
+from mazelab.errors import ConfigError
 from mazelab.interface.state import LoopState
 from mazelab.progress import Progress
 from mazelab.runs.config import BACKENDS, DETECTORS, RunConfig
@@ -105,7 +111,7 @@ def register(sub: Any) -> None:
     p.add_argument("--no-fsync", action="store_true", help="do not fsync the step log")
     add_view_options(p)
     add_override_options(p)
-    p.set_defaults(handler=_run)
+    p.set_defaults(handler=_run, default_of=p.get_default)
 
 
 # a refused setting with one of these names came from the option of that name
@@ -128,6 +134,8 @@ def _run(args: argparse.Namespace) -> int:
 
     from mazelab.runs.launch import resume_run, start_run  # the run's modules: only for a run
 
+    if args.resume is not None:
+        _check_alone_with_resume(args)
     config = None if args.resume is not None else _config_from_args(args)
     if config is None:
         folder = args.resume
@@ -166,12 +174,35 @@ def _run(args: argparse.Namespace) -> int:
 _BACKEND_NAMES = {"twin": "twin", "real": "real robot"}
 
 
+# what may come with --resume: how to watch the run (its settings are in its config.yaml),
+# and what is not run's own (the command's global options, the dispatch)
+WITH_RESUME = frozenset(
+    {"resume", "view", "view_port", "view_host", "handler", "default_of", "command", "debug"}
+    | {"verbose"}
+)
+
+
+def _check_alone_with_resume(args: argparse.Namespace) -> None:
+    """A ConfigError naming the first option given with --resume that a resume would ignore
+    (a resumed run keeps the settings it was started with)."""
+    for dest, value in vars(args).items():
+        if dest not in WITH_RESUME and value != args.default_of(dest):
+            raise ConfigError(
+                "--" + dest.replace("_", "-"),
+                "given with --resume, where the run keeps the settings of its config.yaml",
+                allowed="--resume FOLDER alone, or with --view, --view-port, --view-host",
+            )
+
+
 def _config_from_args(args: argparse.Namespace) -> RunConfig:
     """The options that are RunConfig fields, by name, plus learner overrides and fsync."""
     names = {f.name for f in dataclasses.fields(RunConfig)} - set(OVERRIDES)
     values = {k: v for k, v in vars(args).items() if k in names}
+    overrides = collect_overrides(args)
+    if args.learner in LEARNERS:  # (an unknown one is refused by RunConfig, with the choices)
+        check_overrides_apply((args.learner,), overrides)
     with options_named(RUN_OPTIONS):
-        return RunConfig(**values, overrides=collect_overrides(args), fsync=not args.no_fsync)
+        return RunConfig(**values, overrides=overrides, fsync=not args.no_fsync)
 
 
 def _format(summary: dict[str, Any]) -> str:

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from learners.registry import learner_names
+from learners.registry import LEARNERS, learner_names
 from mazelab.cli.lists import (
     add_list_option,
     add_maze_option,
@@ -89,6 +89,25 @@ def collect_overrides(args: argparse.Namespace) -> dict[str, Any]:
     return {k: getattr(args, k) for k in OVERRIDES if getattr(args, k, None) is not None}
 
 
+def check_overrides_apply(learners: Sequence[str], overrides: Mapping[str, Any]) -> None:
+    """A ConfigError naming the option if a learner parameter given is taken by none of
+    `learners` (it would be ignored without a word); ε's are taken by every learner."""
+    taken = {name for learner in learners for name in LEARNERS[learner].parameters()}
+    for name in overrides:
+        if not name.startswith("epsilon_") and name not in taken:
+            names = ", ".join(learners)
+            who = (
+                f"{names} does not take this parameter"
+                if len(learners) == 1
+                else f"none of {names} takes this parameter"
+            )
+            options = ", ".join(f"--{k.replace('_', '-')}" for k in OVERRIDES if k in taken)
+            raise ConfigError(
+                f"--{name.replace('_', '-')}", who,
+                allowed=f"for {names}: {options} and the --epsilon-* schedule",
+            )  # fmt: skip
+
+
 def parse_learners(values: str | Sequence[str]) -> tuple[str, ...]:
     """'all' or registered names, separated by commas or spaces."""
     names = list_items(values)
@@ -139,6 +158,7 @@ def _simulate(args: argparse.Namespace) -> int:
             first_seed=args.first_seed,
             save_learners=None if saved is None else str(saved),
         )
+        check_overrides_apply(config.learners, config.overrides)
         check_simulation(config)  # before the folder is made: a refusal leaves nothing
     progress = Progress(len(config.learners) * config.seeds, "simulate")
 

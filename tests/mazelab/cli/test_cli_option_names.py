@@ -3,6 +3,7 @@ the field as written in a file."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -114,3 +115,44 @@ def test_a_study_folder_that_cannot_be_made_names_out(
     err = capsys.readouterr().err
     assert f"field '--out': cannot make {blocker / 'study'}" in err, err
     assert err.count("\n") == 1, err
+
+
+@pytest.mark.parametrize("given", [["--trials", "50"], ["--alpha", "0.1"], ["--no-fsync"]])
+def test_a_setting_given_with_resume_is_refused_not_ignored(
+    given: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    folder = tmp_path / "run"  # refused before the folder is even read
+    assert main(["run", "--resume", str(folder), *given]) == 2
+    err = capsys.readouterr().err
+    assert f"field '{given[0]}': given with --resume" in err, err
+    assert err.count("\n") == 1, err
+
+
+@pytest.mark.parametrize(
+    ("argv", "named"),
+    [
+        (["run", "--learner", "q", "--planning-steps", "5"],
+         "field '--planning-steps': q does not take this parameter"),
+        (["simulate", "--learners", "q,q-lambda", "--delta", "3"],
+         "field '--delta': none of q, q-lambda takes this parameter"),
+    ],
+)  # fmt: skip
+def test_a_learner_parameter_no_learner_takes_is_refused_not_ignored(
+    argv: list[str], named: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "out"
+    assert main([*argv, "--maze", "lab-6x6-6", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert named in err, err
+    assert "--alpha" in err, f"the allowed parameters are not listed: {err}"
+    assert not out.exists()
+
+
+def test_a_parameter_one_of_several_learners_takes_is_applied(tmp_path: Path) -> None:
+    out = tmp_path / "sim"
+    argv = ["simulate", "--maze", "lab-6x6-6", "--learners", "q,dyna", "--planning-steps", "3",
+            "--seeds", "1", "--trials", "2", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["learners"]["dyna"]["params"] == {"planning_steps": 3}, summary["learners"]
+    assert summary["learners"]["q"]["params"] == {}, "q was given a parameter it does not take"
