@@ -10,6 +10,7 @@ import argparse
 import contextlib
 import math
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from typing import Any
 
 from mazelab.errors import ConfigError
 
@@ -122,3 +123,23 @@ def options_named(
         if exc.source is not None or exc.field not in options:
             raise
         raise ConfigError(options[exc.field], exc.problem, allowed=exc.allowed) from None
+
+
+def check_backend_options(
+    args: argparse.Namespace,
+    default_of: Callable[[str], Any],
+    twin_only: Iterable[str],
+    real_only: Iterable[str],
+) -> None:
+    """A ConfigError naming the first option given (not at its default) that the chosen
+    `--backend` does not use: a twin's noise for the real robot, a serial port for the twin
+    (it would be ignored without a word)."""
+    unused = real_only if args.backend == "twin" else twin_only
+    for dest in unused:
+        if getattr(args, dest) != default_of(dest):
+            other = "real" if args.backend == "twin" else "twin"
+            raise ConfigError(
+                "--" + dest.replace("_", "-"),
+                f"is for --backend {other}, and this one is --backend {args.backend}",
+                allowed=f"the options of --backend {args.backend}, or --backend {other}",
+            )

@@ -6,7 +6,13 @@ import argparse
 import sys
 from typing import Any
 
-from mazelab.cli.lists import add_baud_option, add_maze_option, add_noise_scale_option, seed_int
+from mazelab.cli.lists import (
+    add_baud_option,
+    add_maze_option,
+    add_noise_scale_option,
+    check_backend_options,
+    seed_int,
+)
 from mazelab.runs.config import BACKENDS, RunConfig
 
 
@@ -26,7 +32,7 @@ def register(sub: Any) -> None:
         help="real: device index, snapshot:URL, URL or file (%(default)s)",
     )
     add_noise_scale_option(p)
-    p.set_defaults(handler=_manual)
+    p.set_defaults(handler=_manual, default_of=p.get_default)
 
 
 def _manual(args: argparse.Namespace) -> int:
@@ -34,6 +40,7 @@ def _manual(args: argparse.Namespace) -> int:
     from mazelab.interface.manual import ManualSession
     from mazelab.maze.io import load_maze
 
+    check_backend_options(args, args.default_of, ("seed", "noise_scale"), ("port", "camera"))
     config = RunConfig(
         maze=args.maze,
         backend=args.backend,

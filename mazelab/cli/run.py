@@ -13,6 +13,7 @@ from mazelab.cli.lists import (
     add_baud_option,
     add_maze_option,
     add_noise_scale_option,
+    check_backend_options,
     finite_float,
     non_negative_int,
     options_named,
@@ -194,8 +195,17 @@ def _check_alone_with_resume(args: argparse.Namespace) -> None:
             )
 
 
+# the options one backend uses and the other does not ("twin:" and "real:" in --help)
+TWIN_ONLY = (
+    *("realtime", "gui", "camera_profile", "noise_scale", "roughness_scale", "surface"),
+    *("drift", "line_miss", "byte_loss", "interventions"),
+)
+REAL_ONLY = ("port", "camera")
+
+
 def _config_from_args(args: argparse.Namespace) -> RunConfig:
     """The options that are RunConfig fields, by name, plus learner overrides and fsync."""
+    check_backend_options(args, args.default_of, TWIN_ONLY, REAL_ONLY)
     names = {f.name for f in dataclasses.fields(RunConfig)} - set(OVERRIDES)
     values = {k: v for k, v in vars(args).items() if k in names}
     overrides = collect_overrides(args)

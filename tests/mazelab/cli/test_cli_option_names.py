@@ -156,3 +156,30 @@ def test_a_parameter_one_of_several_learners_takes_is_applied(tmp_path: Path) ->
     summary = json.loads((out / "summary.json").read_text())
     assert summary["learners"]["dyna"]["params"] == {"planning_steps": 3}, summary["learners"]
     assert summary["learners"]["q"]["params"] == {}, "q was given a parameter it does not take"
+
+
+@pytest.mark.parametrize(
+    ("argv", "named"),
+    [
+        (["run", "--port", "/dev/ttyUSB0"], "field '--port': is for --backend real"),
+        (["run", "--camera", "1"], "field '--camera': is for --backend real"),
+        (["run", "--backend", "real", "--port", "loop://", "--noise-scale", "0.5"],
+         "field '--noise-scale': is for --backend twin"),
+        (["run", "--backend", "real", "--port", "loop://", "--camera-profile", "webcam"],
+         "field '--camera-profile': is for --backend twin"),
+        (["run", "--backend", "real", "--port", "loop://", "--interventions", "0"],
+         "field '--interventions': is for --backend twin"),
+        (["manual", "--port", "/dev/ttyUSB0"], "field '--port': is for --backend real"),
+        (["manual", "--backend", "real", "--port", "loop://", "--seed", "3"],
+         "field '--seed': is for --backend twin"),
+    ],
+)  # fmt: skip
+def test_an_option_the_backend_does_not_use_is_refused_not_ignored(
+    argv: list[str], named: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = ["--out", str(tmp_path / "run")] if argv[0] == "run" else []
+    assert main([*argv, "--maze", "lab-6x6-6", *out]) == 2
+    err = capsys.readouterr().err
+    assert named in err, err
+    assert err.count("\n") == 1, err
+    assert not (tmp_path / "run").exists()
