@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from mazelab.cli.lists import add_maze_option, positive_int, seed_int
+from mazelab.cli.lists import add_maze_option, check_backend_options, positive_int, seed_int
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import lab_camera, twin_camera, twin_world
 from mazelab.maze.io import load_maze
@@ -26,7 +26,7 @@ def register(sub: Any) -> None:
     add_maze_option(check, "lab-15x15")
     check.add_argument(
         "--camera", default="0",
-        help="real backend: device index, stream URL, video file or image file (%(default)s)",
+        help="real: device index, stream URL, video file or image file (%(default)s)",
     )  # fmt: skip
     check.add_argument(
         "--camera-profile", default="ideal", metavar="PROFILE",
@@ -41,7 +41,7 @@ def register(sub: Any) -> None:
         "--out", type=Path, default=None,
         help="a new or empty folder for vision-check.png (default: runs/<time>-vision-check)",
     )  # fmt: skip
-    check.set_defaults(handler=_check)
+    check.set_defaults(handler=_check, default_of=check.get_default)
 
 
 def _check(args: argparse.Namespace) -> int:
@@ -50,6 +50,7 @@ def _check(args: argparse.Namespace) -> int:
     from mazelab.vision.detect_paper import detect_paper
     from mazelab.vision.locator import RobotLocator
 
+    check_backend_options(args, args.default_of, ("camera_profile", "seed"), ("camera",))
     maze = load_maze(args.maze)
     out = fresh_folder(args.out, Path("runs"), "vision-check")  # never over an earlier check
     camera: Any

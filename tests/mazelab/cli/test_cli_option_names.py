@@ -172,12 +172,15 @@ def test_a_parameter_one_of_several_learners_takes_is_applied(tmp_path: Path) ->
         (["manual", "--port", "/dev/ttyUSB0"], "field '--port': is for --backend real"),
         (["manual", "--backend", "real", "--port", "loop://", "--seed", "3"],
          "field '--seed': is for --backend twin"),
+        (["vision", "check", "--camera", "frame.png"], "field '--camera': is for --backend real"),
+        (["vision", "check", "--backend", "real", "--camera-profile", "poor"],
+         "field '--camera-profile': is for --backend twin"),
     ],
 )  # fmt: skip
 def test_an_option_the_backend_does_not_use_is_refused_not_ignored(
     argv: list[str], named: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    out = ["--out", str(tmp_path / "run")] if argv[0] == "run" else []
+    out = ["--out", str(tmp_path / "run")] if argv[0] in ("run", "vision") else []
     assert main([*argv, "--maze", "lab-6x6-6", *out]) == 2
     err = capsys.readouterr().err
     assert named in err, err
