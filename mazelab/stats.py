@@ -1,4 +1,5 @@
-"""Small statistics helpers: mean with a Student-t 95% interval, percentiles."""
+"""Small statistics helpers: mean with a Student-t 95% interval (and its text),
+percentiles."""
 
 from __future__ import annotations
 
@@ -40,6 +41,14 @@ def mean_ci95(values: Sequence[float]) -> tuple[float, float]:
         return mean, 0.0
     sem = float(data.std(ddof=1)) / math.sqrt(data.size)
     return mean, t975(int(data.size) - 1) * sem
+
+
+def mean_ci_text(mean: float, half: float, n: int, pattern: str = "{:.1f}") -> str:
+    """ "mean ± half" in `pattern`; from a single value the mean alone, marked as such (one
+    value has no interval: its 0 half-width from `mean_ci95` is not a measured one)."""
+    if n < 2:
+        return f"{pattern.format(mean)} (n = 1, no interval)"
+    return f"{pattern.format(mean)} ± {pattern.format(half)}"
 
 
 def percentile_of(value: float, values: Sequence[float]) -> float:

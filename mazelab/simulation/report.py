@@ -80,8 +80,9 @@ def format_table(summary: dict[str, Any]) -> str:
         median = e["final_path_median"]
         paper_steps = f"{paper['total_steps']}" if paper else ""
         paper_pct = f"{paper['total_steps_percentile']:.0f}%" if paper else ""
+        half = f"{e['total_steps_ci95']:>6,.0f}" if summary["seeds"] > 1 else f"{'n/a':>6s}"
         lines.append(
-            f"{name:18s} {e['total_steps_mean']:>10,.0f} ± {e['total_steps_ci95']:>6,.0f} "
+            f"{name:18s} {e['total_steps_mean']:>10,.0f} ± {half} "  # one seed: no interval
             f"{e['steps_above_floor_mean']:>11,.0f} "
             f"{'loops' if median is None else f'{median:g}':>8s} "
             f"{e['optimal_path_fraction']:>7.0%} {e['seconds_per_run_mean']:>6.2f}"

@@ -20,7 +20,7 @@ from learners.registry import learner_names
 from mazelab.errors import ConfigError
 from mazelab.maze.io import load_maze
 from mazelab.runs.folder import write_json_atomic
-from mazelab.stats import mean_ci95
+from mazelab.stats import mean_ci95, mean_ci_text
 from mazelab.study.aggregate import Record
 from mazelab.study.camera import RESULT, CameraSpec
 from mazelab.study.executors import Executor
@@ -156,13 +156,13 @@ def write_runs_csv(records: Sequence[Record], path: Path) -> None:
 def _pct(stat: dict[str, Any]) -> str:
     if stat["mean"] is None:
         return "–"
-    return f"{100 * stat['mean']:.1f}% ± {100 * stat['ci95']:.1f}"
+    return mean_ci_text(100 * stat["mean"], 100 * stat["ci95"], stat["n"], "{:.1f}%")
 
 
 def _num(stat: dict[str, Any]) -> str:
     if stat["mean"] is None:
         return "–"
-    return f"{stat['mean']:.1f} ± {stat['ci95']:.1f}"
+    return mean_ci_text(stat["mean"], stat["ci95"], stat["n"])
 
 
 def markdown(study: CameraStudy, groups: dict[str, Any], records: Sequence[Record]) -> str:

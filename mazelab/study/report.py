@@ -14,6 +14,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from mazelab.plots import plot_learning_curves
+from mazelab.stats import mean_ci_text
 from mazelab.study.aggregate import Record, difference_ci95, flat
 
 COMPARED = (
@@ -70,7 +71,7 @@ def plot_learning(records: Sequence[Record], path: Path, title: str) -> Path:
 def _fmt(stat: dict[str, Any], pattern: str) -> str:
     if stat["mean"] is None:
         return "–"
-    return f"{pattern.format(stat['mean'])} ± {pattern.format(stat['ci95'])}"
+    return mean_ci_text(stat["mean"], stat["ci95"], stat.get("n", 2), pattern)
 
 
 def markdown(study: dict[str, Any], groups: dict[str, Any], records: Sequence[Record]) -> str:

@@ -23,7 +23,7 @@ from mazelab.runs.folder import write_json_atomic
 from mazelab.simulation.presets import PAPER_SETTING, paper_comparable
 from mazelab.simulation.report import format_table, write_outputs
 from mazelab.simulation.simulate import SimulationConfig, run_simulation, summarize
-from mazelab.stats import band_ci95, mean_ci95
+from mazelab.stats import band_ci95, mean_ci95, mean_ci_text
 from mazelab.study.executors import Executor
 from mazelab.study.plan import RunSpec
 from mazelab.study.run_study import claim_folder
@@ -196,10 +196,12 @@ def _report(spec: ReproduceSpec, grid_table: str, twin: dict[str, Any], figures:
             continue
         total, corr = e["total_actions"], e["corrections"]
         settle = "never" if e["settle_trial_median"] is None else f"{e['settle_trial_median']:g}"
+        ok = e["runs"] - e["failed"]
+        actions = mean_ci_text(total[0], total[1], ok, "{:,.0f}")
         lines.append(
-            f"| {name} | {e['runs']} ({e['failed']}) | {total[0]:,.0f} ± {total[1]:,.0f} | "
-            f"{e['on_shortest_path']}/{e['runs'] - e['failed']} (shortest {e['shortest_path']}) | "
-            f"{settle} | {corr[0]:.1f} ± {corr[1]:.1f} |"
+            f"| {name} | {e['runs']} ({e['failed']}) | {actions} | "
+            f"{e['on_shortest_path']}/{ok} (shortest {e['shortest_path']}) | "
+            f"{settle} | {mean_ci_text(corr[0], corr[1], ok)} |"
         )
     lines += ["", "What the paper says of each figure (it gives no numbers for them):", ""]
     for path in figures:

@@ -24,7 +24,7 @@ from learners.registry import learner_names
 from mazelab.errors import ConfigError
 from mazelab.maze.io import load_maze
 from mazelab.runs.folder import write_json_atomic
-from mazelab.stats import mean_ci95
+from mazelab.stats import mean_ci95, mean_ci_text
 from mazelab.study.aggregate import Record
 from mazelab.study.executors import Executor
 from mazelab.study.plan import without_ideal_camera
@@ -213,4 +213,5 @@ def markdown(study: TransferStudy, groups: dict[str, Any]) -> str:
 def _ci(stat: dict[str, Any], scale: float = 1.0, unit: str = "") -> str:
     if stat["mean"] is None:
         return "–"
-    return f"{scale * stat['mean']:.0f}{unit} ± {scale * stat['ci95']:.0f}{unit}"
+    pattern = "{:.0f}" + unit.replace("{", "{{").replace("}", "}}")
+    return mean_ci_text(scale * stat["mean"], scale * stat["ci95"], stat["n"], pattern)

@@ -182,3 +182,12 @@ def test_simulate_never_writes_over_a_folder(tmp_path: Path) -> None:
         main(["--debug", "simulate", "--learners", "q", "--seeds", "1", "--trials", "2",
               "--maze", "lab-6x6-6", "--out", str(out)])  # fmt: skip
     assert (out / "summary.json").read_text() == "{}", "nothing already written is lost"
+
+
+def test_one_seed_prints_no_interval(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["simulate", "--maze", "lab-6x6-6", "--learners", "q", "--seeds", "1", "--trials",
+            "3", "--out", str(tmp_path / "one")]  # fmt: skip
+    assert main(argv) == 0
+    row = next(line for line in capsys.readouterr().out.splitlines() if line.startswith("q "))
+    assert "± " in row, row
+    assert row.split("± ")[1].split()[0] == "n/a", f"one seed printed an interval: {row}"
