@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numbers
 import zlib
 
 import numpy as np
@@ -20,7 +21,7 @@ def make_rng(seed: int, name: str) -> np.random.Generator:
 
 
 def check_seed(field_name: str, seed: object) -> None:
-    """A ConfigError naming `field_name` unless `seed` is a whole number, 0 or more (what
-    numpy's seed sequences take)."""
-    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+    """A ConfigError naming `field_name` unless `seed` is a whole number (a Python or numpy
+    integer), 0 or more: what numpy's seed sequences take."""
+    if not isinstance(seed, numbers.Integral) or isinstance(seed, bool) or int(seed) < 0:
         raise ConfigError(field_name, f"{seed!r}", allowed="a whole number, 0 or more")

@@ -11,7 +11,7 @@ import numpy as np
 from mazelab.directions import Cell, Direction
 from mazelab.errors import ConfigError, DeviceError
 from mazelab.maze.model import SURFACES, Maze, Surface
-from mazelab.seeding import make_rng
+from mazelab.seeding import check_seed, make_rng
 from mazelab.vision.camera_profile import CameraProfile
 from twin._pybullet import p
 from twin.camera import OverheadCamera
@@ -49,6 +49,7 @@ class TwinConfig:
     gui: bool = False
 
     def __post_init__(self) -> None:
+        check_seed("seed", self.seed)
         if not self.noise_scale >= 0:  # written so that nan fails too
             raise ConfigError(
                 "noise_scale", f"{self.noise_scale}", allowed=">= 0 (0 turns noise off)"

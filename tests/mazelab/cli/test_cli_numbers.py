@@ -10,6 +10,7 @@ import math
 from collections.abc import Callable
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from learners.schedule import EpsilonSchedule
@@ -151,6 +152,13 @@ def test_a_config_refuses_a_seed_numpy_cannot_take(seed: object) -> None:
     with pytest.raises(ConfigError) as raised:
         SimulationConfig(maze="lab-6x6-6", first_seed=seed)  # type: ignore[arg-type]
     assert raised.value.field == "first_seed"
+
+
+def test_twin_config_refuses_a_seed_numpy_cannot_take() -> None:
+    with pytest.raises(ConfigError) as raised:
+        TwinConfig(seed=-1)
+    assert raised.value.field == "seed"
+    assert TwinConfig(seed=np.int64(3)).seed == 3, "a numpy integer is a whole number too"
 
 
 @pytest.mark.parametrize(
