@@ -9,6 +9,7 @@ import argparse
 import math
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -158,7 +159,8 @@ def test_twin_config_refuses_a_seed_numpy_cannot_take() -> None:
     with pytest.raises(ConfigError) as raised:
         TwinConfig(seed=-1)
     assert raised.value.field == "seed"
-    assert TwinConfig(seed=np.int64(3)).seed == 3, "a numpy integer is a whole number too"
+    numpy_seed: Any = np.int64(3)  # what a seeded stream hands out
+    assert TwinConfig(seed=numpy_seed).seed == 3, "a numpy integer is a whole number too"
 
 
 @pytest.mark.parametrize(
