@@ -23,7 +23,7 @@ from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
 from mazelab.link.port import Link
 from mazelab.link.results import MoveOutcome, MoveResult, Readings
-from mazelab.vision.camera import Camera
+from mazelab.vision.camera import Camera, grab_calibrated
 from mazelab.vision.types import Calibration, Detection
 
 log = logging.getLogger(__name__)
@@ -86,7 +86,9 @@ class Corrector:
         if self.fresh_look and self.last_detection is not None:
             return self.last_detection.cell
         for _ in range(LOOK_ATTEMPTS):
-            detection = self.refused = self.detector(self.camera.grab(), self.calibration)
+            detection = self.refused = self.detector(
+                grab_calibrated(self.camera, self.calibration), self.calibration
+            )
             if detection.found and detection.cell is not None:
                 self.last_detection = detection
                 self.fresh_look = True

@@ -11,6 +11,7 @@ import cv2
 import numpy as np
 
 from mazelab.errors import DeviceError
+from mazelab.vision.types import Calibration
 
 log = logging.getLogger(__name__)
 
@@ -26,6 +27,20 @@ class Camera(Protocol):
 
 
 VIDEO_SUFFIXES = (".mp4", ".avi")
+
+
+def grab_calibrated(camera: Camera, calibration: Calibration) -> np.ndarray:
+    """The camera's next frame; DeviceError if its size is not the calibration's (a camera
+    whose resolution changed: every cell found on it would be found on the wrong grid)."""
+    frame = camera.grab()
+    width, height = calibration.image_size
+    if frame.shape[:2] != (height, width):
+        raise DeviceError(
+            f"field '--camera': a {frame.shape[1]}x{frame.shape[0]} frame, the run calibrated "
+            f"on {width}x{height} ones (the camera's resolution changed; the run stops, and "
+            "--resume calibrates again)"
+        )
+    return frame
 
 
 class RecordingCamera:

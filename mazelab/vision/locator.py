@@ -44,6 +44,11 @@ def to_gray(frame: np.ndarray) -> np.ndarray:
     raise ValueError(f"expected a gray or colour frame, got shape {pixels.shape}")
 
 
+def _size_text(frame: np.ndarray) -> str:
+    """A frame's size as "WIDTHxHEIGHT"."""
+    return f"{frame.shape[1]}x{frame.shape[0]}"
+
+
 class RobotLocator:
     """Where the robot is, from an overhead camera's frames of its maze."""
 
@@ -89,6 +94,12 @@ class RobotLocator:
         ]  # fmt: skip
         if not stack:
             raise ValueError("RobotLocator.calibrate: no frames")
+        sizes = sorted({_size_text(f) for f in stack})
+        if len(sizes) > 1:
+            raise ValueError(
+                f"RobotLocator.calibrate: frames of different sizes, {', '.join(sizes)} "
+                "(allowed: frames of one camera at one resolution)"
+            )
         frame = stack[0] if len(stack) == 1 else np.median(np.stack(stack), axis=0).astype(np.uint8)
         self._calibration = calibrate(
             frame, self.rows, self.cols, self.cell_size_m,
@@ -103,9 +114,16 @@ class RobotLocator:
         shows or the best one is below the trusted confidence. With the robot's heading
         (yaw [rad], counter-clockwise from east: `Direction.yaw_rad`) the disc's lean is
         taken off and a robot nearer a cell border is still trusted."""
+        gray = to_gray(frame)
+        width, height = self.calibration.image_size
+        if gray.shape != (height, width):
+            raise ValueError(
+                f"RobotLocator.locate: a {_size_text(gray)} frame, calibrated on "
+                f"{width}x{height} ones (calibrate again when the camera's resolution changes)"
+            )
         self._heading_rad = heading_rad
         try:
-            return self.tracker(to_gray(frame), self.calibration)
+            return self.tracker(gray, self.calibration)
         finally:
             self._heading_rad = None
 
