@@ -27,7 +27,7 @@ from mazelab.cli.simulate import (
     collect_overrides,
 )
 from mazelab.cli.view import LiveView, NoView, add_view_options
-from mazelab.errors import ConfigError
+from mazelab.errors import ConfigError, MazelabError
 from mazelab.interface.state import LoopState
 from mazelab.progress import Progress
 from mazelab.runs.config import BACKENDS, DETECTORS, RunConfig
@@ -152,24 +152,37 @@ def _run(args: argparse.Namespace) -> int:
         else:
             with options_named(RUN_OPTIONS):
                 folder, summary = start_run(config, folder, progress, view.feed)
-    except KeyboardInterrupt:
-        if bar is not None:
-            bar.close()
-        kept = (folder / CHECKPOINT).exists()
-        hint = f"continue with: mazelab run --resume {folder}" if kept else "nothing was kept"
-        view.close("stopped", f"interrupted; {hint}")
-        if kept:
-            raise KeyboardInterrupt(hint) from None
-        raise KeyboardInterrupt("before the first checkpoint: nothing was kept") from None
     except BaseException as exc:
-        view.close("stopped", " ".join(str(exc).split()) or type(exc).__name__)
-        raise
+        stopped = _stopped(exc, folder, bar, view)
+        if stopped is exc:
+            raise
+        raise stopped from None
     view.close("finished")
     if bar is not None:
         bar.close()
     print(_format(summary))
     print(f"run folder: {folder} (summary.json, steps.jsonl, actions.png, path.png, timing.png)")
     return 0
+
+
+def _stopped(exc: BaseException, folder: Path, bar: Progress | None, view: Any) -> BaseException:
+    """What to raise for a run stopped by `exc`: Ctrl-C and a robot, camera or link that
+    gave out say which folder `--resume` continues (once the loop has run and a checkpoint
+    is there); anything else is raised as it is."""
+    if bar is not None:
+        bar.close()
+    reason = " ".join(str(exc).split()) or type(exc).__name__
+    kept = (folder / CHECKPOINT).exists()
+    if isinstance(exc, KeyboardInterrupt):
+        hint = f"continue with: mazelab run --resume {folder}" if kept else "nothing was kept"
+        view.close("stopped", f"interrupted; {hint}")
+        if kept:
+            return KeyboardInterrupt(hint)
+        return KeyboardInterrupt("before the first checkpoint: nothing was kept")
+    view.close("stopped", reason)
+    if isinstance(exc, MazelabError) and bar is not None and kept:  # it ran, and can go on
+        return MazelabError(f"{reason}; the run is kept: mazelab run --resume {folder}")
+    return exc
 
 
 _BACKEND_NAMES = {"twin": "twin", "real": "real robot"}

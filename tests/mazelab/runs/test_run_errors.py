@@ -138,3 +138,18 @@ def test_manual_without_an_answering_robot(
     _fails_in_one_line(["manual", "--backend", "real", "--maze", "lab-6x6-6", "--port",
                         "loop://", "--camera", str(maze_video)], capsys,
                        "does not answer")  # fmt: skip
+
+
+def test_a_run_the_robot_stops_answering_says_which_folder_to_resume(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """15% of the link's bytes lost: after a few steps a MOVE gets no answer through all its
+    retries. The line says so, and which folder `--resume` continues."""
+    out = tmp_path / "run"
+    argv = ["run", "--maze", "lab-6x6-6", "--trials", "5", "--byte-loss", "0.15",
+            "--checkpoint-every", "2", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert err.startswith("mazelab: error: robot does not answer: no answer to MOVE"), err
+    assert err.endswith(f"; the run is kept: mazelab run --resume {out}"), err
+    assert (out / "checkpoint.json").exists(), "the folder it names can be resumed"
