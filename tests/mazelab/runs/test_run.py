@@ -343,14 +343,9 @@ def test_record_writes_the_camera_frames_of_the_run(tmp_path: Path) -> None:
     assert first.shape[:2] == (480, 512), f"frame shape {first.shape}"
 
 
-@pytest.mark.parametrize("damage", ["missing", "truncated"])
-def test_a_resume_from_bad_physics_is_one_line_and_cuts_nothing(
-    damage: str, near_maze: Path, tmp_path: Path
-) -> None:
-    """The twin's .bullet file gone or cut short: the resume is refused naming it, and the
-    step log (records past the checkpoint too) is as the stopped run left it."""
-    config = RunConfig(maze=str(near_maze), trials=3, seed=0, checkpoint_every=5)
-    folder = tmp_path / "run"
+def _stopped_after_eight_actions(maze: Path, folder: Path, trials: int) -> Path:
+    """A twin run on `maze`, checkpointed every 5 steps, stopped by Ctrl-C after 8 actions."""
+    config = RunConfig(maze=str(maze), trials=trials, seed=0, checkpoint_every=5)
 
     def stop_after_eight(state: Any, trials: int) -> None:
         if state.total_actions >= 8:
@@ -358,6 +353,16 @@ def test_a_resume_from_bad_physics_is_one_line_and_cuts_nothing(
 
     with pytest.raises(KeyboardInterrupt):
         start_run(config, folder, stop_after_eight)
+    return folder
+
+
+@pytest.mark.parametrize("damage", ["missing", "truncated"])
+def test_a_resume_from_bad_physics_is_one_line_and_cuts_nothing(
+    damage: str, near_maze: Path, tmp_path: Path
+) -> None:
+    """The twin's .bullet file gone or cut short: the resume is refused naming it, and the
+    step log (records past the checkpoint too) is as the stopped run left it."""
+    folder = _stopped_after_eight_actions(near_maze, tmp_path / "run", trials=3)
     bullet = folder / json.loads((folder / "checkpoint.json").read_text())["twin_bullet"]
     if damage == "missing":
         bullet.unlink()
@@ -378,15 +383,7 @@ def test_a_resume_removes_physics_files_the_checkpoint_does_not_name(
 ) -> None:
     """A run killed between writing a new .bullet and removing the old one leaves a stray
     file the checkpoint does not name; the resume takes it away (and keeps the named one)."""
-    config = RunConfig(maze=str(near_maze), trials=2, seed=0, checkpoint_every=5)
-    folder = tmp_path / "run"
-
-    def stop_after_eight(state: Any, trials: int) -> None:
-        if state.total_actions >= 8:
-            raise KeyboardInterrupt
-
-    with pytest.raises(KeyboardInterrupt):
-        start_run(config, folder, stop_after_eight)
+    folder = _stopped_after_eight_actions(near_maze, tmp_path / "run", trials=2)
     named = json.loads((folder / "checkpoint.json").read_text())["twin_bullet"]
     stray = folder / "twin-00000001.bullet"
     stray.write_bytes((folder / named).read_bytes())
