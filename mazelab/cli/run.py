@@ -116,7 +116,7 @@ def register(sub: Any) -> None:
 
 
 # a refused setting with one of these names came from the option of that name
-RUN_OPTIONS = frozenset({f.name for f in dataclasses.fields(RunConfig)} | {"noise_scale"})
+RUN_OPTIONS = frozenset(f.name for f in dataclasses.fields(RunConfig))
 
 
 def _run(args: argparse.Namespace) -> int:
