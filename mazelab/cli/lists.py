@@ -1,8 +1,9 @@
 """Options shared by the commands: lists that take `a,b,c`, `a b c` or both
 (`--surfaces smooth,rough mixed`), the types every number option is read with (a count, a
 seed, a port, a finite number: refused at parse time, in one line, before anything is
-written), and the maze, the link's speed and the twin's noise, which several commands take
-alike."""
+written), the maze, the link's speed and the twin's noise, which several commands take
+alike; and the refusals every command makes the same way: a setting named by the option it
+came from, an option the chosen backend does not use."""
 
 from __future__ import annotations
 
