@@ -51,6 +51,11 @@ def mean_ci_text(mean: float, half: float, n: int, pattern: str = "{:.1f}") -> s
     return f"{pattern.format(mean)} ± {pattern.format(half)}"
 
 
+def count_text(n: int, noun: str) -> str:
+    """'1 seed', '3 seeds': a count and its noun (plural by an s)."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
 def percentile_of(value: float, values: Sequence[float]) -> float:
     """Share of `values` (in percent) that lie below `value`, counting ties as half."""
     data = np.asarray(values, dtype=np.float64)

@@ -12,6 +12,7 @@ import numpy as np
 
 from mazelab.plots import plot_learning_curves
 from mazelab.simulation.simulate import RunResult, SimulationConfig
+from mazelab.stats import count_text
 
 CURVE_TRIALS = 200
 
@@ -50,7 +51,7 @@ def write_outputs(
         curves,
         out_dir / "curves.png",
         f"{config.maze}: steps per trial, first {first} trials, mean and 95% band "
-        f"over {config.seeds} seeds ({config.preset})",
+        f"over {count_text(config.seeds, 'seed')} ({config.preset})",
     )
     return [summary_path, runs_path, curves_path]
 
@@ -67,8 +68,8 @@ def format_table(summary: dict[str, Any]) -> str:
                       for k, v in overrides.items())  # fmt: skip
     lines = [
         f"maze {summary['maze']}: shortest path {summary['shortest_path']}, "
-        f"{summary['seeds']} seeds x {summary['trials']} trials, preset {summary['preset']}"
-        + (f" with {given}" if given else ""),
+        f"{count_text(summary['seeds'], 'seed')} x {summary['trials']} trials, "
+        f"preset {summary['preset']}" + (f" with {given}" if given else ""),
         f"exploration floor: {summary['exploration_floor_paper_schedule_steps']:,.0f} steps for "
         "ε-greedy on Q* with the paper's ε schedule (above floor: against each learner's own "
         "schedule)",

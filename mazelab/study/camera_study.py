@@ -20,7 +20,7 @@ from learners.registry import learner_names
 from mazelab.errors import ConfigError
 from mazelab.maze.io import load_maze
 from mazelab.runs.folder import write_json_atomic
-from mazelab.stats import mean_ci95, mean_ci_text
+from mazelab.stats import count_text, mean_ci95, mean_ci_text
 from mazelab.study.aggregate import Record
 from mazelab.study.camera import RESULT, CameraSpec
 from mazelab.study.executors import Executor
@@ -170,7 +170,8 @@ def markdown(study: CameraStudy, groups: dict[str, Any], records: Sequence[Recor
     lines = [
         f"# Camera study: {study.maze}",
         "",
-        f"Per profile, {study.seeds} seeds: a {study.walk}-move walk of the robot seen through "
+        f"Per profile, {count_text(study.seeds, 'seed')}: a {study.walk}-move walk of the robot "
+        "seen through "
         f"the profile's camera (each move ending up to 1.5 in from a cell centre, any heading), "
         f"then a {study.trials}-trial `{study.learner}` twin run through it; mean ± 95% CI "
         "over seeds. Not found: below the confidence the loop trusts.",

@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from mazelab.plots import plot_learning_curves
-from mazelab.stats import mean_ci_text
+from mazelab.stats import count_text, mean_ci_text
 from mazelab.study.aggregate import Record, difference_ci95, flat
 
 COMPARED = (
@@ -79,7 +79,8 @@ def markdown(study: dict[str, Any], groups: dict[str, Any], records: Sequence[Re
     lines = [
         f"# Surfaces study on {study['maze']}",
         "",
-        f"{study['seeds']} seeds × learners {', '.join(study['learners'])} × settings "
+        f"{count_text(study['seeds'], 'seed')} × learners {', '.join(study['learners'])} × "
+        "settings "
         f"{', '.join(sorted({e['setting'] for e in groups.values()}))}; {study['trials']} "
         f"trials a run, preset `{study['preset']}`, camera "
         f"`{study.get('camera_profile', 'ideal')}`, executor: {study['executor']}. "

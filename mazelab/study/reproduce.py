@@ -23,7 +23,7 @@ from mazelab.runs.folder import write_json_atomic
 from mazelab.simulation.presets import PAPER_SETTING, paper_comparable
 from mazelab.simulation.report import format_table, write_outputs
 from mazelab.simulation.simulate import SimulationConfig, run_simulation, summarize
-from mazelab.stats import band_ci95, mean_ci95, mean_ci_text
+from mazelab.stats import band_ci95, count_text, mean_ci95, mean_ci_text
 from mazelab.study.executors import Executor
 from mazelab.study.plan import RunSpec
 from mazelab.study.run_study import claim_folder
@@ -167,7 +167,8 @@ def _report(spec: ReproduceSpec, grid_table: str, twin: dict[str, Any], figures:
     lines = [
         "# The paper's experiments, reproduced",
         "",
-        f"## Fig. 5: dyna-18x12 on the grid, paper parameters, {spec.grid_seeds} seeds × "
+        "## Fig. 5: dyna-18x12 on the grid, paper parameters, "
+        f"{count_text(spec.grid_seeds, 'seed')} × "
         f"{spec.grid_trials} trials (grid/curves.png)",
         "",
         "```",
@@ -183,7 +184,8 @@ def _report(spec: ReproduceSpec, grid_table: str, twin: dict[str, Any], figures:
                 "",
             ]
         ),
-        f"## Figs. 7–12: the lab mazes on the twin, {spec.twin_seeds} seeds × {spec.twin_trials} "
+        "## Figs. 7–12: the lab mazes on the twin, "
+        f"{count_text(spec.twin_seeds, 'seed')} × {spec.twin_trials} "
         "trials, preset `lab`",
         "",
         "| maze / learner | runs (failed) | total actions | greedy path = shortest | "

@@ -24,7 +24,7 @@ from learners.registry import learner_names
 from mazelab.errors import ConfigError
 from mazelab.maze.io import load_maze
 from mazelab.runs.folder import write_json_atomic
-from mazelab.stats import mean_ci95, mean_ci_text
+from mazelab.stats import count_text, mean_ci95, mean_ci_text
 from mazelab.study.aggregate import Record
 from mazelab.study.executors import Executor
 from mazelab.study.plan import without_ideal_camera
@@ -190,7 +190,8 @@ def markdown(study: TransferStudy, groups: dict[str, Any]) -> str:
         "",
         f"Pretrained for {study.pretrain_trials} trials on the {study.pretrain}, then "
         f"{study.trials} trials on the twin on a copy with k obstacles moved, warm (from the "
-        f"pretrained learner) against cold (from scratch), {study.seeds} seeds; mean ± 95% CI; "
+        "pretrained learner) against cold (from scratch), "
+        f"{count_text(study.seeds, 'seed')}; mean ± 95% CI; "
         f"twin camera `{study.camera_profile}`. "
         "Settled: the first trial from which every trial took at most 1.5× the shortest path.",
         "",

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from mazelab.stats import band_ci95, mean_ci95, mean_ci_text, percentile_of, t975
+from mazelab.stats import band_ci95, count_text, mean_ci95, mean_ci_text, percentile_of, t975
 
 
 def _t_cdf(x: float, df: int, steps: int = 20_000) -> float:
@@ -87,3 +87,9 @@ def test_mean_ci_text_marks_a_single_value() -> None:
     assert mean_ci_text(12.345, 0.0, 1) == "12.3 (n = 1, no interval)"
     assert mean_ci_text(1234.0, 56.0, 3, "{:,.0f}") == "1,234 ± 56"
     assert mean_ci_text(40.0, 2.0, 2, "{:.1f}%") == "40.0% ± 2.0%"
+
+
+def test_count_text_says_one_seed_and_two_seeds() -> None:
+    assert count_text(1, "seed") == "1 seed"
+    assert count_text(2, "seed") == "2 seeds"
+    assert count_text(0, "run") == "0 runs"
