@@ -68,7 +68,7 @@ def format_table(summary: dict[str, Any]) -> str:
                       for k, v in overrides.items())  # fmt: skip
     lines = [
         f"maze {summary['maze']}: shortest path {summary['shortest_path']}, "
-        f"{count_text(summary['seeds'], 'seed')} x {summary['trials']} trials, "
+        f"{count_text(summary['seeds'], 'seed')} x {count_text(summary['trials'], 'trial')}, "
         f"preset {summary['preset']}" + (f" with {given}" if given else ""),
         f"exploration floor: {summary['exploration_floor_paper_schedule_steps']:,.0f} steps for "
         "ε-greedy on Q* with the paper's ε schedule (above floor: against each learner's own "

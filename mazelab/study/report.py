@@ -81,8 +81,8 @@ def markdown(study: dict[str, Any], groups: dict[str, Any], records: Sequence[Re
         "",
         f"{count_text(study['seeds'], 'seed')} × learners {', '.join(study['learners'])} × "
         "settings "
-        f"{', '.join(sorted({e['setting'] for e in groups.values()}))}; {study['trials']} "
-        f"trials a run, preset `{study['preset']}`, camera "
+        f"{', '.join(sorted({e['setting'] for e in groups.values()}))}; "
+        f"{count_text(study['trials'], 'trial')} a run, preset `{study['preset']}`, camera "
         f"`{study.get('camera_profile', 'ideal')}`, executor: {study['executor']}. "
         "Intervals are 95% (Student t over seeds).",
         "",

@@ -169,7 +169,7 @@ def _report(spec: ReproduceSpec, grid_table: str, twin: dict[str, Any], figures:
         "",
         "## Fig. 5: dyna-18x12 on the grid, paper parameters, "
         f"{count_text(spec.grid_seeds, 'seed')} × "
-        f"{spec.grid_trials} trials (grid/curves.png)",
+        f"{count_text(spec.grid_trials, 'trial')} (grid/curves.png)",
         "",
         "```",
         grid_table,
@@ -185,8 +185,8 @@ def _report(spec: ReproduceSpec, grid_table: str, twin: dict[str, Any], figures:
             ]
         ),
         "## Figs. 7–12: the lab mazes on the twin, "
-        f"{count_text(spec.twin_seeds, 'seed')} × {spec.twin_trials} "
-        "trials, preset `lab`",
+        f"{count_text(spec.twin_seeds, 'seed')} × {count_text(spec.twin_trials, 'trial')}, "
+        "preset `lab`",
         "",
         "| maze / learner | runs (failed) | total actions | greedy path = shortest | "
         "median settle trial | corrections |",

@@ -188,9 +188,9 @@ def markdown(study: TransferStudy, groups: dict[str, Any]) -> str:
     lines = [
         f"# Transfer study: {study.maze}",
         "",
-        f"Pretrained for {study.pretrain_trials} trials on the {study.pretrain}, then "
-        f"{study.trials} trials on the twin on a copy with k obstacles moved, warm (from the "
-        "pretrained learner) against cold (from scratch), "
+        f"Pretrained for {count_text(study.pretrain_trials, 'trial')} on the {study.pretrain}, "
+        f"then {count_text(study.trials, 'trial')} on the twin on a copy with k obstacles moved, "
+        "warm (from the pretrained learner) against cold (from scratch), "
         f"{count_text(study.seeds, 'seed')}; mean ± 95% CI; "
         f"twin camera `{study.camera_profile}`. "
         "Settled: the first trial from which every trial took at most 1.5× the shortest path.",
