@@ -17,6 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from mazelab.errors import ConfigError
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
 from mazelab.runs.folder import write_json_atomic
@@ -60,6 +61,17 @@ class ReproduceSpec:
     twin_trials: int = 25
     mazes: tuple[str, ...] = LAB_MAZES
     grid_jobs: int = 1
+
+    def __post_init__(self) -> None:
+        if not self.mazes:
+            raise ConfigError("--mazes", "none given", allowed="one or more maze names or files")
+        for maze in self.mazes:  # an unknown one fails here, not after the grid's hours
+            try:
+                load_maze(maze)
+            except ConfigError as exc:
+                if exc.source is not None:  # a maze file's own problem: it names the file
+                    raise
+                raise ConfigError("--mazes", exc.problem, allowed=exc.allowed) from None
 
 
 def reproduce(

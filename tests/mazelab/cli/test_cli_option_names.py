@@ -186,3 +186,16 @@ def test_an_option_the_backend_does_not_use_is_refused_not_ignored(
     assert named in err, err
     assert err.count("\n") == 1, err
     assert not (tmp_path / "run").exists()
+
+
+def test_reproduce_refuses_an_unknown_maze_before_the_grid_runs(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The twin's mazes are used after the grid's Fig. 5 (hours at the defaults): an unknown
+    one is refused first, and nothing is written."""
+    out = tmp_path / "reproduce"
+    assert main(["reproduce", "--mazes", "lab-6x6-6,nowhere", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "field '--mazes': unknown maze 'nowhere'" in err, err
+    assert err.count("\n") == 1, err
+    assert not out.exists(), "a refused reproduce left a folder"
