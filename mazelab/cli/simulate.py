@@ -167,7 +167,14 @@ def _simulate(args: argparse.Namespace) -> int:
 
     if saved is not None:
         saved.mkdir(parents=True)
-    results = run_simulation(config, jobs=args.jobs, on_result=on_result)
+    try:
+        results = run_simulation(config, jobs=args.jobs, on_result=on_result)
+    except KeyboardInterrupt:
+        progress.close()
+        kept = f"the learners saved so far are in {saved}" if saved is not None else (
+            "simulate writes its results once every run is done: nothing was kept"
+        )  # fmt: skip
+        raise KeyboardInterrupt(f"after {progress.done} of {progress.total} runs; {kept}") from None
     progress.close()
     summary = summarize(config, results)
     from mazelab.simulation.report import format_table, write_outputs  # matplotlib: late

@@ -4,6 +4,11 @@ from __future__ import annotations
 
 import csv
 import json
+import re
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -191,3 +196,30 @@ def test_one_seed_prints_no_interval(tmp_path: Path, capsys: pytest.CaptureFixtu
     row = next(line for line in capsys.readouterr().out.splitlines() if line.startswith("q "))
     assert "± " in row, row
     assert row.split("± ")[1].split()[0] == "n/a", f"one seed printed an interval: {row}"
+
+
+@pytest.mark.slow  # a process of its own, stopped by SIGINT as Ctrl-C stops it
+def test_ctrl_c_says_how_far_it_got_and_that_nothing_was_kept(tmp_path: Path) -> None:
+    out = tmp_path / "sim"
+    argv = ["simulate", "--maze", "lab-15x15", "--learners", "all", "--seeds", "20",
+            "--trials", "1000", "--out", str(out)]  # fmt: skip
+    # Ctrl-C's handler set in the child itself: a parent started in the background (CI)
+    # hands its children SIGINT ignored
+    child = (
+        "import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+        f"from mazelab.cli.main import main; sys.exit(main({argv!r}))"
+    )
+    process = subprocess.Popen(
+        [sys.executable, "-c", child], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+    )
+    time.sleep(4.0)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
+    last = err.strip().splitlines()[-1]
+    assert re.fullmatch(
+        r"mazelab: interrupted: after \d+ of 140 runs; simulate writes its results once every "
+        r"run is done: nothing was kept",
+        last,
+    ), last
+    assert not out.exists()
