@@ -155,6 +155,27 @@ def _bar() -> Any:
     return progress, state
 
 
+def _run_with_bar(
+    run: Callable[..., dict[str, Any]], study: Any, args: argparse.Namespace, executor: Any
+) -> dict[str, Any]:
+    """A study's run with a progress bar; Ctrl-C says how many pieces are kept and that the
+    same command goes on from them."""
+    progress, state = _bar()
+    try:
+        summary = run(study, args.out, executor, progress, args.retry_failed)
+    except KeyboardInterrupt:
+        bar = state.get("bar")
+        if bar is not None:
+            bar.close()
+        done = "none finished" if bar is None else f"{bar.done} of {bar.total} finished"
+        raise KeyboardInterrupt(
+            f"{done}, kept in {args.out}: the same command goes on from there"
+        ) from None
+    if "bar" in state:
+        state["bar"].close()
+    return summary
+
+
 def _run_and_report(
     run: Callable[..., dict[str, Any]],
     study: Any,
@@ -163,10 +184,7 @@ def _run_and_report(
     files: str,
 ) -> int:
     """Run a study with a progress bar, then print its report and what it wrote."""
-    progress, state = _bar()
-    summary = run(study, args.out, _executor(args), progress, args.retry_failed)
-    if "bar" in state:
-        state["bar"].close()
+    summary = _run_with_bar(run, study, args, _executor(args))
     print((args.out / "report.md").read_text(encoding="utf-8"))
     print(
         f"{summary['runs']} {unit} ({summary['failed']} failed); wrote {args.out}/runs.csv, "
@@ -210,18 +228,7 @@ def _surfaces(args: argparse.Namespace) -> int:
     executor: Executor = (
         LocalPool(args.jobs) if args.ray is None else RayExecutor(args.ray, args.jobs)
     )
-    bar: Progress | None = None
-
-    def progress(done: int, running: int, failed: int, total: int) -> None:
-        nonlocal bar
-        if bar is None:
-            bar = Progress(total, "study")
-        bar.done = done
-        bar.draw(f"{done} done, {running} running, {failed} failed")
-
-    summary = run_study(spec, args.out, executor, progress, args.retry_failed)
-    if bar is not None:
-        bar.close()
+    summary = _run_with_bar(run_study, spec, args, executor)
     print((args.out / "report.md").read_text(encoding="utf-8"))
     print(
         f"{summary['runs']} runs ({summary['failed']} failed, {summary['resumed_finished']} "

@@ -3,7 +3,9 @@ the field as written in a file."""
 
 from __future__ import annotations
 
+import argparse
 import json
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -199,3 +201,25 @@ def test_reproduce_refuses_an_unknown_maze_before_the_grid_runs(
     assert "field '--mazes': unknown maze 'nowhere'" in err, err
     assert err.count("\n") == 1, err
     assert not out.exists(), "a refused reproduce left a folder"
+
+
+def test_ctrl_c_in_a_study_says_what_is_kept_and_how_to_go_on(tmp_path: Path) -> None:
+    """What a study's runner reports before Ctrl-C reaches it is what the line says."""
+    from mazelab.cli.study import _run_with_bar
+
+    def stopped_after_two(
+        study: object,
+        out: Path,
+        executor: object,
+        progress: Callable[[int, int, int, int], None],
+        retry_failed: bool,
+    ) -> dict[str, object]:
+        progress(2, 2, 0, 6)  # done, running, failed, total
+        raise KeyboardInterrupt
+
+    args = argparse.Namespace(out=tmp_path / "study", retry_failed=False)
+    with pytest.raises(KeyboardInterrupt) as raised:
+        _run_with_bar(stopped_after_two, None, args, None)
+    assert str(raised.value) == (
+        f"2 of 6 finished, kept in {tmp_path / 'study'}: the same command goes on from there"
+    )
