@@ -58,7 +58,13 @@ def _reproduce(args: argparse.Namespace) -> int:
     executor: Executor = (
         LocalPool(args.jobs) if args.ray is None else RayExecutor(args.ray, args.jobs)
     )
-    reproduce(spec, args.out, executor, lambda note: print(note, file=sys.stderr, flush=True))
+    try:
+        reproduce(spec, args.out, executor, lambda note: print(note, file=sys.stderr, flush=True))
+    except KeyboardInterrupt:
+        raise KeyboardInterrupt(
+            f"the twin runs finished so far are kept in {args.out}: the same command goes on "
+            "from them (the grid part runs again)"
+        ) from None
     print((args.out / "report.md").read_text(encoding="utf-8"))
     print(f"wrote {args.out}/report.md, summary.json, grid/, twin/ and the figures")
     return 0
