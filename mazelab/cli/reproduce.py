@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from mazelab.cli.lists import add_list_option, list_items, positive_int
+from mazelab.cli.lists import add_list_option, list_items, options_named, positive_int
 
 
 def register(sub: Any) -> None:
@@ -47,14 +47,15 @@ def _reproduce(args: argparse.Namespace) -> int:
     from mazelab.study.executors import Executor, LocalPool, RayExecutor
     from mazelab.study.reproduce import ReproduceSpec, reproduce
 
-    spec = ReproduceSpec(
-        grid_seeds=args.grid_seeds,
-        grid_trials=args.grid_trials,
-        twin_seeds=args.twin_seeds,
-        twin_trials=args.twin_trials,
-        mazes=list_items(args.mazes),
-        grid_jobs=args.jobs,
-    )
+    with options_named((), {"maze": "--mazes"}):
+        spec = ReproduceSpec(
+            grid_seeds=args.grid_seeds,
+            grid_trials=args.grid_trials,
+            twin_seeds=args.twin_seeds,
+            twin_trials=args.twin_trials,
+            mazes=list_items(args.mazes),
+            grid_jobs=args.jobs,
+        )
     executor: Executor = (
         LocalPool(args.jobs) if args.ray is None else RayExecutor(args.ray, args.jobs)
     )

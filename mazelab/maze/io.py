@@ -79,9 +79,9 @@ def maze_problems(name_or_path: str | os.PathLike[str]) -> list[ConfigError]:
     problems: list[ConfigError] = list(key_problems(data, lines))
     if "map" in data and not any(p.field == "map" for p in problems):
         problems += map_problems(data["map"], _first_map_row_line(nodes["map"]))
-    if not problems:
+    if not problems:  # the checks of a whole maze, on the fields already read
         try:
-            load_maze(path)
+            _maze_from_data(data, lines, nodes)
         except ConfigError as exc:
             problems.append(exc)
     return [_located(p, source, lines) for p in problems]

@@ -66,12 +66,7 @@ class ReproduceSpec:
         if not self.mazes:
             raise ConfigError("--mazes", "none given", allowed="one or more maze names or files")
         for maze in self.mazes:  # an unknown one fails here, not after the grid's hours
-            try:
-                load_maze(maze)
-            except ConfigError as exc:
-                if exc.source is not None:  # a maze file's own problem: it names the file
-                    raise
-                raise ConfigError("--mazes", exc.problem, allowed=exc.allowed) from None
+            load_maze(maze)
 
 
 def reproduce(

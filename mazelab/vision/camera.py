@@ -11,7 +11,7 @@ import cv2
 import numpy as np
 
 from mazelab.errors import DeviceError
-from mazelab.vision.types import Calibration
+from mazelab.vision.types import Calibration, size_text
 
 log = logging.getLogger(__name__)
 
@@ -33,11 +33,11 @@ def grab_calibrated(camera: Camera, calibration: Calibration) -> np.ndarray:
     """The camera's next frame; DeviceError if its size is not the calibration's (a camera
     whose resolution changed: every cell found on it would be found on the wrong grid)."""
     frame = camera.grab()
-    width, height = calibration.image_size
-    if frame.shape[:2] != (height, width):
+    if not calibration.fits(frame):
+        width, height = calibration.image_size
         raise DeviceError(
-            f"field '--camera': a {frame.shape[1]}x{frame.shape[0]} frame, the run calibrated "
-            f"on {width}x{height} ones (the camera's resolution changed; the run stops, and "
+            f"field '--camera': a {size_text(frame)} frame, the run calibrated on "
+            f"{width}x{height} ones (the camera's resolution changed; the run stops, and "
             "--resume calibrates again)"
         )
     return frame

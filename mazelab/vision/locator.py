@@ -25,6 +25,7 @@ from mazelab.vision.types import (
     DISC_HEIGHT_M,
     Calibration,
     Detection,
+    size_text,
 )
 
 CONFIRM_BELOW = 0.8  # a tracking window's find less sure than this is checked on the grid
@@ -42,11 +43,6 @@ def to_gray(frame: np.ndarray) -> np.ndarray:
         gray: np.ndarray = ((29 * b + 150 * g + 77 * r) >> 8).astype(np.uint8)
         return gray
     raise ValueError(f"expected a gray or colour frame, got shape {pixels.shape}")
-
-
-def _size_text(frame: np.ndarray) -> str:
-    """A frame's size as "WIDTHxHEIGHT"."""
-    return f"{frame.shape[1]}x{frame.shape[0]}"
 
 
 class RobotLocator:
@@ -94,7 +90,7 @@ class RobotLocator:
         ]  # fmt: skip
         if not stack:
             raise ValueError("RobotLocator.calibrate: no frames")
-        sizes = sorted({_size_text(f) for f in stack})
+        sizes = sorted({size_text(f) for f in stack})
         if len(sizes) > 1:
             raise ValueError(
                 f"RobotLocator.calibrate: frames of different sizes, {', '.join(sizes)} "
@@ -115,10 +111,10 @@ class RobotLocator:
         (yaw [rad], counter-clockwise from east: `Direction.yaw_rad`) the disc's lean is
         taken off and a robot nearer a cell border is still trusted."""
         gray = to_gray(frame)
-        width, height = self.calibration.image_size
-        if gray.shape != (height, width):
+        if not self.calibration.fits(gray):
+            width, height = self.calibration.image_size
             raise ValueError(
-                f"RobotLocator.locate: a {_size_text(gray)} frame, calibrated on "
+                f"RobotLocator.locate: a {size_text(gray)} frame, calibrated on "
                 f"{width}x{height} ones (calibrate again when the camera's resolution changes)"
             )
         self._heading_rad = heading_rad

@@ -61,6 +61,11 @@ class Calibration:
     lens: Lens = field(default_factory=Lens)
     camera_floor_xy: tuple[float, float] | None = None
 
+    def fits(self, frame: np.ndarray) -> bool:
+        """Whether `frame` (gray or colour) has the size this calibration was found on."""
+        width, height = self.image_size
+        return frame.shape[:2] == (height, width)
+
     @functools.cached_property
     def image_to_floor(self) -> np.ndarray:
         """The inverse homography (computed once)."""
@@ -204,6 +209,11 @@ class Calibration:
         cell_px = (math.dist(a, b) + math.dist(a, c)) / 2 / 0.1
         scale = self.camera_height_m / (self.camera_height_m - self.disc_height_m)
         return cell_px * DISC_DIAMETER_M / 2 / self.cell_size_m * scale
+
+
+def size_text(frame: np.ndarray) -> str:
+    """A frame's size as "WIDTHxHEIGHT"."""
+    return f"{frame.shape[1]}x{frame.shape[0]}"
 
 
 def _project(h: tuple[float, ...], x: float, y: float) -> tuple[float, float]:
