@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Callable
 from typing import Any
 
 from learners.base import Learner
@@ -21,17 +20,14 @@ from learners.schedule import EpsilonSchedule
 from mazelab.directions import Cell, Direction
 from mazelab.envs.grid import GOAL_REWARD
 from mazelab.errors import ProtocolError
-from mazelab.interface.correction import CorrectionError, Corrector, Detector, UnconfirmedCellError
-from mazelab.interface.routes import distance_over
+from mazelab.interface.correction import Corrector, UnconfirmedCellError
+from mazelab.interface.return_walk import walk_to_start
 from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
 from mazelab.link.frames import PROTOCOL_VERSION, airtime_s
 from mazelab.link.port import Link
 from mazelab.link.results import MoveOutcome, MoveResult, Readings
-from mazelab.maze.graph import descend
 from mazelab.maze.model import Maze
-from mazelab.vision.camera import Camera
-from mazelab.vision.types import Calibration
 
 log = logging.getLogger(__name__)
 
@@ -42,37 +38,29 @@ class InterfaceLoop:
     def __init__(
         self,
         maze: Maze,
-        client: RobotClient,
-        camera: Camera,
-        calibration: Calibration,
-        detector: Detector,
+        corrector: Corrector,
         learner: Learner,
         schedule: EpsilonSchedule,
         *,
         max_steps_per_trial: int = 20_000,
-        max_corrections: int = 12,
-        record: Callable[[dict[str, Any]], None] | None = None,
-        place: Callable[[Cell], None] | None = None,
-        max_interventions: int = 0,
     ) -> None:
+        """
+        Args:
+            maze: the maze the learner's states are cells of.
+            corrector: sees the robot and commands it onto a cell; its client, link, state
+                (the robot on the maze's start cell) and step-log hook are the loop's too.
+            learner: chooses each move and learns from its result.
+            schedule: the exploration rate ε, stepped at every trial's end.
+            max_steps_per_trial: a trial that has not reached the goal by then gives up.
+        """
         self.maze = maze
-        self.client = client
-        self.link: Link = client.link
+        self.corrector = corrector
+        self.client: RobotClient = corrector.client
+        self.link: Link = corrector.link
+        self.record = corrector.record
         self.learner = learner
         self.schedule = schedule
         self.max_steps_per_trial = max_steps_per_trial
-        self.record = record or (lambda _: None)
-        self.corrector = Corrector(
-            client,
-            camera,
-            calibration,
-            detector,
-            LoopState(cell=maze.start, known_free={maze.start}),
-            max_corrections=max_corrections,
-            record=self.record,
-            place=place,
-            max_interventions=max_interventions,
-        )
         self.readings: Readings | None = None
         # readings taken since the robot last moved (a MOVE's reply, the SENSE after a return):
         # they answer the next step's query for its surroundings without a SENSE over the link
@@ -145,19 +133,51 @@ class InterfaceLoop:
         )
 
     def step(self) -> bool:
-        """One learning step; True when a trial ended with it."""
+        """One learning step — observe, choose, execute, learn, log — and, when it ends the
+        trial, the trial's end; True when a trial ended with it."""
         st = self.state
-        readings, self.fresh_readings = self.fresh_readings, None
-        if readings is None:  # the robot may have moved since the last reply: ask it
-            readings = self.corrector.timed("sense", self.client.sense)
-        self.readings = readings
-        self.corrector.bring_to(st.cell)
-        state = self.maze.state(st.cell)
-        info = self.env_info(st.cell, readings, False)
+        readings = self._observe()
+        state, info = self.maze.state(st.cell), self.env_info(st.cell, readings, False)
         action = self.corrector.timed(
             "learner", lambda: self.learner.act(state, self.schedule.value, None, info)
         )
         direction = Direction(action)
+        result, nxt, still = self._execute(direction)
+        bumped = self._count(result, direction)
+        terminated = nxt in self.maze.goal_cells
+        reward = GOAL_REWARD if terminated else 0.0
+        info_after = self.env_info(nxt, result.readings, bumped)
+        self.corrector.timed(
+            "learner",
+            lambda: self.learner.update(
+                state, action, reward, self.maze.state(nxt), terminated, info_after
+            ),
+        )
+        st.steps_in_trial += 1
+        st.total_actions += 1
+        self._log_result(result, nxt, reward)
+        st.cell = nxt
+        if terminated or self.learner.gives_up() or st.steps_in_trial >= self.max_steps_per_trial:
+            self._finish_trial(terminated)
+            return terminated
+        if still and result.outcome is not MoveOutcome.TIMEOUT:  # no command since the reply
+            self.fresh_readings = result.readings
+        return False
+
+    def _observe(self) -> Readings:
+        """The robot's surroundings (the last reply if nothing moved it since, else a SENSE),
+        and the robot checked, and corrected, onto the learner's cell."""
+        readings, self.fresh_readings = self.fresh_readings, None
+        if readings is None:  # the robot may have moved since the last reply: ask it
+            readings = self.corrector.timed("sense", self.client.sense)
+        self.readings = readings
+        self.corrector.bring_to(self.state.cell)
+        return readings
+
+    def _execute(self, direction: Direction) -> tuple[MoveResult, Cell, bool]:
+        """The intent record, the MOVE, and the cell the camera confirms it reached: (the
+        result, that cell, whether no command followed the MOVE's reply)."""
+        st = self.state
         self.record(
             {
                 "kind": "intent",
@@ -171,7 +191,12 @@ class InterfaceLoop:
         result = self._move(st.cell, direction)
         mark = self._commands_so_far()
         nxt = self._verified_next(st.cell, direction, result)
-        still = self._commands_so_far() == mark
+        return result, nxt, self._commands_so_far() == mark
+
+    def _count(self, result: MoveResult, direction: Direction) -> bool:
+        """Count the move's refusal, collision or time-out; True if it was refused or bumped
+        (that way is then known to be blocked)."""
+        st = self.state
         bumped = result.outcome in (MoveOutcome.BLOCKED, MoveOutcome.BUMPED)
         st.bumps += bumped
         st.blocked += result.outcome is MoveOutcome.BLOCKED
@@ -179,17 +204,11 @@ class InterfaceLoop:
         st.timeouts += result.outcome is MoveOutcome.TIMEOUT
         if bumped:
             st.known_blocked.setdefault(st.cell, set()).add(int(direction))
-        terminated = nxt in self.maze.goal_cells
-        reward = GOAL_REWARD if terminated else 0.0
-        info_after = self.env_info(nxt, result.readings, bumped)
-        self.corrector.timed(
-            "learner",
-            lambda: self.learner.update(
-                state, action, reward, self.maze.state(nxt), terminated, info_after
-            ),
-        )
-        st.steps_in_trial += 1
-        st.total_actions += 1
+        return bumped
+
+    def _log_result(self, result: MoveResult, nxt: Cell, reward: float) -> None:
+        """The step's result record: what the robot reported and where the camera saw it."""
+        st = self.state
         self.record(
             {
                 "kind": "result",
@@ -205,22 +224,21 @@ class InterfaceLoop:
                 "sim_s": round(self.link.now_s(), 4),
             }
         )
-        st.cell = nxt
-        if terminated or self.learner.gives_up() or st.steps_in_trial >= self.max_steps_per_trial:
-            self.learner.end_trial()
-            if terminated:
-                st.actions_per_trial.append(st.steps_in_trial)
-                self.schedule.on_trial_end(success=True)
-                st.trial += 1
-                st.steps_in_trial = 0
-            else:
-                st.gave_up += 1
-            self.corrector.timed("return", self.return_to_start)
-            self.begin_trial()
-            return terminated
-        if still and result.outcome is not MoveOutcome.TIMEOUT:  # no command since the reply
-            self.fresh_readings = result.readings
-        return False
+
+    def _finish_trial(self, reached_goal: bool) -> None:
+        """The trial's end (the goal reached, or given up): ε steps on a success, the robot
+        walks back to the start and the next trial begins."""
+        st = self.state
+        self.learner.end_trial()
+        if reached_goal:
+            st.actions_per_trial.append(st.steps_in_trial)
+            self.schedule.on_trial_end(success=True)
+            st.trial += 1
+            st.steps_in_trial = 0
+        else:
+            st.gave_up += 1
+        self.corrector.timed("return", self.return_to_start)
+        self.begin_trial()
 
     def _seen_cell(self) -> list[int] | None:
         """The cell of the camera's last detection (the step log's record of what it saw)."""
@@ -259,38 +277,6 @@ class InterfaceLoop:
         return result
 
     def return_to_start(self) -> None:
-        """Gradient descent on the distance to the start over known-free cells."""
-        st = self.state
-        self.corrector.bring_to(st.cell)
-        failures: dict[tuple[Cell, int], int] = {}
-        avoid: set[Cell] = set()
-        limit = 4 * self.maze.n_cells
-        shape = (self.maze.rows, self.maze.cols)
-        walked: set[Cell] | None = None  # the cells the distance field was computed over
-        while st.cell != self.maze.start and limit > 0:
-            limit -= 1
-            walkable = (st.known_free - avoid) | {st.cell, self.maze.start}
-            if walkable != walked:  # a new cell seen, or one avoided: the field changes
-                walked, dist = walkable, distance_over(walkable, self.maze.start, shape)
-            direction = descend(dist, st.cell)
-            if direction is None and avoid:  # the only ways back were refused: try them again
-                avoid.clear()
-                continue
-            if direction is None:
-                raise CorrectionError(f"no known way back from {list(st.cell)} to the start")
-            result = self.corrector.drive(st.cell, direction, "return")
-            st.return_moves += 1
-            claimed = direction.step(st.cell)
-            if result.outcome is MoveOutcome.MOVED:
-                try:
-                    self.corrector.bring_to(claimed)
-                    st.cell = claimed
-                    continue
-                except UnconfirmedCellError:
-                    pass
-            key = (st.cell, int(direction))  # refused: try again; after six refusals go round
-            failures[key] = failures.get(key, 0) + 1
-            if failures[key] >= 6:
-                avoid.add(claimed)
-            self.corrector.bring_to(st.cell)
+        """Walk the robot back to the start (`walk_to_start`); read its surroundings there."""
+        walk_to_start(self.corrector, self.maze)
         self.readings = self.fresh_readings = self.client.sense()

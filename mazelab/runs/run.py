@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from mazelab.interface.backends import Backend, open_backend
-from mazelab.interface.correction import Detector
+from mazelab.interface.correction import Corrector, Detector
 from mazelab.interface.loop import InterfaceLoop
 from mazelab.interface.state import LoopState
 from mazelab.interface.timed import TimedCamera, TimedDetector, TimedLink
@@ -96,19 +96,23 @@ class Run:
         detector: Detector = (
             self.detector if self.feed is None else FeedDetector(self.detector, self.feed)
         )
-        self.loop = InterfaceLoop(
-            self.maze,
+        corrector = Corrector(
             self.client,
             self.camera,
             calibration,
             detector,
-            self.learner,
-            self.schedule,
-            max_steps_per_trial=self.config.max_steps_per_trial,
+            LoopState(cell=self.maze.start, known_free={self.maze.start}),
             max_corrections=self.config.max_corrections,
             record=self._record,
             place=self.backend.place,
             max_interventions=self.config.interventions,
+        )
+        self.loop = InterfaceLoop(
+            self.maze,
+            corrector,
+            self.learner,
+            self.schedule,
+            max_steps_per_trial=self.config.max_steps_per_trial,
         )
         checkpoint = self.folder / CHECKPOINT
         saved = read_checkpoint(checkpoint) if self.resume and checkpoint.exists() else None
