@@ -239,6 +239,11 @@ class OverheadCamera:
             gray, depth, self._background[y0:y1, x0:x1], self._background_depth[y0:y1, x0:x1]
         )
 
+    def use_noise(self, noise: NoiseStream) -> None:
+        """Pick each frame's noise with `noise` from now on (a reset's fresh stream; the bank
+        of noise frames stays)."""
+        self._noise = noise
+
     def add_noise(self, frame: np.ndarray) -> np.ndarray:
         """Lens and sensor noise: one of a seeded bank of Gaussian frames, shifted at random."""
         if self._noise_bank is None or self._noise is None:

@@ -105,6 +105,10 @@ class CameraFlaws:
         out: np.ndarray = np.clip(image + 0.5, 0, 255).astype(np.uint8)
         return out
 
+    def use_flicker(self, flicker: NoiseStream) -> None:
+        """Draw each frame's exposure from `flicker` from now on (a reset's fresh stream)."""
+        self._flicker = flicker
+
     def compress(self, frame: np.ndarray) -> np.ndarray:
         """The driver's JPEG, encoded and decoded (untouched without a quality)."""
         if self.profile.jpeg_quality is None:

@@ -29,3 +29,12 @@ class VirtualClock:
     def advance_s(self, seconds: float) -> None:
         """Advance by a span that is not a physics step (link airtime, waiting)."""
         self._offset_s += seconds
+
+    def as_list(self) -> list[float]:
+        """[ticks, tick length [s], offset [s]]: the clock exactly, JSON-ready."""
+        return [self._ticks, self._tick_s, self._offset_s]
+
+    def load_list(self, values: list[float]) -> None:
+        """Inverse of `as_list`."""
+        ticks, tick_s, offset_s = values
+        self._ticks, self._tick_s, self._offset_s = int(ticks), float(tick_s), float(offset_s)

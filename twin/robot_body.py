@@ -84,6 +84,21 @@ class RobotBody:
         if changed:
             self._apply()
 
+    def servo_state(self) -> dict[str, list[float]]:
+        """The servos' gains, commands and ramping speeds (JSON-ready)."""
+        return {
+            "gains": [float(g) for g in self.gains],
+            "command": list(self._command),
+            "speed": list(self._speed),
+        }
+
+    def load_servo_state(self, state: dict[str, list[float]]) -> None:
+        """Inverse of `servo_state`; the motors are commanded accordingly."""
+        self.gains = np.array(state["gains"], dtype=np.float64)
+        self._command = [float(v) for v in state["command"]]
+        self._speed = [float(v) for v in state["speed"]]
+        self._apply()
+
     def _apply(self) -> None:
         omega = self.params.servo_speed_rad_per_s
         targets = [self._speed[0] * omega * self.gains[0], self._speed[1] * omega * self.gains[1]]

@@ -3,11 +3,12 @@ and seeded faults (dropped bytes, bit flips, duplicated frames, delays, noise, d
 
 from __future__ import annotations
 
+import copy
 import logging
 import time
 from collections import deque
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -169,6 +170,29 @@ class SimulatedLink:
         self._dead = True
         for queue in self._queues.values():
             queue.clear()
+
+    # -- snapshots -----------------------------------------------------------------------
+    def state_dict(self) -> dict[str, Any]:
+        """The bytes in flight, when each way is free, the pending burst's end, whether the
+        line is cut, and the fault stream (JSON-ready)."""
+        return {
+            "queues": {way: [[t, b] for t, b in q] for way, q in self._queues.items()},
+            "free_at": dict(self._free_at),
+            "robot_flush_at": self._robot_flush_at,
+            "dead": self._dead,
+            "rng": copy.deepcopy(self.rng.bit_generator.state),
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Inverse of `state_dict`."""
+        self._queues = {
+            way: deque((float(t), int(b)) for t, b in q) for way, q in state["queues"].items()
+        }
+        self._free_at = {way: float(v) for way, v in state["free_at"].items()}
+        flush_at = state["robot_flush_at"]
+        self._robot_flush_at = None if flush_at is None else float(flush_at)
+        self._dead = bool(state["dead"])
+        self.rng.bit_generator.state = copy.deepcopy(state["rng"])
 
     # -- internals -----------------------------------------------------------------------
     def _take_arrived(self, now: float) -> bytes:

@@ -4,11 +4,8 @@ the firmware core's state and the link, so that a resumed run continues bit for 
 from __future__ import annotations
 
 import copy
-from collections import deque
 from pathlib import Path
 from typing import Any
-
-import numpy as np
 
 from mazelab.errors import ConfigError
 from twin._pybullet import c_output_off, p
@@ -24,13 +21,10 @@ def snapshot(robot: TwinRobot, bullet_path: Path) -> dict[str, Any]:
     if robot.firmware.busy:
         raise RuntimeError("cannot snapshot the twin while a move is running")
     p.saveBullet(str(bullet_path), physicsClientId=world.client)
-    clock = world.clock
     return {
-        "clock": [clock._ticks, clock._tick_s, clock._offset_s],
+        "clock": world.clock.as_list(),
         "steps": world.steps,
-        "gains": list(map(float, world.robot.gains)),
-        "command": list(world.robot._command),
-        "speed": list(world.robot._speed),
+        **world.robot.servo_state(),
         "servo_rng": copy.deepcopy(world.servo_rng.bit_generator.state),
         "ir": world.ir_noise.state_dict(),
         "line": world.line_noise.state_dict(),
@@ -43,13 +37,7 @@ def snapshot(robot: TwinRobot, bullet_path: Path) -> dict[str, Any]:
         "camera": world.camera_noise.state_dict(),
         "camera_flicker": world.camera_flicker.state_dict(),
         "firmware": robot.firmware.state_dict(),
-        "link": {
-            "queues": {way: [[t, b] for t, b in q] for way, q in link._queues.items()},
-            "free_at": dict(link._free_at),
-            "robot_flush_at": link._robot_flush_at,
-            "dead": link._dead,
-            "rng": copy.deepcopy(link.rng.bit_generator.state),
-        },
+        "link": link.state_dict(),
     }
 
 
@@ -69,17 +57,9 @@ def restore(robot: TwinRobot, state: dict[str, Any], bullet_path: Path) -> None:
             allowed="the .bullet file the checkpoint names, as the run wrote it",
             source=str(bullet_path),
         ) from None
-    ticks, tick_s, offset = state["clock"]
-    world.clock._ticks, world.clock._tick_s, world.clock._offset_s = (
-        int(ticks),
-        float(tick_s),
-        float(offset),
-    )
+    world.clock.load_list(state["clock"])
     world.steps = int(state["steps"])
-    world.robot.gains = np.array(state["gains"], dtype=np.float64)
-    world.robot._command = [float(v) for v in state["command"]]
-    world.robot._speed = [float(v) for v in state["speed"]]
-    world.robot._apply()
+    world.robot.load_servo_state(state)
     world.servo_rng.bit_generator.state = copy.deepcopy(state["servo_rng"])
     world.ir_noise.load_state_dict(state["ir"])
     world.line_noise.load_state_dict(state["line"])
@@ -89,11 +69,4 @@ def restore(robot: TwinRobot, state: dict[str, Any], bullet_path: Path) -> None:
     if "camera_flicker" in state:  # snapshots before camera profiles had no flicker
         world.camera_flicker.load_state_dict(state["camera_flicker"])
     robot.firmware.load_state_dict(state["firmware"])
-    lnk = state["link"]
-    link._queues = {
-        way: deque((float(t), int(b)) for t, b in q) for way, q in lnk["queues"].items()
-    }
-    link._free_at = {way: float(v) for way, v in lnk["free_at"].items()}
-    link._robot_flush_at = None if lnk["robot_flush_at"] is None else float(lnk["robot_flush_at"])
-    link._dead = bool(lnk["dead"])
-    link.rng.bit_generator.state = copy.deepcopy(lnk["rng"])
+    link.load_state_dict(state["link"])

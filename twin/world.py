@@ -179,8 +179,8 @@ class TwinWorld:
         """Back to the state right after construction (robot at rest on the start cell)."""
         p.restoreState(self._initial_state, physicsClientId=self.client)
         self._seed_streams(self.config.seed if seed is None else seed)
-        self.camera._noise = self.camera_noise
-        self.camera_flaws._flicker = self.camera_flicker
+        self.camera.use_noise(self.camera_noise)
+        self.camera_flaws.use_flicker(self.camera_flicker)
         self._build_sensors()
         self.robot.stop_now()
         self.clock = VirtualClock()

@@ -18,6 +18,7 @@ from typing import Any
 
 from mazelab.directions import Cell, Direction
 from mazelab.errors import MazelabError
+from mazelab.interface.records import RecordKind
 from mazelab.interface.routes import first_step, off_border
 from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
@@ -107,7 +108,7 @@ class Corrector:
         st.pending_move = None
         self.record(
             {
-                "kind": "intervention",
+                "kind": RecordKind.INTERVENTION,
                 "cell": list(target),
                 "seen": None if seen is None else list(seen),
             }
@@ -121,21 +122,15 @@ class Corrector:
         """The last look and the tracker's window (a resumed run looks where this one would)."""
         det = self.last_detection
         return {
-            "last": None
-            if det is None
-            else [det.u, det.v, None if det.cell is None else list(det.cell), det.confidence],
+            "last": None if det is None else det.as_list(),
             "fresh": self.fresh_look,
             "tracker": getattr(self.detector, "last", None),
         }
 
     def load_vision_state_dict(self, data: dict[str, Any]) -> None:
         """Inverse of `vision_state_dict`."""
-        last, self.last_detection = data["last"], None
-        if last is not None:
-            cell = None if last[2] is None else (int(last[2][0]), int(last[2][1]))
-            self.last_detection = Detection(
-                True, float(last[0]), float(last[1]), cell, float(last[3])
-            )
+        last = data["last"]
+        self.last_detection = None if last is None else Detection.from_list(last)
         self.fresh_look = bool(data["fresh"])
         if hasattr(self.detector, "last"):
             tracker = data["tracker"]
@@ -168,10 +163,14 @@ class Corrector:
             out = next((d for d in (away, toward) if d.step(cell) in self.state.known_free), None)
             if out is None:
                 continue
-            self.record({"kind": "recentre_needed", "cell": list(cell), "offset": round(off, 3)})
+            self.record(
+                {"kind": RecordKind.RECENTRE_NEEDED, "cell": list(cell), "offset": round(off, 3)}
+            )
             self.state.recentres += 1
-            self.timed("correction", partial(self.drive, cell, out, "recentre"))
-            self.timed("correction", partial(self.drive, out.step(cell), out.opposite, "recentre"))
+            self.timed("correction", partial(self.drive, cell, out, RecordKind.RECENTRE))
+            self.timed(
+                "correction", partial(self.drive, out.step(cell), out.opposite, RecordKind.RECENTRE)
+            )
             self.bring_to(cell, recentre=False)
 
     def _offset_toward(self, direction: Direction) -> float:
@@ -211,14 +210,14 @@ class Corrector:
                 back = direction.opposite
                 if back.step(seen) in self.state.known_free:  # out the far side and in again
                     self.state.recentres += 1
-                    self.timed("correction", partial(self.drive, seen, back, "recentre"))
+                    self.timed("correction", partial(self.drive, seen, back, RecordKind.RECENTRE))
                     self.timed(
                         "correction",
-                        partial(self.drive, back.step(seen), direction, "recentre"),
+                        partial(self.drive, back.step(seen), direction, RecordKind.RECENTRE),
                     )
                     continue
             result = self.timed(
-                "correction", partial(self.drive, seen, direction, "correction", target)
+                "correction", partial(self.drive, seen, direction, RecordKind.CORRECTION, target)
             )
             self.state.corrections += 1
             if result.outcome is not MoveOutcome.MOVED:
@@ -241,17 +240,14 @@ class Corrector:
             floor = self.calibration.disc_floor_point(det.u, det.v)
             edge = off_border(floor, target, self.state.known_free)
             if edge is not None:
-                self.timed("correction", partial(self.drive, *edge, "correction", target))
+                self.timed("correction", partial(self.drive, *edge, RecordKind.CORRECTION, target))
                 self.state.corrections += 1
 
     # -- heading --------------------------------------------------------------------------
     def drive(
-        self,
-        cell: Cell,
-        physical: Direction,
-        purpose: str | None = None,
+        self, cell: Cell, physical: Direction, purpose: RecordKind | None = None,
         target: Cell | None = None,
-    ) -> MoveResult:
+    ) -> MoveResult:  # fmt: skip
         """MOVE so that the robot goes `physical` on the floor, whatever its own heading
         belief is off by; remember the move so the next look can check where it went. With a
         `purpose` (correction, recentre, return) the command is logged before and after."""
@@ -266,7 +262,7 @@ class Corrector:
         self.fresh_look = False
         result = self.client.move(command)
         if purpose is not None:
-            self.record({"kind": f"{purpose}_result", "outcome": result.outcome.name})
+            self.record({"kind": purpose.result, "outcome": result.outcome.name})
         moved = result.outcome is MoveOutcome.MOVED
         st.pending_move = (cell, int(physical)) if moved and clean_start else None
         return result
@@ -291,7 +287,11 @@ class Corrector:
                 st.heading_offset = (st.heading_offset + int(went) - asked) % 4
                 st.heading_fixes += 1
                 self.record(
-                    {"kind": "heading", "reason": "moved astray", "offset": st.heading_offset}
+                    {
+                        "kind": RecordKind.HEADING,
+                        "reason": "moved astray",
+                        "offset": st.heading_offset,
+                    }
                 )
                 return
 

@@ -21,6 +21,7 @@ from mazelab.directions import Cell, Direction
 from mazelab.envs.grid import GOAL_REWARD
 from mazelab.errors import ProtocolError
 from mazelab.interface.correction import Corrector, UnconfirmedCellError
+from mazelab.interface.records import RecordKind
 from mazelab.interface.return_walk import walk_to_start
 from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
@@ -79,11 +80,11 @@ class InterfaceLoop:
     # -- start-up -------------------------------------------------------------------------
     def greet(self) -> None:
         """HELLO with a version check, logged before and after."""
-        self.record({"kind": "hello"})
+        self.record({"kind": RecordKind.HELLO})
         hello = self.client.hello()
         self.record(
             {
-                "kind": "hello_result",
+                "kind": RecordKind.HELLO_RESULT,
                 "firmware": hello.firmware,
                 "protocol": hello.version,
                 "boot_id": hello.boot_id,
@@ -180,7 +181,7 @@ class InterfaceLoop:
         st = self.state
         self.record(
             {
-                "kind": "intent",
+                "kind": RecordKind.INTENT,
                 "trial": st.trial + 1,
                 "step": st.steps_in_trial + 1,
                 "cell": list(st.cell),
@@ -211,7 +212,7 @@ class InterfaceLoop:
         st = self.state
         self.record(
             {
-                "kind": "result",
+                "kind": RecordKind.RESULT,
                 "trial": st.trial + 1,
                 "step": st.steps_in_trial,
                 "outcome": result.outcome.name,
@@ -255,7 +256,7 @@ class InterfaceLoop:
             self.corrector.bring_to(claimed, recentre=False)  # the next step's look recentres
         except UnconfirmedCellError as exc:
             log.info("move %s from %s not taken: %s", direction.name, list(cell), exc)
-            self.record({"kind": "unconfirmed", "cell": list(claimed)})
+            self.record({"kind": RecordKind.UNCONFIRMED, "cell": list(claimed)})
             return cell
         return claimed
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from mazelab.directions import Cell
 from mazelab.interface.correction import CorrectionError, Corrector, UnconfirmedCellError
+from mazelab.interface.records import RecordKind
 from mazelab.interface.routes import distance_over
 from mazelab.link.results import MoveOutcome
 from mazelab.maze.graph import descend
@@ -35,7 +36,7 @@ def walk_to_start(corrector: Corrector, maze: Maze) -> None:
             continue
         if direction is None:
             raise CorrectionError(f"no known way back from {list(st.cell)} to the start")
-        result = corrector.drive(st.cell, direction, "return")
+        result = corrector.drive(st.cell, direction, RecordKind.RETURN)
         st.return_moves += 1
         claimed = direction.step(st.cell)
         if result.outcome is MoveOutcome.MOVED:

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from mazelab.errors import ConfigError
+from mazelab.interface.records import COMMAND_INTENTS
 
 CONFIG = "config.yaml"
 STEPS = "steps.jsonl"
@@ -85,9 +86,6 @@ def _fsync_dir(folder: Path) -> None:
     finally:
         os.close(fd)
 
-
-COMMAND_INTENTS = frozenset({"hello", "intent", "correction", "recentre", "return"})
-"""Record kinds written just before a command goes to the robot."""
 
 _COMPACT = json.JSONEncoder(separators=(",", ":"))  # one encoder: dumps() builds one a call
 

@@ -12,6 +12,7 @@ from typing import Any
 
 from mazelab.directions import Direction
 from mazelab.interface.backends import twin_world
+from mazelab.interface.records import RecordKind
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import INCH_M
@@ -119,5 +120,5 @@ def _not_seen(folder: Path) -> int:
     with (folder / "steps.jsonl").open(encoding="utf-8") as handle:
         for line in handle:
             record = json.loads(line)
-            count += record.get("kind") == "result" and record.get("seen") is None
+            count += record.get("kind") == RecordKind.RESULT and record.get("seen") is None
     return count

@@ -11,6 +11,7 @@ from typing import Any
 
 from mazelab.directions import Direction
 from mazelab.interface.backends import ir_detection_curve
+from mazelab.interface.records import RecordKind
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import Maze
 from mazelab.runs.config import RunConfig
@@ -91,9 +92,9 @@ def ir_errors(records: list[dict[str, Any]], maze: Maze) -> dict[str, float]:
     fp = fn = free = blocked = 0
     pending: dict[str, Any] | None = None
     for record in records:
-        if record["kind"] == "intent":
+        if record["kind"] == RecordKind.INTENT:
             pending = record
-        elif record["kind"] == "result" and pending is not None:
+        elif record["kind"] == RecordKind.RESULT and pending is not None:
             cell = (int(pending["cell"][0]), int(pending["cell"][1]))
             target = Direction[pending["move"]].step(cell)
             truly_blocked = not maze.in_bounds(target) or not maze.is_free(target)

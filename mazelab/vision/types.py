@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -35,6 +36,16 @@ class Detection:
     def not_found(cls) -> Detection:
         """No robot in the frame."""
         return cls(False)
+
+    def as_list(self) -> list[Any]:
+        """A found detection, JSON-ready: [u, v, cell or None, confidence]."""
+        return [self.u, self.v, None if self.cell is None else list(self.cell), self.confidence]
+
+    @classmethod
+    def from_list(cls, data: list[Any]) -> Detection:
+        """Inverse of `as_list`."""
+        cell = None if data[2] is None else (int(data[2][0]), int(data[2][1]))
+        return cls(True, float(data[0]), float(data[1]), cell, float(data[3]))
 
 
 @dataclass(frozen=True)

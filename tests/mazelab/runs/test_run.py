@@ -20,6 +20,7 @@ import yaml
 
 from mazelab.errors import ConfigError
 from mazelab.interface.correction import CorrectionError
+from mazelab.interface.records import COMMAND_INTENTS, RecordKind
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
@@ -135,8 +136,24 @@ def _converged_with_logged_corrections(
     corrections = [r for r in records if r["kind"] == "correction"]
     assert summary["corrections"] == len(corrections) > 0, "the fault should need corrections"
     assert all(r["kind"] == "correction_result" for r in _following(records, "correction"))
+    _every_kind_known_and_every_command_answered(records)
     assert summary["final_path_length"] == 12, "the run should still converge"
     return summary, records
+
+
+def _every_kind_known_and_every_command_answered(records: list[dict[str, Any]]) -> None:
+    """Every record's kind is a RecordKind; every command's intent is answered by its result
+    (a learning step's after the camera has checked the move: corrections may come between)."""
+    kinds = {r["kind"] for r in records}
+    assert kinds <= set(RecordKind), f"kinds missing from RecordKind: {kinds - set(RecordKind)}"
+    for i, record in enumerate(records):
+        kind = record["kind"]
+        if kind == RecordKind.INTENT:
+            after = next(r["kind"] for r in records[i + 1 :] if r["kind"] in ("intent", "result"))
+            assert after == RecordKind.RESULT, f"record {i}: an intent answered by {after!r}"
+        elif kind in COMMAND_INTENTS:
+            after = records[i + 1]["kind"] if i + 1 < len(records) else None
+            assert after == RecordKind(kind).result, f"record {i}: {kind!r} answered by {after!r}"
 
 
 @pytest.mark.slow

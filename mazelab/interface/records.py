@@ -1,0 +1,44 @@
+"""The kinds of the step log's records (`steps.jsonl`, a JSON object a line, each with a
+"kind"): what the loop and the corrector write before each command and after it. A kind is a
+`str`, so a record read back from the file compares equal to it."""
+
+from __future__ import annotations
+
+from enum import StrEnum
+
+
+class RecordKind(StrEnum):
+    """What a step-log record says."""
+
+    HELLO = "hello"  # before the HELLO at start-up
+    HELLO_RESULT = "hello_result"
+    INTENT = "intent"  # before a learning step's MOVE
+    RESULT = "result"
+    CORRECTION = "correction"  # before a MOVE toward the learner's cell
+    CORRECTION_RESULT = "correction_result"
+    RECENTRE = "recentre"  # before a MOVE out of a cell and back, to its centre
+    RECENTRE_RESULT = "recentre_result"
+    RETURN = "return"  # before a MOVE of the walk back to the start
+    RETURN_RESULT = "return_result"
+    UNCONFIRMED = "unconfirmed"  # a MOVED the camera could not confirm
+    RECENTRE_NEEDED = "recentre_needed"
+    INTERVENTION = "intervention"  # the lab assistant lifted the robot
+    HEADING = "heading"  # the robot's heading belief found off
+
+    @property
+    def result(self) -> RecordKind:
+        """The kind of the record written after the command this one announces."""
+        if self not in _RESULTS:
+            raise ValueError(f"a {self.value!r} record announces no command: it has no result")
+        return _RESULTS[self]
+
+
+_RESULTS = {
+    RecordKind.HELLO: RecordKind.HELLO_RESULT,
+    RecordKind.INTENT: RecordKind.RESULT,
+    RecordKind.CORRECTION: RecordKind.CORRECTION_RESULT,
+    RecordKind.RECENTRE: RecordKind.RECENTRE_RESULT,
+    RecordKind.RETURN: RecordKind.RETURN_RESULT,
+}
+COMMAND_INTENTS = frozenset(_RESULTS)
+"""Record kinds written just before a command goes to the robot."""
