@@ -15,7 +15,7 @@ import numpy as np
 
 from mazelab.maze.model import INCH_M
 from mazelab.vision.camera_profile import CameraProfile
-from twin._pybullet import p
+from twin._pybullet import BulletClient, p
 from twin.noise import NoiseStream
 from twin.robot_layer import RobotLayer, nearer_of
 
@@ -62,7 +62,7 @@ class OverheadCamera:
 
     def __init__(
         self,
-        client: int,
+        physics: BulletClient,
         floor_side_m: float,
         *,
         profile: CameraProfile | None = None,
@@ -74,7 +74,7 @@ class OverheadCamera:
         profile = profile or CameraProfile()
         scale = profile.supersample
         width, height = profile.width_px * scale, profile.height_px * scale
-        self.client = client
+        self.physics = physics
         self.profile = profile
         self.width, self.height = width, height  # the render's size (the frame's × supersample)
         self.out_width, self.out_height = profile.width_px, profile.height_px
@@ -145,14 +145,14 @@ class OverheadCamera:
 
     # -- rendering ---------------------------------------------------------------------
     def _render(self, width: int, height: int, projection: tuple[float, ...]) -> np.ndarray:
-        return self._render_with_depth(width, height, projection, self.client)[0]
+        return self._render_with_depth(width, height, projection, self.physics)[0]
 
     def _render_with_depth(
-        self, width: int, height: int, projection: tuple[float, ...], client: int
+        self, width: int, height: int, projection: tuple[float, ...], physics: BulletClient
     ) -> tuple[np.ndarray, np.ndarray]:
-        """Gray image and depth buffer of one client's scene."""
+        """Gray image and depth buffer of one physics server's scene."""
         self.renders += 1
-        _, _, rgba, depth, _ = p.getCameraImage(
+        _, _, rgba, depth, _ = physics.getCameraImage(
             width,
             height,
             self.view,
@@ -164,7 +164,6 @@ class OverheadCamera:
             lightSpecularCoeff=0.0,
             renderer=self.renderer,
             flags=p.ER_NO_SEGMENTATION_MASK,
-            physicsClientId=client,
         )
         gray = to_gray(np.reshape(np.asarray(rgba, dtype=np.uint8), (height, width, 4)))
         return gray, np.reshape(np.asarray(depth, dtype=np.float32), (height, width))
@@ -176,7 +175,7 @@ class OverheadCamera:
     def capture_background(self) -> None:
         """Render the static scene once, with its depth (call before the robot is added)."""
         self._background, self._background_depth = self._render_with_depth(
-            self.width, self.height, self.projection, self.client
+            self.width, self.height, self.projection, self.physics
         )
 
     def edge_gray(self) -> float:
@@ -234,7 +233,7 @@ class OverheadCamera:
         assert self._background is not None
         assert self._background_depth is not None
         layer.sync()
-        gray, depth = self._render_with_depth(x1 - x0, y1 - y0, projection, layer.client)
+        gray, depth = self._render_with_depth(x1 - x0, y1 - y0, projection, layer.physics)
         return nearer_of(
             gray, depth, self._background[y0:y1, x0:x1], self._background_depth[y0:y1, x0:x1]
         )

@@ -10,7 +10,7 @@ move, so the copy needs no stepping and no saving with the physics.
 from __future__ import annotations
 
 from mazelab.maze.model import Maze
-from twin._pybullet import p
+from twin._pybullet import BulletClient
 from twin.scene import Scene, build_scene
 
 
@@ -18,11 +18,9 @@ class RayScene:
     """The static maze (floor, borders, cubes with their surfaces) in a DIRECT client."""
 
     def __init__(self, maze: Maze) -> None:
-        self.client = int(p.connect(p.DIRECT))
-        self.scene: Scene = build_scene(self.client, maze)
+        self.physics = BulletClient()
+        self.scene: Scene = build_scene(self.physics, maze)
 
     def close(self) -> None:
         """Disconnect the client."""
-        if self.client >= 0:
-            p.disconnect(physicsClientId=self.client)
-            self.client = -1
+        self.physics.close()

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from twin._pybullet import p
+from twin._pybullet import BulletClient, p
 from twin.params import ROBOT_URDF, RobotParams, asset_path
 
 WHEELS = ("left_wheel_joint", "right_wheel_joint")
@@ -16,48 +16,43 @@ BODY_FRICTION = 0.1
 
 
 class RobotBody:
-    """The URDF robot in one client; servos as velocity motors with a torque limit.
+    """The URDF robot in one physics server; servos as velocity motors with a torque limit.
 
     `gains` are the two servos' speed gains (1 = nominal); their mismatch makes the robot
     veer, as two hand-modified hobby servos do.
     """
 
     def __init__(
-        self, client: int, params: RobotParams, x_m: float, y_m: float, yaw_rad: float
+        self, physics: BulletClient, params: RobotParams, x_m: float, y_m: float, yaw_rad: float
     ) -> None:
-        self.client = client
+        self.physics = physics
         self.params = params
         self.body_id = int(
-            p.loadURDF(
+            self.physics.loadURDF(
                 str(asset_path(ROBOT_URDF)),
                 basePosition=[x_m, y_m, 0.0005],
                 baseOrientation=p.getQuaternionFromEuler([0, 0, yaw_rad]),
-                physicsClientId=client,
             )
         )
         links = {}
-        for j in range(p.getNumJoints(self.body_id, physicsClientId=client)):
-            info = p.getJointInfo(self.body_id, j, physicsClientId=client)
+        for j in range(self.physics.getNumJoints(self.body_id)):
+            info = self.physics.getJointInfo(self.body_id, j)
             links[info[1].decode()] = j
             links[info[12].decode()] = j
         self.wheel_joints = [links[name] for name in WHEELS]
         self.bumper_link = links[BUMPER]
         for name in CASTERS:
-            p.changeDynamics(
+            self.physics.changeDynamics(
                 self.body_id, links[name], lateralFriction=0.0, rollingFriction=0.0,
-                spinningFriction=0.0, physicsClientId=client,
+                spinningFriction=0.0,
             )  # fmt: skip
         for joint in self.wheel_joints:
-            p.changeDynamics(
-                self.body_id, joint, lateralFriction=params.wheel_friction, physicsClientId=client
-            )
+            self.physics.changeDynamics(self.body_id, joint, lateralFriction=params.wheel_friction)
         # smooth plastic body and bumper: scraping a cube or a border slides, it does not grip
         for link in (-1, self.bumper_link):
-            p.changeDynamics(
-                self.body_id, link, lateralFriction=BODY_FRICTION, physicsClientId=client
-            )
+            self.physics.changeDynamics(self.body_id, link, lateralFriction=BODY_FRICTION)
         # PyBullet places and reports the base by its centre of mass, not the URDF frame.
-        self.com_offset_m = tuple(p.getDynamicsInfo(self.body_id, -1, physicsClientId=client)[3])
+        self.com_offset_m = tuple(self.physics.getDynamicsInfo(self.body_id, -1)[3])
         self.gains = np.ones(2)
         self._command = [0.0, 0.0]
         self._speed = [0.0, 0.0]  # the servos' actual speed commands, ramping to `_command`
@@ -103,18 +98,17 @@ class RobotBody:
         omega = self.params.servo_speed_rad_per_s
         targets = [self._speed[0] * omega * self.gains[0], self._speed[1] * omega * self.gains[1]]
         torque = self.params.servo_torque_n_m
-        p.setJointMotorControlArray(
+        self.physics.setJointMotorControlArray(
             self.body_id,
             self.wheel_joints,
             p.VELOCITY_CONTROL,
             targetVelocities=targets,
             forces=[torque, torque],
-            physicsClientId=self.client,
         )
 
     def pose(self) -> tuple[float, float, float]:
         """The true (x [m], y [m], yaw [rad]) — for the camera and the evaluation only."""
-        (x, y, _), orn = p.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client)
+        (x, y, _), orn = self.physics.getBasePositionAndOrientation(self.body_id)
         yaw = math.atan2(
             2 * (orn[3] * orn[2] + orn[0] * orn[1]), 1 - 2 * (orn[1] * orn[1] + orn[2] * orn[2])
         )
@@ -128,15 +122,14 @@ class RobotBody:
         """Put the robot at rest at a pose (a lab assistant lifting it)."""
         c, s = math.cos(yaw_rad), math.sin(yaw_rad)
         ox, oy, oz = self.com_offset_m
-        p.resetBasePositionAndOrientation(
+        self.physics.resetBasePositionAndOrientation(
             self.body_id,
             [x_m + c * ox - s * oy, y_m + s * ox + c * oy, 0.0005 + oz],
             p.getQuaternionFromEuler([0, 0, yaw_rad]),
-            physicsClientId=self.client,
         )
-        p.resetBaseVelocity(self.body_id, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
+        self.physics.resetBaseVelocity(self.body_id, [0, 0, 0], [0, 0, 0])
         for joint in self.wheel_joints:
-            p.resetJointState(self.body_id, joint, 0.0, 0.0, physicsClientId=self.client)
+            self.physics.resetJointState(self.body_id, joint, 0.0, 0.0)
         self.stop_now()
 
     def stop_now(self) -> None:

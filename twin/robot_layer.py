@@ -11,37 +11,31 @@ from __future__ import annotations
 
 import numpy as np
 
-from twin._pybullet import p
+from twin._pybullet import BulletClient
 from twin.params import ROBOT_URDF, asset_path
 
 
 class RobotLayer:
     """A copy of one physics client's robot in a client of its own, for rendering only."""
 
-    def __init__(self, source_client: int, source_body: int) -> None:
-        self.source_client = source_client
+    def __init__(self, source: BulletClient, source_body: int) -> None:
+        self.source = source
         self.source_body = source_body
-        self.client = int(p.connect(p.DIRECT))
-        self.body = int(p.loadURDF(str(asset_path(ROBOT_URDF)), physicsClientId=self.client))
-        self.joints = list(range(p.getNumJoints(self.body, physicsClientId=self.client)))
+        self.physics = BulletClient()
+        self.body = int(self.physics.loadURDF(str(asset_path(ROBOT_URDF))))
+        self.joints = list(range(self.physics.getNumJoints(self.body)))
 
     def sync(self) -> None:
         """Pose the copy as the physics client's robot is now (base and joint angles)."""
-        position, orientation = p.getBasePositionAndOrientation(
-            self.source_body, physicsClientId=self.source_client
-        )
-        p.resetBasePositionAndOrientation(
-            self.body, position, orientation, physicsClientId=self.client
-        )
-        states = p.getJointStates(self.source_body, self.joints, physicsClientId=self.source_client)
+        position, orientation = self.source.getBasePositionAndOrientation(self.source_body)
+        self.physics.resetBasePositionAndOrientation(self.body, position, orientation)
+        states = self.source.getJointStates(self.source_body, self.joints)
         for joint, state in zip(self.joints, states, strict=True):
-            p.resetJointState(self.body, joint, state[0], physicsClientId=self.client)
+            self.physics.resetJointState(self.body, joint, state[0])
 
     def close(self) -> None:
         """Disconnect the render client."""
-        if self.client >= 0:
-            p.disconnect(physicsClientId=self.client)
-            self.client = -1
+        self.physics.close()
 
 
 def nearer_of(

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from mazelab.maze.model import INCH_M, Maze
-from twin._pybullet import p
+from twin._pybullet import BulletClient, p
 from twin.floor_pattern import TAPE_WIDTH_M, FloorPattern
 
 PLYWOOD_SIDE_M = 96 * INCH_M  # two 4×8 ft sheets make an 8-foot square
@@ -43,39 +43,35 @@ def floor_side_m(maze: Maze) -> float:
     return max(PLYWOOD_SIDE_M, needed)
 
 
-def build_scene(client: int, maze: Maze) -> Scene:
+def build_scene(physics: BulletClient, maze: Maze) -> Scene:
     """Create every static body of the maze; each cube carries its obstacle's surface."""
     side = floor_side_m(maze)
     half = [side / 2, side / 2, PLYWOOD_THICKNESS_M / 2]
-    floor_id = p.createMultiBody(
+    floor_id = physics.createMultiBody(
         0,
-        p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client),
-        p.createVisualShape(
-            p.GEOM_BOX, halfExtents=half, rgbaColor=FLOOR_RGBA, physicsClientId=client
-        ),
+        physics.createCollisionShape(p.GEOM_BOX, halfExtents=half),
+        physics.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=FLOOR_RGBA),
         basePosition=[0, 0, -PLYWOOD_THICKNESS_M / 2],
         useMaximalCoordinates=STATIC_RIGID,
-        physicsClientId=client,
     )
     scene = Scene(floor_id=floor_id, floor_side_m=side, pattern=FloorPattern.for_maze(maze))
     scene.surface_of_body[floor_id] = "floor"
-    room = p.createVisualShape(
+    room = physics.createVisualShape(
         p.GEOM_BOX,
         halfExtents=[3 * side, 3 * side, 0.001],
         rgbaColor=ROOM_FLOOR_RGBA,
-        physicsClientId=client,
     )
-    p.createMultiBody(
+    physics.createMultiBody(
         0, -1, room, basePosition=[0, 0, -PLYWOOD_THICKNESS_M - 0.002],
-        useMaximalCoordinates=STATIC_RIGID, physicsClientId=client,
+        useMaximalCoordinates=STATIC_RIGID,
     )  # fmt: skip
-    _add_tape(client, maze)
-    _add_borders(client, maze, scene)
-    _add_cubes(client, maze, scene)
+    _add_tape(physics, maze)
+    _add_borders(physics, maze, scene)
+    _add_cubes(physics, maze, scene)
     return scene
 
 
-def _add_tape(client: int, maze: Maze) -> None:
+def _add_tape(physics: BulletClient, maze: Maze) -> None:
     """Every tape strip, a few per visual-only body (fewer bodies make cheaper steps)."""
     half_w, half_h, half_tape = maze.width_m / 2, maze.height_m / 2, TAPE_WIDTH_M / 2
     z = TAPE_HEIGHT_M / 2
@@ -89,17 +85,16 @@ def _add_tape(client: int, maze: Maze) -> None:
     ]
     for start in range(0, len(strips), _SHAPES_PER_BODY):
         chunk = strips[start : start + _SHAPES_PER_BODY]
-        visual = p.createVisualShapeArray(
+        visual = physics.createVisualShapeArray(
             shapeTypes=[p.GEOM_BOX] * len(chunk),
             halfExtents=[e for e, _ in chunk],
             visualFramePositions=[q for _, q in chunk],
             rgbaColors=[TAPE_RGBA] * len(chunk),
-            physicsClientId=client,
         )
-        p.createMultiBody(0, -1, visual, useMaximalCoordinates=STATIC_RIGID, physicsClientId=client)
+        physics.createMultiBody(0, -1, visual, useMaximalCoordinates=STATIC_RIGID)
 
 
-def _add_borders(client: int, maze: Maze, scene: Scene) -> None:
+def _add_borders(physics: BulletClient, maze: Maze, scene: Scene) -> None:
     half_w, half_h, t = maze.width_m / 2, maze.height_m / 2, BORDER_THICKNESS_M
     z = BORDER_HEIGHT_M / 2
     pieces = [
@@ -109,32 +104,29 @@ def _add_borders(client: int, maze: Maze, scene: Scene) -> None:
         ((t / 2, half_h, z), (-half_w - t / 2, 0.0, z)),
     ]
     for half_extents, position in pieces:
-        body = _solid_box(client, half_extents, position, BORDER_RGBA)
+        body = _solid_box(physics, half_extents, position, BORDER_RGBA)
         scene.border_ids.append(body)
         scene.surface_of_body[body] = "border"
 
 
-def _add_cubes(client: int, maze: Maze, scene: Scene) -> None:
+def _add_cubes(physics: BulletClient, maze: Maze, scene: Scene) -> None:
     half = maze.cell_size_m / 2
     for obstacle in maze.obstacles:
         x, y = maze.cell_centre_m(obstacle.cell)
-        body = _solid_box(client, (half, half, half), (x, y, half), CUBE_RGBA)
+        body = _solid_box(physics, (half, half, half), (x, y, half), CUBE_RGBA)
         scene.cube_ids[obstacle.cell] = body
         scene.surface_of_body[body] = obstacle.surface
 
 
 def _solid_box(
-    client: int,
+    physics: BulletClient,
     half_extents: tuple[float, float, float],
     position: tuple[float, float, float],
     rgba: tuple[float, float, float, float],
 ) -> int:
-    col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half_extents, physicsClientId=client)
-    vis = p.createVisualShape(
-        p.GEOM_BOX, halfExtents=half_extents, rgbaColor=rgba, physicsClientId=client
-    )
-    body = p.createMultiBody(
+    col = physics.createCollisionShape(p.GEOM_BOX, halfExtents=half_extents)
+    vis = physics.createVisualShape(p.GEOM_BOX, halfExtents=half_extents, rgbaColor=rgba)
+    body = physics.createMultiBody(
         0, col, vis, basePosition=position, useMaximalCoordinates=STATIC_RIGID,
-        physicsClientId=client,
     )  # fmt: skip
     return int(body)

@@ -20,7 +20,7 @@ def snapshot(robot: TwinRobot, bullet_path: Path) -> dict[str, Any]:
     world, link = robot.world, robot.link
     if robot.firmware.busy:
         raise RuntimeError("cannot snapshot the twin while a move is running")
-    p.saveBullet(str(bullet_path), physicsClientId=world.client)
+    world.physics.saveBullet(str(bullet_path))
     return {
         "clock": world.clock.as_list(),
         "steps": world.steps,
@@ -48,7 +48,7 @@ def restore(robot: TwinRobot, state: dict[str, Any], bullet_path: Path) -> None:
         if not bullet_path.is_file():
             raise p.error("missing")
         with c_output_off(1):  # PyBullet prints "restoreState failed" before it raises
-            p.restoreState(fileName=str(bullet_path), physicsClientId=world.client)
+            world.physics.restoreState(fileName=str(bullet_path))
     except p.error:  # a missing, truncated or foreign .bullet file
         what = "is missing" if not bullet_path.exists() else "cannot be restored (damaged?)"
         raise ConfigError(

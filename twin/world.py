@@ -13,7 +13,7 @@ from mazelab.errors import ConfigError, DeviceError
 from mazelab.maze.model import SURFACES, Maze, Surface
 from mazelab.seeding import check_seed, make_rng
 from mazelab.vision.camera_profile import CameraProfile
-from twin._pybullet import p
+from twin._pybullet import BulletClient, p
 from twin.camera import OverheadCamera
 from twin.camera_flaws import CameraFlaws
 from twin.clock import VirtualClock
@@ -85,19 +85,18 @@ class TwinWorld:
         self.params: RobotParams = load_robot_params()
         self.clock = VirtualClock()
         self.clock.configure(self.params.time_step_s)
-        self.client = self._connect(self.config.gui)
-        p.setGravity(0, 0, -9.81, physicsClientId=self.client)
-        p.setPhysicsEngineParameter(
+        self.physics = self._connect(self.config.gui)
+        self.physics.setGravity(0, 0, -9.81)
+        self.physics.setPhysicsEngineParameter(
             fixedTimeStep=self.params.time_step_s,
             numSolverIterations=self.params.solver_iterations,
             deterministicOverlappingPairs=1,
-            physicsClientId=self.client,
         )
-        self.scene: Scene = build_scene(self.client, self.maze)
+        self.scene: Scene = build_scene(self.physics, self.maze)
         self.ray_scene = RayScene(self.maze)  # where the IR casts its rays
         self._seed_streams(self.config.seed)
         self.camera = OverheadCamera(
-            self.client,
+            self.physics,
             self.scene.floor_side_m,
             profile=self.config.camera,
             noise=self.camera_noise,
@@ -112,29 +111,34 @@ class TwinWorld:
             outside_gray=self.camera.edge_gray(),
         )
         x, y = maze.cell_centre_m(maze.start)
-        self.robot = RobotBody(self.client, self.params, x, y, Direction.N.yaw_rad)
+        self.robot = RobotBody(self.physics, self.params, x, y, Direction.N.yaw_rad)
         if not self.config.gui:  # a window shows the physics client itself
-            self.camera.attach_robot_layer(RobotLayer(self.client, self.robot.body_id))
+            self.camera.attach_robot_layer(RobotLayer(self.physics, self.robot.body_id))
         self.touch = TouchSensor(
-            self.client, self.robot.body_id, self.robot.bumper_link, self.scene.floor_id,
+            self.physics, self.robot.body_id, self.robot.bumper_link, self.scene.floor_id,
             self.params.touch_threshold_n,
         )  # fmt: skip
         self._build_sensors()
         for _ in range(SETTLE_STEPS):
-            p.stepSimulation(physicsClientId=self.client)
-        self._initial_state = p.saveState(physicsClientId=self.client)
+            self.physics.stepSimulation()
+        self._initial_state = self.physics.saveState()
         self.steps = 0
         self.physics_wall_s = 0.0
         self.render_wall_s = 0.0
 
+    @property
+    def client(self) -> int:
+        """The physics server's id (for PyBullet calls made outside the twin)."""
+        return self.physics.id
+
     @staticmethod
-    def _connect(gui: bool) -> int:
+    def _connect(gui: bool) -> BulletClient:
         if not gui:
-            return int(p.connect(p.DIRECT))
-        client = int(p.connect(p.GUI))
-        if client < 0:
+            return BulletClient()
+        physics = BulletClient(p.GUI)
+        if not physics.connected:
             raise DeviceError("--gui: PyBullet could not open a window (no display?); run headless")
-        return client
+        return physics
 
     def _seed_streams(self, seed: int) -> None:
         self.servo_rng = make_rng(seed, "twin/servo")
@@ -156,7 +160,7 @@ class TwinWorld:
 
     def _build_sensors(self) -> None:
         self.ir = IrSensors(
-            self.ray_scene.client,
+            self.ray_scene.physics,
             self.params.ir,
             load_surfaces(),
             self.ray_scene.scene.surface_of_body,
@@ -177,7 +181,7 @@ class TwinWorld:
 
     def reset(self, seed: int | None = None) -> None:
         """Back to the state right after construction (robot at rest on the start cell)."""
-        p.restoreState(self._initial_state, physicsClientId=self.client)
+        self.physics.restoreState(self._initial_state)
         self._seed_streams(self.config.seed if seed is None else seed)
         self.camera.use_noise(self.camera_noise)
         self.camera_flaws.use_flicker(self.camera_flicker)
@@ -192,7 +196,7 @@ class TwinWorld:
         """One physics step (one firmware control period) on the virtual clock."""
         started = time.perf_counter()
         self.robot.advance()
-        p.stepSimulation(physicsClientId=self.client)
+        self.physics.stepSimulation()
         self.clock.tick()
         self.steps += 1
         self.physics_wall_s += time.perf_counter() - started
@@ -256,6 +260,4 @@ class TwinWorld:
         if self.camera.robot_layer is not None:
             self.camera.robot_layer.close()
         self.ray_scene.close()
-        if self.client >= 0:
-            p.disconnect(physicsClientId=self.client)
-            self.client = -1
+        self.physics.close()

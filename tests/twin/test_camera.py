@@ -110,23 +110,20 @@ def test_resolution_is_configurable() -> None:
 
 def test_projection_matches_where_the_renderer_draws() -> None:
     """A flat white rectangle: the lit pixels are exactly those whose centres project inside."""
-    from twin._pybullet import p
+    from twin._pybullet import BulletClient, p
     from twin.camera import OverheadCamera
 
-    client = p.connect(p.DIRECT)
+    physics = BulletClient()
     try:
-        floor = p.createVisualShape(
-            p.GEOM_BOX, halfExtents=[2, 2, 0.01], rgbaColor=[0, 0, 0, 1], physicsClientId=client
+        floor = physics.createVisualShape(
+            p.GEOM_BOX, halfExtents=[2, 2, 0.01], rgbaColor=[0, 0, 0, 1]
         )
-        p.createMultiBody(0, -1, floor, basePosition=[0, 0, -0.01], physicsClientId=client)
-        square = p.createVisualShape(
-            p.GEOM_BOX,
-            halfExtents=[0.4, 0.3, 0.001],
-            rgbaColor=[1, 1, 1, 1],
-            physicsClientId=client,
+        physics.createMultiBody(0, -1, floor, basePosition=[0, 0, -0.01])
+        square = physics.createVisualShape(
+            p.GEOM_BOX, halfExtents=[0.4, 0.3, 0.001], rgbaColor=[1, 1, 1, 1]
         )
-        p.createMultiBody(0, -1, square, basePosition=[-0.1, 0.1, 0.0], physicsClientId=client)
-        camera = OverheadCamera(client, 2.5)
+        physics.createMultiBody(0, -1, square, basePosition=[-0.1, 0.1, 0.0])
+        camera = OverheadCamera(physics, 2.5)
         frame = camera.render_full()
         (u0, v0), (u1, v1) = camera.project(np.array([[-0.5, 0.4, 0.001], [0.3, -0.2, 0.001]]))
         cols = np.nonzero(frame[220] > 128)[0]
@@ -134,4 +131,4 @@ def test_projection_matches_where_the_renderer_draws() -> None:
         assert (cols.min(), cols.max()) == (int(np.ceil(u0)), int(np.floor(u1)))
         assert (rows.min(), rows.max()) == (int(np.ceil(v0)), int(np.floor(v1)))
     finally:
-        p.disconnect(client)
+        physics.close()

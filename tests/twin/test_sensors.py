@@ -58,8 +58,6 @@ def test_ir_rays_meet_the_same_surfaces_without_the_robot(smooth_world: TwinWorl
     """The IR casts in a copy of the maze without the robot: in the physics client, robot and
     all, the same rays hit the same bodies at the same fractions and normals — the robot
     never blocks its own rays — over poses beside borders, cubes and open floor."""
-    from twin._pybullet import p
-
     ir = smooth_world.ir
     poses = [((3, 0), Direction.N), ((6, 0), Direction.E), ((0, 5), Direction.S)]
     poses += [((2, 2), Direction.W), ((4, 3), Direction.N)]
@@ -68,19 +66,19 @@ def test_ir_rays_meet_the_same_surfaces_without_the_robot(smooth_world: TwinWorl
         smooth_world.place_robot(cell, heading, (0.01, -0.008), 0.1)
         x, y, yaw = smooth_world.robot.pose()
         hits_without, _ = ir._cast(x, y, yaw)
-        ir.client = smooth_world.client
+        ir.physics = smooth_world.physics
         try:
             hits_with, _ = ir._cast(x, y, yaw)
         finally:
-            ir.client = smooth_world.ray_scene.client
+            ir.physics = smooth_world.ray_scene.physics
         robot = smooth_world.robot.body_id
         assert all(h[0] != robot for h in hits_with), f"a ray hit the robot at {cell}"
         met += sum(h[0] >= 0 for h in hits_with)
         for k, (a, b) in enumerate(zip(hits_with, hits_without, strict=True)):
             assert a[2:] == b[2:], f"ray {k} at {cell}: {a} with the robot, {b} without"
             if a[0] >= 0:
-                name_with = p.getBodyInfo(a[0], physicsClientId=smooth_world.client)
-                name_without = p.getBodyInfo(b[0], physicsClientId=ir.client)
+                name_with = smooth_world.physics.getBodyInfo(a[0])
+                name_without = ir.physics.getBodyInfo(b[0])
                 assert name_with == name_without, f"ray {k} at {cell} met another body"
     assert met >= 36, f"only {met} rays met anything: the poses test too little"
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from twin._pybullet import p
+from twin._pybullet import BulletClient
 from twin.noise import NoiseStream
 from twin.params import IrParams, SurfaceParams
 
@@ -35,13 +35,13 @@ def ray_pattern(params: IrParams) -> list[tuple[float, float, float]]:
 
 
 class IrSensors:
-    """The four IR sensors of one robot, cast together in one `rayTestBatch` in `client`: the
+    """The four IR sensors of one robot, cast together in one `rayTestBatch` in `physics`: the
     maze without the robot (`twin.ray_scene`; the robot never blocks its own rays), whose
     bodies `surface_of_body` names."""
 
     def __init__(
         self,
-        client: int,
+        physics: BulletClient,
         params: IrParams,
         surfaces: dict[str, SurfaceParams],
         surface_of_body: dict[int, str],
@@ -49,7 +49,7 @@ class IrSensors:
         noise_scale: float = 1.0,
         roughness_scale: float = 1.0,
     ) -> None:
-        self.client = client
+        self.physics = physics
         self.params = params
         self.surfaces = surfaces
         self.surface_of_body = surface_of_body
@@ -139,7 +139,7 @@ class IrSensors:
                 )
                 dirs.append(direction)
         self.rays_cast += len(froms)
-        return p.rayTestBatch(froms, tos, physicsClientId=self.client), dirs
+        return self.physics.rayTestBatch(froms, tos), dirs
 
     def _signal(self, hits: list[tuple], dirs: list[tuple[float, float, float]]) -> float:  # type: ignore[type-arg]
         scale = self.noise_scale

@@ -2,16 +2,21 @@
 
 from __future__ import annotations
 
-from twin._pybullet import p
+from twin._pybullet import BulletClient
 
 
 class TouchSensor:
     """Closed when the bumper presses on a cube or a border with more than `threshold_n`."""
 
     def __init__(
-        self, client: int, robot_id: int, bumper_link: int, floor_id: int, threshold_n: float
+        self,
+        physics: BulletClient,
+        robot_id: int,
+        bumper_link: int,
+        floor_id: int,
+        threshold_n: float,
     ) -> None:
-        self.client = client
+        self.physics = physics
         self.robot_id = robot_id
         self.bumper_link = bumper_link
         self.floor_id = floor_id
@@ -19,9 +24,7 @@ class TouchSensor:
 
     def force_n(self) -> float:
         """Total normal force on the bumper from the last physics step [N]."""
-        contacts = p.getContactPoints(
-            bodyA=self.robot_id, linkIndexA=self.bumper_link, physicsClientId=self.client
-        )
+        contacts = self.physics.getContactPoints(bodyA=self.robot_id, linkIndexA=self.bumper_link)
         if not contacts:
             return 0.0
         return float(sum(c[9] for c in contacts if c[2] != self.floor_id))
