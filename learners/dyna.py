@@ -53,6 +53,9 @@ class Dyna(TabularLearner):
         self._counter = 0
         self.planning_updates = 0
 
+    # The TD target r + γV(y) is written out here, in _q_update and in update rather than
+    # called: planning computes it for every predecessor of every popped pair, and one shared
+    # method made `dyna` and `env-dyna` twice as slow (bench.learners: 2.9 -> 5.5 µs a step).
     def _priority(self, pair: Pair) -> float:
         nxt, reward, terminated = self.model[pair]
         target = reward if terminated else reward + self.gamma * max(self.q[nxt])

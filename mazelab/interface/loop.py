@@ -19,13 +19,12 @@ from learners.base import Learner
 from learners.schedule import EpsilonSchedule
 from mazelab.directions import Cell, Direction
 from mazelab.envs.grid import GOAL_REWARD
-from mazelab.errors import ProtocolError
 from mazelab.interface.correction import Corrector, UnconfirmedCellError
 from mazelab.interface.records import RecordKind
 from mazelab.interface.return_walk import walk_to_start
 from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
-from mazelab.link.frames import PROTOCOL_VERSION, airtime_s
+from mazelab.link.frames import airtime_s
 from mazelab.link.port import Link
 from mazelab.link.results import MoveOutcome, MoveResult, Readings
 from mazelab.maze.model import Maze
@@ -79,7 +78,7 @@ class InterfaceLoop:
 
     # -- start-up -------------------------------------------------------------------------
     def greet(self) -> None:
-        """HELLO with a version check, logged before and after."""
+        """HELLO (the client checks the protocol version), logged before and after."""
         self.record({"kind": RecordKind.HELLO})
         hello = self.client.hello()
         self.record(
@@ -90,10 +89,6 @@ class InterfaceLoop:
                 "boot_id": hello.boot_id,
             }
         )
-        if hello.version != PROTOCOL_VERSION:
-            raise ProtocolError(
-                f"robot speaks protocol {hello.version}, this host {PROTOCOL_VERSION}"
-            )
         log.info("robot %s, boot id %04x", hello.firmware, hello.boot_id)
 
     def initialise(self) -> None:

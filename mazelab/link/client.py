@@ -19,7 +19,9 @@ from mazelab.directions import Direction
 from mazelab.errors import LinkDown, ProtocolError
 from mazelab.link.frames import (
     MAX_FRAME_BYTES,
+    OVERHEAD_BYTES,
     PROTOCOL_VERSION,
+    REPLY_PAYLOAD_BYTES,
     SOURCE_ROBOT,
     ErrorCode,
     Frame,
@@ -98,7 +100,7 @@ class RobotClient:
 
     def sense(self) -> Readings:
         """All sensor readings."""
-        readings = decode_readings(self._command(MsgType.SENSE, b"", reply_payload=9).payload)
+        readings = decode_readings(self._command(MsgType.SENSE, b"").payload)
         self.heading = readings.heading
         return readings
 
@@ -113,7 +115,7 @@ class RobotClient:
         turns = {0: 0, 1: 1, 2: 2, 3: 1}[quarters]
         expected = self.policy.drive_expected_s + turns * self.policy.quarter_turn_expected_s
         frame = self._command(
-            MsgType.MOVE, move_payload(direction, self._seq), reply_payload=3,
+            MsgType.MOVE, move_payload(direction, self._seq),
             motion_s=min(expected, self.policy.motion_limit_s),
         )  # fmt: skip
         reply: MoveReply = decode_move_reply(frame.payload)
@@ -122,27 +124,26 @@ class RobotClient:
 
     def stop(self) -> None:
         """Motors off, abandoning any motion."""
-        self._command(MsgType.STOP, b"", reply_payload=0)
+        self._command(MsgType.STOP, b"")
 
     def status(self) -> StatusReply:
         """Busy flag, last command id and move count."""
-        return decode_status_reply(self._command(MsgType.STATUS, b"", reply_payload=4).payload)
+        return decode_status_reply(self._command(MsgType.STATUS, b"").payload)
 
     # -- transport -----------------------------------------------------------------------
-    def _command(
-        self, kind: MsgType, payload: bytes, reply_payload: int, motion_s: float = 0.0
-    ) -> Frame:
+    def _command(self, kind: MsgType, payload: bytes, motion_s: float = 0.0) -> Frame:
         """A command that needs a greeted robot: one re-HELLO if the robot rebooted."""
-        frame = self._transact(kind, payload, reply_bytes=8 + reply_payload, motion_s=motion_s)
+        reply_bytes = OVERHEAD_BYTES + REPLY_PAYLOAD_BYTES[kind]
+        frame = self._transact(kind, payload, reply_bytes=reply_bytes, motion_s=motion_s)
         if frame.type == MsgType.ERROR and frame.payload[:1] == bytes([ErrorCode.NEED_HELLO]):
             log.warning("robot asks for HELLO (it rebooted); greeting and resending")
             self.hello()
             if kind == MsgType.MOVE:
                 payload = move_payload(Direction(payload[0]), self._seq)
-            frame = self._transact(kind, payload, reply_bytes=8 + reply_payload, motion_s=motion_s)
+            frame = self._transact(kind, payload, reply_bytes=reply_bytes, motion_s=motion_s)
         if frame.type == MsgType.ERROR:
             code = frame.payload[0] if frame.payload else 0
-            name = ErrorCode(code).name if code in ErrorCode._value2member_map_ else str(code)
+            name = ErrorCode(code).name if ErrorCode.known(code) else str(code)
             raise ProtocolError(f"robot answered {kind.name} with ERROR {name}")
         return frame
 

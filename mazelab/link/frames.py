@@ -30,7 +30,16 @@ SOURCE_HOST = 0
 SOURCE_ROBOT = 1
 
 
-class MsgType(IntEnum):
+class WireCode(IntEnum):
+    """A code sent as a byte (or part of one): what arrives off the wire may be none of them."""
+
+    @classmethod
+    def known(cls, value: int) -> bool:
+        """Whether `value` is one of the codes."""
+        return value in cls._value2member_map_
+
+
+class MsgType(WireCode):
     """Message types; replies carry the ACK flag and the request's type (or BUSY / ERROR)."""
 
     HELLO = 0x01
@@ -42,13 +51,23 @@ class MsgType(IntEnum):
     ERROR = 0x0F
 
 
-class ErrorCode(IntEnum):
+class ErrorCode(WireCode):
     """Codes carried by an ERROR reply."""
 
     UNKNOWN_TYPE = 1
     BAD_PAYLOAD = 2
     VERSION_MISMATCH = 3
     NEED_HELLO = 4
+
+
+# payload bytes of each type's requests and replies (a HELLO reply's length varies)
+REQUEST_PAYLOAD_BYTES = {
+    MsgType.SENSE: 0, MsgType.MOVE: 2, MsgType.STOP: 0, MsgType.STATUS: 0, MsgType.HELLO: 1,
+}  # fmt: skip
+REPLY_PAYLOAD_BYTES = {
+    MsgType.SENSE: 9, MsgType.MOVE: 3, MsgType.STOP: 0, MsgType.STATUS: 4, MsgType.BUSY: 1,
+    MsgType.ERROR: 1,
+}  # fmt: skip
 
 
 @dataclass(frozen=True)

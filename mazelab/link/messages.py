@@ -132,7 +132,7 @@ def decode_move_reply(payload: bytes) -> MoveReply:
     """Inverse of `encode_move_reply`."""
     _need(payload, 3, "MOVE reply", exact=True)
     det = _unbits(payload[2], 8)
-    if payload[1] & 0x0F not in MoveOutcome._value2member_map_:
+    if not MoveOutcome.known(payload[1] & 0x0F):
         raise ValueError(f"MOVE reply with unknown outcome {payload[1] & 0x0F}")
     return MoveReply(
         payload[0],

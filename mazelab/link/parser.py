@@ -16,6 +16,8 @@ from mazelab.link.frames import (
     OVERHEAD_BYTES,
     PREAMBLE,
     PROTOCOL_VERSION,
+    REPLY_PAYLOAD_BYTES,
+    REQUEST_PAYLOAD_BYTES,
     SOURCE_ROBOT,
     SYNC,
     ErrorCode,
@@ -190,14 +192,6 @@ def _frame_of(raw: bytes) -> Frame:
 
 
 Role = Literal["request", "reply"]
-# payload bytes of each type
-_REQUEST_SIZES = {
-    MsgType.SENSE: 0, MsgType.MOVE: 2, MsgType.STOP: 0, MsgType.STATUS: 0, MsgType.HELLO: 1,
-}  # fmt: skip
-_REPLY_SIZES = {
-    MsgType.SENSE: 9, MsgType.MOVE: 3, MsgType.STOP: 0, MsgType.STATUS: 4, MsgType.BUSY: 1,
-    MsgType.ERROR: 1,
-}  # fmt: skip
 
 
 def plausible(frame: Frame, role: Role) -> bool:
@@ -215,7 +209,7 @@ def _plausible_request(frame: Frame) -> bool:
     payload = frame.payload
     if frame.flags not in (make_flags(), make_flags(retry=True)):
         return False
-    if _REQUEST_SIZES.get(frame.type) != len(payload):  # type: ignore[call-overload]
+    if REQUEST_PAYLOAD_BYTES.get(frame.type) != len(payload):  # type: ignore[call-overload]
         return False
     if frame.type == MsgType.MOVE:
         return payload[0] <= 3
@@ -226,13 +220,13 @@ def _plausible_reply(frame: Frame) -> bool:
     payload = frame.payload
     if frame.flags != make_flags(ack=True, source=SOURCE_ROBOT):
         return False
-    if _REPLY_SIZES.get(frame.type) != len(payload):  # type: ignore[call-overload]
+    if REPLY_PAYLOAD_BYTES.get(frame.type) != len(payload):  # type: ignore[call-overload]
         return False
     checks = {
         MsgType.SENSE: lambda: payload[8] <= 3,
         MsgType.MOVE: lambda: payload[1] & 0x0F <= 3 and payload[1] >> 6 == 0,
         MsgType.STATUS: lambda: payload[0] <= 1,
-        MsgType.ERROR: lambda: payload[0] in ErrorCode._value2member_map_,
+        MsgType.ERROR: lambda: ErrorCode.known(payload[0]),
     }
     check = checks.get(MsgType(frame.type))
     return check is None or bool(check())

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from enum import IntEnum
 from typing import Any
 
 from mazelab.directions import Direction
+from mazelab.link.frames import WireCode
 
 
-class MoveOutcome(IntEnum):
+class MoveOutcome(WireCode):
     """How a MOVE ended."""
 
     MOVED = 0  # drove one cell

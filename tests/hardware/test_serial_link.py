@@ -201,3 +201,42 @@ def test_the_pty_server_charges_airtime_to_the_robot_too() -> None:
         assert last == pytest.approx(1.0 + 4 * byte_s), "the fourth byte waits for the third"
     finally:
         server.close()
+
+
+def test_a_robot_speaking_another_protocol_is_refused_in_one_line() -> None:
+    """A robot on a pty that answers HELLO with protocol 2: the client refuses it, naming
+    both versions and the firmware, and sends nothing after the HELLO."""
+    import threading
+
+    from mazelab.errors import ProtocolError
+    from mazelab.link.frames import PROTOCOL_VERSION, SOURCE_ROBOT
+    from mazelab.link.messages import HelloReply, encode_hello_reply
+
+    main_fd, robot_fd = os.openpty()
+    link = SerialLink(os.ttyname(robot_fd), 300)
+    requests: list[Frame] = []
+
+    def robot() -> None:
+        parser = FrameParser()
+        while not requests:
+            requests.extend(parser.feed(os.read(main_fd, 64)))
+        reply = HelloReply(PROTOCOL_VERSION + 1, 0x1234, "future")
+        flags = make_flags(ack=True, source=SOURCE_ROBOT)
+        os.write(
+            main_fd, encode(Frame(flags, requests[0].seq, MsgType.HELLO, encode_hello_reply(reply)))
+        )
+
+    thread = threading.Thread(target=robot, daemon=True)
+    thread.start()
+    try:
+        with pytest.raises(ProtocolError) as refused:
+            RobotClient(link).hello()
+        thread.join(2.0)
+    finally:
+        link.close()
+        os.close(main_fd)
+        os.close(robot_fd)
+    text = str(refused.value)
+    expected = f"robot speaks protocol {PROTOCOL_VERSION + 1}, this host {PROTOCOL_VERSION}"
+    assert text == f"{expected} (firmware future)", text
+    assert [f.type for f in requests] == [MsgType.HELLO], f"sent {requests}"
