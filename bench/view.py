@@ -17,8 +17,8 @@ from typing import Any
 import httpx2
 
 from bench.common import machine
-from mazelab.runs import run as run_module
 from mazelab.runs.config import RunConfig
+from mazelab.runs.folder import StepLog
 from mazelab.runs.launch import start_run
 from mazelab.view.process import ViewProcess
 from mazelab.view.server import bind
@@ -63,7 +63,7 @@ def follow(url: str, results: Any) -> None:
 def one_run(config: RunConfig, viewed: bool) -> tuple[float, dict[str, Any], list[float]]:
     """Wall time and summary of one run; with `viewed`, also each record's latency [s]."""
     written: list[float] = []
-    original = run_module.Run._record
+    original = StepLog.append
 
     def timed_record(self: Any, record: dict[str, Any]) -> None:
         original(self, record)
@@ -80,13 +80,13 @@ def one_run(config: RunConfig, viewed: bool) -> tuple[float, dict[str, Any], lis
             follower = spawn.Process(target=follow, args=(server.url, results))
             follower.start()
             feed.set_status("running")
-        run_module.Run._record = timed_record  # type: ignore[method-assign]
+        StepLog.append = timed_record  # type: ignore[method-assign]
         try:
             started = time.perf_counter()
             _, summary = start_run(config, folder, feed=feed)
             wall = time.perf_counter() - started
         finally:
-            run_module.Run._record = original  # type: ignore[method-assign]
+            StepLog.append = original  # type: ignore[method-assign]
         latencies: list[float] = []
         if feed is not None and server is not None and follower is not None:
             feed.set_status("finished")

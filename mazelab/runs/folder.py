@@ -124,6 +124,14 @@ class StepLog:
             self.flush()
             self._handle.close()
 
+    def cut_to(self, records: int) -> None:
+        """Keep the first `records` records (what a checkpoint covers), atomically, and go on
+        writing after them."""
+        self.close()
+        StepLog.truncate(self.path, records)
+        self._handle = self.path.open("a", encoding="utf-8")
+        self.records = len(StepLog.read(self.path))
+
     @staticmethod
     def read(path: Path) -> list[dict[str, Any]]:
         """All records; a torn last line (a crash mid-write) is dropped, any other bad line is

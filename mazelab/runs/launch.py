@@ -6,10 +6,11 @@ import shutil
 from pathlib import Path
 from typing import Any
 
-from mazelab.errors import ConfigError, MazelabError
+from mazelab.errors import ConfigError
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import CHECKPOINT, CONFIG, SUMMARY, fresh_folder
-from mazelab.runs.run import Progress, Run
+from mazelab.runs.opening import open_run
+from mazelab.runs.run import Progress
 from mazelab.view.live import LiveFeed
 
 
@@ -23,16 +24,16 @@ def start_run(
     folder = fresh_folder(out, Path("runs"), config.name or f"{config.maze}-{config.learner}")
     if folder.exists():
         folder.rmdir()
-    run = Run(config, folder, feed=feed)
     try:
-        run.start()
-        summary = run.run(progress)
+        run = open_run(config, folder, feed=feed)
+        try:
+            summary = run.run(progress)
+        finally:
+            run.close()
     except BaseException:
-        run.close()
         if folder.exists() and not (folder / CHECKPOINT).exists():
             shutil.rmtree(folder)  # nothing worth resuming: leave no half run behind
         raise
-    run.close()
     return folder, summary
 
 
@@ -44,12 +45,8 @@ def resume_run(
         raise ConfigError("--resume", f"{folder} has no {CONFIG}", allowed="a run folder")
     if (folder / SUMMARY).exists():
         raise ConfigError("--resume", f"{folder} is already complete ({SUMMARY} exists)")
-    config = RunConfig.read(folder / CONFIG)
-    run = Run(config, folder, resume=True, feed=feed)
+    run = open_run(RunConfig.read(folder / CONFIG), folder, resume=True, feed=feed)
     try:
-        run.start()
         return run.run(progress)
-    except MazelabError:
-        raise
     finally:
         run.close()

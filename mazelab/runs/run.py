@@ -1,157 +1,75 @@
-"""`mazelab run`: build the loop from a RunConfig, keep the run folder, resume, summarise."""
+"""A run in progress: its steps with checkpoints, the restore from one, the summary and the
+plots (`mazelab.runs.opening` opens one)."""
 
 from __future__ import annotations
 
 import logging
 import time
 from collections.abc import Callable
-from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from mazelab.interface.backends import Backend, open_backend
-from mazelab.interface.correction import Corrector, Detector
 from mazelab.interface.loop import InterfaceLoop
 from mazelab.interface.state import LoopState
-from mazelab.interface.timed import TimedCamera, TimedDetector, TimedLink
-from mazelab.link.client import RobotClient
+from mazelab.interface.timed import TimedDetector
 from mazelab.link.results import Readings
 from mazelab.maze.graph import shortest_path_length
-from mazelab.maze.io import load_maze
 from mazelab.runs.collector import quiet_collector
-from mazelab.runs.config import RunConfig, read_note
-from mazelab.runs.folder import (
-    CHECKPOINT,
-    CONFIG,
-    STEPS,
-    SUMMARY,
-    StepLog,
-    read_checkpoint,
-    write_json_atomic,
-)
+from mazelab.runs.folder import CHECKPOINT, SUMMARY, StepLog, write_json_atomic
 from mazelab.runs.report import final_path, write_plots
 from mazelab.runs.summary import RunTiming, plain_json, robot_record, run_summary
-from mazelab.seeding import make_rng
-from mazelab.simulation.factory import build_learner, build_schedule
-from mazelab.simulation.presets import get_preset
-from mazelab.simulation.warm_start import init_learner
-from mazelab.view.live import FeedCamera, FeedDetector, LiveFeed
 from mazelab.vision.detect_disc import one_opencv_thread
-from mazelab.vision.locator import calibrated_detector
+
+if TYPE_CHECKING:
+    from mazelab.runs.opening import RunParts
 
 log = logging.getLogger(__name__)
 Progress = Callable[[LoopState, int], None]
 
 
 class Run:
-    """One run: its folder, backend, client, learner and loop."""
+    """A run opened by `open_run`: its folder and step log, backend, client, learner and loop.
+
+    Args:
+        parts: what `make_parts` built from the config (learner, backend, client, ...).
+        loop: the interface loop over the parts' client and camera.
+        detector: the loop's detector, timed (the host's vision time).
+        steps_log: the open step log the loop records into.
+    """
 
     def __init__(
-        self, config: RunConfig, folder: Path, resume: bool = False, feed: LiveFeed | None = None
+        self, parts: RunParts, loop: InterfaceLoop, detector: TimedDetector, steps_log: StepLog
     ) -> None:
-        self.config = config
-        self.feed = feed  # a web view's slot for the latest frame (never waited on)
-        self.folder = folder
-        self.maze = load_maze(config.maze)
-        preset = get_preset(config.preset)
-        params = preset.params_for(
-            config.learner,
-            {k: v for k, v in config.overrides.items() if not k.startswith("epsilon_")},
-        )
-        eps = preset.epsilon_for(config.learner, config.overrides)
-        self.schedule = build_schedule(eps)
-        self.learner = build_learner(
-            config.learner, self.maze.n_cells, 4, make_rng(config.seed, "learner"), params
-        )
-        self.learner_params = params
-        self.warm_start = (
-            read_note(folder / CONFIG, "warm_start") if resume else init_learner(
-                config.init_from, config.learner, self.learner, self.schedule, self.maze,
-                config.overrides,
-            )
-        )  # fmt: skip
-        self.backend: Backend = open_backend(config, self.maze)
-        self.link = TimedLink(self.backend.link)
-        camera = self.backend.camera
-        self.camera = TimedCamera(camera if feed is None else FeedCamera(camera, feed))
-        self.client = RobotClient(self.link)
-        self.steps_log: StepLog | None = None
-        self.loop: InterfaceLoop | None = None
-        self.resume = resume
-        self.started_wall = time.perf_counter()
+        self.config = parts.config
+        self.folder = parts.folder
+        self.maze = parts.maze
+        self.learner = parts.learner
+        self.learner_params = parts.learner_params
+        self.schedule = parts.schedule
+        self.warm_start = parts.warm_start
+        self.backend = parts.backend
+        self.link = parts.link
+        self.camera = parts.camera
+        self.client = parts.client
+        self.loop = loop
+        self.detector = detector
+        self.steps_log = steps_log
+        self.started_wall = parts.opened_at_s
         self.session_steps = 0  # steps run by this process (a resumed run counts its own)
         self.loop_wall_s = self.loop_waited_s = 0.0
         self.loop_vision_s = 0.0  # the host's time in the detector during the loop
-        self.detector: TimedDetector | None = None
         self.snapshot_wall_s = 0.0
         self.checkpoint_sync_s = 0.0  # fsyncs of checkpoint.json: waiting on the disk
         self.bullet_name: str | None = None  # the twin's physics file beside the checkpoint
 
-    # -- set-up ---------------------------------------------------------------------------
-    def start(self) -> None:
-        """Calibrate, open the run folder and its step log, then greet the robot (or restore
-        the checkpoint): every command from the first HELLO on is in the log."""
-        frame = self.camera.grab()
-        calibration, found = calibrated_detector(self.config.detector, frame, self.maze)
-        self.detector = TimedDetector(found)
-        detector: Detector = (
-            self.detector if self.feed is None else FeedDetector(self.detector, self.feed)
-        )
-        corrector = Corrector(
-            self.client,
-            self.camera,
-            calibration,
-            detector,
-            LoopState(cell=self.maze.start, known_free={self.maze.start}),
-            max_corrections=self.config.max_corrections,
-            record=self._record,
-            place=self.backend.place,
-            max_interventions=self.config.interventions,
-        )
-        self.loop = InterfaceLoop(
-            self.maze,
-            corrector,
-            self.learner,
-            self.schedule,
-            max_steps_per_trial=self.config.max_steps_per_trial,
-        )
-        checkpoint = self.folder / CHECKPOINT
-        saved = read_checkpoint(checkpoint) if self.resume and checkpoint.exists() else None
-        if saved is not None:  # first what sends no command: a bad checkpoint cuts nothing
-            self.bullet_name = saved.get("twin_bullet")
-            self._restore(saved)
-            self._drop_stray_physics()
-        if self.resume:  # back to the checkpoint (no checkpoint: start over, log and all)
-            StepLog.truncate(self.folder / STEPS, 0 if saved is None else int(saved["records"]))
-        else:
-            self.folder.mkdir(parents=True)
-            self.config.write(self.folder / CONFIG)
-        # Only the real robot needs its intent on disk before a command leaves: the twin's
-        # checkpoint holds the whole simulator and a resume cuts the log back to it.
-        durable = self.config.fsync and self.backend.twin is None
-        self.steps_log = StepLog(self.folder / STEPS, fsync=durable)
-        self.steps_log.records = len(StepLog.read(self.folder / STEPS))
-        if saved is None:
-            self.loop.initialise()
-            self.loop.begin_trial()
-        elif self.backend.restore is None:
-            self._meet_the_robot()
-        self.config.write(self.folder / CONFIG, robot=self._notes())
-
-    def _notes(self) -> dict[str, Any]:
+    def notes(self) -> dict[str, Any]:
         """What answered HELLO, and what a warm start carried over."""
         notes = robot_record(self.client)
         return notes if self.warm_start is None else {**notes, "warm_start": self.warm_start}
-
-    def _record(self, record: dict[str, Any]) -> None:
-        if self.steps_log is not None:
-            self.steps_log.append(record)
 
     # -- checkpoints ----------------------------------------------------------------------
     def checkpoint(self) -> None:
         """checkpoint.json (and the twin's physics beside it), atomically; the step log's
         records it counts are in the file first."""
-        assert self.loop is not None
-        assert self.steps_log is not None
         self.steps_log.flush()
         fresh = self.loop.fresh_readings  # the next step's answer, if it needs no SENSE
         data: dict[str, Any] = {
@@ -174,8 +92,10 @@ class Run:
         if old and old != data.get("twin_bullet"):
             (self.folder / old).unlink(missing_ok=True)
 
-    def _restore(self, data: dict[str, Any]) -> None:
-        assert self.loop is not None
+    def restore(self, data: dict[str, Any]) -> None:
+        """Put the learner, the loop, the client and (on the twin) the simulator back as the
+        checkpoint `data` holds them; physics files it does not name are removed."""
+        self.bullet_name = data.get("twin_bullet")
         self.learner.load_state_dict(data["learner"])
         self.schedule.load_state_dict(data["schedule"])
         self.loop.state = LoopState.from_dict(data["loop"])
@@ -190,6 +110,7 @@ class Run:
             self.loop.state.trial + 1,
             self.loop.state.total_actions,
         )
+        self._drop_stray_physics()
 
     def _drop_stray_physics(self) -> None:
         """Physics files the checkpoint does not name: a run killed between writing a new
@@ -199,10 +120,9 @@ class Run:
                 path.unlink(missing_ok=True)
                 log.info("removed %s: the checkpoint does not name it", path.name)
 
-    def _meet_the_robot(self) -> None:
+    def meet_the_robot(self) -> None:
         """The real robot, after a resume, is wherever it is: greet it and bring it to the
         learner's cell (every command in the step log)."""
-        assert self.loop is not None
         self.loop.corrector.fresh_look = False
         self.loop.greet()
         self.loop.corrector.bring_to(self.loop.state.cell)
@@ -211,7 +131,6 @@ class Run:
     # -- running --------------------------------------------------------------------------
     def run(self, progress: Progress | None = None) -> dict[str, Any]:
         """All trials; returns the summary (also written to summary.json, with the plots)."""
-        assert self.loop is not None
         st = self.loop.state
         since = 0
         waited0, vision0, started = self._waited_s(), self._vision_s(), time.perf_counter()
@@ -232,7 +151,7 @@ class Run:
 
     def _vision_s(self) -> float:
         """The host's time so far in the detector."""
-        return self.detector.spent_s if self.detector is not None else 0.0
+        return self.detector.spent_s
 
     def _waited_s(self) -> float:
         """Wall time spent waiting on the robot (the twin: simulating it), on the camera (the
@@ -241,17 +160,15 @@ class Run:
 
     def _synced_s(self) -> float:
         """Wall time in fsync: the step log's before commands and the checkpoints'."""
-        log_s = self.steps_log.fsync_s if self.steps_log is not None else 0.0
-        return log_s + self.checkpoint_sync_s
+        return self.steps_log.fsync_s + self.checkpoint_sync_s
 
     def finish(self) -> dict[str, Any]:
         """The learner's greedy path, the summary and the plots."""
-        assert self.loop is not None
         st = self.loop.state
         path = final_path(self.learner, self.maze, st)
         summary = run_summary(
             self.config,
-            self._notes(),
+            self.notes(),
             self.learner_params,
             st,
             path,
@@ -283,6 +200,5 @@ class Run:
 
     def close(self) -> None:
         """Close the log and the backend."""
-        if self.steps_log is not None:
-            self.steps_log.close()
+        self.steps_log.close()
         self.backend.close()

@@ -10,17 +10,15 @@ import pytest
 
 from mazelab.directions import Direction
 from mazelab.runs.config import RunConfig
-from mazelab.runs.run import Run
+from mazelab.runs.opening import open_run
 
 
 @pytest.mark.slow
 def test_a_robot_on_the_tape_is_driven_off_it_and_brought_to_its_cell(tmp_path: Path) -> None:
     records: list[dict[str, object]] = []
     config = RunConfig(maze="lab-6x6-6", trials=1, seed=0, fsync=False, interventions=0)
-    run = Run(config, tmp_path / "run")
-    run.start()
+    run = open_run(config, tmp_path / "run")
     try:
-        assert run.loop is not None, "started"
         world = run.backend.twin.world
         corrector = run.loop.corrector
         corrector.record = records.append

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from mazelab.runs.config import RunConfig
-from mazelab.runs.run import Run
+from mazelab.runs.opening import open_run
 
 
 @pytest.mark.slow
@@ -15,8 +15,7 @@ def test_a_hand_at_the_start_makes_the_first_step_ask_again(tmp_path: Path) -> N
     config = RunConfig(
         maze="lab-6x6-6", trials=1, seed=0, fsync=False, interventions=1, max_corrections=2
     )
-    run = Run(config, tmp_path / "run")
-    run.start()
+    run = open_run(config, tmp_path / "run")
     try:
         loop = run.loop
         assert loop is not None, "started"
