@@ -20,6 +20,18 @@ class FastQLambda(TabularLearner):
     rescaled (l' ← l' φ^t), pairs with l' below `drop_threshold` leave the history, and
     Δ, φ^t restart at 0, 1. The two thresholds are separate: rescaling too late loses
     precision, dropping too early changes the result.
+
+    The names of the paper's quantities: `phi` is φ, `phi_t` φ^t, `big_delta` Δ, `lp[s][a]`
+    l'(s, a), `dl[s][a]` δ(s, a) (the Δ a pair last caught up to), `history` the pairs with a
+    live trace.
+
+    Args:
+        n_states, n_actions, rng: the table's size and the exploration's random stream.
+        alpha, gamma, q0: step size, discount and the initial Q value.
+        lam: λ, the trace decay (0 to 1).
+        rescale_threshold: settle and rescale every live pair when φ^t falls below it.
+        drop_threshold: at a rescale, forget the pairs whose l' is below it.
+        traces: "accumulating" or "replacing" eligibility traces.
     """
 
     name = "fast-q-lambda"

@@ -36,6 +36,20 @@ class TwinEnv(gym.Env[np.int64, np.int64]):
     cell by counting tape lines, and may end blocked (IR), bumped (touch) or timed out.
     `info` has the outcome, the readings, the true pose, `blocked` as the IR sees it
     (N, E, S, W), `next_states` and `bumped` (blocked or bumped).
+
+    Args:
+        maze: a Maze, a bundled maze's name or a maze YAML file.
+        seed: seeds every noise stream of the twin and the firmware's boot id.
+        noise_scale: scales every sensor and servo noise (0 turns them off).
+        roughness_scale: scales how much a rough obstacle surface scatters the IR.
+        surface: gives every obstacle this surface (`smooth` or `rough`), else the maze's.
+        drift: the servos' speed-gain difference (0.01 = 1%: the robot arcs).
+        line_miss: the chance a tape crossing goes unseen (the robot loses count of cells).
+        bump_penalty: a move the IR or the bumper refused earns −bump_penalty (0: none).
+        max_steps: truncate an episode after this many moves (None: never).
+        camera_width, camera_height: the overhead camera's frame [px] (`render()`).
+        gui: show PyBullet's window instead of running headless.
+        render_mode: None or "rgb_array" (the overhead camera's frame).
     """
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 2}  # noqa: RUF012

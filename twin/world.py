@@ -73,7 +73,7 @@ class TwinConfig:
 
 
 class TwinWorld:
-    """Physics, scene, robot body, sensors and camera of one twin; its own client id.
+    """Physics, scene, robot body, sensors and camera of one twin, in its own physics server.
 
     Only the camera and the evaluation read the true pose; the firmware core's platform layer
     (`twin.core_firmware`) uses the servos, the sensors and the clock only.
