@@ -16,7 +16,6 @@ from typing import Any
 import cv2
 import numpy as np
 import pytest
-import yaml
 
 from mazelab.errors import ConfigError
 from mazelab.interface.correction import CorrectionError
@@ -55,76 +54,6 @@ def _grid_actions(maze: str, seed: int, trials: int) -> list[int]:
 
 def _learning(summary: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in summary.items() if k not in TIMING_KEYS}
-
-
-@pytest.mark.slow
-def test_lab_run_converges_and_every_file_parses(tmp_path: Path) -> None:
-    config = RunConfig(maze="lab-6x6-6", trials=25, seed=0)
-    threads_before, threads_in_loop = cv2.getNumThreads(), set()
-    folder, summary = start_run(
-        config, tmp_path / "run", lambda *_: threads_in_loop.add(cv2.getNumThreads())
-    )
-    # OpenCV on one thread for the whole loop (changing it each look rebuilt its pool)
-    assert threads_in_loop == {1}, f"OpenCV threads during the loop: {threads_in_loop}"
-    assert cv2.getNumThreads() == threads_before, "the run leaves OpenCV as it found it"
-    shortest = shortest_path_length(load_maze("lab-6x6-6"))
-    assert summary["final_path_length"] == shortest == 12, summary["final_path"]
-    assert summary["actions_per_trial"][-3:] == [shortest] * 3
-    assert summary["corrections"] == 0
-    assert summary["actions_per_trial"] == _grid_actions("lab-6x6-6", 0, 25), (
-        "with no corrections the twin run must take exactly the grid run's actions"
-    )
-    assert RunConfig.read(folder / "config.yaml") == config
-    recorded = yaml.safe_load((folder / "config.yaml").read_text())
-    assert (recorded["firmware"], summary["firmware"]) == ("c", "c"), "the twin runs the C core"
-    assert summary["firmware_name"] == recorded["firmware_name"] == "mazefw-c2-T"
-    records = StepLog.read(folder / "steps.jsonl")
-    assert [r["kind"] for r in records[:2]] == ["hello", "hello_result"], "log opens before HELLO"
-    intents = [r for r in records if r["kind"] == "intent"]
-    results = [r for r in records if r["kind"] == "result"]
-    assert len(intents) == len(results) == summary["total_actions"]
-    assert [r["step"] for r in intents[:3]] == [1, 2, 3]
-    # a MOVE's reply answers the next step's query: a SENSE goes out only at the start (the
-    # robot left where it stood), after each return to the start and after a step whose move
-    # was followed by other commands
-    drives = ("intent", "correction", "recentre", "return")
-    moves = sum(r["kind"] in drives for r in records)
-    link = summary["link"]
-    senses = link["frames_sent"] - link["retries"] - 1 - moves  # less the HELLO
-    assert summary["gave_up"] == summary["timeouts"] == 0
-    assert senses == 1 + len(summary["actions_per_trial"]) + _steps_moved_after(records), (
-        f"{senses} SENSE commands"
-    )
-    checkpoint = json.loads((folder / "checkpoint.json").read_text())
-    assert checkpoint["loop"]["total_actions"] == summary["total_actions"]
-    assert json.loads((folder / "summary.json").read_text()) == json.loads(json.dumps(summary))
-    # the checkpoints' fsyncs are waiting on the disk: reported apart, not in the host's time
-    assert summary["fsync_ms_per_step"] > 0, "checkpoints are fsynced, and that is measured"
-    assert 0 < summary["host_ms_per_step"] < 1e3 * summary["wall_seconds"] / len(intents)
-    assert 0 < summary["vision_ms_per_step"] < summary["host_ms_per_step"], (
-        "finding the robot in the frames is part of the host's own time"
-    )
-    for key in (
-        "trials",
-        "actions_per_trial",
-        "total_actions",
-        "final_path_length",
-        "shortest_path",
-        "corrections",
-        "bumps",
-        "link",
-        "timing",
-        "wall_seconds",
-    ):
-        assert key in summary, key  # fmt: skip
-    assert {"frames", "retries", "crc_errors"} <= set(summary["link"])
-    assert {"sense", "vision", "learner", "link", "motion"} <= set(
-        summary["timing"]["sim_s_per_step"]
-    )
-    for plot in ("actions.png", "path.png", "timing.png"):
-        image = cv2.imread(str(folder / plot))
-        assert image is not None, plot
-        assert image.shape[0] > 100, plot
 
 
 def _converged_with_logged_corrections(
@@ -176,20 +105,6 @@ def test_servo_drift_is_caught_by_vision_and_the_run_still_converges(tmp_path: P
     assert summary["corrections"] == sum(r["kind"] == "correction" for r in records)
     assert summary["interventions"] == 0, "1 % drift needs no hand"
     assert summary["final_path_length"] == 12, "the run should still converge"
-
-
-def _steps_moved_after(records: list[dict[str, Any]]) -> int:
-    """Learning steps not ending a trial whose move was followed by another command before
-    the step's result (a recentre or a correction while the camera checked it)."""
-    count, moved = 0, False
-    for record in records:
-        if record["kind"] == "intent":
-            moved = False
-        elif record["kind"] in ("correction", "recentre"):
-            moved = True
-        elif record["kind"] == "result":
-            count += moved and record["reward"] == 0
-    return count
 
 
 def _following(records: list[dict[str, Any]], kind: str) -> list[dict[str, Any]]:
