@@ -66,7 +66,8 @@ def _converged_with_logged_corrections(
     assert summary["corrections"] == len(corrections) > 0, "the fault should need corrections"
     assert all(r["kind"] == "correction_result" for r in _following(records, "correction"))
     _every_kind_known_and_every_command_answered(records)
-    assert summary["final_path_length"] == 12, "the run should still converge"
+    shortest = shortest_path_length(load_maze("lab-6x6-6"))
+    assert summary["final_path_length"] == shortest, "the run should still converge"
     return summary, records
 
 
@@ -104,7 +105,8 @@ def test_servo_drift_is_caught_by_vision_and_the_run_still_converges(tmp_path: P
     assert summary["recentres"] == len(needed) > 0, "the drift should be seen off centre"
     assert summary["corrections"] == sum(r["kind"] == "correction" for r in records)
     assert summary["interventions"] == 0, "1 % drift needs no hand"
-    assert summary["final_path_length"] == 12, "the run should still converge"
+    shortest = shortest_path_length(load_maze("lab-6x6-6"))
+    assert summary["final_path_length"] == shortest, "the run should still converge"
 
 
 def _following(records: list[dict[str, Any]], kind: str) -> list[dict[str, Any]]:

@@ -9,6 +9,8 @@ from typing import Any
 
 import pytest
 
+from mazelab.maze.graph import shortest_path_length
+from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig, read_note
 from mazelab.runs.folder import StepLog
 from mazelab.runs.launch import resume_run, start_run
@@ -57,4 +59,4 @@ def test_a_grid_learner_seeds_a_twin_run(tmp_path: Path) -> None:
     assert summary["warm_start"]["source_maze"] == "lab-6x6-6"
     per_trial_cold = grid.steps_per_trial[:3]
     assert sum(summary["actions_per_trial"]) < sum(per_trial_cold), (summary, per_trial_cold)
-    assert summary["final_path_length"] == 12
+    assert summary["final_path_length"] == shortest_path_length(load_maze("lab-6x6-6"))

@@ -16,6 +16,7 @@ import pytest
 from learners import Dyna, EpsilonSchedule, make_learner
 from mazelab.cli.main import main
 from mazelab.errors import ConfigError
+from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
 from mazelab.seeding import make_rng
 from mazelab.simulation.exploration_floor import expected_steps_to_goal
@@ -45,10 +46,11 @@ def test_cli_writes_summary_runs_and_curves(
     assert code == 0
     printed = capsys.readouterr().out
     assert "env-q" in printed
-    assert "shortest path 12" in printed
+    shortest = shortest_path_length(load_maze("lab-6x6-6"))
+    assert f"shortest path {shortest}" in printed
     summary = json.loads((out / "summary.json").read_text())
     assert summary["maze"] == "lab-6x6-6"
-    assert summary["shortest_path"] == 12
+    assert summary["shortest_path"] == shortest
     assert (summary["seeds"], summary["trials"]) == (3, 40)
     assert set(summary["learners"]) == {"q", "dyna", "env-q"}
     for name, entry in summary["learners"].items():

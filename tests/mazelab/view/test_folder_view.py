@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 from mazelab.errors import ConfigError
+from mazelab.maze.graph import shortest_path_length
+from mazelab.maze.io import load_maze
 from mazelab.runs.folder import STEPS
 from mazelab.view.folder_view import RunFolderView
 from mazelab.view.live import LiveFeed
@@ -49,7 +51,7 @@ def test_snapshot_names_the_maze_and_the_runs_settings(
 ) -> None:
     snap = RunFolderView(finished_folder[0]).snapshot()
     assert snap["maze"]["rows"] == 6
-    assert snap["maze"]["shortest_path"] == 12
+    assert snap["maze"]["shortest_path"] == shortest_path_length(load_maze("lab-6x6-6"))
     assert snap["maze"]["start"] == [5, 0]
     assert [0, 4] in snap["maze"]["obstacles"]
     assert snap["run"]["learner"] == "q"
