@@ -20,16 +20,13 @@ from mazelab.directions import Cell, Direction
 from mazelab.errors import MazelabError
 from mazelab.interface.records import RecordKind
 from mazelab.interface.routes import first_step, off_border
+from mazelab.interface.sight import Sight
 from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
 from mazelab.link.port import Link
 from mazelab.link.results import MoveOutcome, MoveResult, Readings
-from mazelab.vision.camera import Camera, grab_calibrated
-from mazelab.vision.types import Calibration, Detection
 
 log = logging.getLogger(__name__)
-Detector = Callable[[Any, Calibration], Detection]
-LOOK_ATTEMPTS = 3
 RECENTRE_CELLS = 0.07  # 0.42 in of a 6-in cell: beyond this the robot drives out and back
 SKIP_LINE_CELLS = 0.15  # this far toward a side, the line sensors are at its tape already
 
@@ -43,14 +40,24 @@ class UnconfirmedCellError(CorrectionError):
 
 
 class Corrector:
-    """Sees the robot through one camera and commands it, over one client, onto a cell."""
+    """Commands the robot, over one client, onto the cell the learner believes it is in,
+    until the camera (its `sight`) sees it there.
+
+    Args:
+        client: the robot's client (its link's clock times the phases).
+        sight: what the camera says of the robot.
+        state: the loop's state: the cells known free or blocked, the heading belief, the
+            counters and phase times this changes.
+        max_corrections: commands to try before a hand is lent, or the run stops.
+        record: the step log's hook (every command is logged before and after).
+        place: a lab assistant's hand that lifts the robot onto a cell (the twin only).
+        max_interventions: how often that hand may be lent in a run.
+    """
 
     def __init__(
         self,
         client: RobotClient,
-        camera: Camera,
-        calibration: Calibration,
-        detector: Detector,
+        sight: Sight,
         state: LoopState,
         *,
         max_corrections: int = 12,
@@ -60,17 +67,12 @@ class Corrector:
     ) -> None:
         self.client = client
         self.link: Link = client.link
-        self.camera = camera
-        self.calibration = calibration
-        self.detector = detector
+        self.sight = sight
         self.state = state
         self.max_corrections = max_corrections
         self.record = record or (lambda _: None)
         self.place = place  # a lab assistant's hand: lifts the robot onto a cell
         self.max_interventions = max_interventions if place is not None else 0
-        self.last_detection: Detection | None = None
-        self.fresh_look = False  # no command since last_detection was taken
-        self.refused: Detection | None = None  # the last frame's (why a look found no cell)
 
     def timed(self, phase: str, action: Callable[[], Any]) -> Any:
         """Run `action`, adding its simulated and wall time to `phase`."""
@@ -81,21 +83,12 @@ class Corrector:
         return result
 
     def look(self) -> Cell | None:
-        """The cell the camera sees the robot in (a few frames if it is not found at once).
-        No command since the last look: the robot has not moved, that look still holds.
-        Every cell the camera sees the robot in is known to be free."""
-        if self.fresh_look and self.last_detection is not None:
-            return self.last_detection.cell
-        for _ in range(LOOK_ATTEMPTS):
-            detection = self.refused = self.detector(
-                grab_calibrated(self.camera, self.calibration), self.calibration
-            )
-            if detection.found and detection.cell is not None:
-                self.last_detection = detection
-                self.fresh_look = True
-                self.state.known_free.add(detection.cell)
-                return detection.cell
-        return None
+        """The cell the camera sees the robot in (`Sight.look`); every cell it is seen in is
+        known to be free."""
+        cell = self.sight.look()
+        if cell is not None:
+            self.state.known_free.add(cell)
+        return cell
 
     def _intervene(self, target: Cell, seen: Cell | None) -> bool:
         """Corrections ran out: if a hand is allowed, lift the robot onto `target` facing the
@@ -115,34 +108,8 @@ class Corrector:
         )
         log.warning("corrections ran out: the robot is placed on %s by hand", list(target))
         self.place(target)
-        self.fresh_look = False
+        self.sight.moved()
         return True
-
-    def vision_state_dict(self) -> dict[str, Any]:
-        """The last look and the tracker's window (a resumed run looks where this one would)."""
-        det = self.last_detection
-        return {
-            "last": None if det is None else det.as_list(),
-            "fresh": self.fresh_look,
-            "tracker": getattr(self.detector, "last", None),
-        }
-
-    def load_vision_state_dict(self, data: dict[str, Any]) -> None:
-        """Inverse of `vision_state_dict`."""
-        last = data["last"]
-        self.last_detection = None if last is None else Detection.from_list(last)
-        self.fresh_look = bool(data["fresh"])
-        if hasattr(self.detector, "last"):
-            tracker = data["tracker"]
-            self.detector.last = None if tracker is None else (float(tracker[0]), float(tracker[1]))
-
-    def offset_in_cell(self) -> tuple[float, float]:
-        """How far (in cells, east and south) the last seen disc is from its cell's centre."""
-        det = self.last_detection
-        if det is None or det.cell is None:
-            return 0.0, 0.0
-        x, y = self.calibration.disc_floor_point(det.u, det.v)
-        return x - (det.cell[1] + 0.5), y - (det.cell[0] + 0.5)
 
     def recentre(self, cell: Cell) -> None:
         """Out to a known-free neighbour and back across the tape, for each axis on which the
@@ -150,7 +117,7 @@ class Corrector:
         what resets the firmware's position along the axis it drives. It leaves on the side
         away from the offset where it can (toward it, the line sensors may already be past
         the tape and the drive overshoots a cell, which the correction then undoes)."""
-        dx, dy = self.offset_in_cell()
+        dx, dy = self.sight.offset_in_cell()
         for off, (east_or_south, west_or_north) in (
             (dx, (Direction.E, Direction.W)),
             (dy, (Direction.S, Direction.N)),
@@ -172,12 +139,6 @@ class Corrector:
                 "correction", partial(self.drive, out.step(cell), out.opposite, RecordKind.RECENTRE)
             )
             self.bring_to(cell, recentre=False)
-
-    def _offset_toward(self, direction: Direction) -> float:
-        """How far (cells) the last seen disc stands from its cell centre toward `direction`."""
-        dx, dy = self.offset_in_cell()
-        dr, dc = direction.delta
-        return dx * dc + dy * dr
 
     def bring_to(self, target: Cell, recentre: bool = True) -> int:
         """Command the robot until vision sees it on `target`, near its centre; returns the
@@ -206,7 +167,7 @@ class Corrector:
                 continue
             avoid = {edge for edge, n in refused.items() if n >= 2}
             direction = first_step(seen, target, self.state.known_free, avoid)
-            if self._offset_toward(direction) > SKIP_LINE_CELLS:
+            if self.sight.offset_toward(direction) > SKIP_LINE_CELLS:
                 back = direction.opposite
                 if back.step(seen) in self.state.known_free:  # out the far side and in again
                     self.state.recentres += 1
@@ -235,9 +196,9 @@ class Corrector:
     def _off_border(self, target: Cell) -> None:
         """A disc the camera saw on a cell border but would not place (a robot stopped on
         the tape): drive it off the tape into a cell, where it can be placed (a correction)."""
-        det = self.refused
+        det = self.sight.refused
         if det is not None and not math.isnan(det.u):  # a disc was seen, but not trusted
-            floor = self.calibration.disc_floor_point(det.u, det.v)
+            floor = self.sight.calibration.disc_floor_point(det.u, det.v)
             edge = off_border(floor, target, self.state.known_free)
             if edge is not None:
                 self.timed("correction", partial(self.drive, *edge, RecordKind.CORRECTION, target))
@@ -258,19 +219,14 @@ class Corrector:
             if target is not None:
                 intent["target"] = list(target)
             self.record(intent)
-        clean_start = self._near_centre(0.2)
-        self.fresh_look = False
+        clean_start = self.sight.near_centre(0.2)
+        self.sight.moved()
         result = self.client.move(command)
         if purpose is not None:
             self.record({"kind": purpose.result, "outcome": result.outcome.name})
         moved = result.outcome is MoveOutcome.MOVED
         st.pending_move = (cell, int(physical)) if moved and clean_start else None
         return result
-
-    def _near_centre(self, cells: float) -> bool:
-        """Whether the last seen disc was within `cells` of its cell's centre on both axes."""
-        dx, dy = self.offset_in_cell()
-        return self.last_detection is not None and abs(dx) <= cells and abs(dy) <= cells
 
     def _check_heading(self, seen: Cell | None) -> None:
         """If the last move went another way than asked, the robot's heading belief is off by
@@ -280,7 +236,7 @@ class Corrector:
             return
         start, asked = st.pending_move
         st.pending_move = None
-        if not self._near_centre(0.25):  # not a clean one-cell move: no evidence either way
+        if not self.sight.near_centre(0.25):  # not a clean one-cell move: no evidence either way
             return
         for went in Direction:
             if went.step(start) == seen and int(went) != asked:

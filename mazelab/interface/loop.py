@@ -238,7 +238,7 @@ class InterfaceLoop:
 
     def _seen_cell(self) -> list[int] | None:
         """The cell of the camera's last detection (the step log's record of what it saw)."""
-        seen = self.corrector.last_detection
+        seen = self.corrector.sight.last_detection
         return None if seen is None or seen.cell is None else list(seen.cell)
 
     def _verified_next(self, cell: Cell, direction: Direction, result: MoveResult) -> Cell:

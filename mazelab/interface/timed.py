@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from mazelab.interface.correction import Detector
+from mazelab.interface.sight import Detector
 from mazelab.link.port import Link
 from mazelab.vision.camera import Camera
 from mazelab.vision.types import Calibration, Detection

@@ -13,8 +13,9 @@ from typing import Any
 from learners.base import Learner
 from learners.schedule import EpsilonSchedule
 from mazelab.interface.backends import Backend, open_backend
-from mazelab.interface.correction import Corrector, Detector
+from mazelab.interface.correction import Corrector
 from mazelab.interface.loop import InterfaceLoop
+from mazelab.interface.sight import Detector, Sight
 from mazelab.interface.state import LoopState
 from mazelab.interface.timed import TimedCamera, TimedDetector, TimedLink
 from mazelab.link.client import RobotClient
@@ -137,9 +138,7 @@ def _loop(
     seen: Detector = detector if parts.feed is None else FeedDetector(detector, parts.feed)
     corrector = Corrector(
         parts.client,
-        parts.camera,
-        calibration,
-        seen,
+        Sight(parts.camera, calibration, seen),
         LoopState(cell=parts.maze.start, known_free={parts.maze.start}),
         max_corrections=config.max_corrections,
         record=steps_log.append,

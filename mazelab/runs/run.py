@@ -78,7 +78,7 @@ class Run:
             "learner": self.learner.state_dict(),
             "schedule": self.schedule.state_dict(),
             "client": self.client.state_dict(),
-            "vision": self.loop.corrector.vision_state_dict(),
+            "vision": self.loop.corrector.sight.state_dict(),
             "readings": None if fresh is None else fresh.as_list(),
         }
         old = self.bullet_name  # the physics file the checkpoint on disk names
@@ -99,7 +99,7 @@ class Run:
         self.learner.load_state_dict(data["learner"])
         self.schedule.load_state_dict(data["schedule"])
         self.loop.state = LoopState.from_dict(data["loop"])
-        self.loop.corrector.load_vision_state_dict(data["vision"])
+        self.loop.corrector.sight.load_state_dict(data["vision"])
         self.client.load_state_dict(data["client"])
         if self.backend.restore is not None:
             self.backend.restore(data["twin"], self.folder / data["twin_bullet"])
@@ -123,7 +123,7 @@ class Run:
     def meet_the_robot(self) -> None:
         """The real robot, after a resume, is wherever it is: greet it and bring it to the
         learner's cell (every command in the step log)."""
-        self.loop.corrector.fresh_look = False
+        self.loop.corrector.sight.moved()
         self.loop.greet()
         self.loop.corrector.bring_to(self.loop.state.cell)
         self.loop.readings = self.client.sense()

@@ -10,6 +10,7 @@ import pytest
 from mazelab.errors import DeviceError
 from mazelab.interface.backends import open_backend
 from mazelab.interface.correction import Corrector
+from mazelab.interface.sight import Sight
 from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
 from mazelab.maze.io import load_maze
@@ -72,7 +73,7 @@ def test_the_loop_stops_in_one_line_when_the_cameras_resolution_changes() -> Non
         camera = ResolutionDrop(backend.camera)
         calibration, detector = calibrated_detector("disc", camera.grab(), MAZE)
         corrector = Corrector(
-            RobotClient(backend.link), camera, calibration, detector,
+            RobotClient(backend.link), Sight(camera, calibration, detector),
             LoopState(cell=MAZE.start, known_free={MAZE.start}),
         )  # fmt: skip
         with pytest.raises(DeviceError) as raised:

@@ -30,12 +30,12 @@ def test_a_robot_on_the_tape_is_driven_off_it_and_brought_to_its_cell(tmp_path: 
             world.place_robot((4, 0), Direction.N, offset_m=(0.0, north_m))
             for _ in range(60):
                 world.step()
-            corrector.fresh_look = False
+            corrector.sight.moved()
             assert corrector.look() is None, "on the tape the camera should place it in no cell"
-            seen = corrector.refused
+            seen = corrector.sight.refused
             assert seen is not None, "a look was made"
             assert not math.isnan(seen.u), "the disc itself is in view"
-            _, y = corrector.calibration.disc_floor_point(seen.u, seen.v)
+            _, y = corrector.sight.calibration.disc_floor_point(seen.u, seen.v)
             north_m -= (4.0 - y) * cell_m  # floor y runs south
         assert abs(y - 4.0) < 0.005, f"the disc should stand on the tape at row 4, not {y:.4f}"
         made = corrector.bring_to((4, 0), recentre=False)  # no hand: it must drive there

@@ -24,7 +24,7 @@ def test_a_hand_at_the_start_makes_the_first_step_ask_again(tmp_path: Path) -> N
         world.robot.place(3.0, 3.0, 0.0)  # lifted out of the camera's view
         for _ in range(20):
             world.step()
-        loop.corrector.fresh_look = False
+        loop.corrector.sight.moved()
         sent = loop.client.stats.frames_sent
         loop.initialise()
         assert loop.state.interventions == 1, "the camera never saw it: a hand placed it"
