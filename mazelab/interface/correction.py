@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import logging
 import math
-import time
 from collections.abc import Callable
 from functools import partial
 from typing import Any
@@ -76,11 +75,7 @@ class Corrector:
 
     def timed(self, phase: str, action: Callable[[], Any]) -> Any:
         """Run `action`, adding its simulated and wall time to `phase`."""
-        sim0, wall0 = self.link.now_s(), time.perf_counter()
-        result = action()
-        self.state.phase_sim_s[phase] += self.link.now_s() - sim0
-        self.state.phase_wall_s[phase] += time.perf_counter() - wall0
-        return result
+        return self.state.phases.timed(phase, self.link.now_s, action)
 
     def look(self) -> Cell | None:
         """The cell the camera sees the robot in (`Sight.look`); every cell it is seen in is

@@ -267,9 +267,8 @@ class InterfaceLoop:
             self.link.baud,
         )
         air = min(air, sim)
-        self.state.phase_sim_s["link"] += air
-        self.state.phase_sim_s["motion"] += sim - air
-        self.state.phase_wall_s["motion"] += wall
+        self.state.phases.add("link", air)
+        self.state.phases.add("motion", sim - air, wall)
         return result
 
     def return_to_start(self) -> None:

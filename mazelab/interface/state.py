@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from mazelab.directions import Cell
+from mazelab.interface.phases import PhaseTimes
 
 COUNTERS = (
     "corrections",
@@ -19,7 +20,6 @@ COUNTERS = (
     "recentres",
     "interventions",
 )
-PHASES = ("sense", "vision", "learner", "link", "motion", "correction", "return")
 
 
 @dataclass
@@ -45,8 +45,7 @@ class LoopState:
     heading_offset: int = 0  # quarter turns the robot's real heading is ahead of its belief
     heading_fixes: int = 0
     pending_move: tuple[Cell, int] | None = None  # last MOVED (from cell, physical direction)
-    phase_sim_s: dict[str, float] = field(default_factory=lambda: dict.fromkeys(PHASES, 0.0))
-    phase_wall_s: dict[str, float] = field(default_factory=lambda: dict.fromkeys(PHASES, 0.0))
+    phases: PhaseTimes = field(default_factory=PhaseTimes)  # where the time went
 
     def state_dict(self) -> dict[str, Any]:
         """JSON-ready copy."""
@@ -63,8 +62,7 @@ class LoopState:
             "pending_move": None
             if self.pending_move is None
             else [list(self.pending_move[0]), self.pending_move[1]],
-            "phase_sim_s": dict(self.phase_sim_s),
-            "phase_wall_s": dict(self.phase_wall_s),
+            **self.phases.state_dict(),
         }
 
     @classmethod
@@ -86,6 +84,5 @@ class LoopState:
         state.pending_move = (
             None if pending is None else ((int(pending[0][0]), int(pending[0][1])), int(pending[1]))
         )
-        state.phase_sim_s = {k: float(v) for k, v in data["phase_sim_s"].items()}
-        state.phase_wall_s = {k: float(v) for k, v in data["phase_wall_s"].items()}
+        state.phases = PhaseTimes.from_dict(data)
         return state

@@ -16,7 +16,8 @@ from matplotlib.ticker import MaxNLocator, NullFormatter, ScalarFormatter
 
 from learners.base import Learner
 from mazelab.directions import Cell, Direction
-from mazelab.interface.state import PHASES, LoopState
+from mazelab.interface.phases import PHASES
+from mazelab.interface.state import LoopState
 from mazelab.maze.graph import shortest_path
 from mazelab.maze.model import Maze
 

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from mazelab.directions import Cell
-from mazelab.interface.state import PHASES, LoopState
+from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
 from mazelab.link.frames import PROTOCOL_VERSION
 from mazelab.runs.config import RunConfig
@@ -84,11 +84,8 @@ def run_summary(
             "crc_errors": link["crc_errors"],
             **link,
         },
-        "timing": {
-            "sim_s_per_step": {k: st.phase_sim_s[k] / steps for k in PHASES},
-            "wall_s_per_step": {k: st.phase_wall_s[k] / steps for k in PHASES},
-        },
-        "robot_seconds": sum(st.phase_sim_s.values()),
+        "timing": st.phases.per_step(steps),
+        "robot_seconds": st.phases.robot_s(),
         "sim_seconds": timing.sim_s,
         "wall_seconds": timing.wall_s,
         "host_ms_per_step": timing.host_ms_per_step,

@@ -71,6 +71,6 @@ def test_loop_state_round_trips_through_json() -> None:
     state.known_blocked = {(2, 3): {0, 2}}
     state.actions_per_trial = [40, 12]
     state.corrections, state.heading_offset, state.pending_move = 4, 1, ((2, 3), 1)
-    state.phase_sim_s["motion"] = 12.5
+    state.phases.add("motion", 12.5)
     again = LoopState.from_dict(json.loads(json.dumps(state.state_dict())))
     assert again == state
