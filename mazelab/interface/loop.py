@@ -57,7 +57,6 @@ class InterfaceLoop:
         self.corrector = corrector
         self.client: RobotClient = corrector.client
         self.link: Link = corrector.link
-        self.record = corrector.record
         self.learner = learner
         self.schedule = schedule
         self.max_steps_per_trial = max_steps_per_trial
@@ -66,6 +65,10 @@ class InterfaceLoop:
         # they answer the next step's query for its surroundings without a SENSE over the link
         self.fresh_readings: Readings | None = None
         self._next_states: dict[Cell, tuple[int, ...]] = {}  # per cell, N E S W (the maze is fixed)
+
+    def record(self, record: dict[str, Any]) -> None:
+        """Write a step-log record through the corrector's hook."""
+        self.corrector.record(record)
 
     @property
     def state(self) -> LoopState:
