@@ -346,31 +346,20 @@ void back_off()
     }
 }
 
-/* One drive decision (after a control period): touch, the tape, squaring, the last stretch. */
-void drive_step()
+/* The last stretch, from the tape to the cell's centre: a fixed number of periods. */
+void centre_step()
+{
+    phase_ticks++;
+    if (phase_ticks >= phase_length) {
+        outcome = OUT_MOVED;
+        settle_then(PH_REPORT);
+    }
+}
+
+/* Each line sensor latches once it has read the tape DEBOUNCE_TICKS periods running. */
+void latch_lines()
 {
     int i;
-    int left;
-    int right;
-    progress = progress + (long)((left_cmd + right_cmd) / 2);
-    if (in_touch) {
-        outcome = OUT_BUMPED;
-        back_off();
-        return;
-    }
-    if (phase == PH_CENTRE) {
-        phase_ticks++;
-        if (phase_ticks >= phase_length) {
-            outcome = OUT_MOVED;
-            settle_then(PH_REPORT);
-        }
-        return;
-    }
-    drive_ticks++;
-    if (drive_ticks > TO_LINE_LIMIT_TICKS) {
-        report(OUT_TIMEOUT);
-        return;
-    }
     for (i = 0; i < 3; i++) {
         if (in_line[i] >= LINE_THRESHOLD) {
             streak[i]++;
@@ -381,6 +370,50 @@ void drive_step()
             latched[i] = 1;
         }
     }
+}
+
+/* Squaring up on the tape: each wheel stops where its own sensor found the tape and the
+   other creeps on, until both have (or the limit runs out); then the last stretch. */
+void square_step()
+{
+    int left;
+    int right;
+    if ((latched[0] && latched[2]) || drive_ticks - square_tick > SQUARE_LIMIT_TICKS) {
+        set_wheels(DRIVE, DRIVE);
+        begin_phase(PH_CENTRE, LINE_TO_CENTRE_TICKS);
+        return;
+    }
+    left = SQUARE;
+    right = SQUARE;
+    if (latched[0]) {
+        left = 0;
+    }
+    if (latched[2]) {
+        right = 0;
+    }
+    set_wheels(left, right);
+}
+
+/* One drive decision (after a control period): the bumper, then the phase it is in: the
+   approach to the tape (fast, then creeping), squaring up on it, the last stretch. */
+void drive_step()
+{
+    progress = progress + (long)((left_cmd + right_cmd) / 2);
+    if (in_touch) {
+        outcome = OUT_BUMPED;
+        back_off();
+        return;
+    }
+    if (phase == PH_CENTRE) {
+        centre_step();
+        return;
+    }
+    drive_ticks++;
+    if (drive_ticks > TO_LINE_LIMIT_TICKS) {
+        report(OUT_TIMEOUT);
+        return;
+    }
+    latch_lines();
     if (square_tick < 0 && (latched[0] || latched[2])) {
         square_tick = drive_ticks;
         if (!(latched[0] && latched[2])) {
@@ -388,21 +421,7 @@ void drive_step()
         }
     }
     if (square_tick >= 0) {
-        /* each wheel stops where its own sensor found the tape; the other creeps on */
-        if ((latched[0] && latched[2]) || drive_ticks - square_tick > SQUARE_LIMIT_TICKS) {
-            set_wheels(DRIVE, DRIVE);
-            begin_phase(PH_CENTRE, LINE_TO_CENTRE_TICKS);
-            return;
-        }
-        left = SQUARE;
-        right = SQUARE;
-        if (latched[0]) {
-            left = 0;
-        }
-        if (latched[2]) {
-            right = 0;
-        }
-        set_wheels(left, right);
+        square_step();
         return;
     }
     if (drive_ticks == APPROACH_FAST_TICKS) {
