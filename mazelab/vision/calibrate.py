@@ -133,26 +133,16 @@ def _point_sets(lines: Sequence[TracedLine]) -> list[np.ndarray]:
     return [line.points for line in lines if len(line.points) >= 5]
 
 
-def calibrate(
-    frame: np.ndarray,
-    rows: int,
-    cols: int,
-    cell_size_m: float,
-    *,
-    camera_height_m: float = CAMERA_HEIGHT_M,
-    disc_height_m: float = DISC_HEIGHT_M,
-    lens: bool = True,
-) -> Calibration:
-    """Find the rows × cols grid of tape in an 8-bit gray frame (and, with `lens`, the
-    radial distortion); raise CalibrationError, in one line, if it is not all in view."""
-    if frame.ndim != 2 or frame.dtype != np.uint8:
-        raise CalibrationError(f"expected an 8-bit gray frame, got {frame.dtype} {frame.shape}")
-    height, width = frame.shape
-    base_lens = Lens.for_image(width, height)
+def _best_fit(
+    frame: np.ndarray, rows: int, cols: int, base_lens: Lens, lens: bool
+) -> tuple[tuple[GridModel, list[TracedLine], np.ndarray], np.ndarray]:
+    """The grid fitted with the most inlying crossings — (model, traced lines, inliers) — and
+    the tape mask it was found in: each top-hat size in turn, the wider ones only while the
+    tape is too defocused for a sharp fit. CalibrationError when no fit is found."""
     best: tuple[GridModel, list[TracedLine], np.ndarray] | None = None
-    all_crossings = (rows + 1) * (cols + 1)
+    best_mask = np.zeros(0, np.uint8)
     no_tape: CalibrationError | None = None
-    for size in tape_kernels_px(width):
+    for size in tape_kernels_px(frame.shape[1]):
         weights, mask, level = _tape_weights(frame, size)
         try:
             guesses = _corner_guesses(mask)
@@ -169,9 +159,28 @@ def calibrate(
         raise no_tape
     if best is None:
         raise CalibrationError(
-            f"found too few tape crossings of {all_crossings} "
+            f"found too few tape crossings of {(rows + 1) * (cols + 1)} "
             f"(is it a {rows}x{cols} maze, and is the whole grid in view?)"
         )
+    return best, best_mask
+
+
+def calibrate(
+    frame: np.ndarray,
+    rows: int,
+    cols: int,
+    cell_size_m: float,
+    *,
+    camera_height_m: float = CAMERA_HEIGHT_M,
+    disc_height_m: float = DISC_HEIGHT_M,
+    lens: bool = True,
+) -> Calibration:
+    """Find the rows × cols grid of tape in an 8-bit gray frame (and, with `lens`, the
+    radial distortion); raise CalibrationError, in one line, if it is not all in view."""
+    if frame.ndim != 2 or frame.dtype != np.uint8:
+        raise CalibrationError(f"expected an 8-bit gray frame, got {frame.dtype} {frame.shape}")
+    height, width = frame.shape
+    best, best_mask = _best_fit(frame, rows, cols, Lens.for_image(width, height), lens)
     model, lines, inliers = best
     floor_pts, ideal_pts = crossings(lines, model.lens)
     fp, ip = floor_pts[inliers], ideal_pts[inliers]
