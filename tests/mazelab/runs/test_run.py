@@ -26,6 +26,7 @@ from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
 from mazelab.runs.launch import resume_run, start_run
 from mazelab.simulation.simulate import SimulationConfig, run_one
+from tests.mazelab.interface.test_records import documented_fields
 
 NEAR_MAZE = """\
 name: near-6x6
@@ -76,6 +77,10 @@ def _every_kind_known_and_every_command_answered(records: list[dict[str, Any]]) 
     (a learning step's after the camera has checked the move: corrections may come between)."""
     kinds = {r["kind"] for r in records}
     assert kinds <= set(RecordKind), f"kinds missing from RecordKind: {kinds - set(RecordKind)}"
+    documented = documented_fields()
+    for i, record in enumerate(records):
+        extra = set(record) - documented[record["kind"]]
+        assert not extra, f"record {i} ({record['kind']}) has fields the docs leave out: {extra}"
     for i, record in enumerate(records):
         kind = record["kind"]
         if kind == RecordKind.INTENT:
