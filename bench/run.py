@@ -12,7 +12,6 @@ import argparse
 import tempfile
 import time
 from pathlib import Path
-from typing import Any
 
 from bench.common import best_of, machine
 from mazelab.interface.state import LoopState
@@ -21,6 +20,7 @@ from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
 from mazelab.runs.launch import start_run
 from mazelab.runs.run import Progress
+from mazelab.runs.summary import RunSummary
 from mazelab.simulation.simulate import SimulationConfig, run_one
 from twin._pybullet import p
 from twin.world import TwinConfig, TwinWorld
@@ -66,7 +66,7 @@ class FloorSampler:
 
 def twin_run(
     maze: str, learner: str, trials: int, seed: int, progress: Progress | None = None
-) -> dict[str, Any]:
+) -> RunSummary:
     """One `mazelab run` on the twin (vision on every step) in a scratch folder."""
     with tempfile.TemporaryDirectory() as scratch:
         config = RunConfig(maze=maze, learner=learner, trials=trials, seed=seed)
@@ -106,7 +106,7 @@ def fsync_ms(records: int = 200) -> float:
     return 1e3 * elapsed / records
 
 
-def host_line(summary: dict[str, Any]) -> str:
+def host_line(summary: RunSummary) -> str:
     """The host's ms per learning step, finding the robot in the frames and the rest apart,
     and per move (the return to the start and corrections move and look too)."""
     host, vision = summary["host_ms_per_step"], summary["vision_ms_per_step"]
@@ -155,7 +155,8 @@ def main() -> None:
           f"{s['corrections']} corrections); the grid run's actions: "
           f"{s['actions_per_trial'] == grid.steps_per_trial}; final path "
           f"{s['final_path_length']} (shortest {s['shortest_path']})")  # fmt: skip
-    hours, factor = s["sim_seconds"] / 3600, s["sim_seconds"] / wall
+    sim_s = s["sim_seconds"] or 0.0  # the twin's clock (None only on the real robot)
+    hours, factor = sim_s / 3600, sim_s / wall
     print(f"  wall {wall:.1f} s (target <= {WALL_TARGET_S:.0f} s; the floor's chunks, "
           f"{sampler.spent_s:.1f} s, taken off); simulated {hours:.2f} h, "
           f"real-time factor {factor:.0f} x")  # fmt: skip

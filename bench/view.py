@@ -97,8 +97,8 @@ def one_run(config: RunConfig, viewed: bool) -> tuple[float, dict[str, Any], lis
             latencies = [  # records written once the client follows (not its backlog)
                 a - w for a, w in zip(arrived, written, strict=False) if w >= connected
             ]
-            summary["view_frames_fetched"] = frames
-    return wall, summary, latencies
+            return wall, {**summary, "view_frames_fetched": frames}, latencies
+    return wall, dict(summary), latencies
 
 
 def main() -> None:

@@ -32,6 +32,7 @@ from mazelab.interface.state import LoopState
 from mazelab.progress import Progress
 from mazelab.runs.config import BACKENDS, DETECTORS, RunConfig
 from mazelab.runs.folder import CHECKPOINT, fresh_folder
+from mazelab.runs.summary import RunSummary
 from mazelab.simulation.presets import PRESETS
 from mazelab.vision.camera_profile import camera_profile_names
 
@@ -228,7 +229,7 @@ def _config_from_args(args: argparse.Namespace) -> RunConfig:
         return RunConfig(**values, overrides=overrides, fsync=not args.no_fsync)
 
 
-def _format(summary: dict[str, Any]) -> str:
+def _format(summary: RunSummary) -> str:
     actions = summary["actions_per_trial"]
     path = summary["final_path_length"]
     lines = [

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -100,7 +101,7 @@ class RunConfig:
         """Plain data for config.yaml."""
         return dataclasses.asdict(self)
 
-    def write(self, path: Path, robot: dict[str, Any] | None = None) -> None:
+    def write(self, path: Path, robot: Mapping[str, Any] | None = None) -> None:
         """config.yaml; `robot` (what answered HELLO: firmware, firmware_name, protocol; what a
         warm start carried over) is written beside the settings, for the record — `read` does
         not take it back."""

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import shutil
 from pathlib import Path
-from typing import Any
 
 from mazelab.errors import ConfigError
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import CHECKPOINT, CONFIG, SUMMARY, fresh_folder
 from mazelab.runs.opening import open_run
 from mazelab.runs.run import Progress
+from mazelab.runs.summary import RunSummary
 from mazelab.view.live import LiveFeed
 
 
@@ -19,7 +19,7 @@ def start_run(
     out: Path | None,
     progress: Progress | None = None,
     feed: LiveFeed | None = None,
-) -> tuple[Path, dict[str, Any]]:
+) -> tuple[Path, RunSummary]:
     """A new run; the folder appears only once the robot and camera are up."""
     folder = fresh_folder(out, Path("runs"), config.name or f"{config.maze}-{config.learner}")
     if folder.exists():
@@ -39,7 +39,7 @@ def start_run(
 
 def resume_run(
     folder: Path, progress: Progress | None = None, feed: LiveFeed | None = None
-) -> dict[str, Any]:
+) -> RunSummary:
     """Continue a run from its checkpoint (from the start if it has none)."""
     if not (folder / CONFIG).exists():
         raise ConfigError("--resume", f"{folder} has no {CONFIG}", allowed="a run folder")

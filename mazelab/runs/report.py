@@ -5,7 +5,6 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
 import matplotlib
 
@@ -20,6 +19,7 @@ from mazelab.interface.phases import PHASES
 from mazelab.interface.state import LoopState
 from mazelab.maze.graph import shortest_path
 from mazelab.maze.model import Maze
+from mazelab.runs.summary import RunSummary
 
 CUBE_COLOURS = {"smooth": (0.2, 0.2, 0.2), "rough": (0.54, 0.416, 0.275)}  # path.png: cubes
 ENTERED = (0.875, 0.918, 0.969)  # and the cells the robot entered (the rest are white)
@@ -66,7 +66,7 @@ def _greedy_successors(
 
 
 def write_plots(
-    folder: Path, maze: Maze, summary: dict[str, Any], state: LoopState, learner: Learner
+    folder: Path, maze: Maze, summary: RunSummary, state: LoopState, learner: Learner
 ) -> list[Path]:
     """actions.png (actions per trial, paper Figs. 7–12), path.png (what was learned),
     timing.png (Fig. 6)."""
@@ -91,7 +91,7 @@ def greedy_arrows(learner: Learner, maze: Maze, state: LoopState) -> dict[Cell, 
     return arrows
 
 
-def _actions(folder: Path, summary: dict[str, Any]) -> Path:
+def _actions(folder: Path, summary: RunSummary) -> Path:
     actions = summary["actions_per_trial"]
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
     ax.plot(
@@ -128,7 +128,7 @@ def _actions(folder: Path, summary: dict[str, Any]) -> Path:
 
 
 def _path(
-    folder: Path, maze: Maze, summary: dict[str, Any], state: LoopState, learner: Learner
+    folder: Path, maze: Maze, summary: RunSummary, state: LoopState, learner: Learner
 ) -> Path:
     fig, ax = plt.subplots(figsize=(5.2, 5.2 * maze.rows / maze.cols + 0.4))
     colours = np.ones((maze.rows, maze.cols, 3))  # one image, not a patch a cell (3 s)
@@ -196,7 +196,7 @@ def _path(
     return path
 
 
-def _timing(folder: Path, summary: dict[str, Any]) -> Path:
+def _timing(folder: Path, summary: RunSummary) -> Path:
     sim = summary["timing"]["sim_s_per_step"]
     wall = summary["timing"]["wall_s_per_step"]
     fig, axes = plt.subplots(1, 2, figsize=(8.4, 3.2))

@@ -16,7 +16,14 @@ from mazelab.maze.graph import shortest_path_length
 from mazelab.runs.collector import quiet_collector
 from mazelab.runs.folder import CHECKPOINT, SUMMARY, StepLog, write_json_atomic
 from mazelab.runs.report import final_path, write_plots
-from mazelab.runs.summary import RunTiming, plain_json, robot_record, run_summary
+from mazelab.runs.summary import (
+    RobotNotes,
+    RunSummary,
+    RunTiming,
+    plain_json,
+    robot_record,
+    run_summary,
+)
 from mazelab.vision.detect_disc import one_opencv_thread
 
 if TYPE_CHECKING:
@@ -61,10 +68,12 @@ class Run:
         self.checkpoint_sync_s = 0.0  # fsyncs of checkpoint.json: waiting on the disk
         self.bullet_name: str | None = None  # the twin's physics file beside the checkpoint
 
-    def notes(self) -> dict[str, Any]:
+    def notes(self) -> RobotNotes:
         """What answered HELLO, and what a warm start carried over."""
         notes = robot_record(self.client)
-        return notes if self.warm_start is None else {**notes, "warm_start": self.warm_start}
+        if self.warm_start is not None:
+            notes["warm_start"] = self.warm_start
+        return notes
 
     # -- checkpoints ----------------------------------------------------------------------
     def checkpoint(self) -> None:
@@ -129,7 +138,7 @@ class Run:
         self.loop.readings = self.client.sense()
 
     # -- running --------------------------------------------------------------------------
-    def run(self, progress: Progress | None = None) -> dict[str, Any]:
+    def run(self, progress: Progress | None = None) -> RunSummary:
         """All trials; returns the summary (also written to summary.json, with the plots)."""
         st = self.loop.state
         since = 0
@@ -162,9 +171,9 @@ class Run:
         """Wall time in fsync: the step log's before commands and the checkpoints'."""
         return self.steps_log.fsync_s + self.checkpoint_sync_s
 
-    def finish(self) -> dict[str, Any]:
+    def finish(self) -> RunSummary:
         """The learner's greedy path, the summary and the plots."""
-        st = self.loop.state
+        st, twin = self.loop.state, self.backend.twin
         path = final_path(self.learner, self.maze, st)
         summary = run_summary(
             self.config,
@@ -175,9 +184,8 @@ class Run:
             shortest_path_length(self.maze),
             self.client.stats.as_dict(),
             self._timing(),
+            None if twin is None else list(twin.world.true_cell() or ()),
         )
-        if self.backend.twin is not None:
-            summary["true_cell_at_end"] = list(self.backend.twin.world.true_cell() or ())
         write_plots(self.folder, self.maze, summary, st, self.learner)
         write_json_atomic(self.folder / SUMMARY, plain_json(summary), indent=2)
         return summary

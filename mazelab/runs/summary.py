@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import json
 import re
 from dataclasses import dataclass
-from typing import Any
+from pathlib import Path
+from typing import Any, NotRequired, TypedDict, cast
 
 import numpy as np
 
@@ -31,7 +33,59 @@ class RunTiming:
     physics_steps: int  # the twin's physics steps (0 on the real robot)
 
 
-def robot_record(client: RobotClient) -> dict[str, Any]:
+class RobotNotes(TypedDict):
+    """What answered HELLO (and what a warm start carried over): written to config.yaml
+    beside the settings, and into the summary."""
+
+    firmware: str  # "c": the robot's C core; "other"
+    firmware_name: str
+    protocol: int
+    warm_start: NotRequired[dict[str, Any]]
+
+
+class RunSummary(RobotNotes):
+    """summary.json: what a run learned, what it cost and where the time went (a dict, its
+    keys a type: a misspelt one is a type error)."""
+
+    maze: str
+    learner: str
+    learner_params: dict[str, Any]
+    preset: str
+    backend: str
+    seed: int
+    trials: int
+    actions_per_trial: list[int]
+    total_actions: int
+    final_path_length: int | None
+    final_path: list[list[int]] | None
+    shortest_path: int
+    corrections: int
+    recentres: int
+    interventions: int
+    heading_fixes: int
+    bumps: int
+    blocked: int
+    touches: int
+    timeouts: int
+    return_moves: int
+    gave_up: int
+    link: dict[str, int]
+    timing: dict[str, dict[str, float]]
+    robot_seconds: float
+    sim_seconds: float | None
+    wall_seconds: float
+    host_ms_per_step: float
+    vision_ms_per_step: float
+    fsync_ms_per_step: float
+    waited_robot_seconds: float
+    waited_camera_seconds: float
+    physics_wall_seconds: float
+    render_wall_seconds: float
+    physics_steps: int
+    true_cell_at_end: list[int] | None  # the twin's true cell at the end (None: the lab's)
+
+
+def robot_record(client: RobotClient) -> RobotNotes:
     """What answered HELLO: the firmware ("c" for the robot's C core, on the twin or the
     Handy Board), its name as it gave it (core version and platform) and the protocol."""
     name = client.firmware or ""
@@ -44,14 +98,15 @@ def robot_record(client: RobotClient) -> dict[str, Any]:
 
 def run_summary(
     config: RunConfig,
-    robot: dict[str, Any],
+    robot: RobotNotes,
     learner_params: dict[str, Any],
     st: LoopState,
     path: list[Cell] | None,
     shortest: int,
     link: dict[str, Any],
     timing: RunTiming,
-) -> dict[str, Any]:
+    true_cell_at_end: list[int] | None = None,
+) -> RunSummary:
     """The summary record of a run whose loop state is `st` and greedy path `path`."""
     steps = max(st.total_actions, 1)
     return {
@@ -96,7 +151,13 @@ def run_summary(
         "physics_wall_seconds": timing.physics_wall_s,
         "render_wall_seconds": timing.render_wall_s,
         "physics_steps": timing.physics_steps,
+        "true_cell_at_end": true_cell_at_end,
     }
+
+
+def read_summary(path: Path) -> RunSummary:
+    """A finished run's summary.json, as the run wrote it."""
+    return cast(RunSummary, json.loads(path.read_text(encoding="utf-8")))
 
 
 def plain_json(value: Any) -> Any:

@@ -5,7 +5,6 @@ pretrained learner) and cold (from scratch) — the twin standing in for the rob
 from __future__ import annotations
 
 import dataclasses
-import json
 import logging
 import os
 import time
@@ -19,6 +18,7 @@ from mazelab.maze.io import load_maze, save_maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import CHECKPOINT, CONFIG, SUMMARY, write_json_atomic
 from mazelab.runs.launch import resume_run, start_run
+from mazelab.runs.summary import RunSummary, read_summary
 from mazelab.seeding import make_rng
 from mazelab.simulation.simulate import SimulationConfig, run_one
 
@@ -139,11 +139,10 @@ def _twin_run(spec: TransferSpec) -> dict[str, Any]:
     }
 
 
-def run_or_resume(folder: Path, config: RunConfig) -> dict[str, Any]:
+def run_or_resume(folder: Path, config: RunConfig) -> RunSummary:
     """A finished run's summary, or the run (resumed if a checkpoint is there)."""
     if (folder / SUMMARY).exists():
-        summary: dict[str, Any] = json.loads((folder / SUMMARY).read_text(encoding="utf-8"))
-        return summary
+        return read_summary(folder / SUMMARY)
     if (folder / CHECKPOINT).exists() and (folder / CONFIG).exists():
         return resume_run(folder)
     return start_run(config, folder)[1]

@@ -3,7 +3,6 @@ the IR characterisation of its surfaces, and a result record written beside it."
 
 from __future__ import annotations
 
-import json
 import logging
 import shutil
 import time
@@ -17,6 +16,7 @@ from mazelab.maze.model import Maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import CHECKPOINT, SUMMARY, StepLog, write_json_atomic
 from mazelab.runs.launch import resume_run, start_run
+from mazelab.runs.summary import RunSummary, read_summary
 from mazelab.study.plan import RunSpec
 
 log = logging.getLogger(__name__)
@@ -46,11 +46,10 @@ def execute(spec: RunSpec) -> dict[str, Any]:
     return record
 
 
-def _learning_run(spec: RunSpec) -> dict[str, Any]:
+def _learning_run(spec: RunSpec) -> RunSummary:
     folder = spec.folder / "run"
     if (folder / SUMMARY).exists():
-        data: dict[str, Any] = json.loads((folder / SUMMARY).read_text(encoding="utf-8"))
-        return data
+        return read_summary(folder / SUMMARY)
     if (folder / CHECKPOINT).exists():
         return resume_run(folder)
     if folder.exists():  # cut short before its first checkpoint: start it again
@@ -126,7 +125,7 @@ def settle_trial(actions: list[int], final_path: int | None) -> int | None:
 
 
 def _result(
-    summary: dict[str, Any], curves: dict[str, list[float]], ir: dict[str, float]
+    summary: RunSummary, curves: dict[str, list[float]], ir: dict[str, float]
 ) -> dict[str, Any]:
     """What the study compares (deterministic: no wall times)."""
     return {

@@ -25,6 +25,7 @@ from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
 from mazelab.runs.launch import resume_run, start_run
+from mazelab.runs.summary import RunSummary
 from mazelab.simulation.simulate import SimulationConfig, run_one
 from tests.mazelab.interface.test_records import documented_fields
 
@@ -59,7 +60,7 @@ def _learning(summary: dict[str, Any]) -> dict[str, Any]:
 
 def _converged_with_logged_corrections(
     config: RunConfig, folder: Path
-) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+) -> tuple[RunSummary, list[dict[str, Any]]]:
     """Run `config`; check every correction is logged with its result and the run converged."""
     folder, summary = start_run(config, folder)
     records = StepLog.read(folder / "steps.jsonl")
