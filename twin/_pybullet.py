@@ -67,7 +67,12 @@ class BulletClient:
 
     def __getattr__(self, name: str) -> Any:
         attribute = getattr(p, name)
-        if not callable(attribute) or name in _CLIENTLESS or name in ("connect", "disconnect"):
+        if (
+            not callable(attribute)
+            or isinstance(attribute, type)  # `error`: an exception class, not a call
+            or name in _CLIENTLESS
+            or name in ("connect", "disconnect")
+        ):
             return attribute
         bound = functools.partial(attribute, physicsClientId=self.id)
         setattr(self, name, bound)  # found in the instance from now on, without this lookup

@@ -32,6 +32,7 @@ def test_constants_and_client_less_maths_read_through() -> None:
     physics = BulletClient()
     try:
         assert physics.GEOM_BOX == p.GEOM_BOX
+        assert physics.error is p.error, "the exception class reads through as it is"
         assert physics.getQuaternionFromEuler([0, 0, 0]) == (0.0, 0.0, 0.0, 1.0)
     finally:
         physics.close()
