@@ -30,11 +30,13 @@ class VirtualClock:
         """Advance by a span that is not a physics step (link airtime, waiting)."""
         self._offset_s += seconds
 
-    def as_list(self) -> list[float]:
-        """[ticks, tick length [s], offset [s]]: the clock exactly, JSON-ready."""
-        return [self._ticks, self._tick_s, self._offset_s]
+    def state_dict(self) -> dict[str, float]:
+        """The clock exactly, JSON-ready: ticks, the tick's length [s] and the offset [s]."""
+        return {"ticks": self._ticks, "tick_s": self._tick_s, "offset_s": self._offset_s}
 
-    def load_list(self, values: list[float]) -> None:
-        """Inverse of `as_list`."""
-        ticks, tick_s, offset_s = values
-        self._ticks, self._tick_s, self._offset_s = int(ticks), float(tick_s), float(offset_s)
+    def load_state_dict(self, state: dict[str, float] | list[float]) -> None:
+        """Inverse of `state_dict` (also 0.10.0's list: [ticks, tick_s, offset_s])."""
+        if isinstance(state, list):
+            state = dict(zip(("ticks", "tick_s", "offset_s"), state, strict=True))
+        self._ticks = int(state["ticks"])
+        self._tick_s, self._offset_s = float(state["tick_s"]), float(state["offset_s"])

@@ -22,18 +22,13 @@ def snapshot(robot: TwinRobot, bullet_path: Path) -> dict[str, Any]:
         raise RuntimeError("cannot snapshot the twin while a move is running")
     world.physics.saveBullet(str(bullet_path))
     return {
-        "clock": world.clock.as_list(),
+        "clock": world.clock.state_dict(),
         "steps": world.steps,
         **world.robot.servo_state(),
         "servo_rng": copy.deepcopy(world.servo_rng.bit_generator.state),
         "ir": world.ir_noise.state_dict(),
         "line": world.line_noise.state_dict(),
-        "line_miss": [
-            world.line_miss_draws.state_dict(),
-            world.line.crossing,
-            world.line.blind,
-            world.line.missed,
-        ],
+        "line_miss": world.line.state_dict(),
         "camera": world.camera_noise.state_dict(),
         "camera_flicker": world.camera_flicker.state_dict(),
         "firmware": robot.firmware.state_dict(),
@@ -57,14 +52,13 @@ def restore(robot: TwinRobot, state: dict[str, Any], bullet_path: Path) -> None:
             allowed="the .bullet file the checkpoint names, as the run wrote it",
             source=str(bullet_path),
         ) from None
-    world.clock.load_list(state["clock"])
+    world.clock.load_state_dict(state["clock"])
     world.steps = int(state["steps"])
     world.robot.load_servo_state(state)
     world.servo_rng.bit_generator.state = copy.deepcopy(state["servo_rng"])
     world.ir_noise.load_state_dict(state["ir"])
     world.line_noise.load_state_dict(state["line"])
-    draws, world.line.crossing, world.line.blind, world.line.missed = state["line_miss"]
-    world.line_miss_draws.load_state_dict(draws)
+    world.line.load_state_dict(state["line_miss"])
     world.camera_noise.load_state_dict(state["camera"])
     if "camera_flicker" in state:  # snapshots before camera profiles had no flicker
         world.camera_flicker.load_state_dict(state["camera_flicker"])

@@ -4,14 +4,14 @@ the robot since."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import Any
 
 from mazelab.directions import Cell, Direction
 from mazelab.vision.camera import Camera, grab_calibrated
+from mazelab.vision.detector import Detector
 from mazelab.vision.types import Calibration, Detection
 
-Detector = Callable[[Any, Calibration], Detection]
+__all__ = ["LOOK_ATTEMPTS", "Detector", "Sight"]
 LOOK_ATTEMPTS = 3
 
 
@@ -21,8 +21,8 @@ class Sight:
     Args:
         camera: where the frames come from (grabbed at the calibration's size).
         calibration: the image-to-floor mapping the detector and the offsets use.
-        detector: finds the robot's disc in a frame (a trusted detection or not found); a
-            tracking detector's window (`last`) is saved with the rest of the sight.
+        detector: finds the robot's disc in a frame (a trusted detection or not found); its
+            state (a tracker's window) is saved with the rest of the sight.
     """
 
     def __init__(self, camera: Camera, calibration: Calibration, detector: Detector) -> None:
@@ -72,19 +72,21 @@ class Sight:
         return self.last_detection is not None and abs(dx) <= cells and abs(dy) <= cells
 
     def state_dict(self) -> dict[str, Any]:
-        """The last look and the tracker's window (a resumed run looks where this one would)."""
+        """The last look and the detector's state (a resumed run looks where this one would)."""
         det = self.last_detection
         return {
-            "last": None if det is None else det.as_list(),
+            "last": None if det is None else det.as_dict(),
             "fresh": self.fresh_look,
-            "tracker": getattr(self.detector, "last", None),
+            "detector": self.detector.state_dict(),
         }
 
     def load_state_dict(self, data: dict[str, Any]) -> None:
-        """Inverse of `state_dict`."""
+        """Inverse of `state_dict` (also 0.10.0's, which kept a tracker's window as
+        `tracker`: None or [u, v])."""
         last = data["last"]
-        self.last_detection = None if last is None else Detection.from_list(last)
+        self.last_detection = None if last is None else Detection.from_dict(last)
         self.fresh_look = bool(data["fresh"])
-        if hasattr(self.detector, "last"):
-            tracker = data["tracker"]
-            self.detector.last = None if tracker is None else (float(tracker[0]), float(tracker[1]))
+        if "detector" in data:
+            self.detector.load_state_dict(data["detector"])
+        elif "last" in self.detector.state_dict():  # a tracker, saved by 0.10.0
+            self.detector.load_state_dict({"last": data["tracker"]})

@@ -71,7 +71,7 @@ class TimedCamera:
 
 class TimedDetector:
     """A detector that adds the wall time spent inside it to `spent_s` (host time, not
-    waiting: it is the host's own work); other attributes are the inner detector's."""
+    waiting: it is the host's own work); its state is the inner detector's."""
 
     def __init__(self, inner: Detector) -> None:
         self.inner = inner
@@ -85,11 +85,10 @@ class TimedDetector:
         finally:
             self.spent_s += time.perf_counter() - started
 
-    def __getattr__(self, name: str) -> Any:
-        return getattr(self.inner, name)
+    def state_dict(self) -> dict[str, Any]:
+        """The inner detector's state."""
+        return self.inner.state_dict()
 
-    def __setattr__(self, name: str, value: Any) -> None:
-        if name in ("inner", "spent_s"):
-            object.__setattr__(self, name, value)
-        else:
-            setattr(self.inner, name, value)
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore the inner detector's state."""
+        self.inner.load_state_dict(state)

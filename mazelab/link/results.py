@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -19,6 +19,9 @@ class MoveOutcome(WireCode):
     TIMEOUT = 3  # the command ran past its time limit (e.g. no line found); motors stopped
 
 
+READINGS_FIELDS = ("ir_counts", "ir_detected", "line_counts", "line_detected", "touch", "heading")
+
+
 @dataclass(frozen=True)
 class Readings:
     """One full sensor reading. IR sensors are relative to the heading: front, right, back, left."""
@@ -30,24 +33,30 @@ class Readings:
     touch: bool
     heading: Direction
 
-    def as_list(self) -> list[Any]:
-        """The reading as JSON-ready lists (for checkpoints)."""
-        return [
-            list(self.ir_counts), list(self.ir_detected), list(self.line_counts),
-            list(self.line_detected), self.touch, int(self.heading),
-        ]  # fmt: skip
+    def as_dict(self) -> dict[str, Any]:
+        """The reading, JSON-ready (for checkpoints); the heading by name."""
+        return {
+            "ir_counts": list(self.ir_counts), "ir_detected": list(self.ir_detected),
+            "line_counts": list(self.line_counts), "line_detected": list(self.line_detected),
+            "touch": self.touch, "heading": self.heading.name,
+        }  # fmt: skip
 
     @classmethod
-    def from_list(cls, data: Sequence[Any]) -> Readings:
-        """Inverse of `as_list`."""
-        ir, ir_seen, line, line_seen, touch, heading = data
+    def from_dict(cls, data: Mapping[str, Any] | Sequence[Any]) -> Readings:
+        """Inverse of `as_dict` (also 0.10.0's list, the fields in order, the heading a
+        number)."""
+        if not isinstance(data, Mapping):
+            data = dict(zip(READINGS_FIELDS, data, strict=True))
+        ir, ir_seen = data["ir_counts"], data["ir_detected"]
+        line, line_seen = data["line_counts"], data["line_detected"]
+        heading = data["heading"]
         return cls(
             (int(ir[0]), int(ir[1]), int(ir[2]), int(ir[3])),
             (bool(ir_seen[0]), bool(ir_seen[1]), bool(ir_seen[2]), bool(ir_seen[3])),
             (int(line[0]), int(line[1]), int(line[2])),
             (bool(line_seen[0]), bool(line_seen[1]), bool(line_seen[2])),
-            bool(touch),
-            Direction(int(heading)),
+            bool(data["touch"]),
+            Direction[heading] if isinstance(heading, str) else Direction(int(heading)),
         )
 
     def blocked(self, heading_offset: int = 0) -> tuple[bool, bool, bool, bool]:

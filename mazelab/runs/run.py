@@ -88,7 +88,7 @@ class Run:
             "schedule": self.schedule.state_dict(),
             "client": self.client.state_dict(),
             "vision": self.loop.corrector.sight.state_dict(),
-            "readings": None if fresh is None else fresh.as_list(),
+            "readings": None if fresh is None else fresh.as_dict(),
         }
         old = self.bullet_name  # the physics file the checkpoint on disk names
         if self.backend.snapshot is not None:
@@ -113,7 +113,7 @@ class Run:
         if self.backend.restore is not None:
             self.backend.restore(data["twin"], self.folder / data["twin_bullet"])
             readings = data.get("readings")  # the twin stands as it did: they still hold
-            self.loop.fresh_readings = None if readings is None else Readings.from_list(readings)
+            self.loop.fresh_readings = None if readings is None else Readings.from_dict(readings)
         log.info(
             "resumed at trial %d, %d actions",
             self.loop.state.trial + 1,

@@ -13,6 +13,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from mazelab.vision.camera import Camera
+from mazelab.vision.detector import Detector
 from mazelab.vision.types import Calibration, Detection
 
 
@@ -89,10 +90,10 @@ class FeedCamera:
 
 
 class FeedDetector:
-    """A detector that also puts what it found into a LiveFeed (its state stays the inner
-    detector's: checkpoints read `last` through it)."""
+    """A detector that also puts what it found into a LiveFeed (its state is the inner
+    detector's)."""
 
-    def __init__(self, inner: Any, feed: LiveFeed) -> None:
+    def __init__(self, inner: Detector, feed: LiveFeed) -> None:
         self.inner = inner
         self.feed = feed
 
@@ -103,12 +104,10 @@ class FeedDetector:
         self.feed.publish_detection(detection)
         return detection
 
-    @property
-    def last(self) -> Any:
-        """The inner tracker's last position (None for a detector without one)."""
-        return getattr(self.inner, "last", None)
+    def state_dict(self) -> dict[str, Any]:
+        """The inner detector's state."""
+        return self.inner.state_dict()
 
-    @last.setter
-    def last(self, value: Any) -> None:
-        if hasattr(self.inner, "last"):
-            self.inner.last = value
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore the inner detector's state."""
+        self.inner.load_state_dict(state)

@@ -10,7 +10,7 @@ each frame — the same calibration and tracking detector the runs use.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -18,6 +18,7 @@ from mazelab.maze.model import Maze
 from mazelab.vision.calibrate import calibrate
 from mazelab.vision.detect_disc import TRUSTED_CONFIDENCE, detect_disc
 from mazelab.vision.detect_paper import detect_paper
+from mazelab.vision.detector import Detector, StatelessDetector
 from mazelab.vision.track import TrackingDetector, blob_tracker
 from mazelab.vision.types import (
     CAMERA_HEIGHT_M,
@@ -102,7 +103,7 @@ class RobotLocator:
             camera_height_m=self.camera_height_m, disc_height_m=self.disc_height_m,
             lens=self.lens,
         )  # fmt: skip
-        self.tracker.last = None
+        self.tracker.forget()
         return self._calibration
 
     def locate(self, frame: np.ndarray, heading_rad: float | None = None) -> Detection:
@@ -132,9 +133,7 @@ class RobotLocator:
         )  # fmt: skip
 
 
-def calibrated_detector(
-    name: str, frame: np.ndarray, maze: Maze
-) -> tuple[Calibration, Callable[[np.ndarray, Calibration], Detection]]:
+def calibrated_detector(name: str, frame: np.ndarray, maze: Maze) -> tuple[Calibration, Detector]:
     """The calibration from `frame` and the detector a run uses: `disc` (a RobotLocator's
     tracker), `blob` (the earlier tracker) or `paper` (the paper's scan)."""
     if name == "disc":
@@ -144,5 +143,5 @@ def calibrated_detector(
     if name == "blob":
         return calibration, blob_tracker()
     if name == "paper":
-        return calibration, detect_paper
+        return calibration, StatelessDetector(detect_paper)
     raise ValueError(f"unknown detector {name!r} (allowed: disc, blob, paper)")

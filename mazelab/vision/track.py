@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -48,6 +49,19 @@ class TrackingDetector:
         found = self.detect(frame, calibration, None)
         self.last = (found.u, found.v) if found.found else None
         return found
+
+    def forget(self) -> None:
+        """Lose the last position: the next frame is searched whole."""
+        self.last = None
+
+    def state_dict(self) -> dict[str, Any]:
+        """The last position (image pixels), JSON-ready: where the next window is."""
+        return {"last": None if self.last is None else list(self.last)}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Inverse of `state_dict`."""
+        last = state["last"]
+        self.last = None if last is None else (float(last[0]), float(last[1]))
 
     def _window(
         self, frame: np.ndarray, calibration: Calibration, u: float, v: float

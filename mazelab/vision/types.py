@@ -37,15 +37,21 @@ class Detection:
         """No robot in the frame."""
         return cls(False)
 
-    def as_list(self) -> list[Any]:
-        """A found detection, JSON-ready: [u, v, cell or None, confidence]."""
-        return [self.u, self.v, None if self.cell is None else list(self.cell), self.confidence]
+    def as_dict(self) -> dict[str, Any]:
+        """A found detection, JSON-ready: u, v, cell (or None) and confidence."""
+        cell = None if self.cell is None else list(self.cell)
+        return {"u": self.u, "v": self.v, "cell": cell, "confidence": self.confidence}
 
     @classmethod
-    def from_list(cls, data: list[Any]) -> Detection:
-        """Inverse of `as_list`."""
-        cell = None if data[2] is None else (int(data[2][0]), int(data[2][1]))
-        return cls(True, float(data[0]), float(data[1]), cell, float(data[3]))
+    def from_dict(cls, data: dict[str, Any] | list[Any]) -> Detection:
+        """Inverse of `as_dict` (also 0.10.0's list: [u, v, cell, confidence])."""
+        if isinstance(data, list):
+            data = dict(zip(("u", "v", "cell", "confidence"), data, strict=True))
+        cell = data["cell"]
+        return cls(
+            True, float(data["u"]), float(data["v"]),
+            None if cell is None else (int(cell[0]), int(cell[1])), float(data["confidence"]),
+        )  # fmt: skip
 
 
 @dataclass(frozen=True)

@@ -266,7 +266,7 @@ def test_with_the_heading_a_robot_near_a_cell_border_is_found_and_never_wrong() 
             poses += 1
             frame, truth = world.camera_frame(), world.true_cell()
             for tally, heading_rad in ((headed, heading.yaw_rad), (unheaded, None)):
-                locator.tracker.last = None
+                locator.tracker.forget()
                 found = locator.locate(frame, heading_rad=heading_rad)
                 if found.found:
                     tally["right" if found.cell == truth else "wrong"] += 1

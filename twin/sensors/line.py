@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from twin.floor_pattern import FloorPattern
 from twin.noise import NoiseStream
@@ -77,6 +78,24 @@ class LineSensor:
             (counts[0], counts[1], counts[2]),
             (counts[0] >= threshold, counts[1] >= threshold, counts[2] >= threshold),
         )
+
+    def state_dict(self) -> dict[str, Any]:
+        """The missed crossings' state, JSON-ready: the draws, whether a spot is on tape and
+        that crossing unseen, and how many went unseen."""
+        draws = None if self.miss_draws is None else self.miss_draws.state_dict()
+        return {
+            "miss_draws": draws, "crossing": self.crossing, "blind": self.blind,
+            "missed": self.missed,
+        }  # fmt: skip
+
+    def load_state_dict(self, state: dict[str, Any] | list[Any]) -> None:
+        """Inverse of `state_dict` (also 0.10.0's list: [draws, crossing, blind, missed])."""
+        if isinstance(state, list):
+            state = dict(zip(("miss_draws", "crossing", "blind", "missed"), state, strict=True))
+        if self.miss_draws is not None and state["miss_draws"] is not None:
+            self.miss_draws.load_state_dict(state["miss_draws"])
+        self.crossing, self.blind = bool(state["crossing"]), bool(state["blind"])
+        self.missed = int(state["missed"])
 
     def _maybe_blind(self, whites: list[float]) -> list[float]:
         on_tape = any(w > 0.0 for w in whites)

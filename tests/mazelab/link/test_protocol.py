@@ -80,7 +80,7 @@ def test_sense_vector_decodes_to_the_documented_readings() -> None:
     believed = readings.blocked()
     for k in range(4):
         assert readings.blocked(k) == tuple(believed[(i - k) % 4] for i in range(4)), k
-    assert Readings.from_list(readings.as_list()) == readings, "checkpoint round trip"
+    assert Readings.from_dict(readings.as_dict()) == readings, "checkpoint round trip"
 
 
 def test_move_vectors_decode() -> None:
