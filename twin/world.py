@@ -10,7 +10,8 @@ import numpy as np
 
 from mazelab.directions import Cell, Direction
 from mazelab.errors import ConfigError, DeviceError
-from mazelab.maze.model import SURFACES, Maze, Surface
+from mazelab.maze.model import Maze, Surface
+from mazelab.runs.settings import check_twin_physics
 from mazelab.seeding import check_seed, make_rng
 from mazelab.vision.camera_profile import CameraProfile
 from twin._pybullet import BulletClient, p
@@ -50,26 +51,13 @@ class TwinConfig:
 
     def __post_init__(self) -> None:
         check_seed("seed", self.seed)
-        if not self.noise_scale >= 0:  # written so that nan fails too
-            raise ConfigError(
-                "noise_scale", f"{self.noise_scale}", allowed=">= 0 (0 turns noise off)"
-            )
-        if not self.roughness_scale >= 0:
-            raise ConfigError("roughness_scale", f"{self.roughness_scale}", allowed=">= 0")
-        if self.surface is not None and self.surface not in SURFACES:
-            raise ConfigError("surface", f"{self.surface!r}", allowed=", ".join(SURFACES))
-        if not 0.0 <= self.line_miss <= 1.0:
-            raise ConfigError(
-                "line_miss", f"{self.line_miss}", allowed="a probability 0..1 per tape crossing"
-            )
+        check_twin_physics(
+            self.noise_scale, self.roughness_scale, self.surface, self.drift, self.line_miss
+        )
         if not self.camera_fps > 0:
             raise ConfigError("camera_fps", f"{self.camera_fps}", allowed="> 0 frames per second")
         if not self.detection_cost_s >= 0:
             raise ConfigError("detection_cost_s", f"{self.detection_cost_s}", allowed=">= 0 s")
-        if not -0.5 < self.drift < 0.5:
-            raise ConfigError(
-                "drift", f"{self.drift}", allowed="-0.5 < drift < 0.5 (servo gain difference)"
-            )
 
 
 class TwinWorld:

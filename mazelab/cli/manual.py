@@ -14,6 +14,7 @@ from mazelab.cli.lists import (
     seed_int,
 )
 from mazelab.runs.config import BACKENDS, RunConfig
+from mazelab.runs.settings import LabSettings, TwinSettings
 
 
 def register(sub: Any) -> None:
@@ -45,10 +46,9 @@ def _manual(args: argparse.Namespace) -> int:
         maze=args.maze,
         backend=args.backend,
         seed=args.seed,
-        port=args.port,
         baud=args.baud,
-        camera=args.camera,
-        noise_scale=args.noise_scale,
+        twin=TwinSettings(noise_scale=args.noise_scale),
+        lab=LabSettings(port=args.port, camera=args.camera),
     )
     maze = load_maze(config.maze)
     session = ManualSession(open_backend(config, maze), maze)

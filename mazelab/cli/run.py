@@ -30,7 +30,7 @@ from mazelab.cli.view import LiveView, NoView, add_view_options
 from mazelab.errors import ConfigError, MazelabError
 from mazelab.interface.state import LoopState
 from mazelab.progress import Progress
-from mazelab.runs.config import BACKENDS, DETECTORS, RunConfig
+from mazelab.runs.config import BACKENDS, DETECTORS, LAB_FIELDS, TWIN_FIELDS, RunConfig
 from mazelab.runs.folder import CHECKPOINT, fresh_folder
 from mazelab.runs.summary import RunSummary
 from mazelab.simulation.presets import PRESETS
@@ -117,7 +117,9 @@ def register(sub: Any) -> None:
 
 
 # a refused setting with one of these names came from the option of that name
-RUN_OPTIONS = frozenset(f.name for f in dataclasses.fields(RunConfig))
+RUN_OPTIONS = frozenset(
+    {f.name for f in dataclasses.fields(RunConfig)} - {"twin", "lab"} | {*TWIN_FIELDS, *LAB_FIELDS}
+)
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -220,13 +222,12 @@ REAL_ONLY = ("port", "camera")
 def _config_from_args(args: argparse.Namespace) -> RunConfig:
     """The options that are RunConfig fields, by name, plus learner overrides and fsync."""
     check_backend_options(args, args.default_of, TWIN_ONLY, REAL_ONLY)
-    names = {f.name for f in dataclasses.fields(RunConfig)} - set(OVERRIDES)
-    values = {k: v for k, v in vars(args).items() if k in names}
+    values = {k: v for k, v in vars(args).items() if k in RUN_OPTIONS - set(OVERRIDES)}
     overrides = collect_overrides(args)
     if args.learner in LEARNERS:  # (an unknown one is refused by RunConfig, with the choices)
         check_overrides_apply((args.learner,), overrides)
     with options_named(RUN_OPTIONS):
-        return RunConfig(**values, overrides=overrides, fsync=not args.no_fsync)
+        return RunConfig.from_flat({**values, "overrides": overrides, "fsync": not args.no_fsync})
 
 
 def _format(summary: RunSummary) -> str:

@@ -84,20 +84,21 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
         from twin.snapshot import restore, snapshot
         from twin.world import TwinConfig
 
+        twin = config.twin
         twin_config = TwinConfig(
             seed=config.seed,
-            noise_scale=config.noise_scale,
-            roughness_scale=config.roughness_scale,
-            surface=config.surface,  # type: ignore[arg-type]
-            drift=config.drift,
-            line_miss=config.line_miss,
-            gui=config.gui,
-            camera=load_camera_profile(config.camera_profile),
+            noise_scale=twin.noise_scale,
+            roughness_scale=twin.roughness_scale,
+            surface=twin.surface,
+            drift=twin.drift,
+            line_miss=twin.line_miss,
+            gui=twin.gui,
+            camera=load_camera_profile(twin.camera_profile),
         )
         robot = twin_robot(
-            maze, twin_config, baud=config.baud, faults=LinkFaults(drop_byte=config.byte_loss)
+            maze, twin_config, baud=config.baud, faults=LinkFaults(drop_byte=twin.byte_loss)
         )
-        link: Link = PacedLink(robot.link) if config.realtime else robot.link
+        link: Link = PacedLink(robot.link) if twin.realtime else robot.link
         camera: Camera = TwinCamera(robot.world)
         backend = Backend(
             "twin",
@@ -112,10 +113,10 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
         from hardware.camera import open_camera
         from hardware.serial_link import SerialLink
 
-        assert config.port is not None
-        serial_link = SerialLink(config.port, config.baud)
+        assert config.lab.port is not None
+        serial_link = SerialLink(config.lab.port, config.baud)
         try:
-            camera = open_camera(config.camera)
+            camera = open_camera(config.lab.camera)
         except Exception:
             serial_link.close()
             raise

@@ -12,11 +12,10 @@ import yaml
 
 from learners.registry import learner_names
 from mazelab.errors import ConfigError
-from mazelab.maze.model import SURFACES
+from mazelab.runs.settings import LabSettings, TwinSettings
 from mazelab.seeding import check_seed
 from mazelab.simulation.presets import PRESETS
 from mazelab.vision.camera import VIDEO_SUFFIXES
-from mazelab.vision.camera_profile import load_camera_profile
 
 BACKENDS = ("twin", "real")
 DETECTORS = ("disc", "blob", "paper")  # disc: the runs' default since 0.5.0
@@ -25,11 +24,37 @@ DETECTORS = ("disc", "blob", "paper")  # disc: the runs' default since 0.5.0
 ROBOT_KEYS = ("firmware", "firmware_name", "protocol")
 # ... and what a warm start carried over (`--init-from`)
 NOTE_KEYS = (*ROBOT_KEYS, "warm_start")
+TWIN_FIELDS = tuple(f.name for f in dataclasses.fields(TwinSettings))
+LAB_FIELDS = tuple(f.name for f in dataclasses.fields(LabSettings))
+GROUPS = {"twin": TwinSettings, "lab": LabSettings}
 
 
 @dataclass(frozen=True)
 class RunConfig:
-    """A learning run on the twin or the real robot."""
+    """A learning run on the twin or the real robot: what it learns, and the settings of the
+    loop; `twin` and `lab` hold the settings only one backend uses.
+
+    Args:
+        maze: a bundled maze's name or a maze YAML file.
+        learner: one of `learners.registry.learner_names()`.
+        trials: trials to reach the goal (a given-up trial does not count).
+        seed: seeds every random stream of the run (the learner's and the twin's).
+        preset: the learner's parameters (`mazelab.simulation.presets`).
+        overrides: learner parameters that replace the preset's (`epsilon_start`, `alpha`…).
+        backend: `twin` or `real`.
+        name: the run folder's name after its time (default `<maze>-<learner>`).
+        baud: the radio link's rate (simulated on the twin).
+        detector: `disc` (the runs'), `blob` or `paper`.
+        record: a video file the camera's frames are written to.
+        max_steps_per_trial: a trial gives up after this many steps.
+        max_corrections: commands to bring the robot to a cell before a hand, or a stop.
+        interventions: how often a lab assistant may lift the twin's robot back.
+        checkpoint_every: learning steps between checkpoints.
+        fsync: make the step log durable before each command (the real robot's).
+        init_from: a run folder, checkpoint or saved learner the learner starts from.
+        twin: the twin's settings (`TwinSettings`).
+        lab: the real robot's port and the lab's camera (`LabSettings`).
+    """
 
     maze: str = "lab-15x15"
     learner: str = "q"
@@ -39,20 +64,7 @@ class RunConfig:
     overrides: dict[str, Any] = field(default_factory=dict)
     backend: str = "twin"
     name: str = ""
-    # twin
-    noise_scale: float = 1.0
-    roughness_scale: float = 1.0
-    surface: str | None = None
-    drift: float = 0.0
-    line_miss: float = 0.0
-    byte_loss: float = 0.0
-    realtime: bool = False
-    gui: bool = False
-    camera_profile: str = "ideal"  # a bundled camera profile or a .yaml file of one
-    # real robot
-    port: str | None = None
-    baud: int = 300
-    camera: str = "0"
+    baud: int = 300  # the radio link's, simulated on the twin
     # loop
     detector: str = "disc"
     record: str | None = None
@@ -61,7 +73,9 @@ class RunConfig:
     interventions: int = 3
     checkpoint_every: int = 50
     fsync: bool = True
-    init_from: str | None = None  # a run folder, checkpoint or saved learner to start from
+    init_from: str | None = None
+    twin: TwinSettings = field(default_factory=TwinSettings)
+    lab: LabSettings = field(default_factory=LabSettings)
 
     def __post_init__(self) -> None:
         if self.learner not in learner_names():
@@ -76,9 +90,6 @@ class RunConfig:
             )
         if self.detector not in DETECTORS:
             raise ConfigError("detector", f"{self.detector!r}", allowed=", ".join(DETECTORS))
-        load_camera_profile(self.camera_profile)  # an unknown profile fails here, in one line
-        if self.surface is not None and self.surface not in SURFACES:
-            raise ConfigError("surface", f"{self.surface!r}", allowed=", ".join(SURFACES))
         if self.trials < 1:
             raise ConfigError("trials", f"{self.trials}", allowed="a positive integer")
         check_seed("seed", self.seed)
@@ -86,16 +97,23 @@ class RunConfig:
             raise ConfigError(
                 "record", f"cannot write video {self.record}", allowed=", ".join(VIDEO_SUFFIXES)
             )
-        if self.backend == "real" and not self.port:
+        if self.backend == "real" and not self.lab.port:
             raise ConfigError(
                 "port", "missing for --backend real", allowed="a device such as /dev/ttyUSB0"
             )
-        if not 0.0 <= self.byte_loss <= 1.0:
-            raise ConfigError("byte_loss", f"{self.byte_loss}", allowed="a probability 0..1")
         if self.interventions < 0:
             raise ConfigError("interventions", f"{self.interventions}", allowed=">= 0")
         if self.checkpoint_every < 1:
             raise ConfigError("checkpoint_every", f"{self.checkpoint_every}", allowed=">= 1")
+
+    @classmethod
+    def from_flat(cls, settings: Mapping[str, Any]) -> RunConfig:
+        """A RunConfig from one flat mapping (command-line options, 0.10.0's config.yaml): the
+        twin's and the lab's settings are picked out by name."""
+        flat = dict(settings)
+        twin = {k: flat.pop(k) for k in TWIN_FIELDS if k in flat}
+        lab = {k: flat.pop(k) for k in LAB_FIELDS if k in flat}
+        return cls(**flat, twin=TwinSettings(**twin), lab=LabSettings(**lab))
 
     def as_dict(self) -> dict[str, Any]:
         """Plain data for config.yaml."""
@@ -111,7 +129,8 @@ class RunConfig:
 
     @classmethod
     def read(cls, path: Path) -> RunConfig:
-        """Read config.yaml; errors name the file and the field."""
+        """Read config.yaml (also 0.10.0's, with every setting at the top level); errors name
+        the file and the field (`twin.drift` for one under `twin:`)."""
         try:
             data = yaml.safe_load(path.read_text(encoding="utf-8"))
         except (OSError, yaml.YAMLError) as exc:
@@ -120,18 +139,52 @@ class RunConfig:
             raise ConfigError("top level", "expected a mapping", source=str(path))
         for key in NOTE_KEYS:
             data.pop(key, None)
-        known = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(data) - known)
-        if unknown:
-            raise ConfigError(
-                unknown[0], "unknown key", allowed=", ".join(sorted(known)), source=str(path)
-            )
+        settings = {name: _read_group(name, group, data, path) for name, group in GROUPS.items()}
+        _refuse_unknown(data, cls, path)
         try:
-            return cls(**data)
+            return cls(**data, **settings)
         except ConfigError as exc:
             raise exc.located(str(path)) from None
         except TypeError as exc:
             raise ConfigError("config", str(exc), source=str(path)) from None
+
+
+def _read_group(name: str, group: type, data: dict[str, Any], path: Path) -> Any:
+    """The settings group `name` of config.yaml's `data` (its section, or in 0.10.0's layout
+    its fields at the top level, which are taken out of `data`); errors name the field as
+    the file has it."""
+    section = data.pop(name, None) or {}
+    if not isinstance(section, dict):
+        raise ConfigError(name, "expected a mapping", source=str(path))
+    _refuse_unknown(section, group, path, prefix=f"{name}.")
+    flat = {k: data.pop(k) for k in list(data) if k in _field_names(group)}
+    twice = sorted(set(section) & set(flat))
+    if twice:
+        raise ConfigError(
+            twice[0], f"given twice, at the top level and under {name}:",
+            allowed=f"{name}.{twice[0]} alone", source=str(path),
+        )  # fmt: skip
+    written = {k: f"{name}.{k}" for k in section} | {k: k for k in flat}
+    try:
+        return group(**section, **flat)
+    except ConfigError as exc:
+        field_name = written.get(exc.field, f"{name}.{exc.field}")
+        raise ConfigError(field_name, exc.problem, allowed=exc.allowed, source=str(path)) from None
+    except TypeError as exc:
+        raise ConfigError(name, str(exc), source=str(path)) from None
+
+
+def _field_names(group: type) -> set[str]:
+    return {f.name for f in dataclasses.fields(group)}
+
+
+def _refuse_unknown(data: Mapping[str, Any], group: type, path: Path, prefix: str = "") -> None:
+    """A ConfigError naming the first key of `data` that is not a field of `group`."""
+    known = _field_names(group)
+    unknown = sorted(set(data) - known)
+    if unknown:
+        allowed = ", ".join(prefix + k for k in sorted(known))
+        raise ConfigError(prefix + unknown[0], "unknown key", allowed=allowed, source=str(path))
 
 
 def read_note(path: Path, key: str) -> Any:

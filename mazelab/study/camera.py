@@ -18,6 +18,7 @@ from mazelab.maze.io import load_maze
 from mazelab.maze.model import INCH_M
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import write_json_atomic
+from mazelab.runs.settings import TwinSettings
 from mazelab.seeding import make_rng
 from mazelab.study.transfer import run_or_resume, settled_trial
 from mazelab.vision.locator import RobotLocator
@@ -87,7 +88,7 @@ def execute_camera(spec: CameraSpec) -> dict[str, Any]:
         walk = walk_counts(spec)
         config = RunConfig(
             maze=spec.maze, learner=spec.learner, trials=spec.trials, seed=spec.seed,
-            preset=spec.preset, camera_profile=spec.profile,
+            preset=spec.preset, twin=TwinSettings(camera_profile=spec.profile),
         )  # fmt: skip
         summary = run_or_resume(spec.folder / "run", config)
         shortest = shortest_path_length(load_maze(spec.maze))

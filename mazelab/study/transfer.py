@@ -18,6 +18,7 @@ from mazelab.maze.io import load_maze, save_maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import CHECKPOINT, CONFIG, SUMMARY, write_json_atomic
 from mazelab.runs.launch import resume_run, start_run
+from mazelab.runs.settings import TwinSettings
 from mazelab.runs.summary import RunSummary, read_summary
 from mazelab.seeding import make_rng
 from mazelab.simulation.simulate import SimulationConfig, run_one
@@ -106,7 +107,7 @@ def _pretrain(spec: TransferSpec) -> dict[str, Any]:
         return {"total_actions": grid.total_steps, "final_path": grid.final_path}
     summary = run_or_resume(spec.source(), RunConfig(
         maze=spec.maze, learner=spec.learner, trials=spec.pretrain_trials, seed=spec.seed,
-        preset=spec.preset, camera_profile=spec.camera_profile,
+        preset=spec.preset, twin=TwinSettings(camera_profile=spec.camera_profile),
     ))  # fmt: skip
     return {"total_actions": summary["total_actions"], "final_path": summary["final_path_length"]}
 
@@ -117,7 +118,7 @@ def twin_run_config(spec: TransferSpec) -> RunConfig:
         maze=str(moved_maze(spec)), learner=spec.learner, trials=spec.trials,
         seed=spec.seed + 1000,  # the robot's run draws other numbers than its pretraining
         preset=spec.preset, init_from=str(spec.source()) if spec.mode == "warm" else None,
-        camera_profile=spec.camera_profile,
+        twin=TwinSettings(camera_profile=spec.camera_profile),
     )  # fmt: skip
 
 

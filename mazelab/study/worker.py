@@ -16,6 +16,7 @@ from mazelab.maze.model import Maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import CHECKPOINT, SUMMARY, StepLog, write_json_atomic
 from mazelab.runs.launch import resume_run, start_run
+from mazelab.runs.settings import TwinSettings
 from mazelab.runs.summary import RunSummary, read_summary
 from mazelab.study.plan import RunSpec
 
@@ -57,8 +58,11 @@ def _learning_run(spec: RunSpec) -> RunSummary:
     folder.parent.mkdir(parents=True, exist_ok=True)
     config = RunConfig(
         maze=spec.maze, learner=spec.learner, trials=spec.trials, seed=spec.seed,
-        preset=spec.preset, noise_scale=spec.noise_scale,
-        roughness_scale=spec.roughness_scale, camera_profile=spec.camera_profile, fsync=False,
+        preset=spec.preset, fsync=False,
+        twin=TwinSettings(
+            noise_scale=spec.noise_scale, roughness_scale=spec.roughness_scale,
+            camera_profile=spec.camera_profile,
+        ),
     )  # fmt: skip
     return start_run(config, folder)[1]
 

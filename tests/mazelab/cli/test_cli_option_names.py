@@ -41,11 +41,12 @@ def test_a_field_from_a_resumed_runs_config_keeps_its_file_name(
 ) -> None:
     folder = tmp_path / "run"
     folder.mkdir()
-    data = {**RunConfig(maze="lab-6x6-6").as_dict(), "camera_profile": "nope"}
+    data = RunConfig(maze="lab-6x6-6").as_dict()
+    data["twin"]["camera_profile"] = "nope"
     (folder / "config.yaml").write_text(yaml.safe_dump(data), encoding="utf-8")
     assert main(["run", "--resume", str(folder)]) == 2
     err = capsys.readouterr().err
-    assert f"{folder / 'config.yaml'}: field 'camera_profile': no profile 'nope'" in err, err
+    assert f"{folder / 'config.yaml'}: field 'twin.camera_profile': no profile 'nope'" in err, err
 
 
 def test_simulate_names_the_option(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -14,6 +14,7 @@ from mazelab.interface.state import LoopState
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
 from mazelab.runs.launch import resume_run, start_run
+from mazelab.runs.settings import TwinSettings
 
 STOP_AFTER_STEPS = 23  # past a few checkpoints (every 7 steps), before the run's end
 READINGS_ORDER = ("ir_counts", "ir_detected", "line_counts", "line_detected", "touch")
@@ -59,7 +60,7 @@ def whole_and_stopped(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, P
     """One uninterrupted run and the same run stopped after STOP_AFTER_STEPS steps."""
     root = tmp_path_factory.mktemp("formats")
     config = RunConfig(maze="lab-6x6-6", learner="q", trials=3, seed=1, checkpoint_every=7,
-                       line_miss=0.05)  # fmt: skip
+                       twin=TwinSettings(line_miss=0.05))  # fmt: skip
     whole, _ = start_run(config, root / "whole")
     with pytest.raises(Stop):
         start_run(config, root / "stopped", progress=_stop_after(STOP_AFTER_STEPS))

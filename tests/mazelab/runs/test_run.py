@@ -3,6 +3,7 @@ drift corrections, the real serial path to a served twin, and resume after SIGKI
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import signal
@@ -25,6 +26,7 @@ from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
 from mazelab.runs.launch import resume_run, start_run
+from mazelab.runs.settings import LabSettings, TwinSettings
 from mazelab.runs.summary import RunSummary
 from mazelab.simulation.simulate import SimulationConfig, run_one
 from tests.mazelab.interface.test_records import documented_fields
@@ -94,7 +96,9 @@ def _every_kind_known_and_every_command_answered(records: list[dict[str, Any]]) 
 
 @pytest.mark.slow
 def test_missed_lines_are_corrected_logged_and_the_run_still_converges(tmp_path: Path) -> None:
-    config = RunConfig(maze="lab-6x6-6", trials=25, seed=2, line_miss=0.02, fsync=False)
+    config = RunConfig(
+        maze="lab-6x6-6", trials=25, seed=2, fsync=False, twin=TwinSettings(line_miss=0.02)
+    )
     summary, _ = _converged_with_logged_corrections(config, tmp_path / "run")
     assert summary["timeouts"] > 0, "2 % missed tape crossings should leave the robot short"
 
@@ -104,7 +108,9 @@ def test_servo_drift_is_caught_by_vision_and_the_run_still_converges(tmp_path: P
     # a 1 % gain difference between the servos: the robot arcs off its cell centres; the
     # camera sees it off centre and the loop recentres it (the firmware core's squaring on the
     # tape keeps it out of wrong cells), every recentre logged
-    config = RunConfig(maze="lab-6x6-6", trials=25, seed=0, drift=0.01, fsync=False)
+    config = RunConfig(
+        maze="lab-6x6-6", trials=25, seed=0, fsync=False, twin=TwinSettings(drift=0.01)
+    )
     folder, summary = start_run(config, tmp_path / "run")
     records = StepLog.read(folder / "steps.jsonl")
     needed = [r for r in records if r["kind"] == "recentre_needed"]
@@ -151,8 +157,9 @@ def test_real_backend_runs_through_pyserial_against_a_served_twin(
 ) -> None:
     device, camera = served_twin
     config = RunConfig(
-        maze=str(near_maze), trials=3, seed=0, backend="real", port=device, camera=camera
-    )
+        maze=str(near_maze), trials=3, seed=0, backend="real",
+        lab=LabSettings(port=device, camera=camera),
+    )  # fmt: skip
     folder, summary = start_run(config, tmp_path / "real")
     assert summary["backend"] == "real"
     assert summary["final_path_length"] == shortest_path_length(load_maze(str(near_maze)))
@@ -170,8 +177,8 @@ def test_a_real_backend_resume_greets_corrects_and_logs_it(
     step log holds those commands, so its corrections add up to the summary's."""
     device, camera = served_twin
     config = RunConfig(
-        maze=str(near_maze), trials=3, seed=0, backend="real", port=device, camera=camera,
-        checkpoint_every=5,
+        maze=str(near_maze), trials=3, seed=0, backend="real", checkpoint_every=5,
+        lab=LabSettings(port=device, camera=camera),
     )  # fmt: skip
     folder = tmp_path / "real"
 
@@ -252,15 +259,15 @@ def test_when_corrections_run_out_the_lab_hand_places_the_robot_and_says_so(
     # 2 % missed lines leave the robot in wrong cells; with one correction allowed each time,
     # the lab hand is needed whenever one is not enough
     config = RunConfig(
-        maze="lab-6x6-6", trials=25, seed=0, line_miss=0.02, fsync=False, max_corrections=1,
-        interventions=50,
+        maze="lab-6x6-6", trials=25, seed=0, fsync=False, max_corrections=1,
+        interventions=50, twin=TwinSettings(line_miss=0.02),
     )  # fmt: skip
     folder, summary = start_run(config, tmp_path / "run")
     placed = [r for r in StepLog.read(folder / "steps.jsonl") if r["kind"] == "intervention"]
     assert summary["interventions"] == len(placed) >= 1
     assert summary["trials"] == 25, "every trial reached the goal"
     assert summary["final_path_length"] is not None, "and the learner has a path"
-    strict = RunConfig(**{**config.as_dict(), "interventions": 0})
+    strict = dataclasses.replace(config, interventions=0)
     with pytest.raises(CorrectionError, match="cannot be brought to cell"):
         start_run(strict, tmp_path / "strict")
     assert (tmp_path / "strict" / "checkpoint.json").exists(), "kept for --resume"

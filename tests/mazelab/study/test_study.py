@@ -132,7 +132,7 @@ def test_a_study_runs_every_run_through_its_camera_profile(tmp_path: Path) -> No
     assert (summary["runs"], summary["failed"]) == (1, 0), summary
     config = yaml.safe_load((tmp_path / "runs" / f"smooth-{LEARNER}-s0" / "run" / "config.yaml")
                             .read_text("utf-8"))  # fmt: skip
-    assert config["camera_profile"] == "webcam", config
+    assert config["twin"]["camera_profile"] == "webcam", config
     assert json.loads((tmp_path / "study.json").read_text())["camera_profile"] == "webcam"
     assert "camera `webcam`" in (tmp_path / "report.md").read_text()
 

@@ -41,7 +41,7 @@ def test_every_twin_run_of_the_plan_goes_through_the_studys_camera(tmp_path: Pat
     assert {s.camera_profile for s in pre + runs} == {"webcam"}
     for run in runs:
         config = twin_run_config(run)
-        assert config.camera_profile == "webcam", f"{run.key}: {config.camera_profile}"
+        assert config.twin.camera_profile == "webcam", f"{run.key}: {config.twin.camera_profile}"
         assert config.maze == str(moved_maze(run)), run.key
     assert study.as_dict()["camera_profile"] == "webcam"
     ideal = TransferStudy(maze="lab-6x6-6", learners=("q",), moved=(2,))
