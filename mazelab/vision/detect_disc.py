@@ -125,9 +125,12 @@ def _detect(
     contrast, inner, ring = contrast_map(coarse, radius / step, black)
     # only disc-bright candidates: a tape crossing between dark cubes has contrast too
     # a border's corner outside the grid is bright and disc-sized too: only over the grid
-    on_grid = calibration.disc_on_grid[y0:y1:step, x0:x1:step][: coarse.shape[0], : coarse.shape[1]]
-    brightest = cv2.minMaxLoc(inner, mask=on_grid.view(np.uint8))[1] if on_grid.any() else 0.0
-    scores = np.where(on_grid & (inner >= BRIGHT_SHARE * brightest), contrast, -1.0)
+    on_grid = calibration.disc_on_grid_sampled(step, y0, x0)[: coarse.shape[0], : coarse.shape[1]]
+    brightest = cv2.minMaxLoc(inner, mask=on_grid)[1]  # 0 with no pixel on the grid
+    candidate = np.greater_equal(inner, BRIGHT_SHARE * brightest).view(np.uint8)
+    cv2.bitwise_and(candidate, on_grid, dst=candidate)  # 1 where both
+    scores = np.full_like(contrast, -1.0)
+    cv2.copyTo(contrast, candidate, scores)
     rated: list[tuple[float, float, float, tuple[float, float]]] = []
     for cy, cx in _peaks(scores, radius / step, CANDIDATES):
         bound = _ramp(float(scores[cy, cx]), CONTRAST_FLOOR, CONTRAST_FULL)

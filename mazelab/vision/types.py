@@ -161,6 +161,21 @@ class Calibration:
         inside &= (y > margin) & (y < self.rows - margin)
         return inside
 
+    def disc_on_grid_sampled(self, step: int, y0: int, x0: int) -> np.ndarray:
+        """`disc_on_grid` as 0/1 bytes, every `step`-th pixel from (x0, y0) on (what a detector
+        rating at 1/`step` resolution sees): one contiguous copy per phase, kept."""
+        key = (step, y0 % step, x0 % step)
+        sampled = self._disc_on_grid_sampled.get(key)
+        if sampled is None:
+            sampled = self._disc_on_grid_sampled[key] = np.ascontiguousarray(
+                self.disc_on_grid[key[1] :: step, key[2] :: step], dtype=np.uint8
+            )
+        return sampled[y0 // step :, x0 // step :]
+
+    @functools.cached_property
+    def _disc_on_grid_sampled(self) -> dict[tuple[int, int, int], np.ndarray]:
+        return {}
+
     def cell_of_disc(self, u: float, v: float) -> Cell | None:
         """The maze cell under a disc seen at (u, v), or None outside the grid."""
         return self.cell_at_floor(*self.disc_floor_point(u, v))
