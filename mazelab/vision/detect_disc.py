@@ -14,13 +14,14 @@ found: a wrong cell is worse than none.
 from __future__ import annotations
 
 import contextlib
-import functools
 import math
 from collections.abc import Iterator
+from typing import NamedTuple
 
 import cv2
 import numpy as np
 
+from mazelab.vision.disc_outline import odd_size, outline
 from mazelab.vision.types import DISC_AHEAD_M, Calibration, Detection
 
 TRUSTED_CONFIDENCE = 0.5  # below this a detection is reported as not found
@@ -34,15 +35,8 @@ MARGIN_NONE_CELLS = 0.01  # a disc this near a cell border could be either side:
 MARGIN_FULL_CELLS = 0.04  # (the detector's errors on twin frames stay below 0.03 cells) —
 HEADED_MARGIN_NONE_CELLS = 0.008  # or, with the robot's heading given and the disc's lean
 HEADED_MARGIN_FULL_CELLS = 0.018  # removed, below 0.015 cells
-OUTLINE_LEVEL = 0.65  # of the way from the ring's gray to the disc's white
 HALF_RES_ABOVE_PX = 80  # larger regions are searched at half resolution first
-CIRCLE_RADII = 1.15  # the centroid is refined inside this many disc radii of itself
 CANDIDATES = 3  # the best few peaks are outlined and rated; the best must stand out
-_SQUARE_3 = np.ones((3, 3), np.uint8)
-
-
-def _odd(value: float) -> int:
-    return max(3, round(value) | 1)
 
 
 def contrast_map(
@@ -51,9 +45,9 @@ def contrast_map(
     """(contrast, inner mean, ring mean) per pixel for a disc of `radius_px` centred there:
     contrast = (inner − ring) / (inner − black), unchanged by the light's gain and offset."""
     a, b, c = (
-        _odd(radius_px * INNER_SIDE),
-        _odd(radius_px * MIDDLE_SIDE),
-        _odd(radius_px * OUTER_SIDE),
+        odd_size(radius_px * INNER_SIDE),
+        odd_size(radius_px * MIDDLE_SIDE),
+        odd_size(radius_px * OUTER_SIDE),
     )
     edge = cv2.BORDER_REFLECT
     inner = cv2.boxFilter(pixels, cv2.CV_32F, (a, a), borderType=edge)
@@ -103,6 +97,15 @@ def one_opencv_thread() -> Iterator[None]:
         cv2.setNumThreads(threads)
 
 
+class _Candidate(NamedTuple):
+    """A rated disc-like piece: its rating, centre (u, v) [px] and floor point [cells]."""
+
+    quality: float
+    u: float
+    v: float
+    floor: tuple[float, float]
+
+
 def _detect(
     frame: np.ndarray,
     calibration: Calibration,
@@ -117,6 +120,19 @@ def _detect(
     if pixels.shape[0] < 2 * radius or pixels.shape[1] < 2 * radius:
         return Detection.not_found()
     step = 2 if min(pixels.shape) > HALF_RES_ABOVE_PX and radius >= 6 else 1
+    scores, inner, ring = _score_map(pixels, calibration, radius, step, (x0, y0))
+    rated = _rated(frame, calibration, (scores, inner, ring), step, (x0, y0), pixels.shape)
+    if not rated:
+        return Detection.not_found()
+    return _verdict(rated, calibration, trusted, heading_rad, disc_ahead_m)
+
+
+def _score_map(
+    pixels: np.ndarray, calibration: Calibration, radius: float, step: int, origin: tuple[int, int]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(scores, inner mean, ring mean) at 1/`step` resolution over `pixels` (whose first
+    pixel is `origin` in the frame): the contrast where a disc's centre can be and the inner
+    box is disc-bright, −1 elsewhere."""
     coarse = pixels if step == 1 else cv2.resize(
         pixels, (pixels.shape[1] // 2, pixels.shape[0] // 2), interpolation=cv2.INTER_LINEAR
     )  # fmt: skip
@@ -125,39 +141,66 @@ def _detect(
     contrast, inner, ring = contrast_map(coarse, radius / step, black)
     # only disc-bright candidates: a tape crossing between dark cubes has contrast too
     # a border's corner outside the grid is bright and disc-sized too: only over the grid
+    x0, y0 = origin
     on_grid = calibration.disc_on_grid_sampled(step, y0, x0)[: coarse.shape[0], : coarse.shape[1]]
     brightest = cv2.minMaxLoc(inner, mask=on_grid)[1]  # 0 with no pixel on the grid
     candidate = np.greater_equal(inner, BRIGHT_SHARE * brightest).view(np.uint8)
     cv2.bitwise_and(candidate, on_grid, dst=candidate)  # 1 where both
     scores = np.full_like(contrast, -1.0)
     cv2.copyTo(contrast, candidate, scores)
-    rated: list[tuple[float, float, float, tuple[float, float]]] = []
+    return scores, inner, ring
+
+
+def _rated(
+    frame: np.ndarray,
+    calibration: Calibration,
+    maps: tuple[np.ndarray, np.ndarray, np.ndarray],
+    step: int,
+    origin: tuple[int, int],
+    shape: tuple[int, ...],
+) -> list[_Candidate]:
+    """The best few peaks of the score map (of the `shape` pixels from `origin` on, at
+    1/`step` resolution), outlined in the whole frame and rated, until one can no longer beat
+    the best nor make it doubtful."""
+    scores, inner, ring = maps
+    x0, y0 = origin
+    radius = calibration.disc_radius_px()
+    rated: list[_Candidate] = []
     for cy, cx in _peaks(scores, radius / step, CANDIDATES):
         bound = _ramp(float(scores[cy, cx]), CONTRAST_FLOOR, CONTRAST_FULL)
-        if rated and bound <= max(r[0] for r in rated) - 0.3:
+        if rated and bound <= max(r.quality for r in rated) - 0.3:
             break  # neither better than the best nor close enough to make it doubtful
-        px = min(cx * step + step // 2, pixels.shape[1] - 1)
-        py = min(cy * step + step // 2, pixels.shape[0] - 1)
+        px = min(cx * step + step // 2, shape[1] - 1)
+        py = min(cy * step + step // 2, shape[0] - 1)
         bright, dark = float(inner[cy, cx]), float(ring[cy, cx])
         # outlined in the whole frame: a piece that runs on past the region's edge is seen to
-        found = _outline(frame, x0 + px, y0 + py, bright, dark, radius)
+        found = outline(frame, x0 + px, y0 + py, bright, dark, radius)
         if found is None:
             continue
-        u, v, area_px, fill, aspect = found
-        floor = calibration.disc_floor_point(u, v)
+        floor = calibration.disc_floor_point(found.u, found.v)
         expected = math.pi * calibration.disc_radius_px_at(*floor) ** 2
         quality = (
             _ramp(float(scores[cy, cx]), CONTRAST_FLOOR, CONTRAST_FULL)
-            * (1.0 - _ramp(abs(area_px / expected - 1.0), 0.25, 0.7))
-            * (1.0 - _ramp(abs(fill - math.pi / 4), 0.1, 0.3))
-            * (1.0 - _ramp(aspect - 1.0, 0.3, 0.8))
+            * (1.0 - _ramp(abs(found.area_px / expected - 1.0), 0.25, 0.7))
+            * (1.0 - _ramp(abs(found.fill - math.pi / 4), 0.1, 0.3))
+            * (1.0 - _ramp(found.aspect - 1.0, 0.3, 0.8))
         )
-        rated.append((quality, u, v, floor))
-    if not rated:
-        return Detection.not_found()
-    rated.sort(key=lambda r: -r[0])
+        rated.append(_Candidate(quality, found.u, found.v, floor))
+    return rated
+
+
+def _verdict(
+    rated: list[_Candidate],
+    calibration: Calibration,
+    trusted: float,
+    heading_rad: float | None,
+    disc_ahead_m: float,
+) -> Detection:
+    """The best candidate, trusted or reported as not found: its confidence is its rating,
+    how far it stands out from the second and how far it is from a cell border."""
+    rated.sort(key=lambda r: -r.quality)
     quality, u, v, floor = rated[0]
-    second = rated[1][0] if len(rated) > 1 else 0.0
+    second = rated[1].quality if len(rated) > 1 else 0.0
     margin = (MARGIN_NONE_CELLS, MARGIN_FULL_CELLS)
     if heading_rad is not None:
         floor = axle_floor_point(floor, calibration.cell_size_m, heading_rad, disc_ahead_m)
@@ -210,74 +253,3 @@ def border_margin(floor: tuple[float, float]) -> float:
 def _ramp(value: float, low: float, high: float) -> float:
     """0 at or below `low`, 1 at or above `high`, linear between."""
     return min(1.0, max(0.0, (value - low) / (high - low)))
-
-
-@functools.lru_cache(maxsize=8)
-def _round_kernel(size: int) -> np.ndarray:
-    """An elliptical structuring element `size` pixels across."""
-    return np.asarray(cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (size, size)), np.uint8)
-
-
-def _outline(
-    pixels: np.ndarray, px: int, py: int, bright: float, dark: float, radius: float
-) -> tuple[float, float, float, float, float] | None:
-    """(u, v, area, fill, aspect) of the disc around the contrast peak (px, py) of the frame
-    `pixels`: the pixels
-    above OUTLINE_LEVEL of the way from the ring to the disc's own white (which keeps out a
-    grey border the disc stands beside), opened (tape is thinner than the kernel), the piece
-    at the peak; its centre weighted by how far each pixel is above that level (any weight
-    that grows with the gray keeps a blurred disc's centre where it was)."""
-    half = math.ceil(OUTER_SIDE / 2 * radius)
-    height, width = pixels.shape
-    wx0, wy0 = max(0, px - half), max(0, py - half)
-    window = pixels[wy0 : min(height, py + half + 1), wx0 : min(width, px + half + 1)]
-    cx, cy = px - wx0, py - wy0
-    white = bright  # the inner box lies inside the disc: its mean is the disc's white
-    level = dark + OUTLINE_LEVEL * (white - dark)
-    # a pixel is at least `level` when it is above the whole number just below it
-    mask = cv2.threshold(window, math.ceil(level) - 1, 1, cv2.THRESH_BINARY)[1]
-    kernel = _round_kernel(_odd(radius * 0.8))  # wider than tape and a 2x4 border from above
-    mask = np.asarray(cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel), np.uint8)
-    count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
-    if count < 2:
-        return None
-    label = int(labels[cy, cx])
-    if label == 0:  # the peak fell between pieces: take the largest
-        label = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    left, top = int(stats[label, cv2.CC_STAT_LEFT]), int(stats[label, cv2.CC_STAT_TOP])
-    right = left + int(stats[label, cv2.CC_STAT_WIDTH])
-    bottom = top + int(stats[label, cv2.CC_STAT_HEIGHT])
-    rows, cols = window.shape
-    if (
-        (left == 0 and wx0 > 0) or (top == 0 and wy0 > 0)
-        or (right == cols and wx0 + cols < width) or (bottom == rows and wy0 + rows < height)
-    ):  # fmt: skip
-        return None  # it runs on past a disc's reach: a border or the tape, not the disc
-    # the piece and a pixel round it (what the dilation can reach): the weights are 0 elsewhere
-    bx0, by0 = max(0, left - 1), max(0, top - 1)
-    bx1, by1 = min(cols, right + 1), min(rows, bottom + 1)
-    piece = (labels[by0:by1, bx0:bx1] == label).astype(np.uint8)
-    grown = cv2.dilate(piece, _SQUARE_3)
-    weights = window[by0:by1, bx0:bx1].astype(np.float32)
-    weights -= level
-    weights *= 1.0 / max(white - level, 1.0)
-    cv2.max(weights, 0.0, dst=weights)  # clipped to 0..1 (np.clip's wrapper costs more)
-    cv2.min(weights, 1.0, dst=weights)
-    weights *= grown
-    moments = cv2.moments(weights)
-    if moments["m00"] <= 0:
-        return None
-    u, v = moments["m10"] / moments["m00"], moments["m01"] / moments["m00"]
-    # tape touching the disc's edge: keep only a disc-sized circle round that centre
-    circle = np.zeros(weights.shape, np.uint8)
-    cv2.circle(circle, (round(u * 16), round(v * 16)), round(CIRCLE_RADII * radius * 16), 1, -1,
-               shift=4)  # fmt: skip
-    weights *= circle
-    moments = cv2.moments(weights)
-    if moments["m00"] <= 0:
-        return None
-    u, v = moments["m10"] / moments["m00"], moments["m01"] / moments["m00"]
-    u, v = wx0 + bx0 + u, wy0 + by0 + v
-    w, h = float(stats[label, cv2.CC_STAT_WIDTH]), float(stats[label, cv2.CC_STAT_HEIGHT])
-    area = float(stats[label, cv2.CC_STAT_AREA])
-    return u, v, area, area / (w * h), max(w, h) / max(min(w, h), 1.0)
