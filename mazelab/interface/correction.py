@@ -148,45 +148,54 @@ class Corrector:
                 if recentre:
                     self.recentre(target)
                 return made
-            if made >= self.max_corrections and self._intervene(target, seen):
+            if made >= self.max_corrections:
+                if not self._intervene(target, seen):
+                    raise CorrectionError(
+                        f"the robot cannot be brought to cell {list(target)}: the camera sees "
+                        f"it in {'no cell' if seen is None else list(seen)} after {made} "
+                        "corrections"
+                    )
                 made = 0
                 continue
-            if made >= self.max_corrections:
-                raise CorrectionError(
-                    f"the robot cannot be brought to cell {list(target)}: the camera sees it in "
-                    f"{'no cell' if seen is None else list(seen)} after {made} corrections"
-                )
             made += 1
             if seen is None:
                 self._off_border(target)
-                continue
-            avoid = {edge for edge, n in refused.items() if n >= 2}
-            direction = first_step(seen, target, self.state.known_free, avoid)
-            if self.sight.offset_toward(direction) > SKIP_LINE_CELLS:
-                back = direction.opposite
-                if back.step(seen) in self.state.known_free:  # out the far side and in again
-                    self.state.recentres += 1
-                    self.timed("correction", partial(self.drive, seen, back, RecordKind.RECENTRE))
-                    self.timed(
-                        "correction",
-                        partial(self.drive, back.step(seen), direction, RecordKind.RECENTRE),
-                    )
-                    continue
-            result = self.timed(
-                "correction", partial(self.drive, seen, direction, RecordKind.CORRECTION, target)
+            else:
+                self._step_toward(seen, target, refused)
+
+    def _step_toward(
+        self, seen: Cell, target: Cell, refused: dict[tuple[Cell, Direction], int]
+    ) -> None:
+        """One correction from `seen` toward `target`, over known-free cells and around moves
+        refused twice (counted in `refused`); a robot already past the line toward that side
+        backs out the far side first."""
+        avoid = {edge for edge, n in refused.items() if n >= 2}
+        direction = first_step(seen, target, self.state.known_free, avoid)
+        if self.sight.offset_toward(direction) > SKIP_LINE_CELLS:
+            back = direction.opposite
+            if back.step(seen) in self.state.known_free:  # out the far side and in again
+                self.state.recentres += 1
+                self.timed("correction", partial(self.drive, seen, back, RecordKind.RECENTRE))
+                self.timed(
+                    "correction",
+                    partial(self.drive, back.step(seen), direction, RecordKind.RECENTRE),
+                )
+                return
+        result = self.timed(
+            "correction", partial(self.drive, seen, direction, RecordKind.CORRECTION, target)
+        )
+        self.state.corrections += 1
+        if result.outcome is MoveOutcome.MOVED:
+            return
+        refused[(seen, direction)] = refused.get((seen, direction), 0) + 1
+        if (
+            target not in self.state.known_free
+            and direction.step(seen) == target
+            and refused[(seen, direction)] >= 2
+        ):
+            raise UnconfirmedCellError(
+                f"cell {list(target)} refuses the robot and the camera has never seen it there"
             )
-            self.state.corrections += 1
-            if result.outcome is not MoveOutcome.MOVED:
-                refused[(seen, direction)] = refused.get((seen, direction), 0) + 1
-                if (
-                    target not in self.state.known_free
-                    and direction.step(seen) == target
-                    and refused[(seen, direction)] >= 2
-                ):
-                    raise UnconfirmedCellError(
-                        f"cell {list(target)} refuses the robot and the camera has never "
-                        "seen it there"
-                    )
 
     def _off_border(self, target: Cell) -> None:
         """A disc the camera saw on a cell border but would not place (a robot stopped on
