@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -131,48 +132,11 @@ def _path(
     folder: Path, maze: Maze, summary: RunSummary, state: LoopState, learner: Learner
 ) -> Path:
     fig, ax = plt.subplots(figsize=(5.2, 5.2 * maze.rows / maze.cols + 0.4))
-    colours = np.ones((maze.rows, maze.cols, 3))  # one image, not a patch a cell (3 s)
-    for r in range(maze.rows):
-        for c in range(maze.cols):
-            surface = maze.surface_at((r, c))
-            if surface is not None:
-                colours[r, c] = CUBE_COLOURS[surface]
-            elif (r, c) in state.known_free:
-                colours[r, c] = ENTERED
-    ax.imshow(colours, extent=(0, maze.cols, maze.rows, 0), interpolation="nearest")
+    ax.imshow(_cell_colours(maze, state), extent=(0, maze.cols, maze.rows, 0),
+              interpolation="nearest")  # fmt: skip
     ax.vlines(range(maze.cols + 1), 0, maze.rows, colors="#bbbbbb", linewidth=0.5)
     ax.hlines(range(maze.rows + 1), 0, maze.cols, colors="#bbbbbb", linewidth=0.5)
-    optimal = shortest_path(maze)
-    ax.plot(
-        [c + 0.5 for _, c in optimal],
-        [r + 0.5 for r, _ in optimal],
-        color="#7fbf7f",
-        linewidth=3,
-        alpha=0.6,
-        label=f"a shortest path ({len(optimal) - 1})",
-    )
-    arrows = [
-        (cell, direction.delta) for cell, direction in greedy_arrows(learner, maze, state).items()
-    ]
-    if arrows:  # one quiver, not an annotation an arrow
-        ax.quiver(
-            [c + 0.5 - 0.2 * dc for (_, c), (_, dc) in arrows],
-            [r + 0.5 - 0.2 * dr for (r, _), (dr, _) in arrows],
-            [0.5 * dc for _, (_, dc) in arrows],
-            [0.5 * dr for _, (dr, _) in arrows],
-            angles="xy", scale_units="xy", scale=1, color="#5a6f8a", width=0.004,
-            headwidth=4, headlength=4, headaxislength=3.5,
-        )  # fmt: skip
-    if summary["final_path"]:
-        cells = summary["final_path"]
-        ax.plot(
-            [c + 0.5 for _, c in cells],
-            [r + 0.5 for r, _ in cells],
-            color="#d04040",
-            linewidth=1.5,
-            marker=".",
-            label=f"learned greedy path ({len(cells) - 1})",
-        )
+    _draw_paths(ax, maze, summary, greedy_arrows(learner, maze, state))
     sr, sc = maze.start
     ax.text(sc + 0.5, sr + 0.5, "S", ha="center", va="center", fontsize=9, weight="bold")
     for gr, gc in maze.goals:
@@ -194,6 +158,55 @@ def _path(
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def _cell_colours(maze: Maze, state: LoopState) -> np.ndarray:
+    """path.png's cells as one image (not a patch a cell: 3 s): cubes by surface, the cells
+    the robot entered, white for the rest."""
+    colours = np.ones((maze.rows, maze.cols, 3))
+    for r in range(maze.rows):
+        for c in range(maze.cols):
+            surface = maze.surface_at((r, c))
+            if surface is not None:
+                colours[r, c] = CUBE_COLOURS[surface]
+            elif (r, c) in state.known_free:
+                colours[r, c] = ENTERED
+    return colours
+
+
+def _draw_paths(
+    ax: Any, maze: Maze, summary: RunSummary, best_moves: dict[Cell, Direction]
+) -> None:
+    """A shortest path, the learner's best move in each entered cell and its greedy path."""
+    optimal = shortest_path(maze)
+    ax.plot(
+        [c + 0.5 for _, c in optimal],
+        [r + 0.5 for r, _ in optimal],
+        color="#7fbf7f",
+        linewidth=3,
+        alpha=0.6,
+        label=f"a shortest path ({len(optimal) - 1})",
+    )
+    arrows = [(cell, direction.delta) for cell, direction in best_moves.items()]
+    if arrows:  # one quiver, not an annotation an arrow
+        ax.quiver(
+            [c + 0.5 - 0.2 * dc for (_, c), (_, dc) in arrows],
+            [r + 0.5 - 0.2 * dr for (r, _), (dr, _) in arrows],
+            [0.5 * dc for _, (_, dc) in arrows],
+            [0.5 * dr for _, (dr, _) in arrows],
+            angles="xy", scale_units="xy", scale=1, color="#5a6f8a", width=0.004,
+            headwidth=4, headlength=4, headaxislength=3.5,
+        )  # fmt: skip
+    if summary["final_path"]:
+        cells = summary["final_path"]
+        ax.plot(
+            [c + 0.5 for _, c in cells],
+            [r + 0.5 for r, _ in cells],
+            color="#d04040",
+            linewidth=1.5,
+            marker=".",
+            label=f"learned greedy path ({len(cells) - 1})",
+        )
 
 
 def _timing(folder: Path, summary: RunSummary) -> Path:
