@@ -78,6 +78,11 @@ class RunConfig:
     lab: LabSettings = field(default_factory=LabSettings)
 
     def __post_init__(self) -> None:
+        for name, group in GROUPS.items():
+            if not isinstance(getattr(self, name), group):  # a dict, say: from_flat groups one
+                raise ConfigError(
+                    name, f"a {type(getattr(self, name)).__name__}", allowed=f"a {group.__name__}"
+                )
         if self.learner not in learner_names():
             raise ConfigError(
                 "learner", f"unknown learner {self.learner!r}", allowed=", ".join(learner_names())

@@ -82,3 +82,10 @@ def test_a_bad_field_of_a_flat_config_keeps_its_flat_name(tmp_path: Path) -> Non
     path = _write(tmp_path / "config.yaml", {**_flat(CONFIG), "line_miss": 2.0})
     with pytest.raises(ConfigError, match=re.escape(f"{path}: field 'line_miss': 2.0")):
         RunConfig.read(path)
+
+
+def test_settings_given_as_a_dict_are_refused_in_one_line() -> None:
+    with pytest.raises(
+        ConfigError, match=re.escape("field 'twin': a dict (allowed: a TwinSettings)")
+    ):
+        RunConfig(twin={"drift": 0.01})  # type: ignore[arg-type]
