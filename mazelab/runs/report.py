@@ -34,7 +34,7 @@ def final_path(learner: Learner, maze: Maze, state: LoopState) -> list[Cell] | N
     ties at random), so the path is a BFS over tied best actions. Learners with environmental
     information choose only among moves into cells known to be free, as on the robot.
     """
-    masked = bool(getattr(learner, "uses_environment_info", False))
+    masked = learner.uses_environment_info
     previous: dict[Cell, Cell] = {}
     queue = deque([maze.start])
     reached = {maze.start}
@@ -81,7 +81,7 @@ def write_plots(
 def greedy_arrows(learner: Learner, maze: Maze, state: LoopState) -> dict[Cell, Direction]:
     """The learner's best action in every cell the run entered (goals aside), as the robot
     would choose it (the environmental learners among moves into known-free cells)."""
-    masked = bool(getattr(learner, "uses_environment_info", False))
+    masked = learner.uses_environment_info
     arrows = {}
     for cell in sorted(state.known_free - set(maze.goal_cells)):
         row = learner.row(maze.state(cell))

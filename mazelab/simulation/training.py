@@ -115,7 +115,7 @@ def greedy_rollout(learner: Learner, world: World, max_steps: int | None = None)
     state, info = world.reset()
     seen = {state}
     limit = max_steps if max_steps is not None else 10 * _n_states(learner)
-    masked = getattr(learner, "uses_environment_info", False)
+    masked = learner.uses_environment_info
     total = 0.0
     for steps in range(1, limit + 1):
         row = learner.row(state)
