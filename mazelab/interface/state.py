@@ -57,17 +57,19 @@ class LoopState:
             "actions_per_trial": list(self.actions_per_trial),
             "known_free": sorted([list(c) for c in self.known_free]),
             "known_blocked": [[list(c), sorted(d)] for c, d in sorted(self.known_blocked.items())],
-            "counters": [getattr(self, name) for name in COUNTERS],
-            "heading": [self.heading_offset, self.heading_fixes],
+            "counters": {name: getattr(self, name) for name in COUNTERS},
+            "heading_offset": self.heading_offset,
+            "heading_fixes": self.heading_fixes,
             "pending_move": None
             if self.pending_move is None
-            else [list(self.pending_move[0]), self.pending_move[1]],
+            else {"cell": list(self.pending_move[0]), "direction": self.pending_move[1]},
             **self.phases.state_dict(),
         }
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> LoopState:
-        """Inverse of `state_dict`."""
+        """Inverse of `state_dict` (also 0.10.0's, with the counters, the heading and the
+        pending move as lists)."""
         state = cls(cell=(int(data["cell"][0]), int(data["cell"][1])))
         state.trial = int(data["trial"])
         state.steps_in_trial = int(data["steps_in_trial"])
@@ -77,12 +79,22 @@ class LoopState:
         state.known_blocked = {
             (int(c[0]), int(c[1])): {int(d) for d in ds} for c, ds in data["known_blocked"]
         }
-        for name, value in zip(COUNTERS, data["counters"], strict=True):
-            setattr(state, name, int(value))
-        state.heading_offset, state.heading_fixes = (int(v) for v in data["heading"])
+        counters = data["counters"]
+        if isinstance(counters, list):
+            counters = dict(zip(COUNTERS, counters, strict=True))
+        for name in COUNTERS:
+            setattr(state, name, int(counters[name]))
+        offset, fixes = data["heading"] if "heading" in data else (
+            data["heading_offset"], data["heading_fixes"]
+        )  # fmt: skip
+        state.heading_offset, state.heading_fixes = int(offset), int(fixes)
         pending = data["pending_move"]
+        if isinstance(pending, list):
+            pending = {"cell": pending[0], "direction": pending[1]}
         state.pending_move = (
-            None if pending is None else ((int(pending[0][0]), int(pending[0][1])), int(pending[1]))
+            None
+            if pending is None
+            else ((int(pending["cell"][0]), int(pending["cell"][1])), int(pending["direction"]))
         )
         state.phases = PhaseTimes.from_dict(data)
         return state

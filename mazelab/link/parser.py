@@ -4,6 +4,7 @@ the receiver expects (`plausible`)."""
 
 from __future__ import annotations
 
+import dataclasses
 from collections import deque
 from dataclasses import dataclass
 from typing import Any, Literal
@@ -37,6 +38,9 @@ class ParserStats:
     crc_errors: int = 0
     length_errors: int = 0
     discarded_bytes: int = 0
+
+
+PARSER_STATS = tuple(f.name for f in dataclasses.fields(ParserStats))
 
 
 class FrameParser:
@@ -151,20 +155,22 @@ class FrameParser:
 
     def state_dict(self) -> dict[str, Any]:
         """The parser's state, JSON-ready (for checkpoints)."""
-        s = self.stats
         return {
             "buffer": list(self._buffer),
             "need": self._need,
             "residue": list(self._residue),
-            "stats": [s.frames, s.repaired, s.crc_errors, s.length_errors, s.discarded_bytes],
+            "stats": dataclasses.asdict(self.stats),
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        """Inverse of `state_dict`."""
+        """Inverse of `state_dict` (also 0.10.0's, with the statistics as a list)."""
         self._buffer = bytearray(state["buffer"])
         self._need = int(state["need"])
         self._residue = bytearray(state["residue"])
-        self.stats = ParserStats(*(int(v) for v in state["stats"]))
+        stats = state["stats"]
+        if isinstance(stats, list):
+            stats = dict(zip(PARSER_STATS, stats, strict=True))
+        self.stats = ParserStats(**{name: int(stats[name]) for name in PARSER_STATS})
 
     def flush(self) -> list[Frame]:
         """The line went quiet: try to repair the trailing burst, then start afresh."""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import json
 import re
 
 import pytest
@@ -248,3 +249,14 @@ def test_missing_counts_the_header_then_the_rest_of_the_frame() -> None:
     # nothing held; after the preamble 2 header bytes; after the length, the rest of the frame
     assert seen[:4] == [0, 2, 1, len(raw) - 3], seen
     assert seen[3:] == list(range(len(raw) - 3, 0, -1)), seen
+
+
+def test_parser_state_of_0_10_with_listed_stats_loads_the_same() -> None:
+    parser = FrameParser()
+    parser.feed(encode(Frame(make_flags(), 5, int(MsgType.SENSE), b"")) + b"\x55\x01")
+    state = parser.state_dict()
+    old = {**state, "stats": list(state["stats"].values())}
+    again = FrameParser()
+    again.load_state_dict(json.loads(json.dumps(old)))
+    assert again.stats == parser.stats, "the statistics from 0.10.0's list"
+    assert again.state_dict() == state, "the rest of the parser's state"

@@ -1,6 +1,7 @@
 """Checkpoints keep named keys; one written in 0.10.0's layout (positional lists for the
-clock, the missed-line state, the last look, the tracker's window and the readings) still
-resumes, and the resumed run equals the uninterrupted one record for record."""
+loop's counters, heading and pending move, the parser's statistics, the clock, the
+missed-line state, the last look, the tracker's window and the readings) still resumes, and
+the resumed run equals the uninterrupted one record for record."""
 
 from __future__ import annotations
 
@@ -10,7 +11,8 @@ from typing import Any
 
 import pytest
 
-from mazelab.interface.state import LoopState
+from mazelab.interface.state import COUNTERS, LoopState
+from mazelab.link.parser import PARSER_STATS
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
 from mazelab.runs.launch import resume_run, start_run
@@ -38,6 +40,13 @@ def _stop_after(steps: int) -> Any:
 def _as_0_10(checkpoint: dict[str, Any]) -> dict[str, Any]:
     """The same checkpoint in 0.10.0's layout."""
     old: dict[str, Any] = json.loads(json.dumps(checkpoint))
+    loop = old["loop"]
+    loop["counters"] = [loop["counters"][k] for k in COUNTERS]
+    loop["heading"] = [loop.pop("heading_offset"), loop.pop("heading_fixes")]
+    if loop["pending_move"] is not None:
+        loop["pending_move"] = [loop["pending_move"]["cell"], loop["pending_move"]["direction"]]
+    parser = old["client"]["parser"]
+    parser["stats"] = [parser["stats"][k] for k in PARSER_STATS]
     twin = old["twin"]
     clock = twin["clock"]
     twin["clock"] = [clock["ticks"], clock["tick_s"], clock["offset_s"]]
@@ -71,6 +80,9 @@ def whole_and_stopped(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, P
 def test_a_checkpoint_names_its_fields(whole_and_stopped: tuple[Path, Path]) -> None:
     _, stopped = whole_and_stopped
     data = json.loads((stopped / "checkpoint.json").read_text())
+    assert set(data["loop"]["counters"]) == set(COUNTERS)
+    assert {"heading_offset", "heading_fixes", "pending_move"} <= set(data["loop"])
+    assert set(data["client"]["parser"]["stats"]) == set(PARSER_STATS)
     assert set(data["twin"]["clock"]) == {"ticks", "tick_s", "offset_s"}
     assert set(data["twin"]["line_miss"]) == {"miss_draws", "crossing", "blind", "missed"}
     assert set(data["vision"]) == {"last", "fresh", "detector"}

@@ -74,3 +74,17 @@ def test_loop_state_round_trips_through_json() -> None:
     state.phases.add("motion", 12.5)
     again = LoopState.from_dict(json.loads(json.dumps(state.state_dict())))
     assert again == state
+
+
+def test_loop_state_of_0_10_with_lists_loads_the_same() -> None:
+    state = LoopState(cell=(2, 3), known_free={(2, 3)})
+    state.corrections, state.interventions, state.heading_offset, state.heading_fixes = 4, 2, 3, 1
+    state.pending_move = ((2, 3), 1)
+    data = state.state_dict()
+    old = {
+        **{k: v for k, v in data.items() if k not in ("heading_offset", "heading_fixes")},
+        "counters": list(data["counters"].values()),
+        "heading": [3, 1],
+        "pending_move": [[2, 3], 1],
+    }
+    assert LoopState.from_dict(json.loads(json.dumps(old))) == state
