@@ -123,6 +123,15 @@ class TabularLearner(ABC):
         return False
 
     # -- checkpoints -------------------------------------------------------------------
+    def state_parts(self) -> tuple[str, ...]:
+        """What its state holds, as a warm start reports it carried over."""
+        return ("Q table",)
+
+    def forget_layout(self) -> tuple[str, ...]:
+        """Drop what holds only for the obstacles it was learned among (a warm start on a
+        maze whose obstacles moved); returns the parts dropped."""
+        return ()
+
     def state_dict(self) -> dict[str, Any]:
         """JSON-ready state: enough to continue exactly where this learner is."""
         return {
@@ -203,6 +212,12 @@ class Learner(Protocol):
 
     def gives_up(self) -> bool:
         """Whether to abandon the attempt."""
+
+    def state_parts(self) -> tuple[str, ...]:
+        """What its state holds (the Q table, a model, a bump memory)."""
+
+    def forget_layout(self) -> tuple[str, ...]:
+        """Drop what holds only for one obstacle layout; the parts dropped."""
 
     def state_dict(self) -> dict[str, Any]:
         """JSON-ready state."""

@@ -117,6 +117,10 @@ class Dyna(TabularLearner):
             for before in self.predecessors.get(popped[0], {}):
                 self._push(before, self._priority(before))
 
+    def state_parts(self) -> tuple[str, ...]:
+        """The Q table and the model."""
+        return (*super().state_parts(), "model")
+
     def state_dict(self) -> dict[str, Any]:
         """Q, random stream, model, predecessors and the queue."""
         return {

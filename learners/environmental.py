@@ -200,6 +200,15 @@ class EnvironmentalInformation:
         self.inner.end_trial()
 
     # -- checkpoints -------------------------------------------------------------------
+    def state_parts(self) -> tuple[str, ...]:
+        """The inner learner's parts and the bump memory."""
+        return (*self.inner.state_parts(), "bump memory")
+
+    def forget_layout(self) -> tuple[str, ...]:
+        """Forget the remembered bumps: they were made among other obstacles."""
+        self.known_blocked = {}
+        return ("bump memory",)
+
     def state_dict(self) -> dict[str, Any]:
         """The inner learner's state plus the trial's path, visits and remembered bumps."""
         return {

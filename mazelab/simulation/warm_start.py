@@ -143,16 +143,9 @@ def warm_start(
     learner.load_state_dict(source.state)
     learner.end_trial()  # a checkpoint taken mid-trial: that attempt is over
     same_layout = source.maze["obstacles"] == maze_record(maze)["obstacles"]
-    carried, dropped = ["Q table"], []
-    inner = getattr(learner, "inner", learner)
-    if hasattr(inner, "model"):
-        carried.append("model")
-    if hasattr(learner, "known_blocked"):
-        if same_layout:
-            carried.append("bump memory")
-        else:
-            learner.known_blocked = {}
-            dropped.append("bump memory (another layout)")
+    forgotten = () if same_layout else learner.forget_layout()
+    carried = [part for part in learner.state_parts() if part not in forgotten]
+    dropped = [f"{part} (another layout)" for part in forgotten]
     if source.schedule is not None and not restart_epsilon:
         schedule.successes = int(source.schedule["successes"])
         carried.append(f"epsilon position ({schedule.successes} found paths: {schedule.value})")

@@ -232,3 +232,27 @@ def test_every_learner_finds_a_path_on_the_paper_maze(name: str) -> None:
     assert np.mean(stats.steps_per_trial[-50:]) < 3 * shortest_path_length(maze), (
         f"{name}: late trials still take {np.mean(stats.steps_per_trial[-50:]):.0f} steps"
     )
+
+
+@pytest.mark.parametrize(
+    ("name", "parts"),
+    [
+        ("q", ("Q table",)),
+        ("q-lambda", ("Q table",)),
+        ("dyna", ("Q table", "model")),
+        ("env-q", ("Q table", "bump memory")),
+        ("env-dyna", ("Q table", "model", "bump memory")),
+    ],
+)
+def test_a_learner_names_the_parts_of_its_state(name: str, parts: tuple[str, ...]) -> None:
+    learner = make_learner(name, 9, 4, np.random.default_rng(0))
+    assert learner.state_parts() == parts
+
+
+def test_only_the_bump_memory_belongs_to_one_layout() -> None:
+    env = make_learner("env-dyna", 9, 4, np.random.default_rng(0))
+    assert isinstance(env, EnvironmentalInformation)
+    env.known_blocked = {3: {0, 2}}
+    assert env.forget_layout() == ("bump memory",)
+    assert env.known_blocked == {}, "the bumps were made among other obstacles"
+    assert make_learner("dyna", 9, 4, np.random.default_rng(0)).forget_layout() == ()
