@@ -14,6 +14,7 @@ MIN_PIECE_PX = 20  # bright specks smaller than this are noise, not tape
 MIN_EDGE_SHARE = 0.5  # an outer line must show an edge along at least this share of its length
 EDGE_CONTRAST = 0.3
 SIDES = {"north": "top", "south": "bottom", "west": "left", "east": "right"}
+Edges = dict[str, tuple[np.ndarray, np.ndarray]]  # the grid's sides: (start, end) [cells]
 
 
 class CalibrationError(MazelabError):
@@ -50,13 +51,22 @@ def check_in_view(
 ) -> None:
     """Refuse a grid that is not all in view, or whose outer lines lie on flat floor (a
     grid fitted a row or a column off, because the real edge is out of the frame)."""
-    height, width = frame.shape
     edges = {
         "north": (np.array([0.0, 0.0]), np.array([cols * 1.0, 0.0])),
         "south": (np.array([0.0, rows * 1.0]), np.array([cols * 1.0, rows * 1.0])),
         "west": (np.array([0.0, 0.0]), np.array([0.0, rows * 1.0])),
         "east": (np.array([cols * 1.0, 0.0]), np.array([cols * 1.0, rows * 1.0])),
     }
+    _refuse_edges_out_of_frame(frame.shape, model, mask, edges)
+    _refuse_edges_on_floor(frame, model, mask, edges, rows, cols)
+
+
+def _refuse_edges_out_of_frame(
+    shape: tuple[int, ...], model: GridModel, mask: np.ndarray, edges: Edges
+) -> None:
+    """Refuse a grid whose edges run past the frame: the maze is partly out of view, or (no
+    tape runs off the frame there) the fit is bad."""
+    height, width = shape
     out_share = {}
     for name, (start, end) in edges.items():
         along = np.linspace(0, 1, 41)[:, None]
@@ -64,23 +74,31 @@ def check_in_view(
         outside = (image[:, 0] < 1) | (image[:, 0] > width - 2)
         outside |= (image[:, 1] < 1) | (image[:, 1] > height - 2)
         out_share[name] = float(outside.mean())
-    if max(out_share.values()) > 0:  # name the edges mostly out, not those a corner clips
-        worst = max(out_share.values())
-        cut = [name for name, share in out_share.items() if share >= min(0.25, worst)]
-        verb = "edges are" if len(cut) > 1 else "edge is"
-        where = " and ".join(SIDES[name] for name in cut)
-        touching = _sides_touched(mask)
-        if not any(SIDES[name] in touching for name in cut):  # the maze is in view: a bad fit
-            raise CalibrationError(
-                f"the grid fitted runs past the {where} of the frame, but no tape does "
-                f"(the tape seen spans {_tape_extent(mask)} of the {width}x{height} frame): "
-                f"too few pixels a cell or too faint to fit; bring the camera closer or light "
-                "the maze better"
-            )
+    if max(out_share.values()) == 0:
+        return
+    worst = max(out_share.values())  # name the edges mostly out, not those a corner clips
+    cut = [name for name, share in out_share.items() if share >= min(0.25, worst)]
+    verb = "edges are" if len(cut) > 1 else "edge is"
+    where = " and ".join(SIDES[name] for name in cut)
+    touching = _sides_touched(mask)
+    if not any(SIDES[name] in touching for name in cut):  # the maze is in view: a bad fit
         raise CalibrationError(
-            f"the grid's {' and '.join(cut)} {verb} not in view (past the {where} of the "
-            "frame): move or widen the camera so the whole maze shows"
+            f"the grid fitted runs past the {where} of the frame, but no tape does "
+            f"(the tape seen spans {_tape_extent(mask)} of the {width}x{height} frame): "
+            f"too few pixels a cell or too faint to fit; bring the camera closer or light "
+            "the maze better"
         )
+    raise CalibrationError(
+        f"the grid's {' and '.join(cut)} {verb} not in view (past the {where} of the "
+        "frame): move or widen the camera so the whole maze shows"
+    )
+
+
+def _refuse_edges_on_floor(
+    frame: np.ndarray, model: GridModel, mask: np.ndarray, edges: Edges, rows: int, cols: int
+) -> None:
+    """Refuse a grid whose outer line lies on flat floor: the grid found is not the whole
+    maze (fitted a row or a column off)."""
     for name, (start, end) in edges.items():
         share = _edge_share(frame, model, start, end)
         if share < MIN_EDGE_SHARE:
