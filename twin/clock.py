@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
+
+from mazelab.state_keys import by_name
+
 
 class VirtualClock:
     """Simulated seconds since the twin started; `advance` is the only way time moves."""
@@ -34,9 +38,8 @@ class VirtualClock:
         """The clock exactly, JSON-ready: ticks, the tick's length [s] and the offset [s]."""
         return {"ticks": self._ticks, "tick_s": self._tick_s, "offset_s": self._offset_s}
 
-    def load_state_dict(self, state: dict[str, float] | list[float]) -> None:
+    def load_state_dict(self, state: Mapping[str, float] | Sequence[float]) -> None:
         """Inverse of `state_dict` (also 0.10.0's list: [ticks, tick_s, offset_s])."""
-        if isinstance(state, list):
-            state = dict(zip(("ticks", "tick_s", "offset_s"), state, strict=True))
+        state = by_name(state, ("ticks", "tick_s", "offset_s"))
         self._ticks = int(state["ticks"])
         self._tick_s, self._offset_s = float(state["tick_s"]), float(state["offset_s"])

@@ -8,6 +8,7 @@ from typing import Any
 
 from mazelab.directions import Cell
 from mazelab.interface.phases import PhaseTimes
+from mazelab.state_keys import by_name
 
 COUNTERS = (
     "corrections",
@@ -79,9 +80,7 @@ class LoopState:
         state.known_blocked = {
             (int(c[0]), int(c[1])): {int(d) for d in ds} for c, ds in data["known_blocked"]
         }
-        counters = data["counters"]
-        if isinstance(counters, list):
-            counters = dict(zip(COUNTERS, counters, strict=True))
+        counters = by_name(data["counters"], COUNTERS)
         for name in COUNTERS:
             setattr(state, name, int(counters[name]))
         offset, fixes = data["heading"] if "heading" in data else (
@@ -89,8 +88,8 @@ class LoopState:
         )  # fmt: skip
         state.heading_offset, state.heading_fixes = int(offset), int(fixes)
         pending = data["pending_move"]
-        if isinstance(pending, list):
-            pending = {"cell": pending[0], "direction": pending[1]}
+        if pending is not None:
+            pending = by_name(pending, ("cell", "direction"))
         state.pending_move = (
             None
             if pending is None

@@ -5,8 +5,8 @@ every transport implements (`port`), CRC-16 (`crc16`), frames (`frames`), the in
 parser and what a repaired frame must look like (`parser`), single-erasure repair (`repair`),
 payload codecs (`messages`), what the robot reports (`results`) and `RobotClient` with its
 timeouts, retries and duplicate handling (`client`). Pure protocol code with no I/O of its own;
-imports `mazelab.directions` and `mazelab.errors` only. Transports live outside the core: the
-twin's simulated link in `twin/`, pyserial in `hardware/`.
+imports `mazelab.directions`, `mazelab.errors` and `mazelab.state_keys` only. Transports live
+outside the core: the twin's simulated link in `twin/`, pyserial in `hardware/`.
 """
 
 from __future__ import annotations

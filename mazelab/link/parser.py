@@ -27,6 +27,7 @@ from mazelab.link.frames import (
     make_flags,
 )
 from mazelab.link.repair import repair_single_erasure
+from mazelab.state_keys import by_name
 
 
 @dataclass
@@ -167,9 +168,7 @@ class FrameParser:
         self._buffer = bytearray(state["buffer"])
         self._need = int(state["need"])
         self._residue = bytearray(state["residue"])
-        stats = state["stats"]
-        if isinstance(stats, list):
-            stats = dict(zip(PARSER_STATS, stats, strict=True))
+        stats = by_name(state["stats"], PARSER_STATS)
         self.stats = ParserStats(**{name: int(stats[name]) for name in PARSER_STATS})
 
     def flush(self) -> list[Frame]:

@@ -8,6 +8,7 @@ from typing import Any
 
 from mazelab.directions import Direction
 from mazelab.link.frames import WireCode
+from mazelab.state_keys import by_name
 
 
 class MoveOutcome(WireCode):
@@ -45,8 +46,7 @@ class Readings:
     def from_dict(cls, data: Mapping[str, Any] | Sequence[Any]) -> Readings:
         """Inverse of `as_dict` (also 0.10.0's list, the fields in order, the heading a
         number)."""
-        if not isinstance(data, Mapping):
-            data = dict(zip(READINGS_FIELDS, data, strict=True))
+        data = by_name(data, READINGS_FIELDS)
         ir, ir_seen = data["ir_counts"], data["ir_detected"]
         line, line_seen = data["line_counts"], data["line_detected"]
         heading = data["heading"]

@@ -4,8 +4,9 @@ Owns calibration from the image (tape lines traced, the lens distortion, a homog
 camera's nadir for parallax), the detectors (the runs' local-contrast disc detector, an
 earlier blob detector, the paper's scan, tracking), camera profiles (what a camera's flaws
 are), camera sources and the recorder, and drawing on frames. Imports numpy, cv2, yaml,
-`mazelab.maze` and `mazelab.directions` only; the twin's camera and the lab's camera are
-`Camera`s defined in `twin/` and `hardware/`. `RobotLocator` is the public entry point.
+`mazelab.maze`, `mazelab.directions` and `mazelab.state_keys` only; the twin's camera and the
+lab's camera are `Camera`s defined in `twin/` and `hardware/`. `RobotLocator` is the public
+entry point.
 """
 
 from mazelab.vision.grid_view import CalibrationError

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -11,6 +12,7 @@ import numpy as np
 
 from mazelab.directions import Cell
 from mazelab.maze.model import INCH_M
+from mazelab.state_keys import by_name
 from mazelab.vision.lens import Lens
 
 CAMERA_HEIGHT_M = 120 * INCH_M  # paper 3.2: 10 feet above the centre of the maze
@@ -43,10 +45,9 @@ class Detection:
         return {"u": self.u, "v": self.v, "cell": cell, "confidence": self.confidence}
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any] | list[Any]) -> Detection:
+    def from_dict(cls, data: Mapping[str, Any] | Sequence[Any]) -> Detection:
         """Inverse of `as_dict` (also 0.10.0's list: [u, v, cell, confidence])."""
-        if isinstance(data, list):
-            data = dict(zip(("u", "v", "cell", "confidence"), data, strict=True))
+        data = by_name(data, ("u", "v", "cell", "confidence"))
         cell = data["cell"]
         return cls(
             True, float(data["u"]), float(data["v"]),

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from mazelab.state_keys import by_name
 from twin.floor_pattern import FloorPattern
 from twin.noise import NoiseStream
 from twin.params import LineParams
@@ -88,10 +90,9 @@ class LineSensor:
             "missed": self.missed,
         }  # fmt: skip
 
-    def load_state_dict(self, state: dict[str, Any] | list[Any]) -> None:
+    def load_state_dict(self, state: Mapping[str, Any] | Sequence[Any]) -> None:
         """Inverse of `state_dict` (also 0.10.0's list: [draws, crossing, blind, missed])."""
-        if isinstance(state, list):
-            state = dict(zip(("miss_draws", "crossing", "blind", "missed"), state, strict=True))
+        state = by_name(state, ("miss_draws", "crossing", "blind", "missed"))
         if self.miss_draws is not None and state["miss_draws"] is not None:
             self.miss_draws.load_state_dict(state["miss_draws"])
         self.crossing, self.blind = bool(state["crossing"]), bool(state["blind"])
