@@ -37,10 +37,17 @@ def moves(
 class SensorTimer:
     """Wall time of a world's sensor reads (IR, line, touch), wrapped on the instance."""
 
+    READS = {  # what the firmware's platform layer calls, by the sensors it reads
+        "ir": "read_ir",
+        "line and touch": "read_line_and_touch",
+        "line": "read_line_counts",
+        "touch": "read_touch",
+    }
+
     def __init__(self, world: TwinWorld) -> None:
-        self.spent_s = {"ir": 0.0, "line": 0.0, "touch": 0.0}
-        for name in self.spent_s:
-            setattr(world, f"read_{name}", self._timed(name, getattr(world, f"read_{name}")))
+        self.spent_s = dict.fromkeys(self.READS, 0.0)
+        for name, method in self.READS.items():
+            setattr(world, method, self._timed(name, getattr(world, method)))
 
     def _timed(self, name: str, read: Callable[[], Any]) -> Callable[[], Any]:
         def timed() -> Any:
@@ -69,13 +76,20 @@ def tick_budget(world: TwinWorld, sensors: SensorTimer, wall_s: float, steps: in
     tick, physics = 1e6 * wall_s / steps, 1e6 * world.physics_wall_s / steps
     read = {name: 1e6 * s / steps for name, s in sensors.spent_s.items()}
     rest = tick - physics - sum(read.values())
+    touch = world.touch
     print(
         f"  a tick: {tick:.1f} µs = physics {physics:.1f} (a bare call {bare['at rest']:.1f} "
-        f"at rest, {bare['turning']:.1f} turning) + sensors IR {read['ir']:.1f}, line "
-        f"{read['line']:.1f}, touch {read['touch']:.1f} + firmware core and platform layer "
-        f"{rest:.1f}; x{tick / bare['at rest']:.2f} of a bare call at rest, its physics alone "
+        f"at rest, {bare['turning']:.1f} turning) + sensors IR {read['ir']:.1f}, line and "
+        f"touch {read['line and touch']:.1f}, line {read['line']:.1f}, touch "
+        f"{read['touch']:.1f} + firmware core and platform layer {rest:.1f}; "
+        f"x{tick / bare['at rest']:.2f} of a bare call at rest, its physics alone "
         f"x{physics / bare['at rest']:.2f} (the run's target, x1.3, also holds the camera and "
         "the host)"
+    )
+    print(
+        f"  touch reads {touch.reads}, of which {touch.reads - touch.contact_queries} "
+        f"({1 - touch.contact_queries / max(touch.reads, 1):.0%}) answered from the clearance "
+        "map without asking PyBullet for contacts"
     )
 
 

@@ -255,10 +255,14 @@ class CoreFirmware:
         world = self.world
         if needs & NEED_IR:
             core.ir[:] = list(world.read_ir().counts)
-        if needs & NEED_LINE:
-            core.line[:] = list(world.read_line().counts)
-        if needs & NEED_TOUCH:
-            core.touch.value = int(world.read_touch())
+        if needs & NEED_LINE and needs & NEED_TOUCH:  # every tick of a drive
+            counts, touch = world.read_line_and_touch()
+            core.line[:] = list(counts)
+            core.touch.value = touch
+        elif needs & NEED_LINE:
+            core.line[:] = list(world.read_line_counts())
+        elif needs & NEED_TOUCH:
+            core.touch.value = world.read_touch()
 
     def _apply(self) -> None:
         core = self._core

@@ -42,13 +42,9 @@ class FloorPattern:
         horizontal one's (clipped in x) less their crossing, which lies inside both extents.
         Written out inline: the line sensor calls it every control tick of a drive.
         """
-        half_w = self.tape_width_m / 2
-        side = 2 * half_m
         cell, cols, rows = self.cell_m, self.cols, self.rows
         x_min, y_min = self.x_min_m, self.y_min_m
-        x_lo, x_hi = x_min - half_w, x_min + cols * cell + half_w
-        y_lo, y_hi = y_min - half_w, y_min + rows * cell + half_w
-        reach = half_w + half_m + 1e-12  # a spot centred farther from a strip misses it
+        reach = self.tape_width_m / 2 + half_m + 1e-12  # a spot centred farther misses a strip
         shares = []
         for x, y in points:
             k = round((x - x_min) / cell)
@@ -56,20 +52,31 @@ class FloorPattern:
             k = round((y - y_min) / cell)
             centre_y = y_min + (0 if k < 0 else rows if k > rows else k) * cell
             near_x, near_y = abs(x - centre_x) < reach, abs(y - centre_y) < reach
-            if not (near_x or near_y):  # most ticks: bare floor, no overlaps to work out
+            if near_x or near_y:
+                shares.append(self._share(x, y, half_m, centre_x, centre_y, near_x, near_y))
+            else:  # most ticks: bare floor, no overlaps to work out
                 shares.append(0.0)
-                continue
-            x0, x1, y0, y1 = x - half_m, x + half_m, y - half_m, y + half_m
-            across = along = vertical = horizontal = 0.0  # the strips' widths in the spot
-            if near_x:
-                across = _overlap(x0, x1, centre_x - half_w, centre_x + half_w) / side
-                vertical = across * _overlap(y0, y1, y_lo, y_hi) / side
-            if near_y:
-                along = _overlap(y0, y1, centre_y - half_w, centre_y + half_w) / side
-                horizontal = along * _overlap(x0, x1, x_lo, x_hi) / side
-            share = vertical + horizontal - across * along
-            shares.append(1.0 if share > 1.0 else share)
         return shares
+
+    def _share(
+        self, x: float, y: float, half_m: float, centre_x: float, centre_y: float,
+        near_x: bool, near_y: bool,
+    ) -> float:  # fmt: skip
+        """The tape's share of a spot near the strips through (centre_x, ·) and (·, centre_y)."""
+        half_w = self.tape_width_m / 2
+        side = 2 * half_m
+        x_lo, x_hi = self.x_min_m - half_w, self.x_min_m + self.cols * self.cell_m + half_w
+        y_lo, y_hi = self.y_min_m - half_w, self.y_min_m + self.rows * self.cell_m + half_w
+        x0, x1, y0, y1 = x - half_m, x + half_m, y - half_m, y + half_m
+        across = along = vertical = horizontal = 0.0  # the strips' widths in the spot
+        if near_x:
+            across = _overlap(x0, x1, centre_x - half_w, centre_x + half_w) / side
+            vertical = across * _overlap(y0, y1, y_lo, y_hi) / side
+        if near_y:
+            along = _overlap(y0, y1, centre_y - half_w, centre_y + half_w) / side
+            horizontal = along * _overlap(x0, x1, x_lo, x_hi) / side
+        share = vertical + horizontal - across * along
+        return 1.0 if share > 1.0 else share
 
 
 def _overlap(a0: float, a1: float, b0: float, b1: float) -> float:

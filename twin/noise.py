@@ -34,6 +34,15 @@ class _Buffered:
         self.pos += 1
         return value
 
+    def take(self, count: int) -> list[float]:
+        """The next `count` draws, as `count` calls of `next` would give them."""
+        end = self.pos + count
+        if end <= len(self.values):
+            taken = self.values[self.pos : end]
+            self.pos = end
+            return taken
+        return [self.next() for _ in range(count)]
+
     def state_dict(self) -> dict[str, Any]:
         return {
             "state": copy.deepcopy(self.state_before_block),
@@ -67,6 +76,10 @@ class NoiseStream:
     def normal(self) -> float:
         """One standard normal."""
         return self._normals.next()
+
+    def normals(self, count: int) -> list[float]:
+        """The next `count` standard normals (the same as `count` calls of `normal`)."""
+        return self._normals.take(count)
 
     def uniform(self) -> float:
         """One uniform number in [0, 1)."""

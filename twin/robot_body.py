@@ -118,6 +118,24 @@ class RobotBody:
         c, s = math.cos(yaw), math.sin(yaw)
         return x - (c * ox - s * oy), y - (s * ox + c * oy), yaw
 
+    def bumper_reach_m(self) -> float:
+        """How far the bumper's farthest point lies from the robot's centre (the URDF frame's
+        origin, under the axle) [m], in three dimensions: rigid, so no tilt makes it reach
+        farther across the floor."""
+        physics, body = self.physics, self.body_id
+        base_com, base_orn = physics.getBasePositionAndOrientation(body)
+        base = np.reshape(physics.getMatrixFromQuaternion(base_orn), (3, 3))
+        origin = np.asarray(base_com) - base @ np.asarray(self.com_offset_m)
+        link_com, link_orn = physics.getLinkState(body, self.bumper_link, True)[:2]
+        (shape,) = physics.getCollisionShapeData(body, self.bumper_link)
+        dims, frame_pos, frame_orn = shape[3], shape[5], shape[6]
+        box_pos, box_orn = p.multiplyTransforms(link_com, link_orn, frame_pos, frame_orn)
+        box = np.reshape(physics.getMatrixFromQuaternion(box_orn), (3, 3))
+        half = np.asarray(dims) / 2
+        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+        corners = np.asarray(box_pos) + (signs * half) @ box.T
+        return float(np.max(np.linalg.norm(corners - origin, axis=1)))
+
     def place(self, x_m: float, y_m: float, yaw_rad: float) -> None:
         """Put the robot at rest at a pose (a lab assistant lifting it)."""
         c, s = math.cos(yaw_rad), math.sin(yaw_rad)

@@ -24,12 +24,16 @@ from twin.ray_scene import RayScene
 from twin.robot_body import RobotBody
 from twin.robot_layer import RobotLayer
 from twin.scene import Scene, build_scene
+from twin.sensors.clearance import ObstacleClearance
 from twin.sensors.ir import IrReading, IrSensors
 from twin.sensors.line import LineReading, LineSensor
 from twin.sensors.touch import TouchSensor
 
 log = logging.getLogger(__name__)
 SETTLE_STEPS = 20
+# beyond the bumper's reach: Bullet keeps a contact point while the shapes are within 0.02 m,
+# and the centre's estimate, which takes the robot as level, may be off by 0.01 m when tilted
+CONTACT_SLACK_M = 0.03
 
 
 @dataclass(frozen=True)
@@ -105,6 +109,7 @@ class TwinWorld:
         self.touch = TouchSensor(
             self.physics, self.robot.body_id, self.robot.bumper_link, self.scene.floor_id,
             self.params.touch_threshold_n,
+            ObstacleClearance(self.maze, self.robot.bumper_reach_m() + CONTACT_SLACK_M),
         )  # fmt: skip
         self._build_sensors()
         for _ in range(SETTLE_STEPS):
@@ -204,9 +209,19 @@ class TwinWorld:
         """The three line-sensor pairs at the robot's current pose."""
         return self.line.read(*self.robot.pose())
 
+    def read_line_counts(self) -> tuple[int, int, int]:
+        """The three line-sensor pairs' ADC counts at the robot's current pose."""
+        return self.line.counts(*self.robot.pose())
+
     def read_touch(self) -> bool:
-        """The bumper switch."""
+        """The bumper switch (its contacts asked for: a pose would cost as much)."""
         return self.touch.read()
+
+    def read_line_and_touch(self) -> tuple[tuple[int, int, int], bool]:
+        """What a drive reads every control tick: the line counts and the bumper switch, from
+        one look at the robot's pose."""
+        x, y, yaw = self.robot.pose()
+        return self.line.counts(x, y, yaw), self.touch.read((x, y))
 
     # -- the evaluation's view -----------------------------------------------------------
     def true_pose(self) -> tuple[float, float, float]:

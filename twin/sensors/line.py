@@ -48,38 +48,38 @@ class LineSensor:
         self.crossing = False  # a spot is on tape
         self.blind = False  # ... and this crossing goes unseen
         self.missed = 0
-        self.offsets = (
-            (params.forward_m, params.spacing_m),
-            (params.forward_m, 0.0),
-            (params.forward_m, -params.spacing_m),
-        )
 
     def read(self, x_m: float, y_m: float, yaw_rad: float) -> LineReading:
         """The three readings with the robot at the given pose."""
+        counts = self.counts(x_m, y_m, yaw_rad)
+        threshold = self.params.threshold_counts
+        detected = (counts[0] >= threshold, counts[1] >= threshold, counts[2] >= threshold)
+        return LineReading(counts, detected)
+
+    def counts(self, x_m: float, y_m: float, yaw_rad: float) -> tuple[int, int, int]:
+        """The three pairs' ADC counts (left, middle, right) with the robot at the given
+        pose: what the firmware reads every control tick of a drive."""
         prm = self.params
         c, s = math.cos(yaw_rad), math.sin(yaw_rad)
+        ahead_x, ahead_y = x_m + c * prm.forward_m, y_m + s * prm.forward_m
+        aside_x, aside_y = s * prm.spacing_m, c * prm.spacing_m  # to the left pair
         whites = self.pattern.white_fractions(
-            [(x_m + c * fwd - s * left, y_m + s * fwd + c * left) for fwd, left in self.offsets],
+            (
+                (ahead_x - aside_x, ahead_y + aside_y),
+                (ahead_x, ahead_y),
+                (ahead_x + aside_x, ahead_y - aside_y),
+            ),
             prm.spot_radius_m,
         )
         if self.miss_rate > 0:
             whites = self._maybe_blind(whites)
         sigma = prm.noise_counts * self.noise_scale
-        black, span, threshold = (
-            prm.black_counts,
-            prm.white_counts - prm.black_counts,
-            prm.threshold_counts,
-        )
-        counts = []
-        for white in whites:
-            value = black + span * white
-            if sigma > 0:
-                value += sigma * self.noise.normal()
-            counts.append(round(0.0 if value < 0.0 else 255.0 if value > 255.0 else value))
-        return LineReading(
-            (counts[0], counts[1], counts[2]),
-            (counts[0] >= threshold, counts[1] >= threshold, counts[2] >= threshold),
-        )
+        black, span = prm.black_counts, prm.white_counts - prm.black_counts
+        values = [black + span * white for white in whites]
+        if sigma > 0:
+            values = [v + sigma * n for v, n in zip(values, self.noise.normals(3), strict=True)]
+        a, b, c_ = (round(0.0 if v < 0.0 else 255.0 if v > 255.0 else v) for v in values)
+        return (a, b, c_)
 
     def state_dict(self) -> dict[str, Any]:
         """The missed crossings' state, JSON-ready: the draws, whether a spot is on tape and
