@@ -20,6 +20,7 @@ nav:
   - Protocol: protocol.md
   - Vision: vision.md
   - Lab runs: lab-runs.md
+  - Speed: speed.md
   - Watching a run: view.md
   - Warm starts: warm-starts.md
   - Studies: studies.md

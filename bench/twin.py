@@ -20,6 +20,12 @@ from twin.core_firmware import CoreFirmware
 from twin.world import TwinConfig, TwinWorld
 
 MAZE = "lab-15x15"
+PLATFORM_READS = {  # the world's reads the firmware's platform layer makes, by what they read
+    "ir": "read_ir",
+    "line and touch": "read_line_and_touch",
+    "line": "read_line_counts",
+    "touch": "read_touch",
+}
 
 
 def moves(
@@ -37,16 +43,9 @@ def moves(
 class SensorTimer:
     """Wall time of a world's sensor reads (IR, line, touch), wrapped on the instance."""
 
-    READS = {  # what the firmware's platform layer calls, by the sensors it reads
-        "ir": "read_ir",
-        "line and touch": "read_line_and_touch",
-        "line": "read_line_counts",
-        "touch": "read_touch",
-    }
-
     def __init__(self, world: TwinWorld) -> None:
-        self.spent_s = dict.fromkeys(self.READS, 0.0)
-        for name, method in self.READS.items():
+        self.spent_s = dict.fromkeys(PLATFORM_READS, 0.0)
+        for name, method in PLATFORM_READS.items():
             setattr(world, method, self._timed(name, getattr(world, method)))
 
     def _timed(self, name: str, read: Callable[[], Any]) -> Callable[[], Any]:

@@ -19,6 +19,6 @@ __all__ = [
     "Obstacle",
     "load_maze",
 ]
-__version__ = "0.11.0"
+__version__ = "0.11.1"
 
 register_envs()
