@@ -106,10 +106,11 @@ class TwinWorld:
         self.robot = RobotBody(self.physics, self.params, x, y, Direction.N.yaw_rad)
         if not self.config.gui:  # a window shows the physics client itself
             self.camera.attach_robot_layer(RobotLayer(self.physics, self.robot.body_id))
+        reach_m = self.robot.bumper_reach_m() + CONTACT_SLACK_M
         self.touch = TouchSensor(
             self.physics, self.robot.body_id, self.robot.bumper_link, self.scene.floor_id,
             self.params.touch_threshold_n,
-            ObstacleClearance(self.maze, self.robot.bumper_reach_m() + CONTACT_SLACK_M),
+            ObstacleClearance(self.maze, reach_m) if reach_m < self.maze.cell_size_m else None,
         )  # fmt: skip
         self._build_sensors()
         for _ in range(SETTLE_STEPS):

@@ -74,6 +74,16 @@ def test_a_clearance_of_a_cell_or_more_is_refused() -> None:
         ObstacleClearance(maze, maze.cell_size_m)
 
 
+def test_a_twin_with_cells_narrower_than_the_bumper_reach_asks_for_every_contact() -> None:
+    maze = random_maze(4, 4, 0, np.random.default_rng(0), cell_size_m=0.09)
+    world = TwinWorld(maze, TwinConfig(seed=0))
+    try:
+        assert world.touch.clearance is None, "a clearance map on 0.09-m cells (reach 0.104 m)"
+        assert not world.read_line_and_touch()[1], "the bumper closed at rest on the start cell"
+    finally:
+        world.close()
+
+
 @pytest.mark.slow
 def test_the_shortcut_never_hides_a_contact() -> None:
     """Drive the robot into cubes and borders from many poses: wherever PyBullet reports a
