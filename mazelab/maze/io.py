@@ -10,10 +10,10 @@ from typing import Any
 
 import yaml
 
-from mazelab.directions import Cell
 from mazelab.errors import ConfigError, MazeError
+from mazelab.maze.fields import read_fields
 from mazelab.maze.map_notation import map_problems, maze_from_map, maze_to_map_rows
-from mazelab.maze.model import INCH_M, SURFACES, Maze, Obstacle
+from mazelab.maze.model import Maze
 
 _MAP_KEYS = frozenset({"name", "description", "cell_size_m", "cell_size_in", "map"})
 _EXPLICIT_KEYS = frozenset(
@@ -68,8 +68,9 @@ def maze_from_yaml(text: str, source: str = "<string>") -> Maze:
 
 def maze_problems(name_or_path: str | os.PathLike[str]) -> list[ConfigError]:
     """Every problem of a maze file that can be told apart, each naming the file and line
-    (empty if the maze loads): all bad keys, and all bad rows and symbols of a map; a maze
-    whose fields parse is then checked as `load_maze` checks it (its first problem)."""
+    (empty if the maze loads): all bad keys, every field that is malformed on its own (each
+    bad goal and obstacle), and all bad rows and symbols of a map; a maze whose fields parse
+    is then checked as `load_maze` checks it (its first problem)."""
     try:
         path = resolve_maze_path(name_or_path)
         source = str(path)
@@ -77,6 +78,7 @@ def maze_problems(name_or_path: str | os.PathLike[str]) -> list[ConfigError]:
     except ConfigError as exc:
         return [exc]
     problems: list[ConfigError] = list(key_problems(data, lines))
+    problems += read_fields(data, nodes)[1]  # each field present, on its own
     if "map" in data and not any(p.field == "map" for p in problems):
         problems += map_problems(data["map"], _first_map_row_line(nodes["map"]))
     if not problems:  # the checks of a whole maze, on the fields already read
@@ -137,34 +139,21 @@ def _maze_from_data(data: dict[str, Any], lines: dict[str, int], nodes: dict[str
     problems = key_problems(data, lines)
     if problems:
         raise problems[0]
-    name = data.get("name", "")
-    if not isinstance(name, str):
-        raise MazeError("name", f"expected a string, got {name!r}")
-    cell_size_m = _cell_size_m(data)
+    fields, field_problems = read_fields(data, nodes)
+    if field_problems:
+        raise field_problems[0]
     if "map" in data:
         first_row_line = _first_map_row_line(nodes["map"])
-        return maze_from_map(data["map"], first_row_line, cell_size_m, name)
+        return maze_from_map(data["map"], first_row_line, fields["cell_size_m"], fields["name"])
     return Maze(
-        rows=data["rows"],
-        cols=data["cols"],
-        start=_pair("start", data["start"]),
-        goals=tuple(_pair("goals", g) for g in _list("goals", data["goals"])),
-        obstacles=tuple(_obstacle(o) for o in _list("obstacles", data.get("obstacles", []))),
-        cell_size_m=cell_size_m,
-        name=name,
+        rows=fields["rows"],
+        cols=fields["cols"],
+        start=fields["start"],
+        goals=fields["goals"],
+        obstacles=fields["obstacles"],
+        cell_size_m=fields["cell_size_m"],
+        name=fields["name"],
     )
-
-
-def _cell_size_m(data: dict[str, Any]) -> float:
-    if "cell_size_m" in data and "cell_size_in" in data:
-        raise MazeError("cell_size_in", "give cell_size_m or cell_size_in, not both")
-    for key, scale in (("cell_size_m", 1.0), ("cell_size_in", INCH_M)):
-        if key in data:
-            value = data[key]
-            if not isinstance(value, int | float) or isinstance(value, bool):
-                raise MazeError(key, f"expected a number, got {value!r}")
-            return float(value) * scale
-    return 6 * INCH_M
 
 
 def _first_map_row_line(node: Any) -> int:
@@ -172,36 +161,6 @@ def _first_map_row_line(node: Any) -> int:
         block = node.style in ("|", ">")
         return int(node.start_mark.line) + (2 if block else 1)
     return int(node.start_mark.line) + 1
-
-
-def _list(field_name: str, value: Any) -> list[Any]:
-    if not isinstance(value, list):
-        raise MazeError(field_name, f"expected a list, got {value!r}")
-    return value
-
-
-def _pair(field_name: str, value: Any) -> Cell:
-    if (
-        not isinstance(value, list)
-        or len(value) != 2
-        or not all(isinstance(v, int) and not isinstance(v, bool) for v in value)
-    ):
-        raise MazeError(field_name, f"expected [row, col] integers, got {value!r}")
-    return (value[0], value[1])
-
-
-def _obstacle(value: Any) -> Obstacle:
-    if isinstance(value, list):
-        return Obstacle(_pair("obstacles", value))
-    if isinstance(value, dict):
-        extra = sorted(set(value) - {"cell", "surface"})
-        if extra:
-            raise MazeError("obstacles", f"unknown key {extra[0]!r}", allowed="cell, surface")
-        surface = value.get("surface", "smooth")
-        if surface not in SURFACES:
-            raise MazeError("obstacles", f"surface {surface!r}", allowed=", ".join(SURFACES))
-        return Obstacle(_pair("obstacles", value.get("cell")), surface)
-    raise MazeError("obstacles", f"expected [row, col] or {{cell, surface}}, got {value!r}")
 
 
 def maze_to_yaml(maze: Maze, comment: str = "") -> str:

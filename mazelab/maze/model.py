@@ -43,8 +43,8 @@ class Maze:
     _obstacle_map: Mapping[Cell, Surface] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        _check_int("rows", self.rows)
-        _check_int("cols", self.cols)
+        check_side("rows", self.rows)
+        check_side("cols", self.cols)
         if not isinstance(self.cell_size_m, int | float) or isinstance(self.cell_size_m, bool):
             raise MazeError("cell_size_m", f"expected a number, got {self.cell_size_m!r}")
         if not 0.01 <= float(self.cell_size_m) <= 2.0:
@@ -187,8 +187,10 @@ class Maze:
         )
 
 
-def _check_int(field_name: str, value: object) -> None:
+def check_side(field_name: str, value: object) -> int:
+    """A maze's number of rows or columns: an integer 1..MAX_SIDE_CELLS, or a problem."""
     if not isinstance(value, int) or isinstance(value, bool):
         raise MazeError(field_name, f"expected an integer, got {value!r}")
     if not 1 <= value <= MAX_SIDE_CELLS:
         raise MazeError(field_name, f"{value} is out of range", allowed=f"1..{MAX_SIDE_CELLS}")
+    return value

@@ -23,6 +23,9 @@ MALFORMED = {
     "not YAML": "map: [\n",
     "not a mapping": "- 1\n- 2\n",
     "start off the maze": "rows: 2\ncols: 2\nstart: [5, 0]\ngoals: [[1, 1]]\n",
+    "a bad field beside missing ones": "rows: 3\ncols: x\n",
+    "bad fields": "rows: 0\ncols: 3\nstart: [0]\ngoals: [[2, 2]]\nname: 7\n",
+    "a bad cell size with a map": "cell_size_m: wide\nmap: |\n  S.G\n",
 }
 
 
@@ -69,3 +72,28 @@ def test_missing_file_is_one_problem() -> None:
     problems = maze_problems("no-such-maze.yaml")
     assert len(problems) == 1, problems
     assert problems[0].field == "maze", problems
+
+
+def test_every_malformed_field_is_reported_with_its_line(write_yaml: WriteYaml) -> None:
+    path = write_yaml(
+        "rows: 3\ncols: 3\nstart: [0, 0]\ngoals: [[2, 2], [9]]\nobstacles:\n  - [1, 1]\n"
+        "  - [1, x]\n  - {cell: [0, 2], surface: shiny}\nname: 7\n"
+    )
+    found = [(p.line, p.field, p.problem) for p in maze_problems(path)]
+    assert found == [
+        (9, "name", "expected a string, got 7"),
+        (4, "goals", "expected [row, col] integers, got [9]"),
+        (7, "obstacles", "expected [row, col] integers, got [1, 'x']"),
+        (8, "obstacles", "surface 'shiny'"),
+    ], found
+
+
+def test_a_malformed_field_is_reported_beside_the_missing_ones(write_yaml: WriteYaml) -> None:
+    path = write_yaml("rows: -3\ncols: 2.5\n")
+    found = [(p.field, p.problem) for p in maze_problems(path)]
+    assert found == [
+        ("start", "missing"),
+        ("goals", "missing"),
+        ("rows", "-3 is out of range"),
+        ("cols", "expected an integer, got 2.5"),
+    ], found
