@@ -122,6 +122,20 @@ RUN_OPTIONS = frozenset(
 )
 
 
+def progress_note(state: LoopState, trials: int) -> str:
+    """The progress line's note: the trial just finished (the line a log gets per trial), or
+    the one running."""
+    if state.steps_in_trial == 0 and state.actions_per_trial:
+        return (
+            f"trial {len(state.actions_per_trial)} took {state.actions_per_trial[-1]} actions, "
+            f"{state.total_actions} in all"
+        )
+    return (
+        f"trial {min(state.trial + 1, trials)}, {state.steps_in_trial} actions so far, "
+        f"{state.total_actions} in all"
+    )
+
+
 def _run(args: argparse.Namespace) -> int:
 
     bar: Progress | None = None
@@ -131,10 +145,7 @@ def _run(args: argparse.Namespace) -> int:
         if bar is None:
             bar = Progress(trials, "run")
         bar.done = state.trial
-        bar.draw(
-            f"trial {min(state.trial + 1, trials)}, {state.steps_in_trial} actions in it, "
-            f"{state.total_actions} in all"
-        )
+        bar.draw(progress_note(state, trials))
 
     from mazelab.runs.launch import resume_run, start_run  # the run's modules: only for a run
 
