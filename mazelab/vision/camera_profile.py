@@ -110,19 +110,24 @@ def load_camera_profile(name_or_path: str | os.PathLike[str]) -> CameraProfile:
         )  # fmt: skip
     try:
         data = yaml.safe_load(raw)
+        root = yaml.compose(raw, Loader=yaml.SafeLoader)
     except yaml.YAMLError as exc:
         raise ConfigError("camera_profile", f"not YAML ({exc})".replace("\n", " "),
                           source=source) from None  # fmt: skip
-    if not isinstance(data, dict):
+    if not isinstance(data, dict) or not isinstance(root, yaml.MappingNode):
         raise ConfigError("camera_profile", "not a mapping of fields", source=source)
+    lines = {str(k.value): k.start_mark.line + 1 for k, _ in root.value}  # each key's line
     fields = {f.name: f.type for f in dataclasses.fields(CameraProfile)}
     for key, value in data.items():
+        line = lines.get(str(key))
         if key not in fields:
-            raise ConfigError(str(key), "unknown field", allowed=", ".join(fields), source=source)
+            raise ConfigError(str(key), "unknown field", allowed=", ".join(fields),
+                              source=source, line=line)  # fmt: skip
         if value is not None and not isinstance(value, int | float) and key != "name":
-            raise ConfigError(str(key), f"{value!r} is not a number", source=source)
+            raise ConfigError(str(key), f"{value!r} is not a number", allowed="a number",
+                              source=source, line=line)  # fmt: skip
     data.setdefault("name", Path(text).stem)
     try:
         return CameraProfile(**data)
     except ConfigError as exc:
-        raise exc.located(source) from None
+        raise exc.located(source, lines.get(exc.field)) from None

@@ -43,6 +43,23 @@ def test_a_bad_field_names_the_file_and_the_field(tmp_path: Path) -> None:
         load_camera_profile(str(path))
 
 
+@pytest.mark.parametrize(
+    ("text", "where"),
+    [
+        ("name: lab\nwidth_px: 320\nblur: 2\n", ":3: field 'blur': unknown field"),
+        ("width_px: 320\nheight_px: abc\n", ":2: field 'height_px': 'abc' is not a number"),
+        ("k1: 0.1\n\ntilt_deg: 45\n", ":3: field 'tilt_deg': 45"),
+    ],
+    ids=["unknown field", "not a number", "out of range"],
+)
+def test_a_bad_field_names_its_line(tmp_path: Path, text: str, where: str) -> None:
+    path = tmp_path / "lab.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError) as error:
+        load_camera_profile(str(path))
+    assert f"{path}{where}" in str(error.value), str(error.value)
+
+
 def test_aiming_at_the_centre_offsets_the_camera_away_from_its_lean() -> None:
     leaning_east = CameraProfile(tilt_deg=10, tilt_toward_deg=90).aimed_at_centre()
     assert leaning_east.offset_east_m == pytest.approx(-3.048 * 0.17633, rel=1e-3)
