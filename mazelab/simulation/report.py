@@ -89,4 +89,10 @@ def format_table(summary: dict[str, Any]) -> str:
             f"{e['optimal_path_fraction']:>7.0%} {e['seconds_per_run_mean']:>6.2f}"
             + (f" {paper_steps:>7s} {paper_pct:>9s}" if with_paper else "")
         )
+    below = [name for name, e in summary["learners"].items() if e["steps_above_floor_mean"] < 0]
+    if below:
+        lines.append(
+            f"below the floor: {', '.join(below)} (the floor is plain ε-greedy's; environmental "
+            "information rules out bumps, back-steps and revisits that it still makes)"
+        )
     return "\n".join(lines)

@@ -22,6 +22,7 @@ from mazelab.seeding import make_rng
 from mazelab.simulation.exploration_floor import expected_steps_to_goal
 from mazelab.simulation.fast_grid import FastGrid
 from mazelab.simulation.presets import get_preset
+from mazelab.simulation.report import format_table
 from mazelab.simulation.simulate import SimulationConfig, run_one, run_simulation, summarize
 from mazelab.simulation.training import run_trials
 
@@ -225,3 +226,13 @@ def test_ctrl_c_says_how_far_it_got_and_that_nothing_was_kept(tmp_path: Path) ->
         last,
     ), last
     assert not out.exists()
+
+
+def test_the_table_says_why_a_learner_is_below_the_exploration_floor() -> None:
+    config = SimulationConfig(maze="lab-6x6-6", learners=("q", "env-dyna"), seeds=2, trials=10)
+    table = format_table(summarize(config, run_simulation(config)))
+    below = [line for line in table.splitlines() if line.startswith("below the floor:")]
+    assert below == [
+        "below the floor: env-dyna (the floor is plain ε-greedy's; environmental information "
+        "rules out bumps, back-steps and revisits that it still makes)"
+    ], table
