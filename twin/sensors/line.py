@@ -78,8 +78,8 @@ class LineSensor:
         values = [black + span * white for white in whites]
         if sigma > 0:
             values = [v + sigma * n for v, n in zip(values, self.noise.normals(3), strict=True)]
-        a, b, c_ = (round(0.0 if v < 0.0 else 255.0 if v > 255.0 else v) for v in values)
-        return (a, b, c_)
+        left, middle, right = (round(0.0 if v < 0.0 else 255.0 if v > 255.0 else v) for v in values)
+        return (left, middle, right)
 
     def state_dict(self) -> dict[str, Any]:
         """The missed crossings' state, JSON-ready: the draws, whether a spot is on tape and
