@@ -40,14 +40,16 @@ def read_fields(
     if "cols" in data:
         read("cols", lambda: check_side("cols", data["cols"]))
     if "start" in data:
-        read("start", lambda: pair("start", data["start"]))
+        read("start", lambda: _pair("start", data["start"]))
     if "goals" in data:
-        values["goals"] = _each("goals", data["goals"], nodes, problems, lambda g: pair("goals", g))
+        values["goals"] = _each(
+            "goals", data["goals"], nodes, problems, lambda g: _pair("goals", g)
+        )
     values["obstacles"] = _each("obstacles", data.get("obstacles", []), nodes, problems, _obstacle)
     return values, problems
 
 
-def pair(field_name: str, value: Any) -> Cell:
+def _pair(field_name: str, value: Any) -> Cell:
     """A [row, col] pair of integers, or a problem naming `field_name`."""
     if (
         not isinstance(value, list)
@@ -102,7 +104,7 @@ def _cell_size_m(data: dict[str, Any]) -> float:
 
 def _obstacle(value: Any) -> Obstacle:
     if isinstance(value, list):
-        return Obstacle(pair("obstacles", value))
+        return Obstacle(_pair("obstacles", value))
     if isinstance(value, dict):
         extra = sorted(set(value) - {"cell", "surface"})
         if extra:
@@ -110,5 +112,5 @@ def _obstacle(value: Any) -> Obstacle:
         surface = value.get("surface", "smooth")
         if surface not in SURFACES:
             raise MazeError("obstacles", f"surface {surface!r}", allowed=", ".join(SURFACES))
-        return Obstacle(pair("obstacles", value.get("cell")), surface)
+        return Obstacle(_pair("obstacles", value.get("cell")), surface)
     raise MazeError("obstacles", f"expected [row, col] or {{cell, surface}}, got {value!r}")
