@@ -11,8 +11,32 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
 from mazelab.stats import band_ci95
+
+
+def log_ticks(low: float, high: float) -> tuple[float, ...]:
+    """The mantissas a log axis from `low` to `high` (> 0) labels: 1, 2, 3, 5 within a
+    decade or so, 1, 2, 5 over two, decades alone beyond (enough labels to read a value off,
+    never a crowd)."""
+    decades = np.log10(high / low)
+    if decades <= 1.2:
+        return (1.0, 2.0, 3.0, 5.0)
+    if decades <= 2.5:
+        return (1.0, 2.0, 5.0)
+    return (1.0,)
+
+
+def readable_log_y(ax: Axes) -> None:
+    """A log y axis labelled in plain numbers (50, 100, 200; never 3×10¹) at `log_ticks`'s
+    values for the axis's range. Call it once the data are drawn."""
+    ax.set_yscale("log")
+    low, high = ax.get_ylim()
+    ax.yaxis.set_major_locator(LogLocator(base=10, subs=log_ticks(low, high)))
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+    ax.yaxis.set_minor_formatter(NullFormatter())
 
 
 def plot_learning_curves(
@@ -42,7 +66,7 @@ def plot_learning_curves(
         ax.set_xlabel("trial", fontsize=8)
         ax.set_ylabel(ylabel, fontsize=8)
         if log_y:
-            ax.set_yscale("log")
+            readable_log_y(ax)
         ax.grid(True, alpha=0.3)
         ax.tick_params(labelsize=7)
     for ax in axes.ravel()[len(names) :]:

@@ -12,7 +12,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.ticker import MaxNLocator, NullFormatter, ScalarFormatter
+from matplotlib.ticker import MaxNLocator
 
 from learners.base import Learner
 from mazelab.directions import Cell, Direction
@@ -20,6 +20,7 @@ from mazelab.interface.phases import PHASES
 from mazelab.interface.state import LoopState
 from mazelab.maze.graph import shortest_path
 from mazelab.maze.model import Maze
+from mazelab.plots import readable_log_y
 from mazelab.runs.summary import RunSummary
 
 CUBE_COLOURS = {"smooth": (0.2, 0.2, 0.2), "rough": (0.54, 0.416, 0.275)}  # path.png: cubes
@@ -111,10 +112,8 @@ def _actions(folder: Path, summary: RunSummary) -> Path:
     )
     ax.set_xlabel("trial")
     ax.set_ylabel("actions (log scale)")
-    ax.set_yscale("log")
+    readable_log_y(ax)
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-    ax.yaxis.set_major_formatter(ScalarFormatter())
-    ax.yaxis.set_minor_formatter(NullFormatter())
     ax.set_title(
         f"{summary['maze']}, {summary['learner']} ({summary['preset']}), {summary['backend']}",
         fontsize=10,

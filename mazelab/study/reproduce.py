@@ -20,6 +20,7 @@ import numpy as np
 from mazelab.errors import ConfigError
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
+from mazelab.plots import readable_log_y
 from mazelab.runs.folder import write_json_atomic
 from mazelab.simulation.presets import PAPER_SETTING, paper_comparable
 from mazelab.simulation.report import format_table, write_outputs
@@ -157,7 +158,7 @@ def _figure(name: str, twin: dict[str, Any], out: Path) -> Path:
         ax.fill_between(x, np.maximum(mean - half, 1), mean + half, alpha=0.2)
         ax.plot(x, mean, marker="o", markersize=3, label=f"{maze}, {learner} (n={entry['runs']})")
         ax.axhline(entry["shortest_path"], color="grey", linestyle=":", linewidth=1)
-    ax.set_yscale("log")
+    readable_log_y(ax)
     ax.set_xlabel("trial")
     ax.set_ylabel("actions")
     ax.set_title(f"{name}: {title} (twin, mean and 95% band)", fontsize=9)

@@ -173,7 +173,8 @@ class SharedFeedReader:
             data = bytes(buf[_META_AT + _META.size : _META_AT + _META.size + length])
             if _META.unpack_from(buf, _META_AT)[0] != seq:
                 continue
-            self._meta, self._meta_seq = pickle.loads(data), seq
+            meta: dict[str, Any] = pickle.loads(data)  # what _write_meta pickled
+            self._meta, self._meta_seq = meta, seq
             return self._meta
         return self._meta
 
