@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import logging
 import urllib.request
+from pathlib import Path
 
 import cv2
 import numpy as np
 
 from mazelab.errors import DeviceError
+from mazelab.vision.camera import quiet_opencv
 
 log = logging.getLogger(__name__)
 FRAME_SIZE = (512, 480)  # the paper's 512 × 480 frames
@@ -20,12 +22,8 @@ class OpenCVCamera:
     def __init__(self, source: int | str, size: tuple[int, int] = FRAME_SIZE) -> None:
         self.source = source
         self.size = size
-        previous = cv2.utils.logging.getLogLevel()
-        cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_SILENT)  # we say it in one line
-        try:
+        with quiet_opencv():
             self._capture = cv2.VideoCapture(source)
-        finally:
-            cv2.utils.logging.setLogLevel(previous)
         if not self._capture.isOpened():
             self._capture.release()
             kind = "camera" if isinstance(source, int) else "video source"
@@ -78,7 +76,8 @@ class SnapshotCamera:
             raise DeviceError(
                 f"field '--camera': snapshot URL {self.url!r} does not answer ({exc})"
             ) from None
-        image = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_GRAYSCALE)
+        with quiet_opencv():
+            image = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_GRAYSCALE)
         if image is None:
             raise DeviceError(f"field '--camera': {self.url!r} did not return an image")
         if (image.shape[1], image.shape[0]) != self.size:
@@ -99,11 +98,14 @@ class ImageFileCamera:
 
     def __init__(self, path: str) -> None:
         self.path = path
-        image = cv2.imread(path, cv2.IMREAD_GRAYSCALE)
+        allowed = f"(allowed: an existing {', '.join(IMAGE_SUFFIXES)} file)"
+        if not Path(path).is_file():
+            raise DeviceError(f"field '--camera': image {path!r} does not exist {allowed}")
+        with quiet_opencv():
+            image = cv2.imread(path, cv2.IMREAD_GRAYSCALE)
         if image is None:
             raise DeviceError(
-                f"field '--camera': image {path!r} cannot be read "
-                f"(allowed: an existing {', '.join(IMAGE_SUFFIXES)} file)"
+                f"field '--camera': image {path!r} cannot be read as an image {allowed}"
             )
         self.image: np.ndarray = np.asarray(image, np.uint8)
 

@@ -19,6 +19,6 @@ __all__ = [
     "Obstacle",
     "load_maze",
 ]
-__version__ = "0.11.1"
+__version__ = "0.11.2"
 
 register_envs()

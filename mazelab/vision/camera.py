@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Protocol
 
@@ -27,6 +29,18 @@ class Camera(Protocol):
 
 
 VIDEO_SUFFIXES = (".mp4", ".avi")
+
+
+@contextlib.contextmanager
+def quiet_opencv() -> Iterator[None]:
+    """OpenCV's own log silenced meanwhile: where a device or file may fail to open, the
+    caller says so in one line, and OpenCV's warnings would come before it."""
+    previous = cv2.utils.logging.getLogLevel()
+    cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_SILENT)
+    try:
+        yield
+    finally:
+        cv2.utils.logging.setLogLevel(previous)
 
 
 def grab_calibrated(camera: Camera, calibration: Calibration) -> np.ndarray:
@@ -69,9 +83,10 @@ class RecordingCamera:
         if self._writer is None:
             self.path = free_path(self.path)
             height, width = frame.shape[:2]
-            self._writer = cv2.VideoWriter(
-                str(self.path), self._fourcc, self._fps, (width, height), isColor=False
-            )
+            with quiet_opencv():
+                self._writer = cv2.VideoWriter(
+                    str(self.path), self._fourcc, self._fps, (width, height), isColor=False
+                )
             if not self._writer.isOpened():
                 raise DeviceError(
                     f"field '--record': cannot write video {self.path} (allowed: .mp4 or .avi)"
