@@ -31,7 +31,7 @@ from bench.vision_poses import (
 from mazelab.directions import Direction
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import Maze
-from mazelab.vision.annotate import annotate, write_image
+from mazelab.vision.annotate import annotate, captioned, write_image
 from mazelab.vision.calibrate import calibrate_for_maze
 from mazelab.vision.camera_profile import CameraProfile
 from mazelab.vision.detect_blob import detect_blob
@@ -136,7 +136,8 @@ def run_condition(
     print(f"{name}:", *lines, sep="\n", flush=True)
     pictured = name.endswith("profile") or name.startswith("ideal")
     if pictures is not None and pictured and not isinstance(after_cal, str):
-        picture = annotate(frames[0], after_cal, {"disc": detect_disc(frames[0], after_cal)})
+        seen = {"disc": detect_disc(frames[0], after_cal)}
+        picture = captioned(annotate(frames[0], after_cal, seen), seen)
         write_image(pictures / f"camera-{name.split(maxsplit=1)[0]}.png", picture)
 
 

@@ -45,7 +45,7 @@ def register(sub: Any) -> None:
 
 
 def _check(args: argparse.Namespace) -> int:
-    from mazelab.vision.annotate import annotate, write_image
+    from mazelab.vision.annotate import annotate, captioned, write_image
     from mazelab.vision.detect_blob import detect_blob
     from mazelab.vision.detect_paper import detect_paper
     from mazelab.vision.locator import RobotLocator
@@ -73,7 +73,7 @@ def _check(args: argparse.Namespace) -> int:
     }
     out.mkdir(parents=True, exist_ok=True)
     path = out / "vision-check.png"
-    write_image(path, annotate(frame, calibration, detections))
+    write_image(path, captioned(annotate(frame, calibration, detections), detections))
     lens = calibration.lens
     nadir = calibration.camera_floor_xy
     print(

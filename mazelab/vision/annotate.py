@@ -23,7 +23,8 @@ def annotate(
     labels: bool = True,
 ) -> np.ndarray:
     """A BGR copy of the frame with the grid, every cell's (row, col) (with `labels`) and
-    each detection."""
+    each found detection's disc and floor point (no text over the frame beyond the cells':
+    `captioned` names the detections)."""
     image = cv2.cvtColor(frame, cv2.COLOR_GRAY2BGR)
     steps = 1 if calibration.lens.is_pinhole else 12  # a lens bends the lines: draw curves
     ts = [t / steps for t in range(steps + 1)]
@@ -41,7 +42,7 @@ def annotate(
                 image, f"{r},{c}", _pt((u, v)), cv2.FONT_HERSHEY_PLAIN, scale, TEXT_COLOUR, 1
             )
     radius = round(calibration.disc_radius_px())
-    for i, (name, det) in enumerate(detections.items()):
+    for i, det in enumerate(detections.values()):
         if not det.found:
             continue
         cv2.circle(image, _pt((det.u, det.v)), radius + 2 * i, DISC_COLOUR, 1, cv2.LINE_AA)
@@ -51,14 +52,58 @@ def annotate(
         floor = calibration.to_image(*calibration.disc_floor_point(det.u, det.v))
         cv2.line(image, _pt((det.u, det.v)), _pt(floor), FLOOR_COLOUR, 1, cv2.LINE_AA)
         cv2.circle(image, _pt(floor), 2, FLOOR_COLOUR, -1, cv2.LINE_AA)
-        label = f"{name}: {det.cell} ({det.confidence:.2f})"
-        cv2.putText(image, label, (8, 16 + 14 * i), cv2.FONT_HERSHEY_PLAIN, 1.0, DISC_COLOUR, 1)
-    if any(det.found for det in detections.values()):
-        note = "circle: the disc on the robot's top; dot: the floor point below it (the cell)"
-        cv2.putText(
-            image, note, (8, image.shape[0] - 8), cv2.FONT_HERSHEY_PLAIN, 0.8, FLOOR_COLOUR, 1
-        )
     return image
+
+
+LEGEND = ("circle: the disc on the robot's top", "dot: the floor point below it (the cell)")
+
+
+def captioned(image: np.ndarray, detections: dict[str, Detection]) -> np.ndarray:
+    """`image` between two dark strips: each detection's name, cell and confidence above it
+    ("not found" for one that is not), what the marks mean below — so that no text covers
+    the maze, at any resolution."""
+    above = [
+        f"{name}: {det.cell} ({det.confidence:.2f})" if det.found else f"{name}: not found"
+        for name, det in detections.items()
+    ]
+    below = list(LEGEND) if any(det.found for det in detections.values()) else []
+    width = image.shape[1]
+    return np.vstack([_strip(above, width, DISC_COLOUR), image, _strip(below, width, FLOOR_COLOUR)])
+
+
+CAPTION_FONT = cv2.FONT_HERSHEY_PLAIN
+LINE_PX, MARGIN_PX = 15, 6  # a caption line's height; the space round the strip's text
+SMALLEST_SCALE = 0.7  # below this the plain font is hard to read: the line is split instead
+
+
+def _strip(lines: list[str], width: int, colour: tuple[int, int, int]) -> np.ndarray:
+    """A dark band of `width` px holding `lines`, each made to fit (`_fitted`)."""
+    fitted = [piece for text in lines for piece in _fitted(text, width - 2 * MARGIN_PX)]
+    height = LINE_PX * len(fitted) + (MARGIN_PX if fitted else 0)
+    strip = np.full((height, width, 3), 32, np.uint8)
+    for i, (text, scale) in enumerate(fitted):
+        origin = (MARGIN_PX, LINE_PX * (i + 1))
+        cv2.putText(strip, text, origin, CAPTION_FONT, scale, colour, 1, cv2.LINE_AA)
+    return strip
+
+
+def _fitted(text: str, width_px: int) -> list[tuple[str, float]]:
+    """(piece, font scale) lines that `text` takes within `width_px`: the largest scale to
+    1.0 that fits, down to SMALLEST_SCALE; past that, split at the middle space."""
+    scale = 1.0
+    while scale > SMALLEST_SCALE and _text_px(text, scale) > width_px:
+        scale = round(scale - 0.05, 2)
+    if _text_px(text, scale) <= width_px or " " not in text:
+        return [(text, scale)]
+    spaces = [i for i, ch in enumerate(text) if ch == " "]
+    cut = min(spaces, key=lambda i: abs(i - len(text) / 2))
+    return _fitted(text[:cut], width_px) + _fitted(text[cut + 1 :], width_px)
+
+
+def _text_px(text: str, scale: float) -> int:
+    """How wide OpenCV draws `text` at `scale`, in pixels."""
+    (width, _), _ = cv2.getTextSize(text, CAPTION_FONT, scale, 1)
+    return int(width)
 
 
 def _pt(p: tuple[float, float]) -> tuple[int, int]:
@@ -78,8 +123,9 @@ def annotated_jpeg(
     quality: int = 85,
     labels: bool = True,
 ) -> bytes:
-    """JPEG bytes of `frame` annotated as `annotate` does and cropped to the maze (the whole
-    frame alone before the calibration exists) — the web view's camera picture."""
+    """JPEG bytes of `frame` annotated as `annotate` does, cropped to the maze and
+    `captioned` (the whole frame alone before the calibration exists) — the web view's
+    camera picture."""
     if calibration is None:
         image = frame
     else:
@@ -88,6 +134,7 @@ def annotated_jpeg(
         x0, x1, y0, y1 = calibration.search_region()  # the maze and a margin, not the room
         margin = round(calibration.pixels_per_cell() / 2)
         image = image[max(0, y0 - margin) : y1 + margin, max(0, x0 - margin) : x1 + margin]
+        image = captioned(image, seen)
     ok, encoded = cv2.imencode(".jpg", image, [cv2.IMWRITE_JPEG_QUALITY, quality])
     if not ok:
         raise DeviceError("the camera frame could not be encoded as JPEG")

@@ -218,7 +218,8 @@ def test_vision_check_writes_an_annotated_png(
     assert "blob  detector: cell (5, 0)" in out
     image = cv2.imread(str(tmp_path / "vision-check.png"))
     assert image is not None
-    assert image.shape == (480, 512, 3)
+    assert image.shape[1] == 512, f"the picture is {image.shape[1]} px wide, the frame 512"
+    assert image.shape[0] > 480, "no caption strips round the 480-row frame"
 
 
 def test_vision_check_of_a_frame_without_the_robot_keeps_the_picture_and_says_so(
