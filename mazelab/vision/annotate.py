@@ -73,6 +73,7 @@ def captioned(image: np.ndarray, detections: dict[str, Detection]) -> np.ndarray
 
 CAPTION_FONT = cv2.FONT_HERSHEY_PLAIN
 LINE_PX, MARGIN_PX = 15, 6  # a caption line's height; the space round the strip's text
+STRIP_GRAY = 32  # the strips' background
 SMALLEST_SCALE = 0.7  # below this the plain font is hard to read: the line is split instead
 
 
@@ -80,7 +81,7 @@ def _strip(lines: list[str], width: int, colour: tuple[int, int, int]) -> np.nda
     """A dark band of `width` px holding `lines`, each made to fit (`_fitted`)."""
     fitted = [piece for text in lines for piece in _fitted(text, width - 2 * MARGIN_PX)]
     height = LINE_PX * len(fitted) + (MARGIN_PX if fitted else 0)
-    strip = np.full((height, width, 3), 32, np.uint8)
+    strip = np.full((height, width, 3), STRIP_GRAY, np.uint8)
     for i, (text, scale) in enumerate(fitted):
         origin = (MARGIN_PX, LINE_PX * (i + 1))
         cv2.putText(strip, text, origin, CAPTION_FONT, scale, colour, 1, cv2.LINE_AA)

@@ -5,10 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mazelab.vision.annotate import LINE_PX, MARGIN_PX, captioned
+from mazelab.vision.annotate import LINE_PX, MARGIN_PX, STRIP_GRAY, captioned
 from mazelab.vision.types import Detection
 
-BACKGROUND = 32  # the strips' gray
 FOUND = Detection(True, 40.0, 50.0, (14, 0), 1.0)
 
 
@@ -28,7 +27,7 @@ def test_captions_sit_in_strips_and_leave_the_picture_as_it_was() -> None:
     assert above.shape[0] == 2 * LINE_PX + MARGIN_PX, "not a line for each detection"
     assert below.shape[0] == 2 * LINE_PX + MARGIN_PX, "not the two legend lines"
     for name, strip in (("above", above), ("below", below)):
-        assert (strip != BACKGROUND).any(), f"no text in the strip {name} the picture"
+        assert (strip != STRIP_GRAY).any(), f"no text in the strip {name} the picture"
 
 
 def test_nothing_found_means_no_legend() -> None:
@@ -40,9 +39,9 @@ def test_nothing_found_means_no_legend() -> None:
 
 @pytest.mark.parametrize("width_px", [64, 120, 160, 320, 512])
 def test_captions_fit_the_picture_at_any_width(width_px: int) -> None:
-    picture = np.full((48, width_px, 3), BACKGROUND, np.uint8)
+    picture = np.full((48, width_px, 3), STRIP_GRAY, np.uint8)
     out = captioned(picture, {"disc": FOUND})
-    inked = np.flatnonzero((out != BACKGROUND).any(axis=(0, 2)))
+    inked = np.flatnonzero((out != STRIP_GRAY).any(axis=(0, 2)))
     assert inked.size, "no caption drawn"
     assert inked.max() < width_px - MARGIN_PX / 2, (
         f"text reaches column {inked.max()} of a {width_px}-px picture"
