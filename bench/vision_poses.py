@@ -52,10 +52,18 @@ def refusals() -> dict[str, CameraProfile]:
     """Frames calibration must refuse: part of the maze out of view."""
     base = CameraProfile(supersample=2)
     r = dataclasses.replace
+    # a webcam's flaws fade the tape where the frame cuts it (until 0.11.2 that read as a
+    # bad fit: "too few pixels a cell")
+    fading = r(base, blur_px=1.5, gradient=0.2, vignetting=0.15, k1=-0.1, noise_counts=3.0,
+               jpeg_quality=80)  # fmt: skip
     return {
         "tilted 6 deg north, not re-aimed": r(base, tilt_deg=6, tilt_toward_deg=0),
         "moved 0.4 m south": r(base, offset_north_m=-0.4),
         "moved 0.3 m east, zoomed in": r(base, offset_east_m=0.3, field_margin=0.0),
+        "moved 0.4 m east, blurred, uneven light, lens, JPEG": r(fading, offset_east_m=0.4),
+        "1280x720 tilted 3 deg, not re-aimed, the same flaws": r(
+            fading, width_px=1280, height_px=720, tilt_deg=3, tilt_toward_deg=200
+        ),
     }
 
 

@@ -4,6 +4,8 @@ of the frame), is refused in one line that says what the frame showed."""
 
 from __future__ import annotations
 
+import math
+
 import cv2
 import numpy as np
 
@@ -80,7 +82,13 @@ def _refuse_edges_out_of_frame(
     cut = [name for name, share in out_share.items() if share >= min(0.25, worst)]
     verb = "edges are" if len(cut) > 1 else "edge is"
     where = " and ".join(SIDES[name] for name in cut)
-    touching = _sides_touched(mask)
+    # tape cut by the frame fades within a few pixels of its side (the top-hat's reach, the
+    # blur): tape that far from a side runs off it. A quarter cell, since the fade grows
+    # with the tape's width in pixels (about 6 px of a 1280x720 frame, 43 px a cell)
+    north_start, north_end = edges["north"]
+    ends_px = model.to_image(np.stack([north_start, north_end]))
+    cell_px = float(np.linalg.norm(ends_px[1] - ends_px[0])) / float(north_end[0])
+    touching = _sides_touched(mask, margin_px=max(2, math.ceil(cell_px / 4)))
     if not any(SIDES[name] in touching for name in cut):  # the maze is in view: a bad fit
         raise CalibrationError(
             f"the grid fitted runs past the {where} of the frame, but no tape does "

@@ -130,11 +130,32 @@ def _refusal(maze: Maze, profile: CameraProfile, seed: int) -> str:
     return message
 
 
+# a webcam's flaws, which fade the tape where the frame cuts it: out of view, not a bad fit
+FADING = dataclasses.replace(
+    SENSOR, blur_px=1.5, gradient=0.2, vignetting=0.15, k1=-0.1, noise_counts=3, jpeg_quality=80
+)
+
+
 @pytest.mark.parametrize(
     ("profile", "edge"),
     [
         (dataclasses.replace(SENSOR, offset_north_m=-0.4), "north"),
         (dataclasses.replace(SENSOR, tilt_deg=6, tilt_toward_deg=0), "south"),
+        (dataclasses.replace(FADING, offset_east_m=0.4), "west"),
+        (dataclasses.replace(FADING, width_px=320, height_px=240, offset_north_m=-0.4), "north"),
+        (
+            dataclasses.replace(
+                FADING, width_px=1280, height_px=720, tilt_deg=3, tilt_toward_deg=200
+            ),
+            "north",
+        ),
+    ],
+    ids=[
+        "moved south",
+        "tilted north",
+        "moved east, fading",
+        "320x240 moved south, fading",
+        "1280x720 tilted 3 deg, fading",
     ],
 )
 def test_a_maze_partly_out_of_view_is_refused_in_one_line(
