@@ -31,6 +31,7 @@ TOPHAT_KERNEL_PX = 5  # wider than tape (1-2 px at 512x480), narrower than a 2x4
 MIN_CROSSINGS = 12  # or every inner crossing of a small maze
 MIN_TAPE_RESPONSE = 10.0  # gray levels above the surroundings: fainter is not tape
 PIECE_SHARE_OF_LONGEST = 0.1  # tape pieces shorter than this share of the longest are specks
+JOIN_CELLS = 2.0  # tape pieces this many cells apart (a cube between them) are one grid
 BANDS_CELLS = (0.4, 0.3, 0.2, 0.2)  # half-width of the tracing band, pass by pass
 
 
@@ -73,9 +74,11 @@ def _order(quad: np.ndarray) -> np.ndarray:
     return np.array(ordered, dtype=np.float64)
 
 
-def _corner_guesses(mask: np.ndarray) -> list[np.ndarray]:
-    """Candidate outer corners (NW, NE, SE, SW) of the tape: every thin bright component
-    longer than a speck (cubes cut the grid into pieces).
+def _corner_guesses(mask: np.ndarray, rows: int, cols: int) -> list[np.ndarray]:
+    """Candidate outer corners (NW, NE, SE, SW) of the tape: of every thin bright component
+    longer than a speck (cubes cut the grid into pieces), and again of those joined to the
+    largest (`_joined`) when that leaves some out — something thin and bright beyond the
+    maze, a lit board edge, would stretch the first guess over the floor to it.
 
     The hull's quadrilateral follows perspective; the minimum-area rectangle survives a corner
     hidden by the robot or a cube. Both are tried; the refinement keeps the better.
@@ -89,13 +92,38 @@ def _corner_guesses(mask: np.ndarray) -> list[np.ndarray]:
     reach = {k: max(stats[k, cv2.CC_STAT_WIDTH], stats[k, cv2.CC_STAT_HEIGHT]) for k in pieces}
     longest = max(reach.values())
     pieces = [k for k in pieces if reach[k] >= PIECE_SHARE_OF_LONGEST * longest]
-    points = np.column_stack(np.nonzero(np.isin(labels, pieces))[::-1]).astype(np.float32)
-    guesses = [_order(cv2.boxPoints(cv2.minAreaRect(points)))]
-    hull = cv2.convexHull(points)
-    quad = cv2.approxPolyDP(hull, 0.02 * cv2.arcLength(hull, True), True).reshape(-1, 2)
-    if len(quad) == 4:
-        guesses.append(_order(quad.astype(np.float64)))
+    joined = _joined(pieces, stats, JOIN_CELLS * longest / max(rows, cols))
+    guesses = []
+    for chosen in [pieces] + ([joined] if len(joined) < len(pieces) else []):
+        points = np.column_stack(np.nonzero(np.isin(labels, chosen))[::-1]).astype(np.float32)
+        guesses.append(_order(cv2.boxPoints(cv2.minAreaRect(points))))
+        hull = cv2.convexHull(points)
+        quad = cv2.approxPolyDP(hull, 0.02 * cv2.arcLength(hull, True), True).reshape(-1, 2)
+        if len(quad) == 4:
+            guesses.append(_order(quad.astype(np.float64)))
     return guesses
+
+
+def _joined(pieces: list[int], stats: np.ndarray, gap_px: float) -> list[int]:
+    """The pieces reached from the largest through bounding boxes at most `gap_px` apart."""
+    boxes = {
+        k: (stats[k, 0], stats[k, 1], stats[k, 0] + stats[k, 2], stats[k, 1] + stats[k, 3])
+        for k in pieces
+    }
+
+    def gap(a: int, b: int) -> float:
+        (ax0, ay0, ax1, ay1), (bx0, by0, bx1, by1) = boxes[a], boxes[b]
+        return float(max(bx0 - ax1, ax0 - bx1, by0 - ay1, ay0 - by1, 0))
+
+    reached = [max(pieces, key=lambda k: stats[k, cv2.CC_STAT_AREA])]
+    left = [k for k in pieces if k != reached[0]]
+    grown = True
+    while grown:
+        near = [k for k in left if any(gap(k, r) <= gap_px for r in reached)]
+        reached += near
+        left = [k for k in left if k not in near]
+        grown = bool(near)
+    return sorted(reached)
 
 
 def _fit(
@@ -145,7 +173,7 @@ def _best_fit(
     for size in tape_kernels_px(frame.shape[1]):
         weights, mask, level = _tape_weights(frame, size)
         try:
-            guesses = _corner_guesses(mask)
+            guesses = _corner_guesses(mask, rows, cols)
         except CalibrationError as exc:
             no_tape = exc
             continue

@@ -165,11 +165,50 @@ def test_a_maze_partly_out_of_view_is_refused_in_one_line(
     assert f"{edge} edge" in message and "not in view" in message, message  # noqa: PT018
 
 
-def test_a_maze_in_view_that_cannot_be_fitted_is_not_called_out_of_view() -> None:
-    # through `poor` the 6x6 maze has 7 px a cell: seed 0's fit is far off
-    message = _refusal(load_maze("lab-6x6-6"), load_camera_profile("poor"), 0)
-    assert "not in view" not in message, f"the maze is in view, yet: {message}"
-    assert "but no tape does (the tape seen spans x " in message, message
+def test_something_bright_beyond_the_maze_does_not_stretch_the_grid() -> None:
+    # tilted east and not re-aimed, the camera sees the plywood's lit east edge: a long bright
+    # bar beyond the maze that the tape's outline took in (refused until 0.11.2: "the fitted
+    # grid's east edge lies on flat floor")
+    profile = dataclasses.replace(
+        FADING, width_px=320, height_px=240, tilt_deg=6, tilt_toward_deg=90
+    )
+    world = TwinWorld(MAZE, TwinConfig(seed=0, camera=profile))
+    try:
+        locator = RobotLocator.for_maze(MAZE)
+        locator.calibrate([world.camera_frame()])
+        seen = []
+        for cell in [(14, 0), (0, 14), (7, 7), (0, 0), (14, 14)]:
+            if MAZE.is_free(cell):
+                world.place_robot(cell, Direction.N)
+                found = locator.locate(world.camera_frame(), heading_rad=Direction.N.yaw_rad)
+                seen.append((world.true_cell(), found.cell if found.found else None))
+    finally:
+        world.close()
+    assert all(truth == cell for truth, cell in seen), f"(true, found) cells: {seen}"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_small_maze_through_the_poor_camera_calibrates(seed: int) -> None:
+    # through `poor` the 6x6 maze is 7 px a cell; seeds 0 and 2 were refused until 0.11.2
+    # ("the grid fitted runs past the left of the frame, but no tape does"): something bright
+    # beyond the maze stretched the tape's outline (a bad fit is tested in test_grid_view)
+    maze = load_maze("lab-6x6-6")
+    world = TwinWorld(maze, TwinConfig(seed=seed, camera=load_camera_profile("poor")))
+    rng = np.random.default_rng(seed)
+    free = [c for c in np.ndindex(maze.rows, maze.cols) if maze.is_free(c)]
+    seen = []
+    try:
+        locator = RobotLocator.for_maze(maze)
+        locator.calibrate([world.camera_frame()])
+        for _ in range(12):
+            heading = Direction(int(rng.integers(4)))
+            world.place_robot(free[int(rng.integers(len(free)))], heading)
+            found = locator.locate(world.camera_frame(), heading_rad=heading.yaw_rad)
+            seen.append((world.true_cell(), found.cell if found.found else None))
+    finally:
+        world.close()
+    assert all(truth == cell for truth, cell in seen), f"seed {seed}: (true, found) {seen}"
 
 
 def test_a_frame_with_no_maze_is_refused() -> None:
