@@ -52,7 +52,7 @@ def refusals() -> dict[str, CameraProfile]:
     """Frames calibration must refuse: part of the maze out of view."""
     base = CameraProfile(supersample=2)
     r = dataclasses.replace
-    # a webcam's flaws fade the tape where the frame cuts it (until 0.11.2 that read as a
+    # a webcam's flaws fade the tape where the frame cuts it (until 0.12.0 that read as a
     # bad fit: "too few pixels a cell")
     fading = r(base, blur_px=1.5, gradient=0.2, vignetting=0.15, k1=-0.1, noise_counts=3.0,
                jpeg_quality=80)  # fmt: skip

@@ -19,6 +19,6 @@ __all__ = [
     "Obstacle",
     "load_maze",
 ]
-__version__ = "0.11.2"
+__version__ = "0.12.0"
 
 register_envs()

@@ -1,5 +1,5 @@
-"""Small statistics helpers: mean with a Student-t 95% interval (and its text),
-percentiles."""
+"""Small statistics helpers: mean with a Student-t 95% interval (and its text), a
+proportion's Wilson interval, percentiles."""
 
 from __future__ import annotations
 
@@ -49,6 +49,28 @@ def mean_ci_text(mean: float, half: float, n: int, pattern: str = "{:.1f}") -> s
     if n < 2:
         return f"{pattern.format(mean)} (n = 1, no interval)"
     return f"{pattern.format(mean)} ± {pattern.format(half)}"
+
+
+Z975 = 1.959963984540054  # the standard normal's 97.5% quantile
+
+
+def wilson_ci95(successes: int, n: int) -> tuple[float, float]:
+    """(low, high) of the Wilson score 95% interval of a proportion seen `successes` times in
+    `n` trials: always inside 0..1, and not of zero width at 0 or n (a mean ± t·sem of 0/1
+    values is neither: 2 of 3 gives 67% ± 143%)."""
+    if n < 1 or not 0 <= successes <= n:
+        raise ValueError(f"{successes} of {n} (allowed: 0 <= successes <= n, n >= 1)")
+    share, z2 = successes / n, Z975**2
+    scale = 1 + z2 / n
+    centre = (share + z2 / (2 * n)) / scale
+    half = Z975 * math.sqrt(share * (1 - share) / n + z2 / (4 * n * n)) / scale
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def share_text(successes: int, n: int) -> str:
+    """'2 of 3 (21–94%)': a count of `n` and its Wilson 95% interval."""
+    low, high = wilson_ci95(successes, n)
+    return f"{successes} of {n} ({100 * low:.0f}–{100 * high:.0f}%)"
 
 
 def count_text(n: int, noun: str) -> str:

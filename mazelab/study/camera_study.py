@@ -20,7 +20,7 @@ from learners.registry import learner_names
 from mazelab.errors import ConfigError
 from mazelab.maze.io import load_maze
 from mazelab.runs.folder import write_json_atomic
-from mazelab.stats import count_text, mean_ci95, mean_ci_text
+from mazelab.stats import count_text, mean_ci95, mean_ci_text, share_text, wilson_ci95
 from mazelab.study.aggregate import Record
 from mazelab.study.camera import RESULT, CameraSpec
 from mazelab.study.executors import Executor
@@ -103,9 +103,18 @@ def _stat(values: Sequence[float]) -> dict[str, Any]:
     return {"mean": round(mean, 4), "ci95": round(half, 4), "n": len(values)}
 
 
+def _share(outcomes: Sequence[bool]) -> dict[str, Any]:
+    """How many of the runs did it, with the Wilson 95% interval of the share."""
+    if not outcomes:
+        return {"count": 0, "n": 0, "ci95": None}
+    low, high = wilson_ci95(sum(outcomes), len(outcomes))
+    return {"count": sum(outcomes), "n": len(outcomes), "ci95": [round(low, 4), round(high, 4)]}
+
+
 def group_by_profile(records: Sequence[Record], profiles: Sequence[str]) -> dict[str, Any]:
     """Per profile: the walk's right / wrong / not-found shares, corrections, actions, the
-    share of runs ending on a shortest path (each mean ± 95% CI over seeds)."""
+    runs ending on a shortest path (a count, with its Wilson 95% interval; the rest mean ±
+    95% CI over seeds)."""
     groups: dict[str, Any] = {}
     for profile in profiles:
         ok = [r["result"] for r in records if r["profile"] == profile and r["status"] == "ok"]
@@ -122,7 +131,7 @@ def group_by_profile(records: Sequence[Record], profiles: Sequence[str]) -> dict
             "corrections": _stat([r["corrections"] for r in ok]),
             "not_seen": _stat([r["not_seen"] for r in ok]),
             "total_actions": _stat([r["total_actions"] for r in ok]),
-            "on_shortest": _stat([float(r["on_shortest"]) for r in ok]),
+            "on_shortest": _share([bool(r["on_shortest"]) for r in ok]),
         }
     return groups
 
@@ -159,6 +168,10 @@ def _pct(stat: dict[str, Any]) -> str:
     return mean_ci_text(100 * stat["mean"], 100 * stat["ci95"], stat["n"], "{:.1f}%")
 
 
+def _runs_text(share: dict[str, Any]) -> str:
+    return "–" if share["n"] == 0 else share_text(share["count"], share["n"])
+
+
 def _num(stat: dict[str, Any]) -> str:
     if stat["mean"] is None:
         return "–"
@@ -174,7 +187,8 @@ def markdown(study: CameraStudy, groups: dict[str, Any], records: Sequence[Recor
         "seen through "
         f"the profile's camera (each move ending up to 1.5 in from a cell centre, any heading), "
         f"then a {study.trials}-trial `{study.learner}` twin run through it; mean ± 95% CI "
-        "over seeds. Not found: below the confidence the loop trusts.",
+        "over seeds (runs on a shortest path: how many, with the share's Wilson 95% interval). "
+        "Not found: below the confidence the loop trusts.",
         "",
         "| profile | runs | walk right | walk wrong | walk not found | corrections "
         "| steps unseen | actions | on a shortest path |",
@@ -185,7 +199,7 @@ def markdown(study: CameraStudy, groups: dict[str, Any], records: Sequence[Recor
             f"| {profile} | {g['runs']} ({g['failed']} failed) | {_pct(g['walk_right'])} | "
             f"{_pct(g['walk_wrong'])} ({g['walk_wrong_total']} cells) | "
             f"{_pct(g['walk_not_found'])} | {_num(g['corrections'])} | {_num(g['not_seen'])} "
-            f"| {_num(g['total_actions'])} | {_pct(g['on_shortest'])} |"
+            f"| {_num(g['total_actions'])} | {_runs_text(g['on_shortest'])} |"
         )
     failures = [r for r in records if r["status"] != "ok"]
     if failures:

@@ -8,7 +8,16 @@ import math
 import numpy as np
 import pytest
 
-from mazelab.stats import band_ci95, count_text, mean_ci95, mean_ci_text, percentile_of, t975
+from mazelab.stats import (
+    band_ci95,
+    count_text,
+    mean_ci95,
+    mean_ci_text,
+    percentile_of,
+    share_text,
+    t975,
+    wilson_ci95,
+)
 
 
 def _t_cdf(x: float, df: int, steps: int = 20_000) -> float:
@@ -93,3 +102,31 @@ def test_count_text_says_one_seed_and_two_seeds() -> None:
     assert count_text(1, "seed") == "1 seed"
     assert count_text(2, "seed") == "2 seeds"
     assert count_text(0, "run") == "0 runs"
+
+
+@pytest.mark.parametrize(
+    ("successes", "n", "low", "high"),
+    [(7, 10, 0.3968, 0.8922), (2, 3, 0.2077, 0.9385), (0, 3, 0.0, 0.5615), (3, 3, 0.4385, 1.0)],
+    ids=["7 of 10", "2 of 3", "none of 3", "all of 3"],
+)
+def test_wilson_interval_matches_the_score_formula(
+    successes: int, n: int, low: float, high: float
+) -> None:
+    got = wilson_ci95(successes, n)
+    assert got == pytest.approx((low, high), abs=5e-5), f"{successes} of {n}: {got}"
+
+
+def test_wilson_interval_covers_the_true_share_about_95_percent_of_the_time() -> None:
+    rng = np.random.default_rng(3)
+    truth, n = 0.3, 40
+    hits = sum(
+        low <= truth <= high
+        for low, high in (wilson_ci95(int(rng.binomial(n, truth)), n) for _ in range(4000))
+    )
+    assert 0.93 <= hits / 4000 <= 0.97, f"covered {hits / 4000:.3f} of the time"
+
+
+def test_share_text_and_bad_counts() -> None:
+    assert share_text(2, 3) == "2 of 3 (21–94%)"
+    with pytest.raises(ValueError, match="4 of 3"):
+        wilson_ci95(4, 3)

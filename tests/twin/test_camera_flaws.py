@@ -167,7 +167,7 @@ def test_a_maze_partly_out_of_view_is_refused_in_one_line(
 
 def test_something_bright_beyond_the_maze_does_not_stretch_the_grid() -> None:
     # tilted east and not re-aimed, the camera sees the plywood's lit east edge: a long bright
-    # bar beyond the maze that the tape's outline took in (refused until 0.11.2: "the fitted
+    # bar beyond the maze that the tape's outline took in (refused until 0.12.0: "the fitted
     # grid's east edge lies on flat floor")
     profile = dataclasses.replace(
         FADING, width_px=320, height_px=240, tilt_deg=6, tilt_toward_deg=90
@@ -190,7 +190,7 @@ def test_something_bright_beyond_the_maze_does_not_stretch_the_grid() -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_a_small_maze_through_the_poor_camera_calibrates(seed: int) -> None:
-    # through `poor` the 6x6 maze is 7 px a cell; seeds 0 and 2 were refused until 0.11.2
+    # through `poor` the 6x6 maze is 7 px a cell; seeds 0 and 2 were refused until 0.12.0
     # ("the grid fitted runs past the left of the frame, but no tape does"): something bright
     # beyond the maze stretched the tape's outline (a bad fit is tested in test_grid_view)
     maze = load_maze("lab-6x6-6")

@@ -34,8 +34,11 @@ def test_a_small_camera_study_tallies_every_look_and_resumes(tmp_path: Path) -> 
         assert walk["wrong"] == 0, f"{profile}: wrong cells trusted in the walk"
         assert record["result"]["on_shortest"], f"{profile}: the run did not end on a shortest path"
         assert summary["groups"][profile]["walk_right"]["n"] == 1
+        on_shortest = summary["groups"][profile]["on_shortest"]
+        assert on_shortest == {"count": 1, "n": 1, "ci95": [0.2065, 1.0]}, on_shortest
     report = (tmp_path / "report.md").read_text(encoding="utf-8")
     assert "| ideal |" in report and "| webcam |" in report  # noqa: PT018
+    assert report.count("| 1 of 1 (21–100%) |") == 2, report
     stamp = (tmp_path / "runs" / "webcam-seed0" / "result.json").stat().st_mtime_ns
     again = run_camera(study, tmp_path, LocalPool(1, execute_camera))
     assert again["groups"] == summary["groups"]
