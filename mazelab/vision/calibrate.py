@@ -24,6 +24,7 @@ from mazelab.vision.camera_pose import camera_floor_point
 from mazelab.vision.grid_trace import GridModel, TracedLine, crossings, trace_grid
 from mazelab.vision.grid_view import MIN_PIECE_PX, CalibrationError, check_in_view
 from mazelab.vision.lens import Lens, estimate_lens
+from mazelab.vision.orientation import AS_MAPPED, orientation
 from mazelab.vision.types import CAMERA_HEIGHT_M, DISC_HEIGHT_M, Calibration
 
 log = logging.getLogger(__name__)
@@ -202,9 +203,12 @@ def calibrate(
     camera_height_m: float = CAMERA_HEIGHT_M,
     disc_height_m: float = DISC_HEIGHT_M,
     lens: bool = True,
+    blocked: np.ndarray | None = None,
 ) -> Calibration:
     """Find the rows × cols grid of tape in an 8-bit gray frame (and, with `lens`, the
-    radial distortion); raise CalibrationError, in one line, if it is not all in view."""
+    radial distortion); raise CalibrationError, in one line, if it is not all in view. Given
+    the maze's cubes (`blocked`, rows × cols booleans), the grid is turned or mirrored to
+    match them when the frame shows the maze so (`orientation`)."""
     if frame.ndim != 2 or frame.dtype != np.uint8:
         raise CalibrationError(f"expected an 8-bit gray frame, got {frame.dtype} {frame.shape}")
     height, width = frame.shape
@@ -215,6 +219,12 @@ def calibrate(
     homography, _ = cv2.findHomography(fp, ip, 0)
     model = GridModel(homography, model.lens)
     check_in_view(frame, model, best_mask, rows, cols)
+    if blocked is not None:
+        way, (a, t) = orientation(frame, model, blocked)
+        if way != AS_MAPPED:  # the crossings on the map's floor: the grid as the maze lies
+            fp = (fp.astype(np.float64) @ a.T + t).astype(np.float32)
+            homography, _ = cv2.findHomography(fp, ip, 0)
+            model = GridModel(homography, model.lens)
     projected = cv2.perspectiveTransform(fp.reshape(-1, 1, 2), homography).reshape(-1, 2)
     rms = float(np.sqrt(np.mean(np.sum((projected - ip) ** 2, axis=1))))
     nadir = camera_floor_point(homography, (width, height), cell_size_m, camera_height_m)
@@ -238,5 +248,15 @@ def calibrate(
 
 
 def calibrate_for_maze(frame: np.ndarray, maze: Maze, **kwargs: Any) -> Calibration:
-    """`calibrate` with the maze's size."""
-    return calibrate(frame, maze.rows, maze.cols, maze.cell_size_m, **kwargs)
+    """`calibrate` with the maze's size and cubes."""
+    return calibrate(
+        frame, maze.rows, maze.cols, maze.cell_size_m, blocked=blocked_cells(maze), **kwargs
+    )
+
+
+def blocked_cells(maze: Maze) -> np.ndarray:
+    """The maze's cubes as a rows × cols boolean array."""
+    blocked = np.zeros((maze.rows, maze.cols), bool)
+    for row, col in maze.obstacle_cells:
+        blocked[row, col] = True
+    return blocked

@@ -15,7 +15,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from mazelab.maze.model import Maze
-from mazelab.vision.calibrate import calibrate
+from mazelab.vision.calibrate import blocked_cells, calibrate, calibrate_for_maze
 from mazelab.vision.detect_disc import TRUSTED_CONFIDENCE, detect_disc
 from mazelab.vision.detect_paper import detect_paper
 from mazelab.vision.detector import Detector, StatelessDetector
@@ -60,8 +60,10 @@ class RobotLocator:
         disc_ahead_m: float = DISC_AHEAD_M,
         trusted_confidence: float = TRUSTED_CONFIDENCE,
         lens: bool = True,
+        blocked: np.ndarray | None = None,
     ) -> None:
         self.rows, self.cols, self.cell_size_m = rows, cols, cell_size_m
+        self.blocked = blocked  # the maze's cubes (rows × cols): a turned camera is found
         self.camera_height_m, self.disc_height_m = camera_height_m, disc_height_m
         self.disc_ahead_m = disc_ahead_m
         self._heading_rad: float | None = None
@@ -72,8 +74,11 @@ class RobotLocator:
 
     @classmethod
     def for_maze(cls, maze: Maze, **options: float) -> RobotLocator:
-        """A locator for a maze's size."""
-        return cls(maze.rows, maze.cols, maze.cell_size_m, **options)  # type: ignore[arg-type]
+        """A locator for a maze's size and cubes."""
+        return cls(
+            maze.rows, maze.cols, maze.cell_size_m, blocked=blocked_cells(maze),
+            **options,  # type: ignore[arg-type]
+        )  # fmt: skip
 
     @property
     def calibration(self) -> Calibration:
@@ -101,7 +106,7 @@ class RobotLocator:
         self._calibration = calibrate(
             frame, self.rows, self.cols, self.cell_size_m,
             camera_height_m=self.camera_height_m, disc_height_m=self.disc_height_m,
-            lens=self.lens,
+            lens=self.lens, blocked=self.blocked,
         )  # fmt: skip
         self.tracker.forget()
         return self._calibration
@@ -139,7 +144,7 @@ def calibrated_detector(name: str, frame: np.ndarray, maze: Maze) -> tuple[Calib
     if name == "disc":
         locator = RobotLocator.for_maze(maze)
         return locator.calibrate(frame), locator.tracker
-    calibration = calibrate(frame, maze.rows, maze.cols, maze.cell_size_m)
+    calibration = calibrate_for_maze(frame, maze)
     if name == "blob":
         return calibration, blob_tracker()
     if name == "paper":

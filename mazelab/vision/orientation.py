@@ -1,0 +1,131 @@
+"""Which way the maze lies in the frame. A camera mounted turned, or a webcam that mirrors its
+image, shows the same tape grid, and a grid fitted to it names every cell wrongly, with full
+confidence. The cubes tell: each hides the tape along its cell's sides, so the tape segments
+that show dim are matched against the maze's map in each way the grid could lie."""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+
+from mazelab.vision.grid_trace import GridModel
+from mazelab.vision.grid_view import CalibrationError
+
+log = logging.getLogger(__name__)
+AS_MAPPED = "as mapped"
+DECISIVE_SCORE = 0.3  # a way the cubes match this well (0.5: every hidden segment dimmer)
+CLEAR_LEAD = 0.1  # and by this much more than any other way: it is the maze's
+ALONG = np.linspace(0.25, 0.75, 7)  # sample points along a segment, clear of the crossings
+ACROSS = np.linspace(-0.12, 0.12, 7)  # and across it (cells): the tape's brightest there
+
+# fitted floor point (x east, y south, cells) -> the map's: x' = A x + t, t in (cols, rows)
+Affine = tuple[np.ndarray, np.ndarray]
+
+
+def symmetries(rows: int, cols: int) -> dict[str, Affine]:
+    """Every way a rows × cols grid fits the same tape, as the frame shows the maze: as
+    mapped, turned 180°, mirrored either way; a square grid also turned 90° either way and
+    mirrored across either diagonal."""
+    n, m = float(cols), float(rows)
+    ways = {
+        AS_MAPPED: ([[1, 0], [0, 1]], [0, 0]),
+        "turned 180°": ([[-1, 0], [0, -1]], [n, m]),
+        "mirrored left to right": ([[-1, 0], [0, 1]], [n, 0]),
+        "mirrored top to bottom": ([[1, 0], [0, -1]], [0, m]),
+    }
+    if rows == cols:
+        ways |= {
+            "turned 90° clockwise": ([[0, 1], [-1, 0]], [0, n]),
+            "turned 90° counter-clockwise": ([[0, -1], [1, 0]], [n, 0]),
+            "mirrored across its diagonal": ([[0, 1], [1, 0]], [0, 0]),
+            "mirrored across its other diagonal": ([[0, -1], [-1, 0]], [n, n]),
+        }
+    return {name: (np.array(a, float), np.array(t, float)) for name, (a, t) in ways.items()}
+
+
+def orientation(frame: np.ndarray, model: GridModel, blocked: np.ndarray) -> tuple[str, Affine]:
+    """The way the frame shows the maze whose cubes are `blocked` (rows × cols booleans), and
+    its affine from the fitted floor to the map's: as mapped unless another way matches the
+    cubes clearly better. CalibrationError, in one line, when no way matches them well (not
+    this maze, or a grid that fits only turned 90°), or two ways but not the mapped one
+    alike (a layout that looks the same turned). Without cubes, as mapped."""
+    rows, cols = blocked.shape
+    ways = symmetries(rows, cols)
+    if not _hidden(blocked).any():
+        return AS_MAPPED, ways[AS_MAPPED]  # no cubes inside the grid: nothing tells the way
+    brightness = _segment_brightness(frame, model, rows, cols)
+    scores = {
+        name: _match(brightness, _hidden(_seen_as(blocked, *way))) for name, way in ways.items()
+    }
+    ranked = sorted(scores, key=lambda name: -scores[name])
+    best, second = ranked[0], ranked[1]
+    said = f"best: {best} {scores[best]:.2f} of 0.50, {second} {scores[second]:.2f}"
+    if scores[best] < DECISIVE_SCORE:
+        raise CalibrationError(
+            f"the cubes in view match the maze's map in no way the grid could lie ({said}): "
+            "is it this maze's file, or does the camera show a maze that is not square "
+            "turned 90° (turn the camera back)?"
+        )
+    if scores[AS_MAPPED] >= scores[best] - CLEAR_LEAD:
+        return AS_MAPPED, ways[AS_MAPPED]
+    if scores[best] - scores[second] >= CLEAR_LEAD:
+        log.info("the frame shows the maze %s (the cubes match %.2f of 0.50 so, %.2f as mapped)",
+                 best, scores[best], scores[AS_MAPPED])  # fmt: skip
+        return best, ways[best]
+    raise CalibrationError(
+        f"the cubes in view match the maze's map turned or mirrored, but not one way alone "
+        f"({said}; as mapped {scores[AS_MAPPED]:.2f}): the layout looks alike both ways; "
+        "mount the camera with the maze's north at the top of the frame"
+    )
+
+
+def _seen_as(blocked: np.ndarray, a: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """The map's cubes where the fitted grid has them, the frame showing the maze that way."""
+    rows, cols = blocked.shape
+    r, c = np.mgrid[0:rows, 0:cols]
+    centres = np.stack([c.ravel() + 0.5, r.ravel() + 0.5], axis=1) @ a.T + t
+    mapped_c = np.floor(centres[:, 0]).astype(int)
+    mapped_r = np.floor(centres[:, 1]).astype(int)
+    seen: np.ndarray = blocked[mapped_r, mapped_c].reshape(rows, cols)
+    return seen
+
+
+def _hidden(blocked: np.ndarray) -> np.ndarray:
+    """Whether each inner tape segment borders a cube: the rows − 1 inner horizontal lines'
+    segments, then the cols − 1 inner vertical lines', flattened."""
+    across = blocked[:-1, :] | blocked[1:, :]
+    down = blocked[:, :-1] | blocked[:, 1:]
+    return np.concatenate([across.ravel(), down.ravel()])
+
+
+def _segment_brightness(frame: np.ndarray, model: GridModel, rows: int, cols: int) -> np.ndarray:
+    """Each inner tape segment's brightness (the median along it of the brightest across it),
+    in `_hidden`'s order."""
+    along, across = np.meshgrid(ALONG, ACROSS, indexing="ij")  # (points along, across)
+    r, c = np.mgrid[1:rows, 0:cols]  # horizontal line y = r, segment x in [c, c + 1]
+    horizontal = np.stack(
+        [c[..., None, None] + along, r[..., None, None] + across], axis=-1
+    ).reshape(-1, len(ALONG), len(ACROSS), 2)
+    r, c = np.mgrid[0:rows, 1:cols]  # vertical line x = c, segment y in [r, r + 1]
+    vertical = np.stack([c[..., None, None] + across, r[..., None, None] + along], axis=-1).reshape(
+        -1, len(ALONG), len(ACROSS), 2
+    )
+    points = np.concatenate([horizontal, vertical])
+    image = model.to_image(points.reshape(-1, 2))
+    height, width = frame.shape
+    x = np.clip(np.rint(image[:, 0]).astype(int), 0, width - 1)
+    y = np.clip(np.rint(image[:, 1]).astype(int), 0, height - 1)
+    gray = frame[y, x].reshape(points.shape[:3]).astype(np.float64)
+    brightness: np.ndarray = np.median(gray.max(axis=2), axis=1)
+    return brightness
+
+
+def _match(brightness: np.ndarray, hidden: np.ndarray) -> float:
+    """How well the segments `hidden` are the dim ones: the chance that a hidden segment is
+    dimmer than a shown one (ties half), less 0.5 — 0.5 at best, 0 for no relation."""
+    dim, shown = brightness[hidden], brightness[~hidden]
+    if dim.size == 0 or shown.size == 0:
+        return 0.0
+    below = (dim[:, None] < shown[None, :]).mean() + 0.5 * (dim[:, None] == shown[None, :]).mean()
+    return float(below) - 0.5

@@ -1,0 +1,104 @@
+"""A camera mounted turned, or a webcam that mirrors: calibration finds the way the frame
+shows the maze from the tape its cubes hide, so every cell is found where the robot really
+is (the oracle: the twin's true cell) — or it refuses, never a grid turned the wrong way."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable, Iterator
+
+import numpy as np
+import pytest
+
+from mazelab.directions import Direction
+from mazelab.maze.generate import random_maze
+from mazelab.maze.io import load_maze
+from mazelab.maze.model import Maze
+from mazelab.vision.calibrate import blocked_cells, calibrate_for_maze
+from mazelab.vision.camera_profile import load_camera_profile
+from mazelab.vision.grid_view import CalibrationError
+from mazelab.vision.locator import RobotLocator
+from mazelab.vision.orientation import AS_MAPPED, orientation, symmetries
+from twin.world import TwinConfig, TwinWorld
+
+Change = Callable[[np.ndarray], np.ndarray]
+TURNS: dict[str, tuple[Change, str]] = {  # the frame changed so, and its name in the log
+    "as mapped": (lambda f: f, AS_MAPPED),
+    "turned 180": (lambda f: np.rot90(f, 2), "turned 180°"),
+    "turned clockwise": (lambda f: np.rot90(f, -1), "turned 90° clockwise"),
+    "turned counter-clockwise": (lambda f: np.rot90(f, 1), "turned 90° counter-clockwise"),
+    "mirrored": (lambda f: f[:, ::-1], "mirrored left to right"),
+    "mirrored, turned": (lambda f: np.rot90(f, 1)[:, ::-1], "mirrored across its other diagonal"),
+    "flipped": (lambda f: f[::-1, :], "mirrored top to bottom"),
+    "flipped, turned": (lambda f: np.rot90(f, 1)[::-1, :], "mirrored across its diagonal"),
+}
+
+
+def frames_of(maze: Maze, profile: str, cells: list[tuple[int, int]]) -> Iterator[np.ndarray]:
+    """The empty maze's frame, then one with the robot on each of `cells`."""
+    world = TwinWorld(maze, TwinConfig(seed=0, camera=load_camera_profile(profile)))
+    try:
+        yield world.camera_frame()
+        for cell in cells:
+            world.place_robot(cell, Direction.N)
+            assert world.true_cell() == cell
+            yield world.camera_frame()
+    finally:
+        world.close()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("turn", list(TURNS))
+@pytest.mark.parametrize(
+    ("maze_name", "profile"), [("lab-15x15", "ideal"), ("lab-6x6-6", "webcam")]
+)
+def test_a_turned_or_mirrored_camera_still_finds_the_right_cells(
+    maze_name: str, profile: str, turn: str, caplog: pytest.LogCaptureFixture
+) -> None:
+    maze = load_maze(maze_name)
+    change, name = TURNS[turn]
+    free = [c for c in np.ndindex(maze.rows, maze.cols) if maze.is_free(c)]
+    cells = [free[k] for k in np.random.default_rng(4).choice(len(free), 5, replace=False)]
+    empty, *posed = (np.ascontiguousarray(change(f)) for f in frames_of(maze, profile, cells))
+    locator = RobotLocator.for_maze(maze)
+    with caplog.at_level(logging.INFO, logger="mazelab.vision.orientation"):
+        locator.calibrate(empty)
+    if name != AS_MAPPED:
+        assert f"the frame shows the maze {name} " in caplog.text, caplog.text
+    found = [locator.locate(frame).cell for frame in posed]
+    assert found == cells, f"{turn}: found {found}, the robot stood on {cells}"
+
+
+def test_a_maze_that_is_not_square_turned_90_is_refused() -> None:
+    maze = load_maze("dyna-18x12")
+    frame = next(frames_of(maze, "webcam", []))
+    with pytest.raises(CalibrationError, match="in no way the grid could lie") as raised:
+        calibrate_for_maze(np.ascontiguousarray(np.rot90(frame, 1)), maze)
+    assert "\n" not in str(raised.value)
+
+
+def test_the_wrong_maze_file_is_refused() -> None:
+    maze = load_maze("lab-15x15")
+    other = random_maze(15, 15, len(maze.obstacle_cells), np.random.default_rng(9))
+    frame = next(frames_of(maze, "ideal", []))
+    with pytest.raises(CalibrationError, match="is it this maze's file"):
+        calibrate_for_maze(frame, other)
+
+
+def test_without_cubes_the_grid_is_taken_as_mapped() -> None:
+    # nothing to match: the frame is not even looked at
+    empty = np.zeros((6, 6), bool)
+    way, (a, t) = orientation(np.zeros((1, 1), np.uint8), None, empty)  # type: ignore[arg-type]
+    assert way == AS_MAPPED and (a == np.eye(2)).all() and not t.any()  # noqa: PT018
+
+
+@pytest.mark.parametrize(("rows", "cols", "ways"), [(6, 6, 8), (12, 18, 4)])
+def test_every_way_maps_the_grid_onto_itself(rows: int, cols: int, ways: int) -> None:
+    found = symmetries(rows, cols)
+    assert len(found) == ways, list(found)
+    centres = np.array([[c + 0.5, r + 0.5] for r in range(rows) for c in range(cols)])
+    for name, (a, t) in found.items():
+        mapped = centres @ a.T + t
+        cells = {(int(y), int(x)) for x, y in np.floor(mapped)}
+        assert cells == {(r, c) for r in range(rows) for c in range(cols)}, name
+    assert blocked_cells(load_maze("lab-6x6-6")).sum() == 6
