@@ -49,6 +49,7 @@ def _check(args: argparse.Namespace) -> int:
     from mazelab.vision.detect_blob import detect_blob
     from mazelab.vision.detect_paper import detect_paper
     from mazelab.vision.locator import RobotLocator
+    from mazelab.vision.types import AS_MAPPED
 
     check_backend_options(args, args.default_of, ("camera_profile", "seed"), ("camera",))
     maze = load_maze(args.maze)
@@ -81,6 +82,8 @@ def _check(args: argparse.Namespace) -> int:
         f"{calibration.pixels_per_cell():.1f} px a cell, lens k1 {lens.k1:+.3f} k2 {lens.k2:+.3f}"
         + ("" if nadir is None else f", camera above floor point ({nadir[0]:.2f}, {nadir[1]:.2f}) "
            "cells from the north-west corner (x east, y south)")
+        + ("" if calibration.seen_as == AS_MAPPED else
+           f"; the frame shows the maze {calibration.seen_as}")
     )  # fmt: skip
     for name, det in detections.items():
         where = f"cell {det.cell} at ({det.u:.1f}, {det.v:.1f}) px, confidence {det.confidence:.2f}"

@@ -24,8 +24,8 @@ from mazelab.vision.camera_pose import camera_floor_point
 from mazelab.vision.grid_trace import GridModel, TracedLine, crossings, trace_grid
 from mazelab.vision.grid_view import MIN_PIECE_PX, CalibrationError, check_in_view
 from mazelab.vision.lens import Lens, estimate_lens
-from mazelab.vision.orientation import AS_MAPPED, orientation
-from mazelab.vision.types import CAMERA_HEIGHT_M, DISC_HEIGHT_M, Calibration
+from mazelab.vision.orientation import orientation
+from mazelab.vision.types import AS_MAPPED, CAMERA_HEIGHT_M, DISC_HEIGHT_M, Calibration
 
 log = logging.getLogger(__name__)
 TOPHAT_KERNEL_PX = 5  # wider than tape (1-2 px at 512x480), narrower than a 2x4 border
@@ -219,6 +219,7 @@ def calibrate(
     homography, _ = cv2.findHomography(fp, ip, 0)
     model = GridModel(homography, model.lens)
     check_in_view(frame, model, best_mask, rows, cols)
+    way = AS_MAPPED
     if blocked is not None:
         way, (a, t) = orientation(frame, model, blocked)
         if way != AS_MAPPED:  # the crossings on the map's floor: the grid as the maze lies
@@ -244,6 +245,7 @@ def calibrate(
         points=len(fp),
         lens=model.lens,
         camera_floor_xy=nadir,
+        seen_as=way,
     )
 
 

@@ -11,9 +11,9 @@ import numpy as np
 
 from mazelab.vision.grid_trace import GridModel
 from mazelab.vision.grid_view import CalibrationError
+from mazelab.vision.types import AS_MAPPED
 
 log = logging.getLogger(__name__)
-AS_MAPPED = "as mapped"
 DECISIVE_SCORE = 0.3  # a way the cubes match this well (0.5: every hidden segment dimmer)
 CLEAR_LEAD = 0.1  # and by this much more than any other way: it is the maze's
 ALONG = np.linspace(0.25, 0.75, 7)  # sample points along a segment, clear of the crossings

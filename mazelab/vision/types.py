@@ -55,6 +55,9 @@ class Detection:
         )  # fmt: skip
 
 
+AS_MAPPED = "as mapped"  # a frame that shows the maze as its map has it, north up
+
+
 @dataclass(frozen=True)
 class Calibration:
     """Image ↔ maze-floor mapping found from the image itself.
@@ -78,6 +81,7 @@ class Calibration:
     points: int = 0
     lens: Lens = field(default_factory=Lens)
     camera_floor_xy: tuple[float, float] | None = None
+    seen_as: str = AS_MAPPED  # how the frame shows the maze: turned or mirrored (orientation)
 
     def fits(self, frame: np.ndarray) -> bool:
         """Whether `frame` (gray or colour) has the size this calibration was found on."""

@@ -6,7 +6,9 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable, Iterator
+from pathlib import Path
 
+import cv2
 import numpy as np
 import pytest
 
@@ -18,7 +20,8 @@ from mazelab.vision.calibrate import blocked_cells, calibrate_for_maze
 from mazelab.vision.camera_profile import load_camera_profile
 from mazelab.vision.grid_view import CalibrationError
 from mazelab.vision.locator import RobotLocator
-from mazelab.vision.orientation import AS_MAPPED, orientation, symmetries
+from mazelab.vision.orientation import orientation, symmetries
+from mazelab.vision.types import AS_MAPPED
 from twin.world import TwinConfig, TwinWorld
 
 Change = Callable[[np.ndarray], np.ndarray]
@@ -35,7 +38,8 @@ TURNS: dict[str, tuple[Change, str]] = {  # the frame changed so, and its name i
 
 
 def frames_of(maze: Maze, profile: str, cells: list[tuple[int, int]]) -> Iterator[np.ndarray]:
-    """The empty maze's frame, then one with the robot on each of `cells`."""
+    """The frame as the twin starts (the robot on the start cell), then one with the robot
+    on each of `cells`."""
     world = TwinWorld(maze, TwinConfig(seed=0, camera=load_camera_profile(profile)))
     try:
         yield world.camera_frame()
@@ -59,10 +63,11 @@ def test_a_turned_or_mirrored_camera_still_finds_the_right_cells(
     change, name = TURNS[turn]
     free = [c for c in np.ndindex(maze.rows, maze.cols) if maze.is_free(c)]
     cells = [free[k] for k in np.random.default_rng(4).choice(len(free), 5, replace=False)]
-    empty, *posed = (np.ascontiguousarray(change(f)) for f in frames_of(maze, profile, cells))
+    first, *posed = (np.ascontiguousarray(change(f)) for f in frames_of(maze, profile, cells))
     locator = RobotLocator.for_maze(maze)
     with caplog.at_level(logging.INFO, logger="mazelab.vision.orientation"):
-        locator.calibrate(empty)
+        locator.calibrate(first)
+    assert locator.calibration.seen_as == name, f"{turn}: taken as {locator.calibration.seen_as}"
     if name != AS_MAPPED:
         assert f"the frame shows the maze {name} " in caplog.text, caplog.text
     found = [locator.locate(frame).cell for frame in posed]
@@ -102,3 +107,19 @@ def test_every_way_maps_the_grid_onto_itself(rows: int, cols: int, ways: int) ->
         cells = {(int(y), int(x)) for x, y in np.floor(mapped)}
         assert cells == {(r, c) for r in range(rows) for c in range(cols)}, name
     assert blocked_cells(load_maze("lab-6x6-6")).sum() == 6
+
+
+def test_vision_check_says_which_way_the_frame_shows_the_maze(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from mazelab.cli.main import main
+
+    maze = load_maze("lab-15x15")
+    image = tmp_path / "upside-down.png"
+    cv2.imwrite(str(image), np.rot90(next(frames_of(maze, "ideal", [])), 2))
+    argv = ["vision", "check", "--backend", "real", "--maze", "lab-15x15", "--camera",
+            str(image), "--out", str(tmp_path / "check")]  # fmt: skip
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "; the frame shows the maze turned 180°" in out, out
+    assert "disc  detector: cell (14, 0)" in out, out  # the robot on the start cell
