@@ -47,7 +47,19 @@ def to_gray(frame: np.ndarray) -> np.ndarray:
 
 
 class RobotLocator:
-    """Where the robot is, from an overhead camera's frames of its maze."""
+    """Where the robot is, from an overhead camera's frames of its maze.
+
+    Args:
+        rows, cols: the maze's size in cells.
+        cell_size_m: a cell's side [m].
+        camera_height_m: the camera's height above the floor [m].
+        disc_height_m: the height of the disc on the robot's top [m] (its parallax).
+        disc_ahead_m: how far the disc stands ahead of the axle at rest [m].
+        trusted_confidence: below this a detection is reported as not found.
+        lens: estimate the lens's radial distortion from the tape lines.
+        blocked: the maze's cubes (rows × cols booleans), to find a camera mounted turned
+            or mirrored; None takes the frame as the map has it, north up.
+    """
 
     def __init__(
         self,
