@@ -32,8 +32,8 @@ from mazelab.directions import Direction
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import Maze
 from mazelab.vision.annotate import annotate, captioned, write_image
-from mazelab.vision.calibrate import calibrate_for_maze
-from mazelab.vision.camera_profile import CameraProfile
+from mazelab.vision.calibrate import blocked_cells, calibrate, calibrate_for_maze
+from mazelab.vision.camera_profile import CameraProfile, load_camera_profile
 from mazelab.vision.detect_blob import detect_blob
 from mazelab.vision.detect_disc import border_margin, detect_disc
 from mazelab.vision.grid_view import CalibrationError
@@ -141,6 +141,43 @@ def run_condition(
         write_image(pictures / f"camera-{name.split(maxsplit=1)[0]}.png", picture)
 
 
+TURNS: dict[str, Callable[[np.ndarray], np.ndarray]] = {  # a camera mounted turned, or a
+    # webcam that mirrors: the frame so changed
+    "turned 90 deg clockwise": lambda f: np.rot90(f, -1),
+    "turned 180 deg": lambda f: np.rot90(f, 2),
+    "turned 90 deg counter-clockwise": lambda f: np.rot90(f, 1),
+    "mirrored left to right": lambda f: f[:, ::-1],
+    "mirrored top to bottom": lambda f: f[::-1, :],
+    "mirrored, turned 90 deg": lambda f: np.rot90(f, 1)[:, ::-1],
+}
+
+
+def turned_mounts(maze: Maze, n: int) -> None:
+    """Right / wrong / not found over `n` poses through a camera mounted each way, the grid
+    taken as mapped (0.11.1: calibration without the maze's cubes) and as the cubes say."""
+    world = TwinWorld(maze, TwinConfig(seed=2, camera=load_camera_profile("webcam")))
+    first = world.camera_frame()
+    posed = list(poses(world, np.random.default_rng(11), n))
+    world.close()
+    print(f"turned and mirrored mounts (webcam profile, {n} poses each, given the heading):")
+    for name, turn in TURNS.items():
+        seen = np.ascontiguousarray(turn(first))
+        row = []
+        for label, cubes in (("as mapped", None), ("from the cubes", blocked_cells(maze))):
+            try:
+                cal = calibrate(seen, maze.rows, maze.cols, maze.cell_size_m, blocked=cubes)
+            except CalibrationError as exc:
+                row.append(f"{label}: refused ({str(exc)[:60]}...)")
+                continue
+            found = [
+                detect_disc(np.ascontiguousarray(turn(f)), cal, heading_rad=h.yaw_rad)
+                for f, _, _, h in posed
+            ]
+            r, w, m = tally(found, [truth for _, truth, _, _ in posed])
+            row.append(f"{label}: right {r}, wrong {w}, not found {m}")
+        print(f"  {name}: " + "; ".join(row))
+
+
 def timings(maze: Maze) -> None:
     """Detection and calibration times at 512x480 on the ideal camera, hot loops."""
     world = TwinWorld(maze, TwinConfig(seed=2))
@@ -230,6 +267,7 @@ def main() -> None:
         print(f"  {name}:\n    before: {was}\n    after:  {said}")
     blank = calibrate_or_say(calibrate_for_maze, np.full((480, 512), 40, np.uint8), maze)
     print(f"  a frame with no maze: {blank}")
+    turned_mounts(maze, min(n, 100))
     timings(maze)
 
 
