@@ -200,15 +200,16 @@ async def _events(source: ViewSource, offset: int, gone: Any) -> AsyncIterator[s
                 last_learner = learner.get("records")
                 yield _event("learner", {"learner": learner, "link": view.link_stats()})
         status = source.status()
-        if last_status is not None and status["frame"] != last_status["frame"]:
-            if time.monotonic() - frame_sent < FRAME_EVERY_S:
+        ended = status["status"] in ("finished", "stopped")
+        if last_status is not None and status["frame"] != last_status["frame"] and not ended:
+            if time.monotonic() - frame_sent < FRAME_EVERY_S:  # the last status: the last frame
                 status["frame"] = last_status["frame"]
             else:
                 frame_sent = time.monotonic()
         if status != last_status:
             last_status = status
             yield _event("status", status)
-        if status["status"] in ("finished", "stopped") and view is not None:
+        if ended and view is not None:
             more, _ = view.records_since(offset)
             if not more:
                 summary = view.snapshot()

@@ -3,6 +3,7 @@ files only, events that end with the run."""
 
 from __future__ import annotations
 
+import asyncio
 import json
 import socket
 from pathlib import Path
@@ -16,6 +17,7 @@ from mazelab.cli.main import main
 from mazelab.errors import ConfigError
 from mazelab.view.live import LiveFeed
 from mazelab.view.server import ViewSource, bind, make_app
+from mazelab.view.server import _event_stream as _stream
 from tests.mazelab.view.conftest import RECORDS
 
 
@@ -127,3 +129,31 @@ def test_mazelab_view_on_a_taken_port_names_its_own_option(
     err = capsys.readouterr().err
     assert f"field '--port': cannot serve on 127.0.0.1:{port}" in err, err
     assert err.count("\n") == 1, err
+
+
+class _EndsSoonAfterAFrame(ViewSource):
+    """The finished folder, as a live run reports it, a poll at a time: running on frame 1,
+    on frame 2, then — well within FRAME_EVERY_S of frame 2 — finished on frame 3."""
+
+    def __init__(self, folder: Path) -> None:
+        super().__init__(folder)
+        self.calls = 0
+
+    def status(self) -> dict[str, Any]:
+        self.calls = min(self.calls + 1, 3)
+        return {"status": "finished" if self.calls == 3 else "running", "reason": "",
+                "live": True, "frame": self.calls}  # fmt: skip
+
+
+def test_the_last_status_carries_the_last_frame(finished_folder: tuple[Path, np.ndarray]) -> None:
+    # a new frame is sent at most once a FRAME_EVERY_S; the run's last must not be held back
+    async def collect() -> list[tuple[str, dict[str, Any]]]:
+        async def never() -> bool:
+            return False
+
+        stream = _stream(_EndsSoonAfterAFrame(finished_folder[0]), 0, never)
+        return _events("".join([event async for event in stream]))
+
+    statuses = [data for kind, data in asyncio.run(collect()) if kind == "status"]
+    assert statuses[-1]["status"] == "finished", statuses
+    assert statuses[-1]["frame"] == 3, f"the page is left on frame {statuses[-1]['frame']}"
