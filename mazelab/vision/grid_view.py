@@ -33,13 +33,13 @@ def _edge_share(frame: np.ndarray, model: GridModel, start: np.ndarray, end: np.
     normal = np.array([-direction[1], direction[0]])
     offsets = np.linspace(-0.3, 0.3, 13)
     samples = np.stack([model.to_image(floor + normal * o) for o in offsets], axis=1)
-    values = _nearest_gray(frame, samples[..., 0], samples[..., 1])
+    values = nearest_gray(frame, samples[..., 0], samples[..., 1])
     high, low = values.max(axis=1), values.min(axis=1)
     contrast = (high - low) / (high + low + 10.0)
     return float(np.mean(contrast >= EDGE_CONTRAST))
 
 
-def _nearest_gray(frame: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+def nearest_gray(frame: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
     """The frame's gray at the nearest pixel of each point (clamped to the frame)."""
     height, width = frame.shape
     x = np.clip(np.rint(xs).astype(int), 0, width - 1)

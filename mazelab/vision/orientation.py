@@ -10,7 +10,7 @@ import logging
 import numpy as np
 
 from mazelab.vision.grid_trace import GridModel
-from mazelab.vision.grid_view import CalibrationError
+from mazelab.vision.grid_view import CalibrationError, nearest_gray
 from mazelab.vision.types import AS_MAPPED
 
 log = logging.getLogger(__name__)
@@ -113,10 +113,7 @@ def _segment_brightness(frame: np.ndarray, model: GridModel, rows: int, cols: in
     )
     points = np.concatenate([horizontal, vertical])
     image = model.to_image(points.reshape(-1, 2))
-    height, width = frame.shape
-    x = np.clip(np.rint(image[:, 0]).astype(int), 0, width - 1)
-    y = np.clip(np.rint(image[:, 1]).astype(int), 0, height - 1)
-    gray = frame[y, x].reshape(points.shape[:3]).astype(np.float64)
+    gray = nearest_gray(frame, image[:, 0], image[:, 1]).reshape(points.shape[:3])
     brightness: np.ndarray = np.median(gray.max(axis=2), axis=1)
     return brightness
 
