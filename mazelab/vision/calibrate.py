@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Sequence
+from functools import partial
 from typing import Any
 
 import cv2
@@ -24,7 +25,7 @@ from mazelab.vision.camera_pose import camera_floor_point
 from mazelab.vision.grid_trace import GridModel, TracedLine, crossings, trace_grid
 from mazelab.vision.grid_view import MIN_PIECE_PX, CalibrationError, check_in_view
 from mazelab.vision.lens import Lens, estimate_lens
-from mazelab.vision.orientation import orientation
+from mazelab.vision.orientation import WayUnknownError, orientation
 from mazelab.vision.types import AS_MAPPED, CAMERA_HEIGHT_M, DISC_HEIGHT_M, Calibration
 
 log = logging.getLogger(__name__)
@@ -208,24 +209,58 @@ def calibrate(
     """Find the rows × cols grid of tape in an 8-bit gray frame (and, with `lens`, the
     radial distortion); raise CalibrationError, in one line, if it is not all in view. Given
     the maze's cubes (`blocked`, rows × cols booleans), the grid is turned or mirrored to
-    match them when the frame shows the maze so (`orientation`)."""
+    match them when the frame shows the maze so (`orientation`); a maze that is not square
+    is also looked for turned 90° (cols × rows cells) when the frame refuses it as mapped."""
     if frame.ndim != 2 or frame.dtype != np.uint8:
         raise CalibrationError(f"expected an 8-bit gray frame, got {frame.dtype} {frame.shape}")
+    fit = partial(
+        _calibrate_as, frame, cell_size_m=cell_size_m, camera_height_m=camera_height_m,
+        disc_height_m=disc_height_m, lens=lens,
+        blocked=np.zeros((rows, cols), bool) if blocked is None else blocked,
+    )  # fmt: skip
+    try:
+        return fit(rows, cols)
+    except CalibrationError as refused:
+        if rows == cols:
+            raise
+        try:  # a grid fitted as mapped to a turned maze's tape is refused as not the maze
+            calibration = fit(cols, rows)
+        except WayUnknownError:
+            raise
+        except CalibrationError:
+            raise refused from None
+        log.info("the tape shows %d rows of %d cells: the maze turned 90°", cols, rows)
+        return calibration
+
+
+def _calibrate_as(
+    frame: np.ndarray,
+    fitted_rows: int,
+    fitted_cols: int,
+    *,
+    cell_size_m: float,
+    camera_height_m: float,
+    disc_height_m: float,
+    lens: bool,
+    blocked: np.ndarray,
+) -> Calibration:
+    """`calibrate`, the grid fitted as `fitted_rows` × `fitted_cols` cells: the map's shape,
+    or for a maze turned 90° its cols × rows."""
     height, width = frame.shape
-    best, best_mask = _best_fit(frame, rows, cols, Lens.for_image(width, height), lens)
+    best, best_mask = _best_fit(
+        frame, fitted_rows, fitted_cols, Lens.for_image(width, height), lens
+    )
     model, lines, inliers = best
     floor_pts, ideal_pts = crossings(lines, model.lens)
     fp, ip = floor_pts[inliers], ideal_pts[inliers]
     homography, _ = cv2.findHomography(fp, ip, 0)
     model = GridModel(homography, model.lens)
-    check_in_view(frame, model, best_mask, rows, cols)
-    way = AS_MAPPED
-    if blocked is not None:
-        way, (a, t) = orientation(frame, model, blocked)
-        if way != AS_MAPPED:  # the crossings on the map's floor: the grid as the maze lies
-            fp = (fp.astype(np.float64) @ a.T + t).astype(np.float32)
-            homography, _ = cv2.findHomography(fp, ip, 0)
-            model = GridModel(homography, model.lens)
+    check_in_view(frame, model, best_mask, fitted_rows, fitted_cols)
+    way, (a, t) = orientation(frame, model, blocked, (fitted_rows, fitted_cols))
+    if way != AS_MAPPED:  # the crossings on the map's floor: the grid as the maze lies
+        fp = (fp.astype(np.float64) @ a.T + t).astype(np.float32)
+        homography, _ = cv2.findHomography(fp, ip, 0)
+        model = GridModel(homography, model.lens)
     projected = cv2.perspectiveTransform(fp.reshape(-1, 1, 2), homography).reshape(-1, 2)
     rms = float(np.sqrt(np.mean(np.sum((projected - ip) ** 2, axis=1))))
     nadir = camera_floor_point(homography, (width, height), cell_size_m, camera_height_m)
@@ -233,6 +268,7 @@ def calibrate(
         "calibrated on %d crossings, rms %.3f px, lens k1 %.4f k2 %.4f, nadir %s",
         len(fp), rms, model.lens.k1, model.lens.k2, nadir,
     )  # fmt: skip
+    rows, cols = blocked.shape
     return Calibration(
         rows=rows,
         cols=cols,

@@ -15,6 +15,7 @@ from mazelab.vision.grid_trace import GridModel
 MIN_PIECE_PX = 20  # bright specks smaller than this are noise, not tape
 MIN_EDGE_SHARE = 0.5  # an outer line must show an edge along at least this share of its length
 EDGE_CONTRAST = 0.3
+MAX_CELL_ASPECT = 1.5  # a cell this much wider than tall in the image (or taller) is no cell
 SIDES = {"north": "top", "south": "bottom", "west": "left", "east": "right"}
 Edges = dict[str, tuple[np.ndarray, np.ndarray]]  # the grid's sides: (start, end) [cells]
 
@@ -61,6 +62,27 @@ def check_in_view(
     }
     _refuse_edges_out_of_frame(frame.shape, model, mask, edges)
     _refuse_edges_on_floor(frame, model, mask, edges, rows, cols)
+    _refuse_cells_not_square(model, edges, rows, cols)
+
+
+def _refuse_cells_not_square(model: GridModel, edges: Edges, rows: int, cols: int) -> None:
+    """Refuse a grid whose cells show far from square: a maze's cells are square on the
+    floor, and a camera looking down shows them nearly so, but a grid of the wrong shape —
+    the map's rows × cols fitted to a maze turned 90° — stretches them."""
+    lengths = {}
+    for name, (start, end) in edges.items():
+        ends = model.to_image(np.stack([start, end]))
+        lengths[name] = float(np.linalg.norm(ends[1] - ends[0]))
+    wide = (lengths["north"] + lengths["south"]) / (2 * cols)
+    tall = (lengths["west"] + lengths["east"]) / (2 * rows)
+    aspect = wide / max(tall, 1e-9)
+    if not 1 / MAX_CELL_ASPECT <= aspect <= MAX_CELL_ASPECT:
+        shape = "wide as tall" if aspect > 1 else "tall as wide"
+        raise CalibrationError(
+            f"a grid of {rows}x{cols} cells fits the tape only with cells "
+            f"{max(aspect, 1 / aspect):.2f} times as {shape} (allowed: up to "
+            f"{MAX_CELL_ASPECT}; a maze's cells are square): is it a {rows}x{cols} maze?"
+        )
 
 
 def _refuse_edges_out_of_frame(

@@ -19,44 +19,68 @@ CLEAR_LEAD = 0.1  # and by this much more than any other way: it is the maze's
 ALONG = np.linspace(0.25, 0.75, 7)  # sample points along a segment, clear of the crossings
 ACROSS = np.linspace(-0.12, 0.12, 7)  # and across it (cells): the tape's brightest there
 
+
+class WayUnknownError(CalibrationError):
+    """The grid fits the frame turned 90°, but nothing tells which way it is turned."""
+
+
 # fitted floor point (x east, y south, cells) -> the map's: x' = A x + t, t in (cols, rows)
 Affine = tuple[np.ndarray, np.ndarray]
 
 
-def symmetries(rows: int, cols: int) -> dict[str, Affine]:
-    """Every way a rows × cols grid fits the same tape, as the frame shows the maze: as
-    mapped, turned 180°, mirrored either way; a square grid also turned 90° either way and
-    mirrored across either diagonal."""
-    n, m = float(cols), float(rows)
-    ways = {
-        AS_MAPPED: ([[1, 0], [0, 1]], [0, 0]),
-        "turned 180°": ([[-1, 0], [0, -1]], [n, m]),
-        "mirrored left to right": ([[-1, 0], [0, 1]], [n, 0]),
-        "mirrored top to bottom": ([[1, 0], [0, -1]], [0, m]),
-    }
-    if rows == cols:
+def symmetries(rows: int, cols: int, fitted: tuple[int, int] | None = None) -> dict[str, Affine]:
+    """Every way a grid fitted to the tape as `fitted` (rows, cols; the map's by default)
+    shows the rows × cols maze. The map's shape: as mapped, turned 180°, mirrored either way;
+    a square grid also turned 90° either way and mirrored across either diagonal. A maze that
+    is not square, fitted cols × rows: those last four alone."""
+    fitted_rows, fitted_cols = fitted or (rows, cols)
+    if (fitted_rows, fitted_cols) not in ((rows, cols), (cols, rows)):
+        raise ValueError(f"a {fitted_rows}x{fitted_cols} grid cannot show a {rows}x{cols} maze")
+    n, m = float(fitted_cols), float(fitted_rows)
+    ways: dict[str, tuple[list[list[int]], list[float]]] = {}
+    if (fitted_rows, fitted_cols) == (rows, cols):
+        ways |= {
+            AS_MAPPED: ([[1, 0], [0, 1]], [0, 0]),
+            "turned 180°": ([[-1, 0], [0, -1]], [n, m]),
+            "mirrored left to right": ([[-1, 0], [0, 1]], [n, 0]),
+            "mirrored top to bottom": ([[1, 0], [0, -1]], [0, m]),
+        }
+    if (fitted_rows, fitted_cols) == (cols, rows):  # the fitted x runs along the map's y
         ways |= {
             "turned 90° clockwise": ([[0, 1], [-1, 0]], [0, n]),
-            "turned 90° counter-clockwise": ([[0, -1], [1, 0]], [n, 0]),
+            "turned 90° counter-clockwise": ([[0, -1], [1, 0]], [m, 0]),
             "mirrored across its diagonal": ([[0, 1], [1, 0]], [0, 0]),
-            "mirrored across its other diagonal": ([[0, -1], [-1, 0]], [n, n]),
+            "mirrored across its other diagonal": ([[0, -1], [-1, 0]], [m, n]),
         }
     return {name: (np.array(a, float), np.array(t, float)) for name, (a, t) in ways.items()}
 
 
-def orientation(frame: np.ndarray, model: GridModel, blocked: np.ndarray) -> tuple[str, Affine]:
+def orientation(
+    frame: np.ndarray, model: GridModel, blocked: np.ndarray, fitted: tuple[int, int] | None = None
+) -> tuple[str, Affine]:
     """The way the frame shows the maze whose cubes are `blocked` (rows × cols booleans), and
-    its affine from the fitted floor to the map's: as mapped unless another way matches the
-    cubes clearly better. CalibrationError, in one line, when no way matches them well (not
-    this maze, or a grid that fits only turned 90°), or two ways but not the mapped one
-    alike (a layout that looks the same turned). Without cubes, as mapped."""
+    its affine from the floor of the grid fitted as `fitted` (rows, cols; the map's by
+    default, or cols × rows for a maze that is not square turned 90°) to the map's: as
+    mapped unless another way matches the cubes clearly better. CalibrationError, in one
+    line, when no way matches them well (not this maze), or two ways but not the mapped one
+    alike (a layout that looks the same turned). Without cubes, as mapped; a grid fitted
+    turned 90° is then refused (nothing tells which way)."""
     rows, cols = blocked.shape
-    ways = symmetries(rows, cols)
+    fitted_rows, fitted_cols = fitted or (rows, cols)
+    ways = symmetries(rows, cols, (fitted_rows, fitted_cols))
     if not _hidden(blocked).any():
-        return AS_MAPPED, ways[AS_MAPPED]  # no cubes inside the grid: nothing tells the way
-    brightness = _segment_brightness(frame, model, rows, cols)
+        if AS_MAPPED in ways:
+            return AS_MAPPED, ways[AS_MAPPED]  # no cubes inside the grid: nothing tells the way
+        raise WayUnknownError(
+            f"the frame shows the {rows}x{cols} maze turned 90° ({fitted_rows} rows of "
+            f"{fitted_cols} cells), and without the maze's cubes nothing tells which way: "
+            "mount the camera with the maze's north at the top of the frame"
+        )
+    brightness = _segment_brightness(frame, model, fitted_rows, fitted_cols)
+    shape = (fitted_rows, fitted_cols)
     scores = {
-        name: _match(brightness, _hidden(_seen_as(blocked, *way))) for name, way in ways.items()
+        name: _match(brightness, _hidden(_seen_as(blocked, *way, shape)))
+        for name, way in ways.items()
     }
     ranked = sorted(scores, key=lambda name: -scores[name])
     best, second = ranked[0], ranked[1]
@@ -64,25 +88,32 @@ def orientation(frame: np.ndarray, model: GridModel, blocked: np.ndarray) -> tup
     if scores[best] < DECISIVE_SCORE:
         raise CalibrationError(
             f"the cubes in view match the maze's map in no way the grid could lie ({said}): "
-            "is it this maze's file, or does the camera show a maze that is not square "
-            "turned 90° (turn the camera back)?"
+            "is it this maze's file?"
         )
-    if scores[AS_MAPPED] >= scores[best] - CLEAR_LEAD:
+    mapped = scores.get(AS_MAPPED)
+    if mapped is not None and mapped >= scores[best] - CLEAR_LEAD:
         return AS_MAPPED, ways[AS_MAPPED]
     if scores[best] - scores[second] >= CLEAR_LEAD:
-        log.info("the frame shows the maze %s (the cubes match %.2f of 0.50 so, %.2f as mapped)",
-                 best, scores[best], scores[AS_MAPPED])  # fmt: skip
+        log.info("the frame shows the maze %s (the cubes match %.2f of 0.50 so, %s)",
+                 best, scores[best], _mapped_text(mapped))  # fmt: skip
         return best, ways[best]
     raise CalibrationError(
         f"the cubes in view match the maze's map turned or mirrored, but not one way alone "
-        f"({said}; as mapped {scores[AS_MAPPED]:.2f}): the layout looks alike both ways; "
+        f"({said}; {_mapped_text(mapped)}): the layout looks alike both ways; "
         "mount the camera with the maze's north at the top of the frame"
     )
 
 
-def _seen_as(blocked: np.ndarray, a: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """The map's cubes where the fitted grid has them, the frame showing the maze that way."""
-    rows, cols = blocked.shape
+def _mapped_text(score: float | None) -> str:
+    return "the grid runs across the map" if score is None else f"as mapped {score:.2f}"
+
+
+def _seen_as(
+    blocked: np.ndarray, a: np.ndarray, t: np.ndarray, fitted: tuple[int, int]
+) -> np.ndarray:
+    """The map's cubes where the grid fitted as `fitted` (rows, cols) has them, the frame
+    showing the maze that way."""
+    rows, cols = fitted
     r, c = np.mgrid[0:rows, 0:cols]
     centres = np.stack([c.ravel() + 0.5, r.ravel() + 0.5], axis=1) @ a.T + t
     mapped_c = np.floor(centres[:, 0]).astype(int)

@@ -5,6 +5,7 @@ is (the oracle: the twin's true cell) — or it refuses, never a grid turned the
 from __future__ import annotations
 
 import logging
+import re
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
@@ -16,11 +17,11 @@ from mazelab.directions import Direction
 from mazelab.maze.generate import random_maze
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import Maze
-from mazelab.vision.calibrate import blocked_cells, calibrate_for_maze
+from mazelab.vision.calibrate import blocked_cells, calibrate, calibrate_for_maze
 from mazelab.vision.camera_profile import load_camera_profile
 from mazelab.vision.grid_view import CalibrationError
 from mazelab.vision.locator import RobotLocator
-from mazelab.vision.orientation import orientation, symmetries
+from mazelab.vision.orientation import WayUnknownError, orientation, symmetries
 from mazelab.vision.types import AS_MAPPED
 from twin.world import TwinConfig, TwinWorld
 
@@ -74,11 +75,35 @@ def test_a_turned_or_mirrored_camera_still_finds_the_right_cells(
     assert found == cells, f"{turn}: found {found}, the robot stood on {cells}"
 
 
-def test_a_maze_that_is_not_square_turned_90_is_refused() -> None:
+QUARTER_TURNS = [t for t in TURNS if "turned" in t and t != "turned 180"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("profile", ["ideal", "webcam"])
+def test_a_maze_that_is_not_square_turned_90_still_finds_the_right_cells(profile: str) -> None:
+    # the frame shows 18 rows of 12 cells: a grid fitted as mapped is refused, the turned
+    # one is fitted and the cubes tell which of the four quarter turns it is
     maze = load_maze("dyna-18x12")
-    frame = next(frames_of(maze, "webcam", []))
-    with pytest.raises(CalibrationError, match="in no way the grid could lie") as raised:
-        calibrate_for_maze(np.ascontiguousarray(np.rot90(frame, 1)), maze)
+    free = [c for c in np.ndindex(maze.rows, maze.cols) if maze.is_free(c)]
+    cells = [free[k] for k in np.random.default_rng(5).choice(len(free), 4, replace=False)]
+    frames = list(frames_of(maze, profile, cells))
+    for turn in QUARTER_TURNS:
+        change, name = TURNS[turn]
+        first, *posed = (np.ascontiguousarray(change(f)) for f in frames)
+        locator = RobotLocator.for_maze(maze)
+        calibration = locator.calibrate(first)
+        assert (calibration.rows, calibration.cols) == (12, 18), "the map's shape, not the frame's"
+        assert calibration.seen_as == name, f"{profile}, {turn}: taken as {calibration.seen_as}"
+        found = [locator.locate(frame).cell for frame in posed]
+        assert found == cells, f"{profile}, {turn}: found {found}, the robot stood on {cells}"
+
+
+def test_a_maze_that_is_not_square_turned_90_without_its_cubes_is_refused() -> None:
+    maze = load_maze("dyna-18x12")
+    turned = np.ascontiguousarray(np.rot90(next(frames_of(maze, "webcam", [])), 1))
+    said = re.escape("turned 90° (18 rows of 12 cells)")
+    with pytest.raises(WayUnknownError, match=said) as raised:
+        calibrate(turned, maze.rows, maze.cols, maze.cell_size_m)  # no cubes given
     assert "\n" not in str(raised.value)
 
 
@@ -97,16 +122,24 @@ def test_without_cubes_the_grid_is_taken_as_mapped() -> None:
     assert way == AS_MAPPED and (a == np.eye(2)).all() and not t.any()  # noqa: PT018
 
 
-@pytest.mark.parametrize(("rows", "cols", "ways"), [(6, 6, 8), (12, 18, 4)])
-def test_every_way_maps_the_grid_onto_itself(rows: int, cols: int, ways: int) -> None:
-    found = symmetries(rows, cols)
+@pytest.mark.parametrize(
+    ("rows", "cols", "fitted", "ways"),
+    [(6, 6, (6, 6), 8), (12, 18, (12, 18), 4), (12, 18, (18, 12), 4)],
+)
+def test_every_way_maps_the_grid_onto_itself(
+    rows: int, cols: int, fitted: tuple[int, int], ways: int
+) -> None:
+    found = symmetries(rows, cols, fitted)
     assert len(found) == ways, list(found)
-    centres = np.array([[c + 0.5, r + 0.5] for r in range(rows) for c in range(cols)])
+    fitted_rows, fitted_cols = fitted
+    centres = np.array([[c + 0.5, r + 0.5] for r in range(fitted_rows) for c in range(fitted_cols)])
     for name, (a, t) in found.items():
         mapped = centres @ a.T + t
         cells = {(int(y), int(x)) for x, y in np.floor(mapped)}
         assert cells == {(r, c) for r in range(rows) for c in range(cols)}, name
     assert blocked_cells(load_maze("lab-6x6-6")).sum() == 6
+    with pytest.raises(ValueError, match="cannot show"):
+        symmetries(12, 18, (12, 12))
 
 
 def test_vision_check_says_which_way_the_frame_shows_the_maze(

@@ -54,3 +54,41 @@ def test_tape_that_stops_well_short_of_the_side_means_a_bad_fit() -> None:
     message = refusal(tape_mask(30, 20, visible_from_px=0), model_at(-30, 20))
     assert "but no tape does" in message, message
     assert "not in view" not in message, message
+
+
+def grid_frame(homography: np.ndarray, rows: int, cols: int) -> np.ndarray:
+    """Bright tape on dark floor along the grid `homography` maps (cells -> pixels)."""
+    frame = np.full(FRAME_SHAPE, 30, np.uint8)
+    corners = cv2.perspectiveTransform(
+        np.array([[[0, 0], [cols, rows]]], np.float64), homography
+    ).reshape(-1, 2)
+    (x0, y0), (x1, y1) = np.rint(corners).astype(int)
+    for k in range(cols + 1):
+        x = round(x0 + k * (x1 - x0) / cols)
+        cv2.line(frame, (x, y0), (x, y1), 220, 1)
+    for k in range(rows + 1):
+        y = round(y0 + k * (y1 - y0) / rows)
+        cv2.line(frame, (x0, y), (x1, y), 220, 1)
+    return frame
+
+
+@pytest.mark.parametrize(
+    ("wide_px", "tall_px", "refused"),
+    [(20, 20, False), (24, 18, False), (30, 12, True), (12, 27, True)],
+)
+def test_a_grid_whose_cells_are_far_from_square_is_refused(
+    wide_px: float, tall_px: float, refused: bool
+) -> None:
+    # a maze's cells are square: 12 × 18 cells fitted to tape of 18 × 12 stretch them so
+    homography = np.array([[wide_px, 0, 10], [0, tall_px, 10], [0, 0, 1]], float)
+    model = GridModel(homography, Lens.for_image(FRAME_SHAPE[1], FRAME_SHAPE[0]))
+    rows, cols = 4, 6
+    frame = grid_frame(homography, rows, cols)
+    mask = (frame > 100).astype(np.uint8)
+    if not refused:
+        check_in_view(frame, model, mask, rows, cols)
+        return
+    with pytest.raises(CalibrationError, match="is it a 4x6 maze") as raised:
+        check_in_view(frame, model, mask, rows, cols)
+    aspect = max(wide_px / tall_px, tall_px / wide_px)
+    assert f"cells {aspect:.2f} times as" in str(raised.value), str(raised.value)
