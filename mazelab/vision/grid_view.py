@@ -60,7 +60,7 @@ def check_in_view(
         "west": (np.array([0.0, 0.0]), np.array([0.0, rows * 1.0])),
         "east": (np.array([cols * 1.0, 0.0]), np.array([cols * 1.0, rows * 1.0])),
     }
-    _refuse_edges_out_of_frame(frame.shape, model, mask, edges)
+    _refuse_edges_out_of_frame(frame.shape, model, mask, edges, rows, cols)
     _refuse_edges_on_floor(frame, model, mask, edges, rows, cols)
     _refuse_cells_not_square(model, edges, rows, cols)
 
@@ -86,7 +86,7 @@ def _refuse_cells_not_square(model: GridModel, edges: Edges, rows: int, cols: in
 
 
 def _refuse_edges_out_of_frame(
-    shape: tuple[int, ...], model: GridModel, mask: np.ndarray, edges: Edges
+    shape: tuple[int, ...], model: GridModel, mask: np.ndarray, edges: Edges, rows: int, cols: int
 ) -> None:
     """Refuse a grid whose edges run past the frame: the maze is partly out of view, or (no
     tape runs off the frame there) the fit is bad."""
@@ -115,8 +115,8 @@ def _refuse_edges_out_of_frame(
         raise CalibrationError(
             f"the grid fitted runs past the {where} of the frame, but no tape does "
             f"(the tape seen spans {_tape_extent(mask)} of the {width}x{height} frame): "
-            f"too few pixels a cell or too faint to fit; bring the camera closer or light "
-            "the maze better"
+            f"too few pixels a cell or too faint to fit, or not a {rows}x{cols} maze; bring "
+            "the camera closer or light the maze better, or check the maze file"
         )
     raise CalibrationError(
         f"the grid's {' and '.join(cut)} {verb} not in view (past the {where} of the "
