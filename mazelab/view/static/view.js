@@ -39,11 +39,14 @@ function fold(records, upTo, goals) {
     } else if (r.kind === "correction") {
       s.corrections.push(r.cell);
     } else if (r.kind === "return") {
-      pendingReturn = r;
+      // each move of the walk back starts where the camera has just confirmed the robot
+      pendingReturn = r; s.seen = r.cell;
     } else if (r.kind === "return_result" && pendingReturn) {
       if (r.outcome === "MOVED") {
+        // the camera looks next; a correction is logged if it sees the robot elsewhere
         const [dr, dc] = DIRS["NESW".indexOf(pendingReturn.move)];
         s.believed = [pendingReturn.cell[0] + dr, pendingReturn.cell[1] + dc];
+        s.seen = s.believed;
       }
       pendingReturn = null;
     } else if (r.kind === "intervention") {
@@ -72,10 +75,6 @@ function drawMaze(state) {
     }
   }
   drawArrows(svg, blocked, goals);
-  for (const [label, [r, c]] of [["S", m.start], ...m.goals.map((g) => ["G", g])]) {
-    const t = el("text", { x: c + 0.08, y: r + 0.3, "font-size": 0.26, "font-weight": "bold", class: "cell-label" }, svg);
-    t.textContent = label;
-  }
   for (const [r, c] of state.corrections) {
     el("circle", { cx: c + 0.2, cy: r + 0.2, r: 0.1, class: "correction", "data-cell": `${r},${c}` }, svg);
   }
@@ -86,6 +85,11 @@ function drawMaze(state) {
   if (state.seen) {
     const [r, c] = state.seen;
     el("rect", { x: c + 0.1, y: r + 0.1, width: 0.8, height: 0.8, class: "seen", id: "seen", "data-cell": `${r},${c}` }, svg);
+  }
+  // last, so that no marker hides them
+  for (const [label, [r, c]] of [["S", m.start], ...m.goals.map((g) => ["G", g])]) {
+    const t = el("text", { x: c + 0.08, y: r + 0.3, "font-size": 0.26, "font-weight": "bold", class: "cell-label" }, svg);
+    t.textContent = label;
   }
 }
 

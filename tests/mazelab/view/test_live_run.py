@@ -115,6 +115,7 @@ def test_the_live_page_follows_a_twin_run_to_its_end(page: Any, tmp_path: Path) 
             )
         )
         status = page.inner_text("#status")
+        markers = _markers(page)
     finally:
         _, err = process.communicate(timeout=120)
     assert process.returncode == 0, err
@@ -128,6 +129,15 @@ def test_the_live_page_follows_a_twin_run_to_its_end(page: Any, tmp_path: Path) 
     seen = _visited(folder)
     assert seen <= visited | {"0,5"}, f"visited in the log, not on the page: {seen - visited}"
     assert url.startswith("http://127.0.0.1:"), url
+    # walked back to the start after the last trial: the camera's cell follows the walk
+    assert markers == {"believed": "5,0", "seen": "5,0"}, f"the map ends with {markers}"
+
+
+def _markers(page: Any) -> dict[str, str]:
+    """The cells of the map's two markers: the learner's (believed) and the camera's."""
+    return {
+        name: page.get_attribute(f"#{name}", "data-cell") or "" for name in ("believed", "seen")
+    }
 
 
 @pytest.mark.slow
@@ -148,6 +158,7 @@ def test_a_replay_plays_to_the_last_trial(page: Any, twin_run_folder: Path) -> N
         )  # fmt: skip
         assert page.inner_text("#trial") == f"trial {TRIALS} of {TRIALS}"
         assert "frames are shown live only" in page.inner_text("#camera-note")
+        assert _markers(page) == {"believed": "5,0", "seen": "5,0"}, _markers(page)
         page.screenshot(path=str(_artifact("view-replay.png")))
     finally:
         server.stop()
