@@ -150,17 +150,26 @@ TURNS: dict[str, Callable[[np.ndarray], np.ndarray]] = {  # a camera mounted tur
     "mirrored top to bottom": lambda f: f[::-1, :],
     "mirrored, turned 90 deg": lambda f: np.rot90(f, 1)[:, ::-1],
 }
+QUARTER_TURNS = {  # the mounts that show a maze that is not square as cols x rows cells
+    "turned 90 deg clockwise": TURNS["turned 90 deg clockwise"],
+    "turned 90 deg counter-clockwise": TURNS["turned 90 deg counter-clockwise"],
+    "mirrored, turned 90 deg": TURNS["mirrored, turned 90 deg"],
+    "flipped, turned 90 deg": lambda f: np.rot90(f, 1)[::-1, :],
+}
 
 
-def turned_mounts(maze: Maze, n: int) -> None:
+def turned_mounts(
+    maze: Maze, n: int, mounts: dict[str, Callable[[np.ndarray], np.ndarray]] = TURNS
+) -> None:
     """Right / wrong / not found over `n` poses through a camera mounted each way, the grid
     taken as mapped (0.11.1: calibration without the maze's cubes) and as the cubes say."""
     world = TwinWorld(maze, TwinConfig(seed=2, camera=load_camera_profile("webcam")))
     first = world.camera_frame()
     posed = list(poses(world, np.random.default_rng(11), n))
     world.close()
-    print(f"turned and mirrored mounts (webcam profile, {n} poses each, given the heading):")
-    for name, turn in TURNS.items():
+    print(f"turned and mirrored mounts, {maze.name} (webcam profile, {n} poses each, given the "
+          "heading):")  # fmt: skip
+    for name, turn in mounts.items():
         seen = np.ascontiguousarray(turn(first))
         row = []
         for label, cubes in (("as mapped", None), ("from the cubes", blocked_cells(maze))):
@@ -268,6 +277,7 @@ def main() -> None:
     blank = calibrate_or_say(calibrate_for_maze, np.full((480, 512), 40, np.uint8), maze)
     print(f"  a frame with no maze: {blank}")
     turned_mounts(maze, min(n, 100))
+    turned_mounts(load_maze("dyna-18x12"), min(n, 100), QUARTER_TURNS)
     timings(maze)
 
 
