@@ -128,9 +128,11 @@ class OverheadCamera:
 
     def project_to_frame(self, points_m: np.ndarray) -> np.ndarray:
         """`project`, in the delivered frame's pixels (a supersampled render is averaged
-        down) and before any lens distortion."""
+        down, a mirroring driver flips it) and before any lens distortion."""
         scale = self.profile.supersample
         out: np.ndarray = (self.project(points_m) + 0.5) / scale - 0.5
+        if self.profile.mirrored:
+            out[:, 0] = self.out_width - 1 - out[:, 0]
         return out
 
     def _window_projection(self, x0: int, x1: int, y0: int, y1: int) -> tuple[float, ...]:

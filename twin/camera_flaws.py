@@ -1,6 +1,6 @@
 """A real camera's image flaws, applied to the twin's rendered frames: radial distortion,
 defocus, uneven lighting and vignetting, exposure flicker, then (after the sensor noise)
-the driver's JPEG compression.
+the driver's mirroring and JPEG compression.
 
 The camera's pose (tilt, offset, roll) is not here: it is rendered (`twin.camera`). Each flaw
 is off unless its profile parameter is set; with none set a frame passes through untouched.
@@ -110,7 +110,10 @@ class CameraFlaws:
         self._flicker = flicker
 
     def compress(self, frame: np.ndarray) -> np.ndarray:
-        """The driver's JPEG, encoded and decoded (untouched without a quality)."""
+        """The driver's work: the image mirrored left to right if it mirrors, then its JPEG,
+        encoded and decoded (untouched without either)."""
+        if self.profile.mirrored:
+            frame = np.ascontiguousarray(frame[:, ::-1])
         if self.profile.jpeg_quality is None:
             return frame
         quality = [cv2.IMWRITE_JPEG_QUALITY, self.profile.jpeg_quality]

@@ -35,6 +35,7 @@ from mazelab.runs.folder import CHECKPOINT, fresh_folder
 from mazelab.runs.summary import RunSummary
 from mazelab.simulation.presets import PRESETS
 from mazelab.vision.camera_profile import camera_profile_names
+from mazelab.vision.types import AS_MAPPED
 
 
 def register(sub: Any) -> None:
@@ -264,6 +265,10 @@ def _format(summary: RunSummary) -> str:
         f"({summary.get('vision_ms_per_step', 0.0):.2f} of them finding the robot in the frame; "
         f"+ {summary['fsync_ms_per_step']:.2f} ms waiting on the disk's fsyncs)",
     ]
+    seen_as = summary.get("camera", {}).get("seen_as", AS_MAPPED)
+    if seen_as != AS_MAPPED:
+        lines.append(f"camera: the frame shows the maze {seen_as} (told by its cubes; cells "
+                     "named as the maze file has them)")  # fmt: skip
     warm = summary.get("warm_start")
     if warm:
         layout = "the same layout" if warm["same_layout"] else "another layout"

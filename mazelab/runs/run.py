@@ -20,6 +20,7 @@ from mazelab.runs.summary import (
     RobotNotes,
     RunSummary,
     RunTiming,
+    camera_record,
     plain_json,
     robot_record,
     run_summary,
@@ -184,6 +185,7 @@ class Run:
             shortest_path_length(self.maze),
             self.client.stats.as_dict(),
             self._timing(),
+            camera_record(self.loop.corrector.sight.calibration),
             None if twin is None else list(twin.world.true_cell() or ()),
         )
         write_plots(self.folder, self.maze, summary, st, self.learner)

@@ -15,6 +15,7 @@ from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
 from mazelab.link.frames import PROTOCOL_VERSION
 from mazelab.runs.config import RunConfig
+from mazelab.vision.types import Calibration
 
 
 @dataclass(frozen=True)
@@ -83,6 +84,7 @@ class RunSummary(RobotNotes):
     render_wall_seconds: float
     physics_steps: int
     true_cell_at_end: list[int] | None  # the twin's true cell at the end (None: the lab's)
+    camera: dict[str, Any]  # the calibration the run's vision used (`camera_record`)
 
 
 def robot_record(client: RobotClient) -> RobotNotes:
@@ -96,6 +98,19 @@ def robot_record(client: RobotClient) -> RobotNotes:
     }
 
 
+def camera_record(calibration: Calibration) -> dict[str, Any]:
+    """What calibration found: the tape crossings fitted, their residual, the cell's size in
+    pixels, the lens, and which way the frame shows the maze."""
+    return {
+        "tape_crossings": calibration.points,
+        "rms_px": round(calibration.rms_px, 3),
+        "pixels_per_cell": round(calibration.pixels_per_cell(), 2),
+        "lens_k1": round(calibration.lens.k1, 4),
+        "lens_k2": round(calibration.lens.k2, 4),
+        "seen_as": calibration.seen_as,
+    }
+
+
 def run_summary(
     config: RunConfig,
     robot: RobotNotes,
@@ -105,6 +120,7 @@ def run_summary(
     shortest: int,
     link: dict[str, Any],
     timing: RunTiming,
+    camera: dict[str, Any],
     true_cell_at_end: list[int] | None = None,
 ) -> RunSummary:
     """The summary record of a run whose loop state is `st` and greedy path `path`."""
@@ -152,6 +168,7 @@ def run_summary(
         "render_wall_seconds": timing.render_wall_s,
         "physics_steps": timing.physics_steps,
         "true_cell_at_end": true_cell_at_end,
+        "camera": camera,
     }
 
 

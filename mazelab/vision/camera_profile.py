@@ -33,7 +33,7 @@ class CameraProfile:
     field_margin: float = 0.04  # share of the floor's side seen beyond it on each side
     tilt_deg: float = 0.0  # optical axis from the vertical
     tilt_toward_deg: float = 0.0  # which way it leans: 0 north, 90 east (clockwise)
-    roll_deg: float = 0.0  # rotation of the image about the optical axis
+    roll_deg: float = 0.0  # rotation of the image about the optical axis (90: mounted turned)
     offset_east_m: float = 0.0  # the camera's position from above the maze centre
     offset_north_m: float = 0.0
     blur_px: float = 0.0  # defocus: Gaussian sigma in pixels
@@ -45,6 +45,7 @@ class CameraProfile:
     noise_counts: float | None = None  # sensor noise sigma, gray levels (None: the robot's)
     jpeg_quality: int | None = None  # the driver's compression, 1..100 (None: none)
     supersample: int = 1  # render N× finer and average, as a sensor's pixel integrates
+    mirrored: bool = False  # the driver mirrors the image left to right, as webcams may
 
     def __post_init__(self) -> None:
         checks: list[tuple[str, bool, str]] = [
@@ -52,7 +53,7 @@ class CameraProfile:
             ("height_px", self.height_px >= 64, ">= 64 pixels"),
             ("field_margin", 0.0 <= self.field_margin <= 1.0, "0..1"),
             ("tilt_deg", 0.0 <= self.tilt_deg <= 30.0, "0..30 degrees"),
-            ("roll_deg", abs(self.roll_deg) <= 30.0, "-30..30 degrees"),
+            ("roll_deg", abs(self.roll_deg) <= 180.0, "-180..180 degrees"),
             ("blur_px", 0.0 <= self.blur_px <= 10.0, "0..10 pixels"),
             ("gradient", 0.0 <= self.gradient < 1.0, "0 <= gradient < 1"),
             ("vignetting", 0.0 <= self.vignetting < 1.0, "0 <= vignetting < 1"),
@@ -63,6 +64,7 @@ class CameraProfile:
             ("supersample", 1 <= self.supersample <= 4, "1..4"),
             ("jpeg_quality", self.jpeg_quality is None or 1 <= self.jpeg_quality <= 100,
              "1..100 or null"),
+            ("mirrored", isinstance(self.mirrored, bool), "true or false"),
         ]  # fmt: skip
         for field, ok, allowed in checks:
             if not ok:
@@ -123,7 +125,11 @@ def load_camera_profile(name_or_path: str | os.PathLike[str]) -> CameraProfile:
         if key not in fields:
             raise ConfigError(str(key), "unknown field", allowed=", ".join(fields),
                               source=source, line=line)  # fmt: skip
-        if value is not None and not isinstance(value, int | float) and key != "name":
+        if key == "mirrored" and not isinstance(value, bool):
+            raise ConfigError(str(key), f"{value!r} is not true or false",
+                              allowed="true or false", source=source, line=line)  # fmt: skip
+        number = isinstance(value, int | float) and not isinstance(value, bool)
+        if value is not None and not number and key not in ("name", "mirrored"):
             raise ConfigError(str(key), f"{value!r} is not a number", allowed="a number",
                               source=source, line=line)  # fmt: skip
     data.setdefault("name", Path(text).stem)

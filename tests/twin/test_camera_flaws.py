@@ -18,7 +18,7 @@ import pytest
 from mazelab.directions import Direction
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import INCH_M, Maze
-from mazelab.vision.calibrate import calibrate_for_maze
+from mazelab.vision.calibrate import calibrate, calibrate_for_maze
 from mazelab.vision.camera_profile import CameraProfile, load_camera_profile
 from mazelab.vision.detect_disc import detect_disc
 from mazelab.vision.grid_view import CalibrationError
@@ -53,6 +53,27 @@ def test_flaws_are_seeded() -> None:
     first, again, other = _frames(webcam, 1), _frames(webcam, 1), _frames(webcam, 2)
     assert all(np.array_equal(a, b) for a, b in zip(first, again, strict=True)), "same seed"
     assert not np.array_equal(first[1], other[1]), "another seed gave the same flicker and noise"
+
+
+def test_a_mirroring_driver_flips_the_frame_and_its_projection() -> None:
+    noisy = CameraProfile(flicker=0.1, noise_counts=4.0)
+    plain = _frames(noisy, 3)
+    mirrored = _frames(dataclasses.replace(noisy, mirrored=True), 3)
+    for a, b in zip(plain, mirrored, strict=True):
+        assert np.array_equal(b, a[:, ::-1]), "the mirrored frame is not the plain one flipped"
+    world = TwinWorld(MAZE, TwinConfig(seed=0, camera=CameraProfile(mirrored=True)))
+    try:
+        calibration = calibrate(world.camera_frame(), MAZE.rows, MAZE.cols, MAZE.cell_size_m)
+        x, y = MAZE.cell_centre_m((0, 0))  # the north-west cell: at the frame's top right
+        ((u, v),) = world.camera.project_to_frame(np.array([[x, y, 0.0]]))
+    finally:
+        world.close()
+    # calibrated without the cubes, as mapped: its cell (0, 0) is the frame's top left, so
+    # the true north-west cell lies where its cell (0, 14) is drawn
+    pu, pv = calibration.to_image(14.5, 0.5)
+    assert math.hypot(pu - u, pv - v) < 1.0, (
+        f"projected at ({u:.1f}, {v:.1f}), seen ({pu:.1f}, {pv:.1f})"
+    )
 
 
 def test_tilt_is_rendered_by_the_cameras_pose() -> None:

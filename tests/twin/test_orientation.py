@@ -4,6 +4,7 @@ is (the oracle: the twin's true cell) — or it refuses, never a grid turned the
 
 from __future__ import annotations
 
+import json
 import logging
 import re
 from collections.abc import Callable, Iterator
@@ -17,6 +18,8 @@ from mazelab.directions import Direction
 from mazelab.maze.generate import random_maze
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import Maze
+from mazelab.runs.config import RunConfig
+from mazelab.runs.launch import start_run
 from mazelab.vision.calibrate import blocked_cells, calibrate, calibrate_for_maze
 from mazelab.vision.camera_profile import load_camera_profile
 from mazelab.vision.grid_view import CalibrationError
@@ -156,3 +159,30 @@ def test_vision_check_says_which_way_the_frame_shows_the_maze(
     out = capsys.readouterr().out
     assert "; the frame shows the maze turned 180°" in out, out
     assert "disc  detector: cell (14, 0)" in out, out  # the robot on the start cell
+
+
+@pytest.mark.slow
+def test_a_run_through_a_camera_mounted_turned_and_mirrored_learns_as_the_ideal_one(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # the twin's camera rolled 90° about its axis (rendered so) and its driver mirroring:
+    # the loop's vision finds the way from the cubes and corrects nothing it need not
+    from mazelab.cli.main import main
+
+    profile = tmp_path / "turned.yaml"
+    profile.write_text("roll_deg: 90\nmirrored: true\n", "utf-8")
+    config = RunConfig(maze="lab-6x6-6", learner="env-dyna", trials=3, seed=0)
+    _, ideal = start_run(config, tmp_path / "ideal")
+    argv = ["run", "--maze", "lab-6x6-6", "--learner", "env-dyna", "--trials", "3",
+            "--camera-profile", str(profile), "--out", str(tmp_path / "turned")]  # fmt: skip
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    turned = json.loads((tmp_path / "turned" / "summary.json").read_text("utf-8"))
+    assert turned["actions_per_trial"] == ideal["actions_per_trial"], (
+        f"turned {turned['actions_per_trial']}, ideal {ideal['actions_per_trial']}"
+    )
+    assert (turned["corrections"], turned["interventions"]) == (0, 0), turned
+    way = "mirrored across its other diagonal"
+    assert turned["camera"]["seen_as"] == way, turned["camera"]
+    assert ideal["camera"]["seen_as"] == AS_MAPPED, ideal["camera"]
+    assert f"camera: the frame shows the maze {way} (told by its cubes" in out, out

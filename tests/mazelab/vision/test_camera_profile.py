@@ -49,8 +49,11 @@ def test_a_bad_field_names_the_file_and_the_field(tmp_path: Path) -> None:
         ("name: lab\nwidth_px: 320\nblur: 2\n", ":3: field 'blur': unknown field"),
         ("width_px: 320\nheight_px: abc\n", ":2: field 'height_px': 'abc' is not a number"),
         ("k1: 0.1\n\ntilt_deg: 45\n", ":3: field 'tilt_deg': 45"),
+        ("roll_deg: 90\nmirrored: 1\n", ":2: field 'mirrored': 1 is not true or false"),
+        ("roll_deg: 200\n", ":1: field 'roll_deg': 200"),
+        ("blur_px: true\n", ":1: field 'blur_px': True is not a number"),
     ],
-    ids=["unknown field", "not a number", "out of range"],
+    ids=["unknown field", "not a number", "out of range", "not a bool", "roll", "a bool"],
 )
 def test_a_bad_field_names_its_line(tmp_path: Path, text: str, where: str) -> None:
     path = tmp_path / "lab.yaml"
@@ -64,3 +67,11 @@ def test_aiming_at_the_centre_offsets_the_camera_away_from_its_lean() -> None:
     leaning_east = CameraProfile(tilt_deg=10, tilt_toward_deg=90).aimed_at_centre()
     assert leaning_east.offset_east_m == pytest.approx(-3.048 * 0.17633, rel=1e-3)
     assert abs(leaning_east.offset_north_m) < 1e-9
+
+
+def test_a_camera_mounted_turned_and_mirroring_loads(tmp_path: Path) -> None:
+    path = tmp_path / "turned.yaml"
+    path.write_text("roll_deg: -90\nmirrored: true\n")
+    profile = load_camera_profile(str(path))
+    assert (profile.roll_deg, profile.mirrored, profile.name) == (-90, True, "turned"), profile
+    assert not profile.ideal_pose
