@@ -53,9 +53,10 @@ class LocalPool:
         context = multiprocessing.get_context("spawn")
         with ProcessPoolExecutor(max_workers=self.jobs, mp_context=context) as pool:
             pending: set[Future[Record]] = {pool.submit(self.work, spec) for spec in specs}
+            self.running = min(self.jobs, len(pending))
             while pending:
-                self.running = min(self.jobs, len(pending))
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                self.running = min(self.jobs, len(pending))  # what is left, as it is reported
                 for future in done:
                     yield future.result()
         self.running = 0
@@ -88,9 +89,10 @@ class RayExecutor:
     def run(self, specs: Sequence[Any]) -> Iterator[Record]:
         """Submit every run; yield records as tasks finish."""
         pending = [self.remote.remote(spec) for spec in specs]
+        self.running = len(pending)
         while pending:
-            self.running = len(pending)
             done, pending = self.ray.wait(pending, num_returns=1)
+            self.running = len(pending)  # what is left, as it is reported
             for ref in done:
                 yield self.ray.get(ref)
         self.running = 0
