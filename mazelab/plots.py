@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import textwrap
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from pathlib import Path
 
 import matplotlib
@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
-from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter
 
 from mazelab.stats import band_ci95
 
@@ -64,6 +64,7 @@ def plot_learning_curves(
         ax.plot(x, mean, linewidth=1.2)
         ax.set_title(f"{name} (n={data.shape[0]})", fontsize=9)
         ax.set_xlabel("trial", fontsize=8)
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))  # no trial 1.25
         ax.set_ylabel(ylabel, fontsize=8)
         if log_y:
             readable_log_y(ax)
@@ -73,29 +74,6 @@ def plot_learning_curves(
         ax.set_visible(False)
     # wrap the title to the figure's width: one learner's figure is a single narrow panel
     fig.suptitle(textwrap.fill(title, width=int(11 * 3.6 * cols)), fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
-
-
-def plot_series(
-    series: Mapping[str, Sequence[float]],
-    path: Path,
-    title: str,
-    xlabel: str,
-    ylabel: str,
-) -> Path:
-    """Several named series on one set of axes."""
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
-    for name, values in series.items():
-        ax.plot(np.arange(1, len(values) + 1), values, marker="o", markersize=3, label=name)
-    ax.set_title(title, fontsize=10)
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.grid(True, alpha=0.3)
-    if len(series) > 1:
-        ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
