@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from dataclasses import asdict
 from typing import Any, SupportsFloat
@@ -17,7 +18,7 @@ from mazelab.link.results import MoveOutcome, Readings
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import Maze, Surface
 from mazelab.seeding import make_rng
-from mazelab.vision.camera_profile import CameraProfile
+from mazelab.vision.camera_profile import load_camera_profile
 from twin.core_firmware import CoreFirmware
 from twin.world import TwinConfig, TwinWorld
 
@@ -47,7 +48,9 @@ class TwinEnv(gym.Env[np.int64, np.int64]):
         line_miss: the chance a tape crossing goes unseen (the robot loses count of cells).
         bump_penalty: a move the IR or the bumper refused earns −bump_penalty (0: none).
         max_steps: truncate an episode after this many moves (None: never).
-        camera_width, camera_height: the overhead camera's frame [px] (`render()`).
+        camera_profile: the overhead camera's mounting and flaws (`render()`): a bundled
+            profile (`ideal`, `webcam`, `poor`) or a .yaml file.
+        camera_width, camera_height: its frame [px], if not the profile's (512 × 480).
         gui: show PyBullet's window instead of running headless.
         render_mode: None or "rgb_array" (the overhead camera's frame).
     """
@@ -66,18 +69,23 @@ class TwinEnv(gym.Env[np.int64, np.int64]):
         line_miss: float = 0.0,
         bump_penalty: float = 0.0,
         max_steps: int | None = None,
-        camera_width: int = 512,
-        camera_height: int = 480,
+        camera_profile: str | os.PathLike[str] = "ideal",
+        camera_width: int | None = None,
+        camera_height: int | None = None,
         gui: bool = False,
         render_mode: str | None = None,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ConfigError("render_mode", repr(render_mode), allowed="rgb_array")
         self.maze = maze if isinstance(maze, Maze) else load_maze(maze)
+        camera = load_camera_profile(camera_profile)
+        camera = dataclasses.replace(
+            camera, width_px=camera_width or camera.width_px,
+            height_px=camera_height or camera.height_px,
+        )  # fmt: skip
         self.config = TwinConfig(
             seed=seed, noise_scale=noise_scale, roughness_scale=roughness_scale, surface=surface,
-            drift=drift, line_miss=line_miss, gui=gui,
-            camera=CameraProfile(width_px=camera_width, height_px=camera_height),
+            drift=drift, line_miss=line_miss, gui=gui, camera=camera,
         )  # fmt: skip
         self.world = TwinWorld(self.maze, self.config)
         self.firmware = CoreFirmware(self.world, make_rng(seed, "twin/boot"))

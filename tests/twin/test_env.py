@@ -59,3 +59,31 @@ def test_reaching_the_goal_terminates_with_100() -> None:
         assert frame.max() >= 200, "the white disc and the tape are in the frame"
     finally:
         env.close()
+
+
+@pytest.mark.slow
+def test_check_env_passes_through_a_lab_cameras_profile() -> None:
+    # `poor` is 320 x 240: render() gives its frames; a size given overrides the profile's
+    env = gym.make("mazelab/Twin-v0", maze="lab-6x6-6", camera_profile="poor",
+                   render_mode="rgb_array")  # fmt: skip
+    try:
+        check_env(env.unwrapped)
+        env.reset(seed=0)
+        assert np.asarray(env.render()).shape == (240, 320, 3)
+    finally:
+        env.close()
+    env = gym.make("mazelab/Twin-v0", maze="lab-6x6-6", camera_profile="webcam",
+                   camera_width=256, camera_height=240, render_mode="rgb_array")  # fmt: skip
+    try:
+        env.reset(seed=0)
+        assert np.asarray(env.render()).shape == (240, 256, 3)
+    finally:
+        env.close()
+
+
+def test_an_unknown_camera_profile_is_refused_in_one_line() -> None:
+    from mazelab.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="no profile 'fisheye'") as raised:
+        gym.make("mazelab/Twin-v0", maze="lab-6x6-6", camera_profile="fisheye")
+    assert "\n" not in str(raised.value)
