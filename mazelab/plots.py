@@ -65,6 +65,8 @@ def plot_learning_curves(
         ax.set_title(f"{name} (n={data.shape[0]})", fontsize=9)
         ax.set_xlabel("trial", fontsize=8)
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))  # no trial 1.25
+        if len(x) > 1:
+            ax.set_xlim(x[0], x[-1])  # no trial 0
         ax.set_ylabel(ylabel, fontsize=8)
         if log_y:
             readable_log_y(ax)
