@@ -19,12 +19,15 @@ from mazelab.view.shared_feed import SharedFeedReader, SharedFeedWriter
 log = logging.getLogger(__name__)
 END_GRACE_S = 5.0  # how long a stopping server lets open event streams send their end
 STOP_WAIT_S = END_GRACE_S + 5.0
+NICENESS = 10  # the server yields the CPU to the run: on a busy machine the page waits
 
 
 def _serve(folder: Path, feed_name: str, sock: socket.socket, stop: Any) -> None:
     """The child: serve `folder` and the shared feed until `stop` is set or the run's
     process is gone."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the run's: it then says why
+    if hasattr(os, "nice"):
+        os.nice(NICENESS)
     parent = os.getppid()
     reader = SharedFeedReader(feed_name)
     source = ViewSource(folder, reader)

@@ -5,7 +5,9 @@ from __future__ import annotations
 
 import asyncio
 import json
+import os
 import socket
+import time
 from pathlib import Path
 from typing import Any
 
@@ -157,3 +159,22 @@ def test_the_last_status_carries_the_last_frame(finished_folder: tuple[Path, np.
     statuses = [data for kind, data in asyncio.run(collect()) if kind == "status"]
     assert statuses[-1]["status"] == "finished", statuses
     assert statuses[-1]["frame"] == 3, f"the page is left on frame {statuses[-1]['frame']}"
+
+
+@pytest.mark.slow  # a spawned server takes seconds to start
+@pytest.mark.skipif(not hasattr(os, "nice"), reason="no process priorities here")
+def test_the_view_server_yields_the_cpu_to_the_run(tmp_path: Path) -> None:
+    from mazelab.view.process import NICENESS, ViewProcess
+
+    mine = os.getpriority(os.PRIO_PROCESS, 0)
+    server = ViewProcess(tmp_path / "run", bind("127.0.0.1", 0)).start()
+    try:
+        pid = server._process.pid
+        assert pid is not None
+        deadline = time.monotonic() + 30
+        while os.getpriority(os.PRIO_PROCESS, pid) == mine and time.monotonic() < deadline:
+            time.sleep(0.05)  # the spawned child sets it as it starts
+        niceness = os.getpriority(os.PRIO_PROCESS, pid)
+    finally:
+        server.stop()
+    assert niceness == min(19, mine + NICENESS), f"the server runs at {niceness}, the run {mine}"
