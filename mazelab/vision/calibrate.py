@@ -1,19 +1,16 @@
 """Calibration from the image: find the grid of tape in a frame, the lens and the homography.
 
-It uses only the pixels (the lab's camera has no known matrix): a white top-hat keeps thin
-bright tape and drops wide bright things (borders, the disc), scaled by the local tape
-brightness so that uneven light does not lose the dim side; the tape's outline gives a first
-homography; every tape line is then traced at sub-pixel accuracy where it shows (cubes and
-the robot hide parts of it), first in a wide band, then — with the lens distortion estimated
-from the traced lines, which are straight on the floor — in narrower ones; the lines'
-crossings give a least-squares homography. A grid that runs off the frame, or whose outer
-lines find no tape where they should, is refused in one line rather than fitted shifted.
+It uses only the pixels (the lab's camera has no known matrix): the grid fitted to the tape
+with the most crossings (`grid_fit`) must be all in view with its outer lines on the maze's
+edge and square cells (`grid_view`); the maze's cubes then tell which way it lies
+(`orientation`), and its inner lines between free cells must lie on the tape. A grid that
+runs off the frame, or that is not the maze's, is refused in one line rather than fitted
+shifted.
 """
 
 from __future__ import annotations
 
 import logging
-from collections.abc import Sequence
 from functools import partial
 from typing import Any
 
@@ -22,177 +19,14 @@ import numpy as np
 
 from mazelab.maze.model import Maze
 from mazelab.vision.camera_pose import camera_floor_point
-from mazelab.vision.grid_trace import GridModel, TracedLine, crossings, trace_grid
-from mazelab.vision.grid_view import MIN_PIECE_PX, CalibrationError, check_in_view
-from mazelab.vision.lens import Lens, estimate_lens
+from mazelab.vision.grid_fit import best_fit
+from mazelab.vision.grid_trace import GridModel, crossings
+from mazelab.vision.grid_view import CalibrationError, check_in_view, check_lines_on_tape
+from mazelab.vision.lens import Lens
 from mazelab.vision.orientation import WayUnknownError, orientation
 from mazelab.vision.types import AS_MAPPED, CAMERA_HEIGHT_M, DISC_HEIGHT_M, Calibration
 
 log = logging.getLogger(__name__)
-TOPHAT_KERNEL_PX = 5  # wider than tape (1-2 px at 512x480), narrower than a 2x4 border
-MIN_CROSSINGS = 12  # or every inner crossing of a small maze
-MIN_TAPE_RESPONSE = 10.0  # gray levels above the surroundings: fainter is not tape
-PIECE_SHARE_OF_LONGEST = 0.1  # tape pieces shorter than this share of the longest are specks
-JOIN_CELLS = 2.0  # tape pieces this many cells apart (a cube between them) are one grid
-BANDS_CELLS = (0.4, 0.3, 0.2, 0.2)  # half-width of the tracing band, pass by pass
-
-
-def tape_kernels_px(width: int) -> tuple[int, ...]:
-    """Top-hat sizes to try: one for sharp tape, one for tape a defocused lens spreads."""
-    size = max(TOPHAT_KERNEL_PX, round(width / 100) | 1)
-    return size, 2 * size + 1
-
-
-def tape_response(frame: np.ndarray, size: int | None = None) -> np.ndarray:
-    """Thin bright structures (tape lines) as a float image; wide bright areas suppressed."""
-    size = size or tape_kernels_px(frame.shape[1])[0]
-    kernel = cv2.getStructuringElement(cv2.MORPH_RECT, (size, size))
-    response: np.ndarray = cv2.morphologyEx(frame, cv2.MORPH_TOPHAT, kernel).astype(np.float32)
-    return response
-
-
-def _tape_weights(frame: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray, float]:
-    """(weights, mask, level): the top-hat over the local tape brightness (the brightest
-    top-hat within about a cell, smoothed), so that light falling off across the image does
-    not drop the dim side's tape; weights are that ratio where it passes the level."""
-    response = tape_response(frame, size)
-    side = max(9, round(frame.shape[1] / 12) | 1)
-    local = cv2.blur(cv2.dilate(response, np.ones((side, side), np.uint8)), (side, side))
-    top, typical = np.percentile(response, [99.9, 75])  # a small maze's tape is 0.5% of it
-    ratio = response / np.maximum(local, max(8.0, 0.25 * float(top), 3.0 * float(typical)))
-    scaled = np.clip(ratio * 255, 0, 255).astype(np.uint8)
-    otsu = float(cv2.threshold(scaled, 0, 255, cv2.THRESH_OTSU)[0]) / 255
-    level = max(0.3, otsu)
-    tape = (ratio >= level) & (response >= MIN_TAPE_RESPONSE)
-    mask = tape.astype(np.uint8)
-    weights: np.ndarray = np.where(tape, ratio, 0.0).astype(np.float64)
-    return weights, mask, level
-
-
-def _order(quad: np.ndarray) -> np.ndarray:
-    centre = quad.mean(axis=0)
-    ordered = sorted(quad, key=lambda p: np.arctan2(p[1] - centre[1], p[0] - centre[0]))
-    # image y grows downward: atan2 order from −π is NW(−135°), NE(−45°), SE(45°), SW(135°)
-    return np.array(ordered, dtype=np.float64)
-
-
-def _corner_guesses(mask: np.ndarray, rows: int, cols: int) -> list[np.ndarray]:
-    """Candidate outer corners (NW, NE, SE, SW) of the tape: of every thin bright component
-    longer than a speck (cubes cut the grid into pieces), and again of those joined to the
-    largest (`_joined`) when that leaves some out — something thin and bright beyond the
-    maze, a lit board edge, would stretch the first guess over the floor to it.
-
-    The hull's quadrilateral follows perspective; the minimum-area rectangle survives a corner
-    hidden by the robot or a cube. Both are tried; the refinement keeps the better.
-    """
-    count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
-    pieces = [k for k in range(1, count) if stats[k, cv2.CC_STAT_AREA] >= MIN_PIECE_PX]
-    if not pieces:
-        raise CalibrationError("no tape grid in the frame (nothing bright and thin)")
-    # a noisy sensor leaves specks past the speck size too: tape pieces are long, so keep
-    # those at least a tenth of the longest (a piece's longer bounding-box side)
-    reach = {k: max(stats[k, cv2.CC_STAT_WIDTH], stats[k, cv2.CC_STAT_HEIGHT]) for k in pieces}
-    longest = max(reach.values())
-    pieces = [k for k in pieces if reach[k] >= PIECE_SHARE_OF_LONGEST * longest]
-    joined = _joined(pieces, stats, JOIN_CELLS * longest / max(rows, cols))
-    guesses = []
-    for chosen in [pieces] + ([joined] if len(joined) < len(pieces) else []):
-        points = np.column_stack(np.nonzero(np.isin(labels, chosen))[::-1]).astype(np.float32)
-        guesses.append(_order(cv2.boxPoints(cv2.minAreaRect(points))))
-        hull = cv2.convexHull(points)
-        quad = cv2.approxPolyDP(hull, 0.02 * cv2.arcLength(hull, True), True).reshape(-1, 2)
-        if len(quad) == 4:
-            guesses.append(_order(quad.astype(np.float64)))
-    return guesses
-
-
-def _joined(pieces: list[int], stats: np.ndarray, gap_px: float) -> list[int]:
-    """The pieces reached from the largest through bounding boxes at most `gap_px` apart."""
-    boxes = {
-        k: (stats[k, 0], stats[k, 1], stats[k, 0] + stats[k, 2], stats[k, 1] + stats[k, 3])
-        for k in pieces
-    }
-
-    def gap(a: int, b: int) -> float:
-        (ax0, ay0, ax1, ay1), (bx0, by0, bx1, by1) = boxes[a], boxes[b]
-        return float(max(bx0 - ax1, ax0 - bx1, by0 - ay1, ay0 - by1, 0))
-
-    reached = [max(pieces, key=lambda k: stats[k, cv2.CC_STAT_AREA])]
-    left = [k for k in pieces if k != reached[0]]
-    grown = True
-    while grown:
-        near = [k for k in left if any(gap(k, r) <= gap_px for r in reached)]
-        reached += near
-        left = [k for k in left if k not in near]
-        grown = bool(near)
-    return sorted(reached)
-
-
-def _fit(
-    weights: np.ndarray,
-    level: float,
-    corners: np.ndarray,
-    rows: int,
-    cols: int,
-    base_lens: Lens,
-    with_lens: bool,
-) -> tuple[GridModel, list[TracedLine], np.ndarray] | None:
-    """Trace and refit from one corner guess; None if too few crossings show."""
-    floor_corners = np.array([[0, 0], [cols, 0], [cols, rows], [0, rows]], dtype=np.float32)
-    ideal = base_lens.undistort(corners).astype(np.float32)
-    model = GridModel(cv2.getPerspectiveTransform(floor_corners, ideal), base_lens)
-    cell_px = float(np.linalg.norm(corners[1] - corners[0])) / cols
-    needed = min(MIN_CROSSINGS, max(4, (rows - 1) * (cols - 1)))
-    result = None
-    for band in BANDS_CELLS:
-        lines = trace_grid(weights, model, rows, cols, max(2.0, cell_px * band), level)
-        if with_lens and band < BANDS_CELLS[0]:
-            model = GridModel(model.homography, estimate_lens(model.lens, _point_sets(lines)))
-        floor_pts, ideal_pts = crossings(lines, model.lens)
-        if len(floor_pts) < needed:
-            return result
-        fitted, inliers = cv2.findHomography(floor_pts, ideal_pts, cv2.RANSAC, 1.5)
-        if fitted is None:
-            return result
-        model = GridModel(fitted, model.lens)
-        result = (model, lines, inliers.ravel().astype(bool))
-    return result
-
-
-def _point_sets(lines: Sequence[TracedLine]) -> list[np.ndarray]:
-    return [line.points for line in lines if len(line.points) >= 5]
-
-
-def _best_fit(
-    frame: np.ndarray, rows: int, cols: int, base_lens: Lens, lens: bool
-) -> tuple[tuple[GridModel, list[TracedLine], np.ndarray], np.ndarray]:
-    """The grid fitted with the most inlying crossings — (model, traced lines, inliers) — and
-    the tape mask it was found in: each top-hat size in turn, the wider ones only while the
-    tape is too defocused for a sharp fit. CalibrationError when no fit is found."""
-    best: tuple[GridModel, list[TracedLine], np.ndarray] | None = None
-    best_mask = np.zeros(0, np.uint8)
-    no_tape: CalibrationError | None = None
-    for size in tape_kernels_px(frame.shape[1]):
-        weights, mask, level = _tape_weights(frame, size)
-        try:
-            guesses = _corner_guesses(mask, rows, cols)
-        except CalibrationError as exc:
-            no_tape = exc
-            continue
-        for corners in guesses:
-            fitted = _fit(weights, level, corners, rows, cols, base_lens, lens)
-            if fitted is not None and (best is None or fitted[2].sum() > best[2].sum()):
-                best, best_mask = fitted, mask
-        if best is not None and best[2].sum() >= 0.6 * max(4, (rows - 1) * (cols - 1)):
-            break  # sharp enough: the wider top-hat is for defocused tape
-    if best is None and no_tape is not None:
-        raise no_tape
-    if best is None:
-        raise CalibrationError(
-            f"found too few tape crossings of {(rows + 1) * (cols + 1)} "
-            f"(is it a {rows}x{cols} maze, and is the whole grid in view?)"
-        )
-    return best, best_mask
 
 
 def calibrate(
@@ -214,17 +48,17 @@ def calibrate(
     if frame.ndim != 2 or frame.dtype != np.uint8:
         raise CalibrationError(f"expected an 8-bit gray frame, got {frame.dtype} {frame.shape}")
     fit = partial(
-        _calibrate_as, frame, cell_size_m=cell_size_m, camera_height_m=camera_height_m,
+        _calibrated, frame, cell_size_m=cell_size_m, camera_height_m=camera_height_m,
         disc_height_m=disc_height_m, lens=lens,
         blocked=np.zeros((rows, cols), bool) if blocked is None else blocked,
     )  # fmt: skip
     try:
-        return fit(rows, cols)
+        return fit((rows, cols))
     except CalibrationError as refused:
         if rows == cols:
             raise
         try:  # a grid fitted as mapped to a turned maze's tape is refused as not the maze
-            calibration = fit(cols, rows)
+            calibration = fit((cols, rows))
         except WayUnknownError:
             raise
         except CalibrationError:
@@ -233,10 +67,9 @@ def calibrate(
         return calibration
 
 
-def _calibrate_as(
+def _calibrated(
     frame: np.ndarray,
-    fitted_rows: int,
-    fitted_cols: int,
+    fitted: tuple[int, int],
     *,
     cell_size_m: float,
     camera_height_m: float,
@@ -244,29 +77,27 @@ def _calibrate_as(
     lens: bool,
     blocked: np.ndarray,
 ) -> Calibration:
-    """`calibrate`, the grid fitted as `fitted_rows` × `fitted_cols` cells: the map's shape,
-    or for a maze turned 90° its cols × rows."""
+    """`calibrate`, the grid fitted as `fitted` (rows, cols) cells: the map's shape, or for
+    a maze turned 90° its cols × rows."""
     height, width = frame.shape
-    best, best_mask = _best_fit(
-        frame, fitted_rows, fitted_cols, Lens.for_image(width, height), lens
-    )
-    model, lines, inliers = best
+    model, lines, inliers, mask = best_fit(frame, *fitted, Lens.for_image(width, height), lens)
     floor_pts, ideal_pts = crossings(lines, model.lens)
     fp, ip = floor_pts[inliers], ideal_pts[inliers]
     homography, _ = cv2.findHomography(fp, ip, 0)
     model = GridModel(homography, model.lens)
-    check_in_view(frame, model, best_mask, fitted_rows, fitted_cols)
-    way, (a, t) = orientation(frame, model, blocked, (fitted_rows, fitted_cols))
+    check_in_view(frame, model, mask, *fitted)
+    way, (a, t) = orientation(frame, model, blocked, fitted)
     if way != AS_MAPPED:  # the crossings on the map's floor: the grid as the maze lies
         fp = (fp.astype(np.float64) @ a.T + t).astype(np.float32)
         homography, _ = cv2.findHomography(fp, ip, 0)
         model = GridModel(homography, model.lens)
+    on_tape = check_lines_on_tape(frame, model, blocked)
     projected = cv2.perspectiveTransform(fp.reshape(-1, 1, 2), homography).reshape(-1, 2)
     rms = float(np.sqrt(np.mean(np.sum((projected - ip) ** 2, axis=1))))
     nadir = camera_floor_point(homography, (width, height), cell_size_m, camera_height_m)
     log.info(
-        "calibrated on %d crossings, rms %.3f px, lens k1 %.4f k2 %.4f, nadir %s",
-        len(fp), rms, model.lens.k1, model.lens.k2, nadir,
+        "calibrated on %d crossings, rms %.3f px, lens k1 %.4f k2 %.4f, nadir %s, lines on "
+        "tape %s", len(fp), rms, model.lens.k1, model.lens.k2, nadir, on_tape,
     )  # fmt: skip
     rows, cols = blocked.shape
     return Calibration(
@@ -282,6 +113,7 @@ def _calibrate_as(
         lens=model.lens,
         camera_floor_xy=nadir,
         seen_as=way,
+        lines_on_tape=on_tape,
     )
 
 

@@ -16,6 +16,8 @@ MIN_PIECE_PX = 20  # bright specks smaller than this are noise, not tape
 MIN_EDGE_SHARE = 0.5  # an outer line must show an edge along at least this share of its length
 EDGE_CONTRAST = 0.3
 MAX_CELL_ASPECT = 1.5  # a cell this much wider than tall in the image (or taller) is no cell
+MIN_ON_TAPE = 0.7  # the share of the inner lines between free cells that must show tape
+TAPE_STEP_GRAY = 4.0  # a step in gray that tells a tape line from the cells beside it
 SIDES = {"north": "top", "south": "bottom", "west": "left", "east": "right"}
 Edges = dict[str, tuple[np.ndarray, np.ndarray]]  # the grid's sides: (start, end) [cells]
 
@@ -63,6 +65,48 @@ def check_in_view(
     _refuse_edges_out_of_frame(frame.shape, model, mask, edges, rows, cols)
     _refuse_edges_on_floor(frame, model, mask, edges, rows, cols)
     _refuse_cells_not_square(model, edges, rows, cols)
+
+
+def on_tape_share(frame: np.ndarray, model: GridModel, blocked: np.ndarray) -> float | None:
+    """Of the points along the grid's inner lines (five a cell side) between two free cells
+    (`blocked`: rows × cols booleans, the grid as the model maps it; a cube hides the tape
+    round it), the share brighter than the cell centres on both sides (tape) rather than
+    running between the tapes; None when no such side is left."""
+    rows, cols = blocked.shape
+    along = np.linspace(0.1, 0.9, 5)
+    vertical = [
+        (x, y + a) for x in range(1, cols) for y in range(rows)
+        if not (blocked[y, x - 1] or blocked[y, x]) for a in along
+    ]  # fmt: skip
+    horizontal = [
+        (x + a, y) for y in range(1, rows) for x in range(cols)
+        if not (blocked[y - 1, x] or blocked[y, x]) for a in along
+    ]  # fmt: skip
+    if not vertical and not horizontal:
+        return None
+    points = np.array(vertical + horizontal, np.float64)
+    across = np.array([[0.5, 0.0]] * len(vertical) + [[0.0, 0.5]] * len(horizontal))
+    on, before, after = (
+        nearest_gray(frame, *model.to_image(at).T)
+        for at in (points, points - across, points + across)
+    )
+    return float(np.mean(on > np.maximum(before, after) + TAPE_STEP_GRAY))
+
+
+def check_lines_on_tape(frame: np.ndarray, model: GridModel, blocked: np.ndarray) -> float | None:
+    """`on_tape_share`; refuse a grid whose inner lines run between the tapes: a grid warped
+    onto the tape, whose crossings agree with it where they were traced and nowhere else
+    (`blocked`: the maze's cubes, rows × cols booleans, as the model maps the grid)."""
+    share = on_tape_share(frame, model, blocked)
+    if share is not None and share < MIN_ON_TAPE:
+        rows, cols = blocked.shape
+        raise CalibrationError(
+            f"the fitted grid's inner lines lie on the tape along only {100 * share:.0f}% of "
+            f"their length between free cells (allowed: at least {100 * MIN_ON_TAPE:.0f}%), so "
+            f"it is not the maze's grid: is it a {rows}x{cols} maze, and is the whole grid in "
+            "view?"
+        )
+    return share
 
 
 def _refuse_cells_not_square(model: GridModel, edges: Edges, rows: int, cols: int) -> None:

@@ -82,6 +82,7 @@ class Calibration:
     lens: Lens = field(default_factory=Lens)
     camera_floor_xy: tuple[float, float] | None = None
     seen_as: str = AS_MAPPED  # how the frame shows the maze: turned or mirrored (orientation)
+    lines_on_tape: float | None = None  # share of the free inner lines showing tape (grid_view)
 
     def fits(self, frame: np.ndarray) -> bool:
         """Whether `frame` (gray or colour) has the size this calibration was found on."""

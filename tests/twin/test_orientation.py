@@ -22,7 +22,7 @@ from mazelab.runs.config import RunConfig
 from mazelab.runs.launch import start_run
 from mazelab.vision.calibrate import blocked_cells, calibrate, calibrate_for_maze
 from mazelab.vision.camera_profile import load_camera_profile
-from mazelab.vision.grid_view import CalibrationError
+from mazelab.vision.grid_view import MIN_ON_TAPE, CalibrationError
 from mazelab.vision.locator import RobotLocator
 from mazelab.vision.orientation import WayUnknownError, orientation, symmetries
 from mazelab.vision.types import AS_MAPPED
@@ -185,4 +185,6 @@ def test_a_run_through_a_camera_mounted_turned_and_mirrored_learns_as_the_ideal_
     way = "mirrored across its other diagonal"
     assert turned["camera"]["seen_as"] == way, turned["camera"]
     assert ideal["camera"]["seen_as"] == AS_MAPPED, ideal["camera"]
+    for summary in (turned, ideal):  # the free inner lines of the turned grid show tape too
+        assert summary["camera"]["lines_on_tape"] >= MIN_ON_TAPE, summary["camera"]
     assert f"camera: the frame shows the maze {way} (told by its cubes" in out, out
