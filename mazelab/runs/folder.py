@@ -94,20 +94,27 @@ class StepLog:
     """steps.jsonl: one JSON object a line. Before every command (its intent record) the log
     reaches the file, and with `fsync` the disk: a command's intent, and with it the previous
     command's result, is written before the command leaves; `flush` does the same for a
-    checkpoint, and `close` at the end."""
+    checkpoint, and `close` at the end. With `flush_every_s` (the twin, whose checkpoint
+    holds the whole simulator and whose resume cuts the log back to it), an intent record
+    reaches the file only if the last flush is that old: a reader of the file (the web view)
+    sees the records that late at most."""
 
-    def __init__(self, path: Path, fsync: bool = True) -> None:
+    def __init__(self, path: Path, fsync: bool = True, flush_every_s: float = 0.0) -> None:
         self.path = path
         self.fsync = fsync
+        self.flush_every_s = flush_every_s
         self._handle = path.open("a", encoding="utf-8")
         self.records = 0
         self.fsync_s = 0.0  # wall time spent in fsync
+        self._flushed_s = time.perf_counter()
 
     def append(self, record: dict[str, Any]) -> None:
         """Write one record; make the log durable if a command follows it."""
         self._handle.write(_COMPACT.encode(record) + "\n")
         self.records += 1
-        if record.get("kind") in COMMAND_INTENTS:
+        if record.get("kind") in COMMAND_INTENTS and (
+            time.perf_counter() - self._flushed_s >= self.flush_every_s
+        ):
             self.flush()
 
     def flush(self) -> None:
@@ -117,6 +124,7 @@ class StepLog:
             started = time.perf_counter()
             os.fsync(self._handle.fileno())
             self.fsync_s += time.perf_counter() - started
+        self._flushed_s = time.perf_counter()
 
     def close(self) -> None:
         """Make everything durable and close the file."""

@@ -33,6 +33,7 @@ from mazelab.vision.locator import calibrated_detector
 from mazelab.vision.types import Calibration
 
 log = logging.getLogger(__name__)
+TWIN_FLUSH_EVERY_S = 0.2  # the twin's step log reaches the file once its last flush is this old
 
 
 @dataclass(frozen=True)
@@ -109,9 +110,14 @@ def _start(parts: RunParts, resume: bool) -> Run:
     if not resume:
         folder.mkdir(parents=True)
         config.write(folder / CONFIG)
-    # Only the real robot needs its intent on disk before a command leaves: the twin's
-    # checkpoint holds the whole simulator and a resume cuts the log back to it.
-    steps_log = StepLog(folder / STEPS, fsync=config.fsync and parts.backend.twin is None)
+    # Only the real robot needs its intent on disk (and in the file) before a command leaves:
+    # the twin's checkpoint holds the whole simulator and a resume cuts the log back to it.
+    on_twin = parts.backend.twin is not None
+    steps_log = StepLog(
+        folder / STEPS,
+        fsync=config.fsync and not on_twin,
+        flush_every_s=TWIN_FLUSH_EVERY_S if on_twin else 0.0,
+    )
     try:
         run = Run(parts, _loop(parts, calibration, detector, steps_log), detector, steps_log)
         if saved is not None:  # first what sends no command

@@ -37,6 +37,7 @@ HEADED_MARGIN_NONE_CELLS = 0.008  # or, with the robot's heading given and the d
 HEADED_MARGIN_FULL_CELLS = 0.018  # removed, below 0.015 cells
 HALF_RES_ABOVE_PX = 80  # larger regions are searched at half resolution first
 CANDIDATES = 3  # the best few peaks are outlined and rated; the best must stand out
+_NO_DISC = np.float32(-1.0)  # the score where no disc's centre can be
 
 
 def contrast_map(
@@ -136,8 +137,9 @@ def _score_map(
     coarse = pixels if step == 1 else cv2.resize(
         pixels, (pixels.shape[1] // 2, pixels.shape[0] // 2), interpolation=cv2.INTER_LINEAR
     )  # fmt: skip
-    sample = coarse[::4, ::4].ravel()
-    black = float(np.partition(sample, sample.size // 50)[sample.size // 50])  # 2nd percentile
+    sample = coarse[::4, ::4].flatten()  # a copy, partitioned in place
+    sample.partition(sample.size // 50)
+    black = float(sample[sample.size // 50])  # the 2nd percentile
     contrast, inner, ring = contrast_map(coarse, radius / step, black)
     # only disc-bright candidates: a tape crossing between dark cubes has contrast too
     # a border's corner outside the grid is bright and disc-sized too: only over the grid
@@ -146,9 +148,7 @@ def _score_map(
     brightest = cv2.minMaxLoc(inner, mask=on_grid)[1]  # 0 with no pixel on the grid
     candidate = np.greater_equal(inner, BRIGHT_SHARE * brightest).view(np.uint8)
     cv2.bitwise_and(candidate, on_grid, dst=candidate)  # 1 where both
-    scores = np.full_like(contrast, -1.0)
-    cv2.copyTo(contrast, candidate, scores)
-    return scores, inner, ring
+    return np.where(candidate, contrast, _NO_DISC), inner, ring
 
 
 def _rated(

@@ -115,7 +115,7 @@ def _weighted_centre(
     bx0, by0 = max(0, piece.left - 1), max(0, piece.top - 1)
     bx1 = min(cols, piece.left + piece.width + 1)
     by1 = min(rows, piece.top + piece.height + 1)
-    inside = (piece.labels[by0:by1, bx0:bx1] == piece.label).astype(np.uint8)
+    inside = np.equal(piece.labels[by0:by1, bx0:bx1], piece.label).view(np.uint8)  # 0 or 1
     grown = cv2.dilate(inside, _SQUARE_3)
     weights = window[by0:by1, bx0:bx1].astype(np.float32)
     weights -= level

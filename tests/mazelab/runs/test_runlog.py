@@ -47,6 +47,27 @@ def test_step_log_reaches_the_file_before_each_command_and_on_flush(tmp_path: Pa
     assert len(StepLog.read(path)) == 5, "close must write what is still buffered"
 
 
+def test_the_twins_step_log_reaches_the_file_once_its_last_flush_is_old(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # the twin's checkpoint holds the whole simulator: a command need not wait for the file
+    now = [100.0]
+    monkeypatch.setattr("mazelab.runs.folder.time.perf_counter", lambda: now[0])
+    path = tmp_path / "steps.jsonl"
+    log = StepLog(path, fsync=False, flush_every_s=0.2)
+    log.append({"kind": "intent", "step": 1})
+    assert StepLog.read(path) == [], "an intent 0 s after the last flush waits in the buffer"
+    now[0] += 0.25
+    log.append({"kind": "result", "step": 1})
+    assert StepLog.read(path) == [], "a result never flushes"
+    log.append({"kind": "intent", "step": 2})
+    assert len(StepLog.read(path)) == 3, "an intent 0.25 s after the last flush reaches the file"
+    log.append({"kind": "intent", "step": 3})
+    assert len(StepLog.read(path)) == 3, "the flush just now restarted the clock"
+    log.flush()  # a checkpoint's flush is never put off
+    assert len(StepLog.read(path)) == log.records == 4
+
+
 def test_truncate_keeps_what_the_checkpoint_covers(tmp_path: Path) -> None:
     path = tmp_path / "steps.jsonl"
     log = StepLog(path, fsync=False)
