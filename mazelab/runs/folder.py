@@ -97,7 +97,7 @@ class StepLog:
     checkpoint, and `close` at the end. With `flush_every_s` (the twin, whose checkpoint
     holds the whole simulator and whose resume cuts the log back to it), an intent record
     reaches the file only if the last flush is that old: a reader of the file (the web view)
-    sees the records that late at most."""
+    sees the records about that late at most."""
 
     def __init__(self, path: Path, fsync: bool = True, flush_every_s: float = 0.0) -> None:
         self.path = path

@@ -1,6 +1,7 @@
-"""Whether the grid fitted is the whole maze, in view: a grid that runs off the frame, or
-whose outer lines lie on flat floor (fitted a row or a column off because the real edge is out
-of the frame), is refused in one line that says what the frame showed."""
+"""Whether the grid fitted is the whole maze, in view: a grid that runs off the frame, whose
+outer lines lie on flat floor (fitted a row or a column off because the real edge is out of
+the frame), whose cells are far from square, or whose inner lines run between the tapes (a
+fit warped onto them), is refused in one line that says what the frame showed."""
 
 from __future__ import annotations
 
