@@ -184,7 +184,8 @@ def _refuse_edges_on_floor(
                 "no tape runs off the frame"
             )  # fmt: skip
             guess = f" (is the {' and '.join(cut)} out of view?)" if cut else (
-                f" (is it a {rows}x{cols} maze?)"
+                f" (is it a {rows}x{cols} maze, or does glare or a lit edge beside it pass for "
+                "tape?)"
             )  # fmt: skip
             raise CalibrationError(
                 f"the fitted grid's {name} edge lies on flat floor along "

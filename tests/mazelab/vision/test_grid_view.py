@@ -92,3 +92,19 @@ def test_a_grid_whose_cells_are_far_from_square_is_refused(
         check_in_view(frame, model, mask, rows, cols)
     aspect = max(wide_px / tall_px, tall_px / wide_px)
     assert f"cells {aspect:.2f} times as" in str(raised.value), str(raised.value)
+
+
+def test_a_grid_fitted_a_row_off_inside_the_frame_says_what_may_have_pulled_it() -> None:
+    # all the tape in view, the grid fitted one row south of it: its south edge on flat floor
+    rows, cols = 4, 6
+    tape = np.array([[20, 0, 10], [0, 20, 10], [0, 0, 1]], float)
+    frame = grid_frame(tape, rows, cols)
+    shifted = GridModel(
+        tape @ np.array([[1, 0, 0], [0, 1, 1], [0, 0, 1]], float), model_at(0, 0).lens
+    )
+    with pytest.raises(CalibrationError) as raised:
+        check_in_view(frame, shifted, (frame > 100).astype(np.uint8), rows, cols)
+    message = str(raised.value)
+    assert message.startswith("the fitted grid's south edge lies on flat floor"), message
+    assert "no tape runs off the frame" in message, message
+    assert "(is it a 4x6 maze, or does glare or a lit edge beside it pass for tape?)" in message
