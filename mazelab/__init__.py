@@ -19,6 +19,6 @@ __all__ = [
     "Obstacle",
     "load_maze",
 ]
-__version__ = "0.14.0"
+__version__ = "0.14.1"
 
 register_envs()
