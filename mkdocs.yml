@@ -21,6 +21,7 @@ nav:
   - Vision: vision.md
   - Lab runs: lab-runs.md
   - Speed: speed.md
+  - Speed, each version: speed-history.md
   - Watching a run: view.md
   - Warm starts: warm-starts.md
   - Studies: studies.md
