@@ -182,22 +182,31 @@ def _run(args: argparse.Namespace) -> int:
 
 def _stopped(exc: BaseException, folder: Path, bar: Progress | None, view: Any) -> BaseException:
     """What to raise for a run stopped by `exc`: Ctrl-C and a robot, camera or link that
-    gave out say which folder `--resume` continues (once the loop has run and a checkpoint
-    is there); anything else is raised as it is."""
+    gave out say which folder `--resume` continues (from its checkpoint, or from the start
+    when the run stopped before its first one); anything else is raised as it is."""
     if bar is not None:
         bar.close()
     reason = " ".join(str(exc).split()) or type(exc).__name__
-    kept = (folder / CHECKPOINT).exists()
+    hint = _resume_hint(folder)
     if isinstance(exc, KeyboardInterrupt):
-        hint = f"continue with: mazelab run --resume {folder}" if kept else "nothing was kept"
-        view.close("stopped", f"interrupted; {hint}")
-        if kept:
-            return KeyboardInterrupt(hint)
-        return KeyboardInterrupt("before the first checkpoint: nothing was kept")
+        view.close("stopped", f"interrupted; {hint or 'nothing was kept'}")
+        return KeyboardInterrupt(hint or "before the run began: nothing was kept")
     view.close("stopped", reason)
-    if isinstance(exc, MazelabError) and bar is not None and kept:  # it ran, and can go on
-        return MazelabError(f"{reason}; the run is kept: mazelab run --resume {folder}")
+    if isinstance(exc, MazelabError) and bar is not None and hint:  # it ran, and can go on
+        return MazelabError(f"{reason}; {hint}")
     return exc
+
+
+def _resume_hint(folder: Path) -> str | None:
+    """How to go on with a stopped run's folder; None if it left none."""
+    if (folder / CHECKPOINT).exists():
+        return f"the run is kept: mazelab run --resume {folder}"
+    if folder.exists():
+        return (
+            f"the run is kept, before its first checkpoint: mazelab run --resume {folder} "
+            "starts it over"
+        )
+    return None
 
 
 _BACKEND_NAMES = {"twin": "twin", "real": "real robot"}

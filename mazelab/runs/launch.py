@@ -7,7 +7,7 @@ from pathlib import Path
 
 from mazelab.errors import ConfigError
 from mazelab.runs.config import RunConfig
-from mazelab.runs.folder import CHECKPOINT, CONFIG, SUMMARY, fresh_folder
+from mazelab.runs.folder import CONFIG, SUMMARY, fresh_folder
 from mazelab.runs.opening import open_run
 from mazelab.runs.run import Progress
 from mazelab.runs.summary import RunSummary
@@ -20,20 +20,22 @@ def start_run(
     progress: Progress | None = None,
     feed: LiveFeed | None = None,
 ) -> tuple[Path, RunSummary]:
-    """A new run; the folder appears only once the robot and camera are up."""
+    """A new run; the folder appears only once the robot and camera are up and the robot
+    stands on the start cell, and then stays, whatever stops the run: its step log says what
+    happened (without a checkpoint yet, a resume starts the run over)."""
     folder = fresh_folder(out, Path("runs"), config.name or f"{config.maze}-{config.learner}")
     if folder.exists():
         folder.rmdir()
     try:
         run = open_run(config, folder, feed=feed)
-        try:
-            summary = run.run(progress)
-        finally:
-            run.close()
     except BaseException:
-        if folder.exists() and not (folder / CHECKPOINT).exists():
-            shutil.rmtree(folder)  # nothing worth resuming: leave no half run behind
+        if folder.exists():
+            shutil.rmtree(folder)  # a run that never began leaves no folder
         raise
+    try:
+        summary = run.run(progress)
+    finally:
+        run.close()
     return folder, summary
 
 

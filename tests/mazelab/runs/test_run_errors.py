@@ -1,8 +1,9 @@
-"""Bad input to `mazelab run` and `mazelab manual`: one line on stderr, exit 2, and no run
-folder left behind that looks complete."""
+"""Bad input to `mazelab run` and `mazelab manual`: one line on stderr, exit 2, no folder
+from a run that never began, and none left behind that looks complete."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import cv2
@@ -153,3 +154,31 @@ def test_a_run_the_robot_stops_answering_says_which_folder_to_resume(
     assert err.startswith("mazelab: error: robot does not answer: no answer to MOVE"), err
     assert err.endswith(f"; the run is kept: mazelab run --resume {out}"), err
     assert (out / "checkpoint.json").exists(), "the folder it names can be resumed"
+
+
+def test_a_run_stopped_before_its_first_checkpoint_keeps_its_step_log(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The same lost link, with no checkpoint by then: the folder stays with the step log of
+    every command up to the one that got no answer, and a resume starts the run over — the
+    same seed, so the same steps and the same failure."""
+    out = tmp_path / "run"
+    argv = ["run", "--maze", "lab-6x6-6", "--trials", "5", "--byte-loss", "0.15",
+            "--checkpoint-every", "1000", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert err.startswith("mazelab: error: robot does not answer: no answer to MOVE"), err
+    assert err.endswith(
+        f"the run is kept, before its first checkpoint: mazelab run --resume {out} starts it over"
+    ), err
+    assert not (out / "checkpoint.json").exists(), "the run was meant to stop before one"
+    first = (out / "steps.jsonl").read_text().splitlines()
+    last = json.loads(first[-1])
+    assert last["kind"] == "intent", f"the step log does not end on a command: {last}"
+    assert last["move"] in "NESW", f"the step log does not end on a MOVE: {last}"
+    assert main(["run", "--resume", str(out)]) == 2
+    again = capsys.readouterr().err.strip().splitlines()[-1]
+    assert again == err, f"the run started over differently: {again}"
+    assert (out / "steps.jsonl").read_text().splitlines() == first, (
+        "the step log of the run started over differs from the first one's"
+    )
