@@ -82,6 +82,8 @@ def _check(args: argparse.Namespace) -> int:
         f"{calibration.pixels_per_cell():.1f} px a cell, lens k1 {lens.k1:+.3f} k2 {lens.k2:+.3f}"
         + ("" if calibration.lines_on_tape is None else
            f", inner lines on the tape {100 * calibration.lines_on_tape:.0f}%")
+        + ("" if calibration.inner_fit_gap_cells is None else
+           f", the inner crossings' own fit within {calibration.inner_fit_gap_cells:.3f} cells")
         + ("" if nadir is None else f", camera above floor point ({nadir[0]:.2f}, {nadir[1]:.2f}) "
            "cells from the north-west corner (x east, y south)")
         + ("" if calibration.seen_as == AS_MAPPED else

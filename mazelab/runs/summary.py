@@ -100,9 +100,9 @@ def robot_record(client: RobotClient) -> RobotNotes:
 
 def camera_record(calibration: Calibration) -> dict[str, Any]:
     """What calibration found: the tape crossings fitted, their residual, the cell's size in
-    pixels, the lens, which way the frame shows the maze, and the share of the free inner
-    lines that show tape."""
-    share = calibration.lines_on_tape
+    pixels, the lens, which way the frame shows the maze, the share of the free inner lines
+    that show tape, and how far the inner crossings' own fit lies from the grid [cells]."""
+    share, gap = calibration.lines_on_tape, calibration.inner_fit_gap_cells
     return {
         "tape_crossings": calibration.points,
         "rms_px": round(calibration.rms_px, 3),
@@ -111,6 +111,7 @@ def camera_record(calibration: Calibration) -> dict[str, Any]:
         "lens_k2": round(calibration.lens.k2, 4),
         "seen_as": calibration.seen_as,
         "lines_on_tape": None if share is None else round(share, 3),
+        "inner_fit_gap_cells": None if gap is None else round(gap, 4),
     }
 
 

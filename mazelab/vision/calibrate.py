@@ -2,7 +2,8 @@
 
 It uses only the pixels (the lab's camera has no known matrix): the grid fitted to the tape
 with the most crossings (`grid_fit`) must be all in view with its outer lines on the maze's
-edge and square cells (`grid_view`); the maze's cubes then tell which way it lies
+edge and square cells (`grid_view`), and lie where its inner crossings alone put it
+(`grid_precision`); the maze's cubes then tell which way it lies
 (`orientation`), and its inner lines between free cells must lie on the tape. A grid that
 runs off the frame, or that is not the maze's, is refused in one line rather than fitted
 shifted.
@@ -20,6 +21,7 @@ import numpy as np
 from mazelab.maze.model import Maze
 from mazelab.vision.camera_pose import camera_floor_point
 from mazelab.vision.grid_fit import best_fit
+from mazelab.vision.grid_precision import check_inner_fit
 from mazelab.vision.grid_trace import GridModel, crossings
 from mazelab.vision.grid_view import CalibrationError, check_in_view, check_lines_on_tape
 from mazelab.vision.lens import Lens
@@ -86,6 +88,7 @@ def _calibrated(
     homography, _ = cv2.findHomography(fp, ip, 0)
     model = GridModel(homography, model.lens)
     check_in_view(frame, model, mask, *fitted)
+    gap = check_inner_fit(fp, ip, homography, *fitted)
     way, (a, t) = orientation(frame, model, blocked, fitted)
     if way != AS_MAPPED:  # the crossings on the map's floor: the grid as the maze lies
         fp = (fp.astype(np.float64) @ a.T + t).astype(np.float32)
@@ -97,7 +100,8 @@ def _calibrated(
     nadir = camera_floor_point(homography, (width, height), cell_size_m, camera_height_m)
     log.info(
         "calibrated on %d crossings, rms %.3f px, lens k1 %.4f k2 %.4f, nadir %s, lines on "
-        "tape %s", len(fp), rms, model.lens.k1, model.lens.k2, nadir, on_tape,
+        "tape %s, inner fit %s cells apart", len(fp), rms, model.lens.k1, model.lens.k2, nadir,
+        on_tape, gap,
     )  # fmt: skip
     rows, cols = blocked.shape
     return Calibration(
@@ -114,6 +118,7 @@ def _calibrated(
         camera_floor_xy=nadir,
         seen_as=way,
         lines_on_tape=on_tape,
+        inner_fit_gap_cells=gap,
     )
 
 

@@ -83,6 +83,7 @@ class Calibration:
     camera_floor_xy: tuple[float, float] | None = None
     seen_as: str = AS_MAPPED  # how the frame shows the maze: turned or mirrored (orientation)
     lines_on_tape: float | None = None  # share of the free inner lines showing tape (grid_view)
+    inner_fit_gap_cells: float | None = None  # the inner crossings' own fit apart from it
 
     def fits(self, frame: np.ndarray) -> bool:
         """Whether `frame` (gray or colour) has the size this calibration was found on."""

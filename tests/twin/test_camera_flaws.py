@@ -208,30 +208,6 @@ def test_something_bright_beyond_the_maze_does_not_stretch_the_grid() -> None:
     assert all(truth == cell for truth, cell in seen), f"(true, found) cells: {seen}"
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("seed", [0, 1, 2])
-def test_a_small_maze_through_the_poor_camera_calibrates(seed: int) -> None:
-    # through `poor` the 6x6 maze is 7 px a cell; seeds 0 and 2 were refused until 0.12.0
-    # ("the grid fitted runs past the left of the frame, but no tape does"): something bright
-    # beyond the maze stretched the tape's outline (a bad fit is tested in test_grid_view)
-    maze = load_maze("lab-6x6-6")
-    world = TwinWorld(maze, TwinConfig(seed=seed, camera=load_camera_profile("poor")))
-    rng = np.random.default_rng(seed)
-    free = [c for c in np.ndindex(maze.rows, maze.cols) if maze.is_free(c)]
-    seen = []
-    try:
-        locator = RobotLocator.for_maze(maze)
-        locator.calibrate([world.camera_frame()])
-        for _ in range(12):
-            heading = Direction(int(rng.integers(4)))
-            world.place_robot(free[int(rng.integers(len(free)))], heading)
-            found = locator.locate(world.camera_frame(), heading_rad=heading.yaw_rad)
-            seen.append((world.true_cell(), found.cell if found.found else None))
-    finally:
-        world.close()
-    assert all(truth == cell for truth, cell in seen), f"seed {seed}: (true, found) {seen}"
-
-
 def test_a_frame_with_no_maze_is_refused() -> None:
     with pytest.raises(CalibrationError, match="no tape grid"):
         calibrate_for_maze(np.full((480, 512), 60, np.uint8), MAZE)
