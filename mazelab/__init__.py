@@ -19,6 +19,6 @@ __all__ = [
     "Obstacle",
     "load_maze",
 ]
-__version__ = "0.14.1"
+__version__ = "0.15.0"
 
 register_envs()
