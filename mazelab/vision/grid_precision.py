@@ -3,8 +3,11 @@ the one fitted to the inner crossings alone.
 
 The outer tape lines run beside the maze's border, whose bright edge a blurred or coarse
 frame merges with them, and on a small maze they are a large share of the crossings. When
-they pull the fit, the two homographies part: the grid is then off by about as much, near a
-cell border a robot would be placed in the wrong cell, and calibration refuses it.
+they pull the fit, the two homographies part, and the grid is off by as much or more (on the
+twin's 6x6 mazes through a 320x240 camera: fits 0.14-0.22 cells apart, 0.18-0.44 cells off
+its projection): near a cell border a robot would be placed in the wrong cell, so calibration
+refuses it. A fit that is off everywhere alike (every crossing traced a third of a cell
+wrong) keeps its two homographies together: other checks must see that one.
 """
 
 from __future__ import annotations
