@@ -168,7 +168,9 @@ def _run(args: argparse.Namespace) -> int:
             with options_named(RUN_OPTIONS):
                 folder, summary = start_run(config, folder, progress, view.feed)
     except BaseException as exc:
-        stopped = _stopped(exc, folder, bar, view)
+        # a new run's folder stays only once the run began; a resumed one's is always there
+        began = bar is not None or (args.resume is None and folder.exists())
+        stopped = _stopped(exc, folder, began, bar, view)
         if stopped is exc:
             raise
         raise stopped from None
@@ -180,10 +182,13 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _stopped(exc: BaseException, folder: Path, bar: Progress | None, view: Any) -> BaseException:
-    """What to raise for a run stopped by `exc`: Ctrl-C and a robot, camera or link that
-    gave out say which folder `--resume` continues (from its checkpoint, or from the start
-    when the run stopped before its first one); anything else is raised as it is."""
+def _stopped(
+    exc: BaseException, folder: Path, began: bool, bar: Progress | None, view: Any
+) -> BaseException:
+    """What to raise for a run stopped by `exc`: Ctrl-C, and a robot, camera or link that
+    gave out once the run `began`, say which folder `--resume` continues (from its
+    checkpoint, or from the start when the run stopped before its first one); anything else
+    is raised as it is."""
     if bar is not None:
         bar.close()
     reason = " ".join(str(exc).split()) or type(exc).__name__
@@ -192,7 +197,7 @@ def _stopped(exc: BaseException, folder: Path, bar: Progress | None, view: Any) 
         view.close("stopped", f"interrupted; {hint or 'nothing was kept'}")
         return KeyboardInterrupt(hint or "before the run began: nothing was kept")
     view.close("stopped", reason)
-    if isinstance(exc, MazelabError) and bar is not None and hint:  # it ran, and can go on
+    if isinstance(exc, MazelabError) and began and hint:  # it ran, and can go on
         return MazelabError(f"{reason}; {hint}")
     return exc
 
