@@ -68,7 +68,8 @@ def register(sub: Any) -> None:
     _add_execution_options(t, "runs")
     t.set_defaults(handler=_transfer)
     c = kinds.add_parser("camera", help="what a lab camera's flaws cost the vision and learning")
-    _add_study_options(c, seeds=5)
+    # the 15x15 maze: through `poor` the 6x6 ones are too few pixels a cell to calibrate
+    _add_study_options(c, seeds=5, maze="lab-15x15")
     add_list_option(c, "--profiles", "ideal,webcam,poor", "camera profiles (names or .yaml)")
     c.add_argument("--learner", default="env-dyna", help="(%(default)s)")
     c.add_argument(
@@ -81,9 +82,9 @@ def register(sub: Any) -> None:
     c.set_defaults(handler=_camera)
 
 
-def _add_study_options(p: argparse.ArgumentParser, seeds: int) -> None:
+def _add_study_options(p: argparse.ArgumentParser, seeds: int, maze: str = "lab-6x6-6") -> None:
     """What every study takes first: the maze, its seeds and the learners' preset."""
-    add_maze_option(p, "lab-6x6-6")
+    add_maze_option(p, maze)
     p.add_argument(
         "--seeds", type=positive_int, default=seeds, help="seeds of each setting (%(default)s)"
     )

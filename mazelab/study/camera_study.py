@@ -32,7 +32,7 @@ from mazelab.vision.camera_profile import load_camera_profile
 class CameraStudy:
     """The study's options."""
 
-    maze: str = "lab-6x6-6"
+    maze: str = "lab-15x15"
     profiles: tuple[str, ...] = ("ideal", "webcam", "poor")
     seeds: int = 5
     first_seed: int = 0
