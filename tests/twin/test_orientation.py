@@ -187,4 +187,5 @@ def test_a_run_through_a_camera_mounted_turned_and_mirrored_learns_as_the_ideal_
     assert ideal["camera"]["seen_as"] == AS_MAPPED, ideal["camera"]
     for summary in (turned, ideal):  # the free inner lines of the turned grid show tape too
         assert summary["camera"]["lines_on_tape"] >= MIN_ON_TAPE, summary["camera"]
+        assert 0 <= summary["camera"]["inner_fit_gap_cells"] <= 0.05, summary["camera"]
     assert f"camera: the frame shows the maze {way} (told by its cubes" in out, out

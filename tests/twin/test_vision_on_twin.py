@@ -3,6 +3,7 @@ both detectors against the true pose, robustness, camera sources and recording."
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
@@ -216,6 +217,7 @@ def test_vision_check_writes_an_annotated_png(
     out = capsys.readouterr().out
     assert "paper detector: cell (5, 0)" in out
     assert "blob  detector: cell (5, 0)" in out
+    assert re.search(r"the inner crossings' own fit within 0\.0\d\d cells", out), out
     image = cv2.imread(str(tmp_path / "vision-check.png"))
     assert image is not None
     assert image.shape[1] == 512, f"the picture is {image.shape[1]} px wide, the frame 512"
