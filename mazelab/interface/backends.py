@@ -31,7 +31,8 @@ class Backend:
     twin: Any = None
     snapshot: Callable[[Path], dict[str, Any]] | None = None  # the twin's exact state
     restore: Callable[[dict[str, Any], Path], None] | None = None
-    place: Callable[[Cell], None] | None = None  # lift the robot onto a cell (the twin's hand)
+    # lift the robot onto a cell (the twin's hand); False where it cannot stand (a cube)
+    place: Callable[[Cell], bool] | None = None
 
     def close(self) -> None:
         """Release camera, link and simulator."""
@@ -107,7 +108,7 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
             twin=robot,
             snapshot=partial(snapshot, robot),
             restore=partial(restore, robot),
-            place=lambda cell: robot.world.place_robot(cell, robot.firmware.heading),
+            place=partial(_lift, robot),
         )
     else:
         from hardware.camera import open_camera
@@ -129,6 +130,15 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
 # -- the adapters' other parts, by name, for the CLI and the studies -------------------------
 # Each imports its adapter only when called, so the core never loads pybullet or pyserial
 # unless a command asks for the twin or the lab.
+
+
+def _lift(robot: Any, cell: Cell) -> bool:
+    """The lab hand: the robot lifted onto `cell`, facing the way its firmware believes;
+    False, and the robot left where it is, when the cell is a cube's (no one puts it there)."""
+    if not robot.world.maze.is_free(cell):
+        return False
+    robot.world.place_robot(cell, robot.firmware.heading)
+    return True
 
 
 def serial_link(port: str, baud: int) -> Link:

@@ -49,7 +49,8 @@ class Corrector:
             counters and phase times this changes.
         max_corrections: commands to try before a hand is lent, or the run stops.
         record: the step log's hook (every command is logged before and after).
-        place: a lab assistant's hand that lifts the robot onto a cell (the twin only).
+        place: a lab assistant's hand that lifts the robot onto a cell (the twin only);
+            False where the robot cannot stand (a cube's cell), and it is not lifted.
         max_interventions: how often that hand may be lent in a run.
     """
 
@@ -61,7 +62,7 @@ class Corrector:
         *,
         max_corrections: int = 12,
         record: Callable[[dict[str, Any]], None] | None = None,
-        place: Callable[[Cell], None] | None = None,
+        place: Callable[[Cell], bool] | None = None,
         max_interventions: int = 0,
     ) -> None:
         self.client = client
@@ -87,9 +88,13 @@ class Corrector:
 
     def _intervene(self, target: Cell, seen: Cell | None) -> bool:
         """Corrections ran out: if a hand is allowed, lift the robot onto `target` facing the
-        way it believes it faces (counted and logged); False if none is left."""
+        way it believes it faces (counted and logged); False if none is left, or the robot
+        cannot stand there (a claimed move into a cube)."""
         st = self.state
         if self.place is None or st.interventions >= self.max_interventions:
+            return False
+        if not self.place(target):
+            log.warning("corrections ran out, and no hand puts the robot on %s", list(target))
             return False
         st.interventions += 1
         st.heading_offset = 0
@@ -102,7 +107,6 @@ class Corrector:
             }
         )
         log.warning("corrections ran out: the robot is placed on %s by hand", list(target))
-        self.place(target)
         self.sight.moved()
         return True
 
