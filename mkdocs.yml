@@ -19,6 +19,8 @@ nav:
   - The firmware: firmware.md
   - Protocol: protocol.md
   - Vision: vision.md
+  - How the vision works: vision-internals.md
+  - Vision, measured: vision-measured.md
   - Lab runs: lab-runs.md
   - Speed: speed.md
   - Speed, each version: speed-history.md

@@ -22,7 +22,9 @@ class EnvironmentalInformation:
     2. No immediate step back to the cell just left.
     3. No cell is entered twice in a trial. When every other neighbour is blocked or visited
        (a dead end), `restart` gives up the attempt (`gives_up()` turns true) and
-       `backtrack` steps back along the trial's path and continues.
+       `backtrack` steps back along the trial's path and continues; back where the path
+       began, it forgets the cells visited and sweeps again from there (on the grid the
+       goal comes first; a real robot's faults can hide it from a sweep).
     Only the behaviour policy is masked; the inner learner's targets use every action.
     The env's `info` supplies `blocked` (which actions a sensor sees blocked, optional),
     `next_states` (the state each action leads to, required) and `bumped`.
@@ -143,6 +145,11 @@ class EnvironmentalInformation:
             if toward:
                 self.backtracks += 1
                 return toward
+        else:  # back where the attempt's path began, every way visited: sweep again
+            self._visited = {state}
+            allowed = self.allowed_actions(state, info)
+            if allowed:
+                return allowed
         blocked = info.get("blocked")
         remembered = self.known_blocked.get(state, ())
         free = [
@@ -168,7 +175,7 @@ class EnvironmentalInformation:
             self.known_blocked.setdefault(state, set()).add(action)
         self.inner.update(state, action, reward, next_state, terminated, info)
         self._steps += 1
-        if not bumped:
+        if not bumped and next_state != state:  # it moved (a stay, a time-out say, is no move)
             path = self._path
             if path and next_state == path[-1]:
                 path.pop()

@@ -17,6 +17,7 @@ from typing import Any
 
 from mazelab.directions import Cell, Direction
 from mazelab.errors import MazelabError
+from mazelab.interface.heading import offsets_that_fit
 from mazelab.interface.records import RecordKind
 from mazelab.interface.routes import first_step, off_border
 from mazelab.interface.sight import Sight
@@ -154,6 +155,11 @@ class Corrector:
                 return made
             if made >= self.max_corrections:
                 if not self._intervene(target, seen):
+                    if target not in self.state.known_free:  # a claim the camera never saw
+                        raise UnconfirmedCellError(
+                            f"the robot cannot be brought to cell {list(target)}, where the "
+                            f"camera has never seen it, in {made} corrections"
+                        )
                     raise CorrectionError(
                         f"the robot cannot be brought to cell {list(target)}: the camera sees "
                         f"it in {'no cell' if seen is None else list(seen)} after {made} "
@@ -258,6 +264,23 @@ class Corrector:
                     }
                 )
                 return
+
+    def refused_toward_free(
+        self, cell: Cell, readings: Readings, in_bounds: Callable[[Cell], bool]
+    ) -> None:
+        """A move from `cell` toward a cell the robot has stood in was refused: no obstacle,
+        so the heading belief may be off. If its IR `readings` do not fit the known cells
+        around in the heading believed, take the nearest that fits (logged): a wrong pick
+        shows at the next move, which goes astray or is refused."""
+        fitting = offsets_that_fit(readings, cell, self.state.known_free, in_bounds)
+        log.info("a move from %s refused toward a free cell; headings that fit %s", cell, fitting)
+        st = self.state
+        if not fitting or st.heading_offset in fitting:
+            return
+        nearest = (st.heading_offset + 1) % 4, (st.heading_offset + 3) % 4
+        offset = st.heading_offset = next((o for o in nearest if o in fitting), fitting[0])
+        st.heading_fixes += 1
+        self.record({"kind": RecordKind.HEADING, "reason": "IR against the map", "offset": offset})
 
     def physical_blocked(self, readings: Readings) -> tuple[bool, bool, bool, bool]:
         """The IR's blocked flags for N, E, S, W on the floor (belief rotated by the offset)."""

@@ -19,6 +19,7 @@ from learners.base import Learner
 from learners.schedule import EpsilonSchedule
 from mazelab.directions import Cell, Direction
 from mazelab.envs.grid import GOAL_REWARD
+from mazelab.errors import MazelabError
 from mazelab.interface.correction import Corrector, UnconfirmedCellError
 from mazelab.interface.records import RecordKind
 from mazelab.interface.return_walk import walk_to_start
@@ -30,6 +31,10 @@ from mazelab.link.results import MoveOutcome, MoveResult, Readings
 from mazelab.maze.model import Maze
 
 log = logging.getLogger(__name__)
+
+
+class TrialStepLimitError(MazelabError):
+    """A trial's attempts took the loop's `max_steps_per_trial` and never reached the goal."""
 
 
 class InterfaceLoop:
@@ -51,7 +56,8 @@ class InterfaceLoop:
                 (the robot on the maze's start cell) and step-log hook are the loop's too.
             learner: chooses each move and learns from its result.
             schedule: the exploration rate ε, stepped at every trial's end.
-            max_steps_per_trial: a trial that has not reached the goal by then gives up.
+            max_steps_per_trial: a trial that has not reached the goal in this many steps
+                (its given-up attempts' steps included) stops the run.
         """
         self.maze = maze
         self.corrector = corrector
@@ -142,7 +148,7 @@ class InterfaceLoop:
         )
         direction = Direction(action)
         result, nxt, still = self._execute(direction)
-        bumped = self._count(result, direction)
+        bumped = self._count(result, direction, taken=nxt != st.cell)
         terminated = nxt in self.maze.goal_cells
         reward = GOAL_REWARD if terminated else 0.0
         info_after = self.env_info(nxt, result.readings, bumped)
@@ -156,7 +162,13 @@ class InterfaceLoop:
         st.total_actions += 1
         self._log_result(result, nxt, reward)
         st.cell = nxt
-        if terminated or self.learner.gives_up() or st.steps_in_trial >= self.max_steps_per_trial:
+        if not terminated and st.steps_in_trial >= self.max_steps_per_trial:
+            raise TrialStepLimitError(
+                f"trial {st.trial + 1} has not reached the goal in {st.steps_in_trial} steps "
+                f"(max_steps_per_trial; {st.gave_up} attempts given up in the run): the robot "
+                "may be stuck, or the cap too low for the maze (raise it in config.yaml)"
+            )
+        if terminated or self.learner.gives_up():
             self._finish_trial(terminated)
             return terminated
         if still and result.outcome is not MoveOutcome.TIMEOUT:  # no command since the reply
@@ -192,15 +204,23 @@ class InterfaceLoop:
         nxt = self._verified_next(st.cell, direction, result)
         return result, nxt, self._commands_so_far() == mark
 
-    def _count(self, result: MoveResult, direction: Direction) -> bool:
-        """Count the move's refusal, collision or time-out; True if it was refused or bumped
-        (that way is then known to be blocked)."""
+    def _count(self, result: MoveResult, direction: Direction, taken: bool) -> bool:
+        """Count the move's refusal, collision or time-out; True if it was refused or bumped,
+        or claimed but not `taken` (off the maze, or into a cell the robot cannot be brought
+        to): that way is then known to be blocked, and the learner sees a bump, as on the
+        grid. A refusal toward a cell the camera has seen the robot in is no obstacle (the
+        obstacles fill cells): a fault of the robot's (its heading belief off, a scrape), so
+        not remembered, and the learner sees a stay, as after a time-out."""
         st = self.state
-        bumped = result.outcome in (MoveOutcome.BLOCKED, MoveOutcome.BUMPED)
-        st.bumps += bumped
+        refused = result.outcome in (MoveOutcome.BLOCKED, MoveOutcome.BUMPED)
+        st.bumps += refused
         st.blocked += result.outcome is MoveOutcome.BLOCKED
         st.touches += result.outcome is MoveOutcome.BUMPED
         st.timeouts += result.outcome is MoveOutcome.TIMEOUT
+        if refused and direction.step(st.cell) in st.known_free:
+            self.corrector.refused_toward_free(st.cell, result.readings, self.maze.in_bounds)
+            return False
+        bumped = refused or (result.outcome is MoveOutcome.MOVED and not taken)
         if bumped:
             st.known_blocked.setdefault(st.cell, set()).add(int(direction))
         return bumped

@@ -29,6 +29,16 @@ LAB_FIELDS = tuple(f.name for f in dataclasses.fields(LabSettings))
 GROUPS = {"twin": TwinSettings, "lab": LabSettings}
 
 
+# the counts a config must keep in range: (field, least value, what is allowed)
+COUNTS = (
+    ("trials", 1, "a positive integer"),
+    ("max_steps_per_trial", 1, ">= 1"),
+    ("max_corrections", 0, ">= 0"),
+    ("interventions", 0, ">= 0"),
+    ("checkpoint_every", 1, ">= 1"),
+)
+
+
 @dataclass(frozen=True)
 class RunConfig:
     """A learning run on the twin or the real robot: what it learns, and the settings of the
@@ -46,7 +56,8 @@ class RunConfig:
         baud: the radio link's rate (simulated on the twin).
         detector: `disc` (the runs'), `blob` or `paper`.
         record: a video file the camera's frames are written to.
-        max_steps_per_trial: a trial gives up after this many steps.
+        max_steps_per_trial: a trial not at the goal after this many steps (its given-up
+            attempts included) stops the run.
         max_corrections: commands to bring the robot to a cell before a hand, or a stop.
         interventions: how often a lab assistant may lift the twin's robot back.
         checkpoint_every: learning steps between checkpoints.
@@ -95,8 +106,6 @@ class RunConfig:
             )
         if self.detector not in DETECTORS:
             raise ConfigError("detector", f"{self.detector!r}", allowed=", ".join(DETECTORS))
-        if self.trials < 1:
-            raise ConfigError("trials", f"{self.trials}", allowed="a positive integer")
         check_seed("seed", self.seed)
         if self.record is not None and Path(self.record).suffix.lower() not in VIDEO_SUFFIXES:
             raise ConfigError(
@@ -106,10 +115,9 @@ class RunConfig:
             raise ConfigError(
                 "port", "missing for --backend real", allowed="a device such as /dev/ttyUSB0"
             )
-        if self.interventions < 0:
-            raise ConfigError("interventions", f"{self.interventions}", allowed=">= 0")
-        if self.checkpoint_every < 1:
-            raise ConfigError("checkpoint_every", f"{self.checkpoint_every}", allowed=">= 1")
+        for name, least, allowed in COUNTS:
+            if getattr(self, name) < least:
+                raise ConfigError(name, f"{getattr(self, name)}", allowed=allowed)
 
     @classmethod
     def from_flat(cls, settings: Mapping[str, Any]) -> RunConfig:

@@ -162,6 +162,35 @@ def test_environmental_information_penalises_and_remembers_bumps() -> None:
     assert 3 not in learner.allowed_actions(0, {"next_states": (3, 1, 2, 3)})
 
 
+def test_environmental_information_backtracks_over_a_stay_that_was_no_bump() -> None:
+    """A step that left the robot where it was without a bump (a time-out) is no move: at a
+    dead end after it, the step back goes to the cell it came from, not into the border."""
+    corridor = {0: (0, 1, 0, 0), 1: (1, 2, 1, 0)}  # N E S W: a row of cells, N and S border
+    learner = EnvironmentalInformation(QLearning(3, 4, np.random.default_rng(0)))
+    learner.begin_trial(0, {"next_states": corridor[0]})
+    learner.update(0, 1, 0.0, 1, False, {"next_states": corridor[1], "bumped": False})
+    learner.update(1, 1, 0.0, 1, False, {"next_states": corridor[1], "bumped": False})  # stay
+    dead_end = {"next_states": corridor[1], "blocked": (True, True, True, False)}
+    assert learner.act(1, 0.0, None, dead_end) == 3, "the step back should be west, to cell 0"
+
+
+def test_environmental_information_sweeps_again_once_back_where_its_path_began() -> None:
+    """A row of three cells, every one visited and the goal not found (on the twin, a fault
+    hid it): backtracked to the start, the attempt forgets the cells visited and sweeps on
+    east again, where it used to step back and forth by the start for ever."""
+    row = {0: (0, 1, 0, 0), 1: (1, 2, 1, 0), 2: (2, 2, 2, 1)}  # N E S W
+    learner = EnvironmentalInformation(QLearning(3, 4, np.random.default_rng(0)))
+    learner.begin_trial(0, {"next_states": row[0]})
+    for state, action, nxt in ((0, 1, 1), (1, 1, 2), (2, 3, 1), (1, 3, 0)):
+        assert learner.act(state, 0.0, None, {"next_states": row[state]}) == action
+        learner.update(state, action, 0.0, nxt, False, {"next_states": row[nxt], "bumped": False})
+    assert learner.act(0, 0.0, None, {"next_states": row[0]}) == 1, "east again from the start"
+    learner.update(0, 1, 0.0, 1, False, {"next_states": row[1], "bumped": False})
+    assert learner.act(1, 0.0, None, {"next_states": row[1]}) == 1, (
+        "the second sweep should go on east, not back to the start"
+    )
+
+
 def test_unknown_learner_and_parameter_are_named() -> None:
     with pytest.raises(
         UnknownLearnerError, match=r"unknown learner 'sarsa' \(allowed: q, q-lambda"

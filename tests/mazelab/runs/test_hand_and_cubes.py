@@ -1,5 +1,5 @@
 """The twin's lab hand never puts the robot on a cube: a claimed move into a cube whose
-corrections run out stops the run, with no hand lent."""
+corrections run out lends no hand."""
 
 from __future__ import annotations
 
@@ -11,6 +11,8 @@ from mazelab.interface.correction import CorrectionError
 from mazelab.runs.config import RunConfig
 from mazelab.runs.opening import open_run
 
+CUBE, BESIDE = (5, 2), (5, 1)  # lab-6x6-6: a cube east of the start's neighbour
+
 
 @pytest.mark.slow
 def test_no_hand_puts_the_robot_on_a_cube(tmp_path: Path) -> None:
@@ -20,14 +22,13 @@ def test_no_hand_puts_the_robot_on_a_cube(tmp_path: Path) -> None:
     run = open_run(config, tmp_path / "run")
     try:
         world = run.backend.twin.world
-        cube = (5, 2)
-        assert not world.maze.is_free(cube), "the test needs a cube there"
+        assert not world.maze.is_free(CUBE), "the test needs a cube there"
         corrector = run.loop.corrector
         with pytest.raises(CorrectionError, match=r"cannot be brought to cell \[5, 2\]"):
-            corrector.bring_to(cube)
+            corrector.bring_to(CUBE)
         assert corrector.state.interventions == 0, "a hand was lent toward a cube"
-        assert world.true_cell() != cube, "the robot stands in the cube's cell"
-        corrector.bring_to((5, 1))  # a free cell: the hand may place it there
-        assert world.true_cell() == (5, 1)
+        assert world.true_cell() != CUBE, "the robot stands in the cube's cell"
+        corrector.bring_to(BESIDE)  # a free cell: the hand may place it there
+        assert world.true_cell() == BESIDE
     finally:
         run.close()

@@ -1,0 +1,144 @@
+"""Replies the camera contradicts: a MOVED into a cube the robot never made counts for the
+learner as the bump it was; a refusal toward a cell the camera has seen the robot in is a
+fault of the robot's, not an obstacle, and is not remembered as one."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from learners import EnvironmentalInformation
+from mazelab.directions import Cell, Direction
+from mazelab.link.results import MoveOutcome, MoveResult
+from mazelab.runs.config import RunConfig
+from mazelab.runs.opening import open_run
+from mazelab.runs.run import Run
+
+START, ABOVE, BESIDE = (5, 0), (4, 0), (5, 1)  # lab-6x6-6: a cube east of BESIDE
+
+
+def _step_with_a_false_reply(
+    run: Run, cell: Cell, move: Direction, outcome: MoveOutcome, patch: pytest.MonkeyPatch
+) -> tuple[Any, ...]:
+    """One loop step from `cell` whose learner picks `move` and whose robot answers `outcome`
+    without moving; the learner's update arguments."""
+    loop, client = run.loop, run.client
+    loop.corrector.bring_to(cell)
+    loop.state.cell, loop.fresh_readings = cell, None
+    real_move = client.move
+
+    def lies(command: Direction) -> MoveResult:
+        patch.setattr(client, "move", real_move)  # once
+        return MoveResult(outcome, client.sense(), 1.0)
+
+    patch.setattr(client, "move", lies)
+    updates: list[tuple[Any, ...]] = []
+    learner_update = run.learner.update
+
+    def update(*args: Any) -> None:
+        updates.append(args)
+        learner_update(*args)
+
+    patch.setattr(run.learner, "act", lambda *_: int(move))
+    patch.setattr(run.learner, "update", update)
+    loop.step()
+    assert run.backend.twin.world.true_cell() == cell, "the robot should not have moved"
+    assert loop.state.cell == cell, "the learner's cell should stay where the robot is"
+    return updates[0]
+
+
+def _open(tmp_path: Path) -> Run:
+    config = RunConfig(
+        maze="lab-6x6-6", learner="env-dyna", trials=1, seed=0, fsync=False,
+        interventions=3, max_corrections=1,
+    )  # fmt: skip
+    return open_run(config, tmp_path / "run")
+
+
+@pytest.mark.slow
+def test_a_claimed_move_into_a_cube_is_not_taken_and_the_learner_sees_a_bump(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """MOVED east into the cube (as a drifting robot that counted the wrong tape answers):
+    the camera never sees it there and no correction gets it there. Before, the learner saw
+    a move to its own cell, and at a border chose it again and again."""
+    run = _open(tmp_path)
+    try:
+        state, action, _, nxt, _, info = _step_with_a_false_reply(
+            run, BESIDE, Direction.E, MoveOutcome.MOVED, monkeypatch
+        )
+        assert (action, nxt) == (int(Direction.E), state), "a step into the cube: not taken"
+        assert info["bumped"], "the learner should see the move not taken as a bump"
+        assert isinstance(run.learner, EnvironmentalInformation)
+        assert int(Direction.E) in run.learner.known_blocked.get(state, set()), (
+            "the learner should remember the bump (and pay its penalty)"
+        )
+        assert int(Direction.E) in run.loop.state.known_blocked.get(BESIDE, set()), (
+            "the loop should know east of (5, 1) is blocked"
+        )
+    finally:
+        run.close()
+
+
+@pytest.mark.slow
+def test_a_refusal_toward_a_cell_seen_free_is_no_obstacle(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """BLOCKED north from the start toward a cell the camera has seen the robot in (as a
+    robot whose heading belief is off answers): counted, but neither the loop nor the
+    learner remembers that way as blocked. Before, such memories walled a drifting robot in
+    by the start for thousands of steps."""
+    run = _open(tmp_path)
+    try:
+        run.loop.corrector.bring_to(ABOVE)  # seen there: known free
+        assert ABOVE in run.loop.state.known_free
+        state, action, _, nxt, _, info = _step_with_a_false_reply(
+            run, START, Direction.N, MoveOutcome.BLOCKED, monkeypatch
+        )
+        assert (action, nxt) == (int(Direction.N), state)
+        assert not info["bumped"], "the learner should see a stay, not a bump"
+        assert isinstance(run.learner, EnvironmentalInformation)
+        assert int(Direction.N) not in run.learner.known_blocked.get(state, set()), (
+            "the learner should not remember north of the start as blocked"
+        )
+        assert int(Direction.N) not in run.loop.state.known_blocked.get(START, set()), (
+            "the loop should not remember north of the start as blocked"
+        )
+        assert run.loop.state.bumps == 1, "the refusal should still be counted"
+        assert run.loop.state.blocked == 1, "as a refusal by the IR"
+    finally:
+        run.close()
+
+
+@pytest.mark.slow
+def test_a_heading_a_quarter_turn_off_is_found_from_the_ir_and_the_map(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The robot on (4, 0) faces a quarter turn clockwise of what its firmware believes (as a
+    drifting robot's timed turns leave it), and no move has shown it yet. Asked south, toward
+    the start it has been seen on, it faces the border to the west and refuses. Its IR fits
+    one heading alone: the loop takes it, and the next move south gets there."""
+    run = _open(tmp_path)
+    try:
+        loop, twin = run.loop, run.backend.twin
+        loop.corrector.bring_to(ABOVE)
+        loop.state.cell, loop.fresh_readings = ABOVE, None
+        believed = twin.firmware.heading
+        twin.world.place_robot(ABOVE, believed.turned(1))
+        for _ in range(30):
+            twin.world.step()
+        loop.corrector.sight.moved()
+        monkeypatch.setattr(run.learner, "act", lambda *_: int(Direction.S))
+        loop.step()
+        assert loop.state.cell == ABOVE, "the move south should have been refused"
+        assert loop.state.heading_offset == 1, (
+            f"the IR should show the heading a quarter turn off, not {loop.state.heading_offset}"
+        )
+        assert int(Direction.S) not in loop.state.known_blocked.get(ABOVE, set())
+        loop.step()
+        assert twin.world.true_cell() == START, "with the heading known the move south goes"
+        assert loop.state.cell == START
+    finally:
+        run.close()
