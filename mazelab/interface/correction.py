@@ -53,6 +53,8 @@ class Corrector:
         place: a lab assistant's hand that lifts the robot onto a cell (the twin only);
             False where the robot cannot stand (a cube's cell), and it is not lifted.
         max_interventions: how often that hand may be lent in a run.
+        in_bounds: whether a cell is on the maze (its border is what the IR must see); without
+            it a refusal's readings are not matched against the map.
     """
 
     def __init__(
@@ -65,6 +67,7 @@ class Corrector:
         record: Callable[[dict[str, Any]], None] | None = None,
         place: Callable[[Cell], bool] | None = None,
         max_interventions: int = 0,
+        in_bounds: Callable[[Cell], bool] | None = None,
     ) -> None:
         self.client = client
         self.link: Link = client.link
@@ -74,6 +77,7 @@ class Corrector:
         self.record = record or (lambda _: None)
         self.place = place  # a lab assistant's hand: lifts the robot onto a cell
         self.max_interventions = max_interventions if place is not None else 0
+        self.in_bounds = in_bounds
 
     def timed(self, phase: str, action: Callable[[], Any]) -> Any:
         """Run `action`, adding its simulated and wall time to `phase`."""
@@ -199,6 +203,11 @@ class Corrector:
             return
         refused[(seen, direction)] = refused.get((seen, direction), 0) + 1
         if (
+            result.outcome is not MoveOutcome.TIMEOUT
+            and direction.step(seen) in self.state.known_free
+        ):
+            self.refused_toward_free(seen, result.readings)
+        if (
             target not in self.state.known_free
             and direction.step(seen) == target
             and refused[(seen, direction)] >= 2
@@ -265,14 +274,14 @@ class Corrector:
                 )
                 return
 
-    def refused_toward_free(
-        self, cell: Cell, readings: Readings, in_bounds: Callable[[Cell], bool]
-    ) -> None:
+    def refused_toward_free(self, cell: Cell, readings: Readings) -> None:
         """A move from `cell` toward a cell the robot has stood in was refused: no obstacle,
         so the heading belief may be off. If its IR `readings` do not fit the known cells
         around in the heading believed, take the nearest that fits (logged): a wrong pick
         shows at the next move, which goes astray or is refused."""
-        fitting = offsets_that_fit(readings, cell, self.state.known_free, in_bounds)
+        if self.in_bounds is None:
+            return
+        fitting = offsets_that_fit(readings, cell, self.state.known_free, self.in_bounds)
         log.info("a move from %s refused toward a free cell; headings that fit %s", cell, fitting)
         st = self.state
         if not fitting or st.heading_offset in fitting:

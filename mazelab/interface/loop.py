@@ -218,7 +218,7 @@ class InterfaceLoop:
         st.touches += result.outcome is MoveOutcome.BUMPED
         st.timeouts += result.outcome is MoveOutcome.TIMEOUT
         if refused and direction.step(st.cell) in st.known_free:
-            self.corrector.refused_toward_free(st.cell, result.readings, self.maze.in_bounds)
+            self.corrector.refused_toward_free(st.cell, result.readings)
             return False
         bumped = refused or (result.outcome is MoveOutcome.MOVED and not taken)
         if bumped:

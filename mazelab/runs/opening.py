@@ -150,6 +150,7 @@ def _loop(
         record=steps_log.append,
         place=parts.backend.place,
         max_interventions=config.interventions,
+        in_bounds=parts.maze.in_bounds,
     )
     return InterfaceLoop(
         parts.maze,

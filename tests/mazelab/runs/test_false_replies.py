@@ -49,10 +49,10 @@ def _step_with_a_false_reply(
     return updates[0]
 
 
-def _open(tmp_path: Path) -> Run:
+def _open(tmp_path: Path, max_corrections: int = 1) -> Run:
     config = RunConfig(
         maze="lab-6x6-6", learner="env-dyna", trials=1, seed=0, fsync=False,
-        interventions=3, max_corrections=1,
+        interventions=3, max_corrections=max_corrections,
     )  # fmt: skip
     return open_run(config, tmp_path / "run")
 
@@ -140,5 +140,27 @@ def test_a_heading_a_quarter_turn_off_is_found_from_the_ir_and_the_map(
         loop.step()
         assert twin.world.true_cell() == START, "with the heading known the move south goes"
         assert loop.state.cell == START
+    finally:
+        run.close()
+
+
+@pytest.mark.slow
+def test_a_correction_refused_toward_a_cell_seen_free_finds_the_heading_too(
+    tmp_path: Path,
+) -> None:
+    """The same robot turned a quarter off on (4, 0), to be brought back to the start: the
+    first correction south is refused, its IR shows the heading, and the second goes."""
+    run = _open(tmp_path, max_corrections=12)
+    try:
+        corrector, twin = run.loop.corrector, run.backend.twin
+        corrector.bring_to(ABOVE)
+        twin.world.place_robot(ABOVE, twin.firmware.heading.turned(1))
+        for _ in range(30):
+            twin.world.step()
+        corrector.sight.moved()
+        made = corrector.bring_to(START, recentre=False)
+        assert twin.world.true_cell() == START
+        assert corrector.state.heading_offset == 1, "the IR should have shown the heading"
+        assert made == 2, f"one refused correction and one that goes, not {made}"
     finally:
         run.close()
