@@ -19,12 +19,21 @@ def offsets_that_fit(
     """The heading offsets (quarter turns clockwise of the heading the robot reports) under
     which its IR readings fit what is known around `cell`: nothing seen toward a cell the
     robot has stood in (`free`), and the maze's border seen on every side it lies."""
-    fitting = []
-    for offset in range(4):
-        blocked = readings.blocked(offset)
-        if all(
-            blocked[d] if not in_bounds(d.step(cell)) else not (blocked[d] and d.step(cell) in free)
-            for d in Direction
-        ):
-            fitting.append(offset)
-    return fitting
+    return [offset for offset in range(4) if _fits(readings.blocked(offset), cell, free, in_bounds)]
+
+
+def _fits(
+    blocked: tuple[bool, bool, bool, bool],
+    cell: Cell,
+    free: Container[Cell],
+    in_bounds: Callable[[Cell], bool],
+) -> bool:
+    """Whether IR flags on the floor (N, E, S, W) fit the known cells around `cell`."""
+    for direction in Direction:
+        ahead = direction.step(cell)
+        if not in_bounds(ahead):
+            if not blocked[direction]:  # the border, unseen
+                return False
+        elif blocked[direction] and ahead in free:  # a cell stood in, seen blocked
+            return False
+    return True
