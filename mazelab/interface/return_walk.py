@@ -17,7 +17,7 @@ REFUSALS_BEFORE_DETOUR = 6
 def walk_to_start(corrector: Corrector, maze: Maze) -> None:
     """Drive the robot from the corrector's cell to `maze.start`, a cell at a time, each move
     logged as a return and confirmed by the camera; raises CorrectionError when no known way
-    is left."""
+    is left, or none got there in four moves a cell of the maze."""
     st = corrector.state
     corrector.bring_to(st.cell)
     failures: dict[tuple[Cell, int], int] = {}
@@ -51,3 +51,8 @@ def walk_to_start(corrector: Corrector, maze: Maze) -> None:
         if failures[key] >= REFUSALS_BEFORE_DETOUR:
             avoid.add(claimed)
         corrector.bring_to(st.cell)
+    if st.cell != maze.start:
+        raise CorrectionError(
+            f"the robot was not brought back from {list(st.cell)} to the start in "
+            f"{4 * maze.n_cells} moves"
+        )

@@ -11,6 +11,7 @@ import pytest
 
 from learners import EnvironmentalInformation
 from mazelab.directions import Cell, Direction
+from mazelab.interface.correction import CorrectionError
 from mazelab.link.results import MoveOutcome, MoveResult
 from mazelab.runs.config import RunConfig
 from mazelab.runs.opening import open_run
@@ -162,5 +163,27 @@ def test_a_correction_refused_toward_a_cell_seen_free_finds_the_heading_too(
         assert twin.world.true_cell() == START
         assert corrector.state.heading_offset == 1, "the IR should have shown the heading"
         assert made == 2, f"one refused correction and one that goes, not {made}"
+    finally:
+        run.close()
+
+
+@pytest.mark.slow
+def test_a_walk_back_that_never_gets_there_stops_in_one_line(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Every move of the walk back to the start refused: after four moves a cell of the maze
+    it stops, where it used to end silently away from the start and begin the next trial
+    there."""
+    run = _open(tmp_path, max_corrections=12)
+    try:
+        loop, client = run.loop, run.client
+        loop.corrector.bring_to(ABOVE)
+        loop.state.cell = ABOVE
+        monkeypatch.setattr(
+            client, "move", lambda _: MoveResult(MoveOutcome.BLOCKED, client.sense(), 1.0)
+        )
+        with pytest.raises(CorrectionError, match=r"not brought back from \[4, 0\] .* 144 moves"):
+            loop.return_to_start()
+        assert loop.state.return_moves == 144, "one move a try, four a cell of the 6x6 maze"
     finally:
         run.close()
