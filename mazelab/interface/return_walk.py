@@ -12,6 +12,7 @@ from mazelab.maze.graph import descend
 from mazelab.maze.model import Maze
 
 REFUSALS_BEFORE_DETOUR = 6
+MOVES_PER_CELL = 4  # the walk's moves, per cell of the maze, before it gives up
 
 
 def walk_to_start(corrector: Corrector, maze: Maze) -> None:
@@ -22,7 +23,7 @@ def walk_to_start(corrector: Corrector, maze: Maze) -> None:
     corrector.bring_to(st.cell)
     failures: dict[tuple[Cell, int], int] = {}
     avoid: set[Cell] = set()
-    limit = 4 * maze.n_cells
+    limit = MOVES_PER_CELL * maze.n_cells
     shape = (maze.rows, maze.cols)
     walked: set[Cell] | None = None  # the cells the distance field was computed over
     while st.cell != maze.start and limit > 0:
@@ -54,5 +55,5 @@ def walk_to_start(corrector: Corrector, maze: Maze) -> None:
     if st.cell != maze.start:
         raise CorrectionError(
             f"the robot was not brought back from {list(st.cell)} to the start in "
-            f"{4 * maze.n_cells} moves"
+            f"{MOVES_PER_CELL * maze.n_cells} moves"
         )

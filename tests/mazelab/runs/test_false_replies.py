@@ -1,6 +1,7 @@
 """Replies the camera contradicts: a MOVED into a cube the robot never made counts for the
 learner as the bump it was; a refusal toward a cell the camera has seen the robot in is a
-fault of the robot's, not an obstacle, and is not remembered as one."""
+fault of the robot's, not an obstacle, is not remembered as one, and its IR readings show a
+heading belief a quarter turn off; a walk back whose every move is refused stops."""
 
 from __future__ import annotations
 
@@ -48,6 +49,17 @@ def _step_with_a_false_reply(
     assert run.backend.twin.world.true_cell() == cell, "the robot should not have moved"
     assert loop.state.cell == cell, "the learner's cell should stay where the robot is"
     return updates[0]
+
+
+def _turn_a_quarter_off(run: Run, cell: Cell) -> None:
+    """Bring the robot to `cell`, then turn it a quarter clockwise of what its firmware
+    believes, at rest, unseen by any move."""
+    twin = run.backend.twin
+    run.loop.corrector.bring_to(cell)
+    twin.world.place_robot(cell, twin.firmware.heading.turned(1))
+    for _ in range(30):
+        twin.world.step()
+    run.loop.corrector.sight.moved()
 
 
 def _open(tmp_path: Path, max_corrections: int = 1) -> Run:
@@ -124,13 +136,8 @@ def test_a_heading_a_quarter_turn_off_is_found_from_the_ir_and_the_map(
     run = _open(tmp_path)
     try:
         loop, twin = run.loop, run.backend.twin
-        loop.corrector.bring_to(ABOVE)
+        _turn_a_quarter_off(run, ABOVE)
         loop.state.cell, loop.fresh_readings = ABOVE, None
-        believed = twin.firmware.heading
-        twin.world.place_robot(ABOVE, believed.turned(1))
-        for _ in range(30):
-            twin.world.step()
-        loop.corrector.sight.moved()
         monkeypatch.setattr(run.learner, "act", lambda *_: int(Direction.S))
         loop.step()
         assert loop.state.cell == ABOVE, "the move south should have been refused"
@@ -154,11 +161,7 @@ def test_a_correction_refused_toward_a_cell_seen_free_finds_the_heading_too(
     run = _open(tmp_path, max_corrections=12)
     try:
         corrector, twin = run.loop.corrector, run.backend.twin
-        corrector.bring_to(ABOVE)
-        twin.world.place_robot(ABOVE, twin.firmware.heading.turned(1))
-        for _ in range(30):
-            twin.world.step()
-        corrector.sight.moved()
+        _turn_a_quarter_off(run, ABOVE)
         made = corrector.bring_to(START, recentre=False)
         assert twin.world.true_cell() == START
         assert corrector.state.heading_offset == 1, "the IR should have shown the heading"
