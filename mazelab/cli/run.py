@@ -103,6 +103,12 @@ def register(sub: Any) -> None:
         "(%(default)s)",
     )
     p.add_argument(
+        "--trial-step-cap", type=positive_int, default=RunConfig.max_steps_per_trial,
+        metavar="STEPS",
+        help="a trial not at the goal after STEPS learning steps stops the run, kept "
+        "(config.yaml's max_steps_per_trial; %(default)s)",
+    )  # fmt: skip
+    p.add_argument(
         "--checkpoint-every", type=positive_int, default=50,
         help="learning steps between checkpoints (%(default)s)",
     )  # fmt: skip
@@ -249,6 +255,7 @@ def _config_from_args(args: argparse.Namespace) -> RunConfig:
     """The options that are RunConfig fields, by name, plus learner overrides and fsync."""
     check_backend_options(args, args.default_of, TWIN_ONLY, REAL_ONLY)
     values = {k: v for k, v in vars(args).items() if k in RUN_OPTIONS - set(OVERRIDES)}
+    values["max_steps_per_trial"] = args.trial_step_cap  # the learner's has the field's name
     overrides = collect_overrides(args)
     if args.learner in LEARNERS:  # (an unknown one is refused by RunConfig, with the choices)
         check_overrides_apply((args.learner,), overrides)

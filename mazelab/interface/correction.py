@@ -17,7 +17,7 @@ from typing import Any
 
 from mazelab.directions import Cell, Direction
 from mazelab.errors import MazelabError
-from mazelab.interface.heading import offsets_that_fit
+from mazelab.interface.heading import astray_offset, refitted_offset
 from mazelab.interface.records import RecordKind
 from mazelab.interface.routes import first_step, off_border
 from mazelab.interface.sight import Sight
@@ -29,6 +29,9 @@ from mazelab.link.results import MoveOutcome, MoveResult, Readings
 log = logging.getLogger(__name__)
 RECENTRE_CELLS = 0.07  # 0.42 in of a 6-in cell: beyond this the robot drives out and back
 SKIP_LINE_CELLS = 0.15  # this far toward a side, the line sensors are at its tape already
+# refusals in a row toward cells the robot has stood in: it stands askew or is wedged
+REFUSALS_BEFORE_A_HAND = 8
+REFUSED = (MoveOutcome.BLOCKED, MoveOutcome.BUMPED)
 
 
 class CorrectionError(MazelabError):
@@ -138,11 +141,16 @@ class Corrector:
                 {"kind": RecordKind.RECENTRE_NEEDED, "cell": list(cell), "offset": round(off, 3)}
             )
             self.state.recentres += 1
-            self.timed("correction", partial(self.drive, cell, out, RecordKind.RECENTRE))
-            self.timed(
-                "correction", partial(self.drive, out.step(cell), out.opposite, RecordKind.RECENTRE)
-            )
+            self._out_and_back(cell, out)
             self.bring_to(cell, recentre=False)
+
+    def _out_and_back(self, cell: Cell, out: Direction) -> None:
+        """Drive from `cell` to its neighbour `out` and back (recentres); not back if the
+        robot did not go."""
+        result = self.timed("correction", partial(self.drive, cell, out, RecordKind.RECENTRE))
+        if result.outcome is MoveOutcome.MOVED:
+            back = partial(self.drive, out.step(cell), out.opposite, RecordKind.RECENTRE)
+            self.timed("correction", back)
 
     def bring_to(self, target: Cell, recentre: bool = True) -> int:
         """Command the robot until vision sees it on `target`, near its centre; returns the
@@ -189,11 +197,7 @@ class Corrector:
             back = direction.opposite
             if back.step(seen) in self.state.known_free:  # out the far side and in again
                 self.state.recentres += 1
-                self.timed("correction", partial(self.drive, seen, back, RecordKind.RECENTRE))
-                self.timed(
-                    "correction",
-                    partial(self.drive, back.step(seen), direction, RecordKind.RECENTRE),
-                )
+                self._out_and_back(seen, back)
                 return
         result = self.timed(
             "correction", partial(self.drive, seen, direction, RecordKind.CORRECTION, target)
@@ -202,11 +206,6 @@ class Corrector:
         if result.outcome is MoveOutcome.MOVED:
             return
         refused[(seen, direction)] = refused.get((seen, direction), 0) + 1
-        if (
-            result.outcome is not MoveOutcome.TIMEOUT
-            and direction.step(seen) in self.state.known_free
-        ):
-            self.refused_toward_free(seen, result.readings)
         if (
             target not in self.state.known_free
             and direction.step(seen) == target
@@ -242,13 +241,18 @@ class Corrector:
             if target is not None:
                 intent["target"] = list(target)
             self.record(intent)
-        clean_start = self.sight.near_centre(0.2)
+        start = self.sight.offset_in_cell() if self.sight.seen_in_a_cell() else None
         self.sight.moved()
         result = self.client.move(command)
         if purpose is not None:
             self.record({"kind": purpose.result, "outcome": result.outcome.name})
         moved = result.outcome is MoveOutcome.MOVED
-        st.pending_move = (cell, int(physical)) if moved and clean_start else None
+        offset = None if start is None else (round(start[0], 4), round(start[1], 4))
+        st.pending_move = (cell, int(physical), offset) if moved and offset is not None else None
+        if moved:
+            st.refusals_in_a_row = 0
+        elif result.outcome in REFUSED and physical.step(cell) in st.known_free:
+            self._refused_toward_free(cell, result.readings)
         return result
 
     def _check_heading(self, seen: Cell | None) -> None:
@@ -257,39 +261,39 @@ class Corrector:
         st = self.state
         if st.pending_move is None or seen is None:
             return
-        start, asked = st.pending_move
+        start, asked, offset = st.pending_move
         st.pending_move = None
-        if not self.sight.near_centre(0.25):  # not a clean one-cell move: no evidence either way
-            return
-        for went in Direction:
-            if went.step(start) == seen and int(went) != asked:
-                st.heading_offset = (st.heading_offset + int(went) - asked) % 4
-                st.heading_fixes += 1
-                self.record(
-                    {
-                        "kind": RecordKind.HEADING,
-                        "reason": "moved astray",
-                        "offset": st.heading_offset,
-                    }
-                )
-                return
+        if self.sight.near_centre(0.25):  # else not a clean one-cell move: no evidence
+            went = astray_offset(start, asked, seen, offset, st.heading_offset)
+            self._take_offset(went, "moved astray")
 
-    def refused_toward_free(self, cell: Cell, readings: Readings) -> None:
+    def _refused_toward_free(self, cell: Cell, readings: Readings) -> None:
         """A move from `cell` toward a cell the robot has stood in was refused: no obstacle,
         so the heading belief may be off. If its IR `readings` do not fit the known cells
-        around in the heading believed, take the nearest that fits (logged): a wrong pick
-        shows at the next move, which goes astray or is refused."""
-        if self.in_bounds is None:
-            return
-        fitting = offsets_that_fit(readings, cell, self.state.known_free, self.in_bounds)
-        log.info("a move from %s refused toward a free cell; headings that fit %s", cell, fitting)
+        around in the heading believed, take the nearest that fits: a wrong pick shows at the
+        next move, which goes astray or is refused. After REFUSALS_BEFORE_A_HAND in a row, a
+        hand sets the robot square on `cell`; with none left, CorrectionError."""
         st = self.state
-        if not fitting or st.heading_offset in fitting:
+        st.refusals_in_a_row += 1
+        if self.in_bounds is not None:
+            fit = refitted_offset(readings, cell, st.known_free, self.in_bounds, st.heading_offset)
+            self._take_offset(fit, "IR against the map")
+        if st.refusals_in_a_row < REFUSALS_BEFORE_A_HAND:
             return
-        nearest = (st.heading_offset + 1) % 4, (st.heading_offset + 3) % 4
-        offset = st.heading_offset = next((o for o in nearest if o in fitting), fitting[0])
-        st.heading_fixes += 1
-        self.record({"kind": RecordKind.HEADING, "reason": "IR against the map", "offset": offset})
+        st.refusals_in_a_row = 0
+        if not self._intervene(cell, cell):
+            raise CorrectionError(
+                f"the robot on {list(cell)} refused {REFUSALS_BEFORE_A_HAND} moves in a row "
+                "toward cells it has stood in, and no hand is left: it may stand askew, or be "
+                "wedged"
+            )
+
+    def _take_offset(self, offset: int | None, reason: str) -> None:
+        """Take a new heading offset (None: keep the belief), counted and logged with why."""
+        if offset is not None:
+            self.state.heading_offset = offset
+            self.state.heading_fixes += 1
+            self.record({"kind": RecordKind.HEADING, "reason": reason, "offset": offset})
 
     def physical_blocked(self, readings: Readings) -> tuple[bool, bool, bool, bool]:
         """The IR's blocked flags for N, E, S, W on the floor (belief rotated by the offset)."""

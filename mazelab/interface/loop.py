@@ -165,8 +165,8 @@ class InterfaceLoop:
         if not terminated and st.steps_in_trial >= self.max_steps_per_trial:
             raise TrialStepLimitError(
                 f"trial {st.trial + 1} has not reached the goal in {st.steps_in_trial} steps "
-                f"(max_steps_per_trial; {st.gave_up} attempts given up in the run): the robot "
-                "may be stuck, or the cap too low for the maze (raise it in config.yaml)"
+                f"(max_steps_per_trial; {st.gave_up} attempts given up in the run): the robot may "
+                "be stuck, or the cap too low (raise it in config.yaml, or --trial-step-cap)"
             )
         if terminated or self.learner.gives_up():
             self._finish_trial(terminated)
@@ -199,10 +199,11 @@ class InterfaceLoop:
                 "epsilon": self.schedule.value,
             }
         )
+        hands = st.interventions  # a hand during the MOVE (a stuck robot's) moved it too
         result = self._move(st.cell, direction)
         mark = self._commands_so_far()
         nxt = self._verified_next(st.cell, direction, result)
-        return result, nxt, self._commands_so_far() == mark
+        return result, nxt, self._commands_so_far() == (mark[0], hands)
 
     def _count(self, result: MoveResult, direction: Direction, taken: bool) -> bool:
         """Count the move's refusal, collision or time-out; True if it was refused or bumped,
@@ -217,8 +218,7 @@ class InterfaceLoop:
         st.blocked += result.outcome is MoveOutcome.BLOCKED
         st.touches += result.outcome is MoveOutcome.BUMPED
         st.timeouts += result.outcome is MoveOutcome.TIMEOUT
-        if refused and direction.step(st.cell) in st.known_free:
-            self.corrector.refused_toward_free(st.cell, result.readings)
+        if refused and direction.step(st.cell) in st.known_free:  # (the corrector checked it)
             return False
         bumped = refused or (result.outcome is MoveOutcome.MOVED and not taken)
         if bumped:

@@ -66,6 +66,10 @@ class Sight:
         dr, dc = direction.delta
         return dx * dc + dy * dr
 
+    def seen_in_a_cell(self) -> bool:
+        """Whether the last look placed the disc in a cell."""
+        return self.last_detection is not None and self.last_detection.cell is not None
+
     def near_centre(self, cells: float) -> bool:
         """Whether the last seen disc was within `cells` of its cell's centre on both axes."""
         dx, dy = self.offset_in_cell()

@@ -45,7 +45,9 @@ class LoopState:
     interventions: int = 0
     heading_offset: int = 0  # quarter turns the robot's real heading is ahead of its belief
     heading_fixes: int = 0
-    pending_move: tuple[Cell, int] | None = None  # last MOVED (from cell, physical direction)
+    # the last MOVED: from cell, physical direction, its start's offset (cells E, S) there
+    pending_move: tuple[Cell, int, tuple[float, float]] | None = None
+    refusals_in_a_row: int = 0  # moves refused toward cells stood in, since the last MOVED
     phases: PhaseTimes = field(default_factory=PhaseTimes)  # where the time went
 
     def state_dict(self) -> dict[str, Any]:
@@ -61,9 +63,14 @@ class LoopState:
             "counters": {name: getattr(self, name) for name in COUNTERS},
             "heading_offset": self.heading_offset,
             "heading_fixes": self.heading_fixes,
+            "refusals_in_a_row": self.refusals_in_a_row,
             "pending_move": None
             if self.pending_move is None
-            else {"cell": list(self.pending_move[0]), "direction": self.pending_move[1]},
+            else {
+                "cell": list(self.pending_move[0]),
+                "direction": self.pending_move[1],
+                "offset": list(self.pending_move[2]),
+            },
             **self.phases.state_dict(),
         }
 
@@ -87,13 +94,12 @@ class LoopState:
             data["heading_offset"], data["heading_fixes"]
         )  # fmt: skip
         state.heading_offset, state.heading_fixes = int(offset), int(fixes)
+        state.refusals_in_a_row = int(data.get("refusals_in_a_row", 0))  # (before 0.17.0: 0)
         pending = data["pending_move"]
-        if pending is not None:
-            pending = by_name(pending, ("cell", "direction"))
-        state.pending_move = (
-            None
-            if pending is None
-            else ((int(pending["cell"][0]), int(pending["cell"][1])), int(pending["direction"]))
-        )
+        if pending is not None:  # (before 0.17.0 kept only from a start near the centre)
+            pending = {"offset": (0.0, 0.0), **by_name(pending, ("cell", "direction"))}
+            cell, (dx, dy) = pending["cell"], pending["offset"]
+            start = (int(cell[0]), int(cell[1]))
+            state.pending_move = (start, int(pending["direction"]), (float(dx), float(dy)))
         state.phases = PhaseTimes.from_dict(data)
         return state

@@ -120,7 +120,9 @@ def test_a_study_folder_that_cannot_be_made_names_out(
     assert err.count("\n") == 1, err
 
 
-@pytest.mark.parametrize("given", [["--trials", "50"], ["--alpha", "0.1"], ["--no-fsync"]])
+@pytest.mark.parametrize(
+    "given", [["--trials", "50"], ["--alpha", "0.1"], ["--no-fsync"], ["--trial-step-cap", "9"]]
+)
 def test_a_setting_given_with_resume_is_refused_not_ignored(
     given: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

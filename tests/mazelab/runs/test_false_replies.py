@@ -1,7 +1,8 @@
 """Replies the camera contradicts: a MOVED into a cube the robot never made counts for the
 learner as the bump it was; a refusal toward a cell the camera has seen the robot in is a
 fault of the robot's, not an obstacle, is not remembered as one, and its IR readings show a
-heading belief a quarter turn off; a walk back whose every move is refused stops."""
+heading belief a quarter turn off; a robot that refuses every such move gets a hand, and
+then stops the run; a walk back whose every move times out stops."""
 
 from __future__ import annotations
 
@@ -174,9 +175,45 @@ def test_a_correction_refused_toward_a_cell_seen_free_finds_the_heading_too(
 def test_a_walk_back_that_never_gets_there_stops_in_one_line(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """Every move of the walk back to the start refused: after four moves a cell of the maze
-    it stops, where it used to end silently away from the start and begin the next trial
-    there."""
+    """Every move of the walk back to the start times out where it stands: after four moves
+    a cell of the maze it stops, where it used to end silently away from the start and begin
+    the next trial there."""
+    run = _open(tmp_path, max_corrections=12)
+    try:
+        loop, client = run.loop, run.client
+        loop.corrector.bring_to(ABOVE)
+        loop.state.cell = ABOVE
+        monkeypatch.setattr(
+            client, "move", lambda _: MoveResult(MoveOutcome.TIMEOUT, client.sense(), 1.0)
+        )
+        with pytest.raises(CorrectionError, match=r"not brought back from \[4, 0\] .* 144 moves"):
+            loop.return_to_start()
+        assert loop.state.return_moves == 144, "one move a try, four a cell of the 6x6 maze"
+    finally:
+        run.close()
+
+
+def _records(run: Run, patch: pytest.MonkeyPatch) -> list[dict[str, Any]]:
+    """The corrector's step-log records from now on (still written to the log)."""
+    records: list[dict[str, Any]] = []
+    corrector, write = run.loop.corrector, run.loop.corrector.record
+
+    def keep(record: dict[str, Any]) -> None:
+        records.append(record)
+        write(record)
+
+    patch.setattr(corrector, "record", keep)
+    return records
+
+
+@pytest.mark.slow
+def test_a_robot_that_refuses_every_way_it_has_been_gets_a_hand_then_stops(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A robot askew or wedged refuses every move, toward cells it has stood in too. After 8
+    such refusals in a row a hand sets it square on its cell; when no hand is left the run
+    stops in one line. Before, the walk back went on refusing for its 144 moves, or a trial
+    for its 20,000 steps."""
     run = _open(tmp_path, max_corrections=12)
     try:
         loop, client = run.loop, run.client
@@ -185,8 +222,41 @@ def test_a_walk_back_that_never_gets_there_stops_in_one_line(
         monkeypatch.setattr(
             client, "move", lambda _: MoveResult(MoveOutcome.BLOCKED, client.sense(), 1.0)
         )
-        with pytest.raises(CorrectionError, match=r"not brought back from \[4, 0\] .* 144 moves"):
+        records = _records(run, monkeypatch)
+        with pytest.raises(
+            CorrectionError,
+            match=r"^the robot on \[4, 0\] refused 8 moves in a row toward cells it has stood "
+            r"in, and no hand is left: it may stand askew, or be wedged$",
+        ):
             loop.return_to_start()
-        assert loop.state.return_moves == 144, "one move a try, four a cell of the 6x6 maze"
+        hands = [r for r in records if r["kind"] == "intervention"]
+        assert [h["cell"] for h in hands] == [[4, 0]] * 3, f"three hands on (4, 0): {hands}"
+        refused = [r for r in records if r.get("outcome") == "BLOCKED"]
+        assert len(refused) == 4 * 8, f"8 refusals before each hand and the stop: {len(refused)}"
+    finally:
+        run.close()
+
+
+@pytest.mark.slow
+def test_a_recentre_refused_on_its_way_out_does_not_drive_back(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The robot stands off its cell's centre and the drive out to recentre it is refused:
+    it is still on its cell, so no drive "back" from the neighbour follows. Before, that
+    second drive went on from the cell the robot never reached."""
+    run = _open(tmp_path)
+    try:
+        corrector, client, twin = run.loop.corrector, run.client, run.backend.twin
+        corrector.bring_to(ABOVE)
+        twin.world.place_robot(ABOVE, twin.firmware.heading, offset_m=(0.0, 0.03))  # north
+        corrector.sight.moved()
+        assert corrector.look() == ABOVE
+        monkeypatch.setattr(
+            client, "move", lambda _: MoveResult(MoveOutcome.BLOCKED, client.sense(), 1.0)
+        )
+        records = _records(run, monkeypatch)
+        corrector.recentre(ABOVE)
+        drives = [(r["cell"], r["move"]) for r in records if r["kind"] == "recentre"]
+        assert drives == [([4, 0], "S")], f"one drive out (south, away from the offset): {drives}"
     finally:
         run.close()

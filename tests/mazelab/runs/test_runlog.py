@@ -91,7 +91,7 @@ def test_loop_state_round_trips_through_json() -> None:
     state = LoopState(cell=(2, 3), known_free={(5, 0), (2, 3)})
     state.known_blocked = {(2, 3): {0, 2}}
     state.actions_per_trial = [40, 12]
-    state.corrections, state.heading_offset, state.pending_move = 4, 1, ((2, 3), 1)
+    state.corrections, state.heading_offset, state.pending_move = 4, 1, ((2, 3), 1, (0.25, -0.1))
     state.phases.add("motion", 12.5)
     again = LoopState.from_dict(json.loads(json.dumps(state.state_dict())))
     assert again == state
@@ -100,7 +100,7 @@ def test_loop_state_round_trips_through_json() -> None:
 def test_loop_state_of_0_10_with_lists_loads_the_same() -> None:
     state = LoopState(cell=(2, 3), known_free={(2, 3)})
     state.corrections, state.interventions, state.heading_offset, state.heading_fixes = 4, 2, 3, 1
-    state.pending_move = ((2, 3), 1)
+    state.pending_move = ((2, 3), 1, (0.0, 0.0))  # (0.10.0 kept only clean starts)
     data = state.state_dict()
     old = {
         **{k: v for k, v in data.items() if k not in ("heading_offset", "heading_fixes")},

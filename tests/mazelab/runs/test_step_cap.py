@@ -48,3 +48,20 @@ def test_a_trial_out_of_steps_stops_the_run_and_a_higher_cap_resumes_it(
     assert steps == [1, 2, 3, 4, 5], (
         f"the resume should cut the log back to step 2's checkpoint and stop at 5: {steps}"
     )
+
+
+@pytest.mark.slow
+def test_the_step_cap_given_on_the_command_line_is_the_loops_not_the_learners(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "run"
+    argv = ["run", "--maze", "lab-6x6-6", "--learner", "env-dyna", "--trials", "1"]
+    assert main([*argv, "--trial-step-cap", "2", "--no-fsync", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert "trial 1 has not reached the goal in 2 steps" in err, err
+    settings = yaml.safe_load((out / "config.yaml").read_text())
+    assert settings["max_steps_per_trial"] == 2, settings
+    assert "max_steps_per_trial" not in settings["overrides"], (
+        f"--trial-step-cap reached the learner: {settings['overrides']}"
+    )
+    assert len(_results(out)) == 2, "the run should stop on its second step's result"
