@@ -94,27 +94,23 @@ class Corrector:
             self.state.known_free.add(cell)
         return cell
 
-    def _intervene(self, target: Cell, seen: Cell | None) -> bool:
-        """Corrections ran out: if a hand is allowed, lift the robot onto `target` facing the
-        way it believes it faces (counted and logged); False if none is left, or the robot
-        cannot stand there (a claimed move into a cube)."""
+    def _intervene(self, target: Cell, seen: Cell | None, why: str) -> bool:
+        """If a hand is allowed, lift the robot onto `target` facing the way it believes it
+        faces (counted, and logged with `why`); False if none is left, or the robot cannot
+        stand there (a claimed move into a cube)."""
         st = self.state
         if self.place is None or st.interventions >= self.max_interventions:
             return False
         if not self.place(target):
-            log.warning("corrections ran out, and no hand puts the robot on %s", list(target))
+            log.warning("%s, and no hand puts the robot on %s", why, list(target))
             return False
         st.interventions += 1
         st.heading_offset = 0
         st.pending_move = None
-        self.record(
-            {
-                "kind": RecordKind.INTERVENTION,
-                "cell": list(target),
-                "seen": None if seen is None else list(seen),
-            }
-        )
-        log.warning("corrections ran out: the robot is placed on %s by hand", list(target))
+        seen_in = None if seen is None else list(seen)
+        self.record({"kind": RecordKind.INTERVENTION, "cell": list(target), "seen": seen_in,
+                     "reason": why})  # fmt: skip
+        log.warning("%s: the robot is placed on %s by hand", why, list(target))
         self.sight.moved()
         return True
 
@@ -144,13 +140,14 @@ class Corrector:
             self._out_and_back(cell, out)
             self.bring_to(cell, recentre=False)
 
-    def _out_and_back(self, cell: Cell, out: Direction) -> None:
+    def _out_and_back(self, cell: Cell, out: Direction) -> bool:
         """Drive from `cell` to its neighbour `out` and back (recentres); not back if the
-        robot did not go."""
+        robot did not go (False)."""
         result = self.timed("correction", partial(self.drive, cell, out, RecordKind.RECENTRE))
         if result.outcome is MoveOutcome.MOVED:
             back = partial(self.drive, out.step(cell), out.opposite, RecordKind.RECENTRE)
             self.timed("correction", back)
+        return result.outcome is MoveOutcome.MOVED
 
     def bring_to(self, target: Cell, recentre: bool = True) -> int:
         """Command the robot until vision sees it on `target`, near its centre; returns the
@@ -166,7 +163,7 @@ class Corrector:
                     self.recentre(target)
                 return made
             if made >= self.max_corrections:
-                if not self._intervene(target, seen):
+                if not self._intervene(target, seen, "corrections ran out"):
                     if target not in self.state.known_free:  # a claim the camera never saw
                         raise UnconfirmedCellError(
                             f"the robot cannot be brought to cell {list(target)}, where the "
@@ -190,15 +187,16 @@ class Corrector:
     ) -> None:
         """One correction from `seen` toward `target`, over known-free cells and around moves
         refused twice (counted in `refused`); a robot already past the line toward that side
-        backs out the far side first."""
+        backs out the far side first, unless that way was refused twice."""
         avoid = {edge for edge, n in refused.items() if n >= 2}
         direction = first_step(seen, target, self.state.known_free, avoid)
-        if self.sight.offset_toward(direction) > SKIP_LINE_CELLS:
-            back = direction.opposite
-            if back.step(seen) in self.state.known_free:  # out the far side and in again
-                self.state.recentres += 1
-                self._out_and_back(seen, back)
-                return
+        back = direction.opposite
+        past = self.sight.offset_toward(direction) > SKIP_LINE_CELLS
+        if past and (seen, back) not in avoid and back.step(seen) in self.state.known_free:
+            self.state.recentres += 1  # out the far side and in again
+            if not self._out_and_back(seen, back):
+                refused[(seen, back)] = refused.get((seen, back), 0) + 1
+            return
         result = self.timed(
             "correction", partial(self.drive, seen, direction, RecordKind.CORRECTION, target)
         )
@@ -281,7 +279,7 @@ class Corrector:
         if st.refusals_in_a_row < REFUSALS_BEFORE_A_HAND:
             return
         st.refusals_in_a_row = 0
-        if not self._intervene(cell, cell):
+        if not self._intervene(cell, cell, f"{REFUSALS_BEFORE_A_HAND} refusals in a row"):
             raise CorrectionError(
                 f"the robot on {list(cell)} refused {REFUSALS_BEFORE_A_HAND} moves in a row "
                 "toward cells it has stood in, and no hand is left: it may stand askew, or be "

@@ -230,7 +230,9 @@ def test_a_robot_that_refuses_every_way_it_has_been_gets_a_hand_then_stops(
         ):
             loop.return_to_start()
         hands = [r for r in records if r["kind"] == "intervention"]
-        assert [h["cell"] for h in hands] == [[4, 0]] * 3, f"three hands on (4, 0): {hands}"
+        assert [(h["cell"], h["reason"]) for h in hands] == [([4, 0], "8 refusals in a row")] * 3, (
+            f"three hands on (4, 0), each saying why: {hands}"
+        )
         refused = [r for r in records if r.get("outcome") == "BLOCKED"]
         assert len(refused) == 4 * 8, f"8 refusals before each hand and the stop: {len(refused)}"
     finally:
@@ -258,5 +260,39 @@ def test_a_recentre_refused_on_its_way_out_does_not_drive_back(
         corrector.recentre(ABOVE)
         drives = [(r["cell"], r["move"]) for r in records if r["kind"] == "recentre"]
         assert drives == [([4, 0], "S")], f"one drive out (south, away from the offset): {drives}"
+    finally:
+        run.close()
+
+
+@pytest.mark.slow
+def test_a_back_out_refused_twice_gives_way_to_the_move_itself(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The robot stands 0.2 cells north of (4, 0)'s centre, to be brought north: past the
+    tape's reach, it first backs out south, and the robot refuses that. After two refusals
+    the correction drives north itself. Before, it backed out south again and again, until
+    its corrections ran out."""
+    run = _open(tmp_path, max_corrections=12)
+    try:
+        corrector, client, twin = run.loop.corrector, run.client, run.backend.twin
+        corrector.bring_to((3, 0))
+        corrector.bring_to(ABOVE)
+        twin.world.place_robot(ABOVE, twin.firmware.heading, offset_m=(0.0, 0.03))
+        corrector.sight.moved()
+        assert corrector.look() == ABOVE
+        real_move = client.move
+
+        def refuses_south_from_above(command: Direction) -> MoveResult:
+            if command is Direction.S and twin.world.true_cell() == ABOVE:
+                return MoveResult(MoveOutcome.BLOCKED, client.sense(), 1.0)
+            return real_move(command)
+
+        monkeypatch.setattr(client, "move", refuses_south_from_above)
+        records = _records(run, monkeypatch)
+        corrector.bring_to((3, 0), recentre=False)
+        backs = [r["move"] for r in records if r["kind"] == "recentre"]
+        assert backs == ["S", "S"], f"two back-outs south, then no more: {backs}"
+        assert not [r for r in records if r["kind"] == "intervention"], "no hand needed"
+        assert twin.world.true_cell() == (3, 0)
     finally:
         run.close()

@@ -265,6 +265,8 @@ def test_when_corrections_run_out_the_lab_hand_places_the_robot_and_says_so(
     folder, summary = start_run(config, tmp_path / "run")
     placed = [r for r in StepLog.read(folder / "steps.jsonl") if r["kind"] == "intervention"]
     assert summary["interventions"] == len(placed) >= 1
+    reasons = {r["reason"] for r in placed}
+    assert "corrections ran out" in reasons, f"each hand says why it was lent: {reasons}"
     assert summary["trials"] == 25, "every trial reached the goal"
     assert summary["final_path_length"] is not None, "and the learner has a path"
     strict = dataclasses.replace(config, interventions=0)
