@@ -171,6 +171,15 @@ def test_a_correction_refused_toward_a_cell_seen_free_finds_the_heading_too(
         run.close()
 
 
+def _on_above_answering(run: Run, outcome: MoveOutcome, patch: pytest.MonkeyPatch) -> None:
+    """The robot brought to (4, 0), the loop's cell; from now on every MOVE answers
+    `outcome`, the robot standing where it is."""
+    client = run.client
+    run.loop.corrector.bring_to(ABOVE)
+    run.loop.state.cell = ABOVE
+    patch.setattr(client, "move", lambda _: MoveResult(outcome, client.sense(), 1.0))
+
+
 @pytest.mark.slow
 def test_a_walk_back_that_never_gets_there_stops_in_one_line(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
@@ -180,12 +189,8 @@ def test_a_walk_back_that_never_gets_there_stops_in_one_line(
     the next trial there."""
     run = _open(tmp_path, max_corrections=12)
     try:
-        loop, client = run.loop, run.client
-        loop.corrector.bring_to(ABOVE)
-        loop.state.cell = ABOVE
-        monkeypatch.setattr(
-            client, "move", lambda _: MoveResult(MoveOutcome.TIMEOUT, client.sense(), 1.0)
-        )
+        loop = run.loop
+        _on_above_answering(run, MoveOutcome.TIMEOUT, monkeypatch)
         with pytest.raises(CorrectionError, match=r"not brought back from \[4, 0\] .* 144 moves"):
             loop.return_to_start()
         assert loop.state.return_moves == 144, "one move a try, four a cell of the 6x6 maze"
@@ -216,12 +221,8 @@ def test_a_robot_that_refuses_every_way_it_has_been_gets_a_hand_then_stops(
     for its 20,000 steps."""
     run = _open(tmp_path, max_corrections=12)
     try:
-        loop, client = run.loop, run.client
-        loop.corrector.bring_to(ABOVE)
-        loop.state.cell = ABOVE
-        monkeypatch.setattr(
-            client, "move", lambda _: MoveResult(MoveOutcome.BLOCKED, client.sense(), 1.0)
-        )
+        loop = run.loop
+        _on_above_answering(run, MoveOutcome.BLOCKED, monkeypatch)
         records = _records(run, monkeypatch)
         with pytest.raises(
             CorrectionError,
