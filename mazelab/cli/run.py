@@ -15,11 +15,11 @@ from mazelab.cli.lists import (
     add_noise_scale_option,
     check_backend_options,
     finite_float,
-    non_negative_int,
     options_named,
     positive_int,
     seed_int,
 )
+from mazelab.cli.loop_options import add_loop_options
 from mazelab.cli.simulate import (
     OVERRIDES,
     add_override_options,
@@ -95,23 +95,7 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--byte-loss", type=finite_float, default=0.0, help="twin: link byte loss (%(default)s)"
     )
-    p.add_argument(
-        "--interventions",
-        type=non_negative_int,
-        default=3,
-        help="twin: times a lab assistant may lift the robot back when corrections run out "
-        "(%(default)s)",
-    )
-    p.add_argument(
-        "--trial-step-cap", type=positive_int, default=RunConfig.max_steps_per_trial,
-        metavar="STEPS",
-        help="a trial not at the goal after STEPS learning steps stops the run, kept "
-        "(config.yaml's max_steps_per_trial; %(default)s)",
-    )  # fmt: skip
-    p.add_argument(
-        "--checkpoint-every", type=positive_int, default=50,
-        help="learning steps between checkpoints (%(default)s)",
-    )  # fmt: skip
+    add_loop_options(p)
     p.add_argument(
         "--init-from", metavar="SOURCE",
         help="start the learner from a run folder, a checkpoint.json or a saved learner "

@@ -35,6 +35,7 @@ COUNTS = (
     ("max_steps_per_trial", 1, ">= 1"),
     ("max_corrections", 0, ">= 0"),
     ("interventions", 0, ">= 0"),
+    ("link_retries", 0, ">= 0"),
     ("checkpoint_every", 1, ">= 1"),
 )
 
@@ -60,6 +61,7 @@ class RunConfig:
             attempts included) stops the run.
         max_corrections: commands to bring the robot to a cell before a hand, or a stop.
         interventions: how often a lab assistant may lift the twin's robot back.
+        link_retries: silent time-outs a command survives before the link is down.
         checkpoint_every: learning steps between checkpoints.
         fsync: make the step log durable before each command (the real robot's).
         init_from: a run folder, checkpoint or saved learner the learner starts from.
@@ -82,6 +84,7 @@ class RunConfig:
     max_steps_per_trial: int = 20_000
     max_corrections: int = 12
     interventions: int = 3
+    link_retries: int = 8
     checkpoint_every: int = 50
     fsync: bool = True
     init_from: str | None = None

@@ -18,7 +18,7 @@ from mazelab.interface.loop import InterfaceLoop
 from mazelab.interface.sight import Detector, Sight
 from mazelab.interface.state import LoopState
 from mazelab.interface.timed import TimedCamera, TimedDetector, TimedLink
-from mazelab.link.client import RobotClient
+from mazelab.link.client import RetryPolicy, RobotClient
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import Maze
 from mazelab.runs.config import RunConfig, read_note
@@ -95,7 +95,8 @@ def make_parts(config: RunConfig, folder: Path, resume: bool, feed: LiveFeed | N
     link = TimedLink(backend.link)
     return RunParts(
         config, folder, maze, learner, params, schedule, warm_start, backend, link,
-        TimedCamera(camera), RobotClient(link), feed, opened_at_s,
+        TimedCamera(camera), RobotClient(link, RetryPolicy(retries=config.link_retries)), feed,
+        opened_at_s,
     )  # fmt: skip
 
 

@@ -67,9 +67,11 @@ def test_the_command_lines_flat_settings_are_grouped() -> None:
         (lambda d: d.update(trials=0), "field 'trials': 0"),
         (lambda d: d.update(max_steps_per_trial=0), "field 'max_steps_per_trial': 0"),
         (lambda d: d.update(max_corrections=-1), "field 'max_corrections': -1"),
+        (lambda d: d.update(link_retries=-1), "field 'link_retries': -1"),
     ],
     ids=["out of range", "unknown profile", "unknown twin key", "unknown lab key",
-         "not a mapping", "given twice", "top-level field", "step cap", "corrections"],
+         "not a mapping", "given twice", "top-level field", "step cap", "corrections",
+         "link retries"],
 )  # fmt: skip
 def test_a_bad_field_is_named_as_the_file_has_it(change: Any, named: str, tmp_path: Path) -> None:
     data = CONFIG.as_dict()

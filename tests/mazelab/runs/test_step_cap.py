@@ -65,3 +65,25 @@ def test_the_step_cap_given_on_the_command_line_is_the_loops_not_the_learners(
         f"--trial-step-cap reached the learner: {settings['overrides']}"
     )
     assert len(_results(out)) == 2, "the run should stop on its second step's result"
+
+
+@pytest.mark.slow
+def test_a_link_with_no_retries_left_stops_at_its_first_silence_and_more_retries_resume_it(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`--link-retries 0` over a link that loses 5% of its bytes: the first command left
+    unanswered stops the run, kept. With more retries written into its config.yaml, the
+    resume gets through."""
+    out = tmp_path / "run"
+    argv = ["run", "--maze", "lab-6x6-6", "--learner", "env-dyna", "--trials", "1"]
+    argv += ["--byte-loss", "0.05", "--link-retries", "0", "--no-fsync", "--out", str(out)]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert "robot does not answer: no answer to" in err, err
+    assert "after 1 tries (1 silent)" in err, err
+    settings = yaml.safe_load((out / "config.yaml").read_text())
+    assert settings["link_retries"] == 0, settings
+    settings["link_retries"] = 40
+    (out / "config.yaml").write_text(yaml.safe_dump(settings))
+    assert main(["run", "--resume", str(out)]) == 0, capsys.readouterr().err
+    assert json.loads((out / "summary.json").read_text())["trials"] == 1
