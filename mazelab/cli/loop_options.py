@@ -9,26 +9,23 @@ from mazelab.cli.lists import non_negative_int, positive_int
 from mazelab.link.client import RetryPolicy
 from mazelab.runs.config import RunConfig
 
+# option, its type, its default, its metavar (None: argparse's), its help
+LOOP_OPTIONS = (
+    ("--interventions", non_negative_int, RunConfig.interventions, None,
+     "twin: times a lab assistant may lift the robot back when corrections run out, or set "
+     "it square when it refuses every way (%(default)s)"),
+    ("--trial-step-cap", positive_int, RunConfig.max_steps_per_trial, "STEPS",
+     "a trial not at the goal after STEPS learning steps stops the run, kept (config.yaml's "
+     "max_steps_per_trial; %(default)s)"),
+    ("--link-retries", non_negative_int, RetryPolicy.retries, "N",
+     "silent time-outs a command survives before the link is declared down, and the run "
+     "stops, kept (%(default)s)"),
+    ("--checkpoint-every", positive_int, RunConfig.checkpoint_every, None,
+     "learning steps between checkpoints (%(default)s)"),
+)  # fmt: skip
+
 
 def add_loop_options(p: argparse.ArgumentParser) -> None:
-    """Add --interventions, --trial-step-cap, --link-retries and --checkpoint-every."""
-    p.add_argument(
-        "--interventions", type=non_negative_int, default=RunConfig.interventions,
-        help="twin: times a lab assistant may lift the robot back when corrections run out, "
-        "or set it square when it refuses every way (%(default)s)",
-    )  # fmt: skip
-    p.add_argument(
-        "--trial-step-cap", type=positive_int, default=RunConfig.max_steps_per_trial,
-        metavar="STEPS",
-        help="a trial not at the goal after STEPS learning steps stops the run, kept "
-        "(config.yaml's max_steps_per_trial; %(default)s)",
-    )  # fmt: skip
-    p.add_argument(
-        "--link-retries", type=non_negative_int, default=RetryPolicy.retries, metavar="N",
-        help="silent time-outs a command survives before the link is declared down, and the "
-        "run stops, kept (%(default)s)",
-    )  # fmt: skip
-    p.add_argument(
-        "--checkpoint-every", type=positive_int, default=RunConfig.checkpoint_every,
-        help="learning steps between checkpoints (%(default)s)",
-    )  # fmt: skip
+    """Add the LOOP_OPTIONS."""
+    for flag, kind, default, metavar, text in LOOP_OPTIONS:
+        p.add_argument(flag, type=kind, default=default, metavar=metavar, help=text)

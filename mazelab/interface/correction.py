@@ -273,6 +273,8 @@ class Corrector:
         hand sets the robot square on `cell`; with none left, CorrectionError."""
         st = self.state
         st.refusals_in_a_row += 1
+        log.info("a move from %s refused toward a cell stood in (%d in a row)", cell,
+                 st.refusals_in_a_row)  # fmt: skip
         if self.in_bounds is not None:
             fit = refitted_offset(readings, cell, st.known_free, self.in_bounds, st.heading_offset)
             self._take_offset(fit, "IR against the map")
