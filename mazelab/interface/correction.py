@@ -18,6 +18,7 @@ from typing import Any
 from mazelab.directions import Cell, Direction
 from mazelab.errors import MazelabError
 from mazelab.interface.heading import astray_offset, refitted_offset
+from mazelab.interface.lab_hand import LabHand
 from mazelab.interface.records import RecordKind
 from mazelab.interface.routes import first_step, off_border
 from mazelab.interface.sight import Sight
@@ -78,8 +79,7 @@ class Corrector:
         self.state = state
         self.max_corrections = max_corrections
         self.record = record or (lambda _: None)
-        self.place = place  # a lab assistant's hand: lifts the robot onto a cell
-        self.max_interventions = max_interventions if place is not None else 0
+        self.hand = LabHand(place, max_interventions, state, sight)
         self.in_bounds = in_bounds
 
     def timed(self, phase: str, action: Callable[[], Any]) -> Any:
@@ -94,25 +94,13 @@ class Corrector:
             self.state.known_free.add(cell)
         return cell
 
-    def _intervene(self, target: Cell, seen: Cell | None, why: str) -> bool:
-        """If a hand is allowed, lift the robot onto `target` facing the way it believes it
-        faces (counted, and logged with `why`); False if none is left, or the robot cannot
-        stand there (a claimed move into a cube)."""
-        st = self.state
-        if self.place is None or st.interventions >= self.max_interventions:
-            return False
-        if not self.place(target):
-            log.warning("%s, and no hand puts the robot on %s", why, list(target))
-            return False
-        st.interventions += 1
-        st.heading_offset = 0
-        st.pending_move = None
-        seen_in = None if seen is None else list(seen)
-        self.record({"kind": RecordKind.INTERVENTION, "cell": list(target), "seen": seen_in,
-                     "reason": why})  # fmt: skip
-        log.warning("%s: the robot is placed on %s by hand", why, list(target))
-        self.sight.moved()
-        return True
+    def _lend_a_hand(self, target: Cell, seen: Cell | None, why: str) -> bool:
+        """The lab hand lifts the robot onto `target` (`LabHand.lift`, logged); False if
+        it did not."""
+        lifted = self.hand.lift(target, seen, why)
+        if lifted is not None:
+            self.record(lifted)
+        return lifted is not None
 
     def recentre(self, cell: Cell) -> None:
         """Out to a known-free neighbour and back across the tape, for each axis on which the
@@ -163,7 +151,7 @@ class Corrector:
                     self.recentre(target)
                 return made
             if made >= self.max_corrections:
-                if not self._intervene(target, seen, "corrections ran out"):
+                if not self._lend_a_hand(target, seen, "corrections ran out"):
                     if target not in self.state.known_free:  # a claim the camera never saw
                         raise UnconfirmedCellError(
                             f"the robot cannot be brought to cell {list(target)}, where the "
@@ -281,7 +269,7 @@ class Corrector:
         if st.refusals_in_a_row < REFUSALS_BEFORE_A_HAND:
             return
         st.refusals_in_a_row = 0
-        if not self._intervene(cell, cell, f"{REFUSALS_BEFORE_A_HAND} refusals in a row"):
+        if not self._lend_a_hand(cell, cell, f"{REFUSALS_BEFORE_A_HAND} refusals in a row"):
             raise CorrectionError(
                 f"the robot on {list(cell)} refused {REFUSALS_BEFORE_A_HAND} moves in a row "
                 "toward cells it has stood in, and no hand is left: it may stand askew, or be "

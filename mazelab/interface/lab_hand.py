@@ -1,0 +1,60 @@
+"""The lab assistant's hand (the twin only): lifts the robot onto a cell, square and facing
+the way its firmware believes, a limited number of times a run, each lift counted, with a
+record of why it was lent."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from typing import Any
+
+from mazelab.directions import Cell
+from mazelab.interface.records import RecordKind
+from mazelab.interface.sight import Sight
+from mazelab.interface.state import LoopState
+
+log = logging.getLogger(__name__)
+
+
+class LabHand:
+    """Lifts the robot onto a cell when the loop cannot bring it there itself.
+
+    Args:
+        place: lifts the robot onto a cell; False where it cannot stand (a cube's cell).
+            None where no one is at hand (the real robot): nothing is ever lifted.
+        max_lifts: how often the hand may be lent in a run (`LoopState.interventions`
+            counts them).
+        state: the loop's state (the count, the heading belief, the pending move).
+        sight: told that the robot moved.
+    """
+
+    def __init__(
+        self,
+        place: Callable[[Cell], bool] | None,
+        max_lifts: int,
+        state: LoopState,
+        sight: Sight,
+    ) -> None:
+        self.place = place
+        self.max_lifts = max_lifts if place is not None else 0
+        self.state = state
+        self.sight = sight
+
+    def lift(self, target: Cell, seen: Cell | None, why: str) -> dict[str, Any] | None:
+        """Lift the robot onto `target`: its `intervention` record (with `seen` and `why`),
+        for the step log; None if no lift is left, or the robot cannot stand there (a
+        claimed move into a cube)."""
+        st = self.state
+        if self.place is None or st.interventions >= self.max_lifts:
+            return None
+        if not self.place(target):
+            log.warning("%s, and no hand puts the robot on %s", why, list(target))
+            return None
+        st.interventions += 1
+        st.heading_offset = 0
+        st.pending_move = None
+        log.warning("%s: the robot is placed on %s by hand", why, list(target))
+        self.sight.moved()
+        seen_in = None if seen is None else list(seen)
+        return {"kind": RecordKind.INTERVENTION, "cell": list(target), "seen": seen_in,
+                "reason": why}  # fmt: skip
