@@ -1,5 +1,6 @@
-"""`mazelab run`'s limits on the loop: the lab hand, checkpoints, a trial's steps and the
-link's patience (each a `RunConfig` field; `--trial-step-cap` is `max_steps_per_trial`)."""
+"""`mazelab run`'s limits on the loop: the lab hand, the corrections, checkpoints, a trial's
+steps and the link's patience (each a `RunConfig` field; `--trial-step-cap` is
+`max_steps_per_trial`)."""
 
 from __future__ import annotations
 
@@ -14,6 +15,9 @@ LOOP_OPTIONS = (
     ("--interventions", non_negative_int, RunConfig.interventions, None,
      "twin: times a lab assistant may lift the robot back when corrections run out, or set "
      "it square when it refuses every way (%(default)s)"),
+    ("--max-corrections", non_negative_int, RunConfig.max_corrections, "N",
+     "commands that try to bring the robot to its cell before a hand is lent, or the run "
+     "stops, kept (%(default)s)"),
     ("--trial-step-cap", positive_int, RunConfig.max_steps_per_trial, "STEPS",
      "a trial not at the goal after STEPS learning steps stops the run, kept (config.yaml's "
      "max_steps_per_trial; %(default)s)"),

@@ -54,13 +54,18 @@ def test_a_trial_out_of_steps_stops_the_run_and_a_higher_cap_resumes_it(
 def test_the_step_cap_given_on_the_command_line_is_the_loops_not_the_learners(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
+    """The loop's limits given as options reach the run's config.yaml; the step cap stops
+    the run, where the learner's cap of that name would only give an attempt up."""
     out = tmp_path / "run"
     argv = ["run", "--maze", "lab-6x6-6", "--learner", "env-dyna", "--trials", "1"]
+    argv += ["--max-corrections", "5", "--link-retries", "3", "--interventions", "1"]
     assert main([*argv, "--trial-step-cap", "2", "--no-fsync", "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()[-1]
     assert "trial 1 has not reached the goal in 2 steps" in err, err
     settings = yaml.safe_load((out / "config.yaml").read_text())
     assert settings["max_steps_per_trial"] == 2, settings
+    limits = {k: settings[k] for k in ("max_corrections", "link_retries", "interventions")}
+    assert limits == {"max_corrections": 5, "link_retries": 3, "interventions": 1}, limits
     assert "max_steps_per_trial" not in settings["overrides"], (
         f"--trial-step-cap reached the learner: {settings['overrides']}"
     )
