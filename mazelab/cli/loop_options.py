@@ -7,7 +7,6 @@ from __future__ import annotations
 import argparse
 
 from mazelab.cli.lists import non_negative_int, positive_int
-from mazelab.link.client import RetryPolicy
 from mazelab.runs.config import RunConfig
 
 # option, its type, its default, its metavar (None: argparse's), its help
@@ -21,7 +20,7 @@ LOOP_OPTIONS = (
     ("--trial-step-cap", positive_int, RunConfig.max_steps_per_trial, "STEPS",
      "a trial not at the goal after STEPS learning steps stops the run, kept (config.yaml's "
      "max_steps_per_trial; %(default)s)"),
-    ("--link-retries", non_negative_int, RetryPolicy.retries, "N",
+    ("--link-retries", non_negative_int, RunConfig.link_retries, "N",
      "silent time-outs a command survives before the link is declared down, and the run "
      "stops, kept (%(default)s)"),
     ("--checkpoint-every", positive_int, RunConfig.checkpoint_every, None,

@@ -25,14 +25,13 @@ from mazelab.interface.sight import Sight
 from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
 from mazelab.link.port import Link
-from mazelab.link.results import MoveOutcome, MoveResult, Readings
+from mazelab.link.results import REFUSALS, MoveOutcome, MoveResult, Readings
 
 log = logging.getLogger(__name__)
 RECENTRE_CELLS = 0.07  # 0.42 in of a 6-in cell: beyond this the robot drives out and back
 SKIP_LINE_CELLS = 0.15  # this far toward a side, the line sensors are at its tape already
 # refusals in a row toward cells the robot has stood in: it stands askew or is wedged
 REFUSALS_BEFORE_A_HAND = 8
-REFUSED = (MoveOutcome.BLOCKED, MoveOutcome.BUMPED)
 
 
 class CorrectionError(MazelabError):
@@ -237,7 +236,7 @@ class Corrector:
         st.pending_move = (cell, int(physical), offset) if moved and offset is not None else None
         if moved:
             st.refusals_in_a_row = 0
-        elif result.outcome in REFUSED and physical.step(cell) in st.known_free:
+        elif result.outcome in REFUSALS and physical.step(cell) in st.known_free:
             self._refused_toward_free(cell, result.readings)
         return result
 

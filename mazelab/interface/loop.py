@@ -27,7 +27,7 @@ from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
 from mazelab.link.frames import airtime_s
 from mazelab.link.port import Link
-from mazelab.link.results import MoveOutcome, MoveResult, Readings
+from mazelab.link.results import REFUSALS, MoveOutcome, MoveResult, Readings
 from mazelab.maze.model import Maze
 
 log = logging.getLogger(__name__)
@@ -213,7 +213,7 @@ class InterfaceLoop:
         obstacles fill cells): a fault of the robot's (its heading belief off, a scrape), so
         not remembered, and the learner sees a stay, as after a time-out."""
         st = self.state
-        refused = result.outcome in (MoveOutcome.BLOCKED, MoveOutcome.BUMPED)
+        refused = result.outcome in REFUSALS
         st.bumps += refused
         st.blocked += result.outcome is MoveOutcome.BLOCKED
         st.touches += result.outcome is MoveOutcome.BUMPED

@@ -20,6 +20,8 @@ class MoveOutcome(WireCode):
     TIMEOUT = 3  # the command ran past its time limit (e.g. no line found); motors stopped
 
 
+REFUSALS = frozenset({MoveOutcome.BLOCKED, MoveOutcome.BUMPED})  # the robot did not go
+
 READINGS_FIELDS = ("ir_counts", "ir_detected", "line_counts", "line_detected", "touch", "heading")
 
 

@@ -12,6 +12,7 @@ import yaml
 
 from learners.registry import learner_names
 from mazelab.errors import ConfigError
+from mazelab.link.client import RetryPolicy
 from mazelab.runs.settings import LabSettings, TwinSettings
 from mazelab.seeding import check_seed
 from mazelab.simulation.presets import PRESETS
@@ -84,7 +85,7 @@ class RunConfig:
     max_steps_per_trial: int = 20_000
     max_corrections: int = 12
     interventions: int = 3
-    link_retries: int = 8
+    link_retries: int = RetryPolicy.retries
     checkpoint_every: int = 50
     fsync: bool = True
     init_from: str | None = None
