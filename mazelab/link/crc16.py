@@ -1,6 +1,12 @@
-"""CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, no reflection, no final xor)."""
+"""CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, no reflection, no final xor).
+
+`crc16` is the standard library's `binascii.crc_hqx`, which computes this CRC in C; the
+byte table below serves the single-erasure repair (`repair`), which runs the CRC backwards.
+"""
 
 from __future__ import annotations
+
+import binascii
 
 POLY = 0x1021
 INIT = 0xFFFF
@@ -21,6 +27,4 @@ _TABLE = _table()
 
 def crc16(data: bytes | bytearray, crc: int = INIT) -> int:
     """The CRC of `data`, continuing from `crc`; crc16(b"123456789") == 0x29B1."""
-    for byte in data:
-        crc = ((crc << 8) & 0xFFFF) ^ _TABLE[((crc >> 8) ^ byte) & 0xFF]
-    return crc
+    return binascii.crc_hqx(data, crc)

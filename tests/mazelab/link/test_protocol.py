@@ -56,6 +56,22 @@ def test_crc_check_value() -> None:
     assert crc16(b"123456789") == 0x29B1
 
 
+def _crc_bit_by_bit(data: bytes, crc: int = 0xFFFF) -> int:
+    """CRC-16/CCITT-FALSE shifted one bit at a time, as its definition reads."""
+    for byte in data:
+        crc ^= byte << 8
+        for _ in range(8):
+            crc = (crc << 1) ^ 0x1021 if crc & 0x8000 else crc << 1
+            crc &= 0xFFFF
+    return crc
+
+
+@given(st.binary(max_size=96), st.integers(0, 0xFFFF))
+def test_crc_matches_the_bitwise_definition(data: bytes, start: int) -> None:
+    assert crc16(data) == _crc_bit_by_bit(data), f"{data.hex()} from 0xFFFF"
+    assert crc16(data, start) == _crc_bit_by_bit(data, start), f"{data.hex()} from {start:#06x}"
+
+
 def test_documented_vectors_are_read() -> None:
     assert len(vectors()) >= 12
 
