@@ -281,7 +281,3 @@ class Corrector:
             self.state.heading_offset = offset
             self.state.heading_fixes += 1
             self.record({"kind": RecordKind.HEADING, "reason": reason, "offset": offset})
-
-    def physical_blocked(self, readings: Readings) -> tuple[bool, bool, bool, bool]:
-        """The IR's blocked flags for N, E, S, W on the floor (belief rotated by the offset)."""
-        return readings.blocked(self.state.heading_offset)

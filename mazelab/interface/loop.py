@@ -21,9 +21,10 @@ from mazelab.directions import Cell, Direction
 from mazelab.envs.grid import GOAL_REWARD
 from mazelab.errors import MazelabError
 from mazelab.interface.correction import Corrector, UnconfirmedCellError
-from mazelab.interface.records import RecordKind
+from mazelab.interface.records import RecordKind, intent_record, result_record
 from mazelab.interface.return_walk import walk_to_start
 from mazelab.interface.state import LoopState
+from mazelab.interface.surroundings import Surroundings
 from mazelab.link.client import RobotClient
 from mazelab.link.frames import airtime_s
 from mazelab.link.port import Link
@@ -70,7 +71,7 @@ class InterfaceLoop:
         # readings taken since the robot last moved (a MOVE's reply, the SENSE after a return):
         # they answer the next step's query for its surroundings without a SENSE over the link
         self.fresh_readings: Readings | None = None
-        self._next_states: dict[Cell, tuple[int, ...]] = {}  # per cell, N E S W (the maze is fixed)
+        self.surroundings = Surroundings(maze)
 
     def record(self, record: dict[str, Any]) -> None:
         """Write a step-log record through the corrector's hook."""
@@ -117,18 +118,7 @@ class InterfaceLoop:
     # -- learning -------------------------------------------------------------------------
     def env_info(self, cell: Cell, readings: Readings, bumped: bool) -> dict[str, Any]:
         """What the robot knows of its surroundings: IR-blocked directions and neighbours."""
-        next_states = self._next_states.get(cell)
-        if next_states is None:
-            here = self.maze.state(cell)
-            next_states = self._next_states[cell] = tuple(
-                self.maze.state(d.step(cell)) if self.maze.in_bounds(d.step(cell)) else here
-                for d in Direction
-            )
-        blocked: tuple[bool, ...] = self.corrector.physical_blocked(readings)
-        known = self.state.known_blocked.get(cell)
-        if known:
-            blocked = tuple(b or d in known for d, b in enumerate(blocked))
-        return {"blocked": blocked, "next_states": next_states, "bumped": bumped}
+        return self.surroundings.info(cell, readings, bumped, self.state)
 
     def begin_trial(self) -> None:
         """The learner starts an attempt from the start cell."""
@@ -189,16 +179,7 @@ class InterfaceLoop:
         """The intent record, the MOVE, and the cell the camera confirms it reached: (the
         result, that cell, whether no command followed the MOVE's reply)."""
         st = self.state
-        self.record(
-            {
-                "kind": RecordKind.INTENT,
-                "trial": st.trial + 1,
-                "step": st.steps_in_trial + 1,
-                "cell": list(st.cell),
-                "move": direction.name,
-                "epsilon": self.schedule.value,
-            }
-        )
+        self.record(intent_record(st, direction, self.schedule.value))
         hands = st.interventions  # a hand during the MOVE (a stuck robot's) moved it too
         result = self._move(st.cell, direction)
         mark = self._commands_so_far()
@@ -227,22 +208,9 @@ class InterfaceLoop:
 
     def _log_result(self, result: MoveResult, nxt: Cell, reward: float) -> None:
         """The step's result record: what the robot reported and where the camera saw it."""
-        st = self.state
-        self.record(
-            {
-                "kind": RecordKind.RESULT,
-                "trial": st.trial + 1,
-                "step": st.steps_in_trial,
-                "outcome": result.outcome.name,
-                "cell": list(nxt),
-                "reward": reward,
-                "ir": list(result.readings.ir_detected),
-                "touch": result.readings.touch,
-                "heading": result.readings.heading.name,
-                "seen": self._seen_cell(),
-                "sim_s": round(self.link.now_s(), 4),
-            }
-        )
+        seen = self.corrector.sight.last_detection
+        seen_cell = None if seen is None else seen.cell
+        self.record(result_record(self.state, result, nxt, reward, seen_cell, self.link.now_s()))
 
     def _finish_trial(self, reached_goal: bool) -> None:
         """The trial's end (the goal reached, or given up): ε steps on a success, the robot
@@ -258,11 +226,6 @@ class InterfaceLoop:
             st.gave_up += 1
         self.corrector.timed("return", self.return_to_start)
         self.begin_trial()
-
-    def _seen_cell(self) -> list[int] | None:
-        """The cell of the camera's last detection (the step log's record of what it saw)."""
-        seen = self.corrector.sight.last_detection
-        return None if seen is None or seen.cell is None else list(seen.cell)
 
     def _verified_next(self, cell: Cell, direction: Direction, result: MoveResult) -> Cell:
         """The cell the learner moves to: where the move was meant to go if it reported

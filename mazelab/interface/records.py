@@ -5,6 +5,12 @@
 from __future__ import annotations
 
 from enum import StrEnum
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from mazelab.directions import Cell, Direction
+    from mazelab.interface.state import LoopState
+    from mazelab.link.results import MoveResult
 
 
 class RecordKind(StrEnum):
@@ -42,3 +48,41 @@ _RESULTS = {
 }
 COMMAND_INTENTS = frozenset(_RESULTS)
 """Record kinds written just before a command goes to the robot."""
+
+
+def intent_record(state: LoopState, direction: Direction, epsilon: float) -> dict[str, Any]:
+    """The record before a learning step's MOVE from `state.cell` toward `direction`."""
+    return {
+        "kind": RecordKind.INTENT,
+        "trial": state.trial + 1,
+        "step": state.steps_in_trial + 1,
+        "cell": list(state.cell),
+        "move": direction.name,
+        "epsilon": epsilon,
+    }
+
+
+def result_record(
+    state: LoopState,
+    result: MoveResult,
+    cell: Cell,
+    reward: float,
+    seen: Cell | None,
+    sim_s: float,
+) -> dict[str, Any]:
+    """The record after a learning step: what the robot reported (`result`), the `cell`
+    the learner is now in, the cell the camera last `seen` the robot in and the link's
+    clock [s]."""
+    return {
+        "kind": RecordKind.RESULT,
+        "trial": state.trial + 1,
+        "step": state.steps_in_trial,
+        "outcome": result.outcome.name,
+        "cell": list(cell),
+        "reward": reward,
+        "ir": list(result.readings.ir_detected),
+        "touch": result.readings.touch,
+        "heading": result.readings.heading.name,
+        "seen": None if seen is None else list(seen),
+        "sim_s": round(sim_s, 4),
+    }

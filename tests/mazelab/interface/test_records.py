@@ -8,7 +8,10 @@ import re
 
 import pytest
 
-from mazelab.interface.records import COMMAND_INTENTS, RecordKind
+from mazelab.directions import Direction
+from mazelab.interface.records import COMMAND_INTENTS, RecordKind, intent_record, result_record
+from mazelab.interface.state import LoopState
+from mazelab.link.results import MoveOutcome, MoveResult, Readings
 from tests.conftest import REPO_ROOT
 
 
@@ -49,3 +52,20 @@ def test_the_docs_list_every_kind_and_no_other() -> None:
         f"docs/lab-runs.md lists {sorted(documented - set(RecordKind))} that are not kinds "
         f"and leaves out {sorted(set(RecordKind) - documented)}"
     )
+
+
+def test_a_learning_steps_records_hold_the_fields_the_docs_list() -> None:
+    state = LoopState(cell=(5, 0), trial=2, steps_in_trial=7)
+    reading = Readings((9, 9, 9, 9), (True, False, False, False), (30, 30, 30), (False,) * 3,
+                       False, Direction.N)  # fmt: skip
+    intent = intent_record(state, Direction.E, 0.25)
+    result = result_record(
+        state, MoveResult(MoveOutcome.BLOCKED, reading, 1.5), (5, 0), 0.0, None, 12.345678
+    )
+    documented = documented_fields()
+    assert set(intent) == documented["intent"], f"intent: {sorted(intent)}"
+    assert set(result) == documented["result"], f"result: {sorted(result)}"
+    assert (intent["trial"], intent["step"], intent["move"]) == (3, 8, "E"), intent
+    assert (result["step"], result["outcome"], result["seen"]) == (7, "BLOCKED", None), result
+    assert result["ir"] == [True, False, False, False], result
+    assert result["sim_s"] == 12.3457, result
