@@ -17,7 +17,7 @@ from typing import Any
 
 from mazelab.directions import Cell, Direction
 from mazelab.errors import MazelabError
-from mazelab.interface.heading import astray_offset, refitted_offset
+from mazelab.interface.heading import HeadingBelief
 from mazelab.interface.lab_hand import LabHand
 from mazelab.interface.records import RecordKind
 from mazelab.interface.routes import first_step, off_border
@@ -78,8 +78,9 @@ class Corrector:
         self.state = state
         self.max_corrections = max_corrections
         self.record = record or (lambda _: None)
-        self.hand = LabHand(place, max_interventions, state, sight)
+        self.hand = LabHand(place, max_interventions, sight)
         self.in_bounds = in_bounds
+        self.heading = HeadingBelief(in_bounds)
 
     def timed(self, phase: str, action: Callable[[], Any]) -> Any:
         """Run `action`, adding its simulated and wall time to `phase`."""
@@ -96,36 +97,57 @@ class Corrector:
     def _lend_a_hand(self, target: Cell, seen: Cell | None, why: str) -> bool:
         """The lab hand lifts the robot onto `target` (`LabHand.lift`, logged); False if
         it did not."""
-        lifted = self.hand.lift(target, seen, why)
-        if lifted is not None:
-            self.record(lifted)
+        lifted = self.hand.lift(self.state, target, seen, why)
+        self._record_if(lifted)
         return lifted is not None
 
+    def _record_if(self, record: dict[str, Any] | None) -> None:
+        """Write `record` to the step log, if there is one."""
+        if record is not None:
+            self.record(record)
+
     def recentre(self, cell: Cell) -> None:
-        """Out to a known-free neighbour and back across the tape, for each axis on which the
-        robot stands off its cell centre by more than RECENTRE_CELLS: crossing the tape is
-        what resets the firmware's position along the axis it drives. It leaves on the side
-        away from the offset where it can (toward it, the line sensors may already be past
-        the tape and the drive overshoots a cell, which the correction then undoes)."""
-        dx, dy = self.sight.offset_in_cell()
-        for off, (east_or_south, west_or_north) in (
-            (dx, (Direction.E, Direction.W)),
-            (dy, (Direction.S, Direction.N)),
+        """Out to a neighbour and back across the tape, for each axis on which the robot
+        stands off its cell centre by more than RECENTRE_CELLS (each a `recentre_needed`
+        record): crossing the tape is what resets the firmware's position along the axis it
+        drives. It leaves on the side away from the offset where it can (toward it, the line
+        sensors may already be past the tape and the drive overshoots a cell, which the
+        correction then undoes). With no known-free way on an axis, a way the IR sees free
+        will do (the record's `ir_way`, None if there is none). Each axis's offset is read
+        from the latest look: a drive out and back on one axis can leave the robot off on
+        the other."""
+        for axis, (east_or_south, west_or_north) in enumerate(
+            ((Direction.E, Direction.W), (Direction.S, Direction.N))
         ):
+            off = self.sight.offset_in_cell()[axis]
             if abs(off) < RECENTRE_CELLS:
                 continue
             away, toward = (
                 (west_or_north, east_or_south) if off > 0 else (east_or_south, west_or_north)
             )
+            needed = {
+                "kind": RecordKind.RECENTRE_NEEDED,
+                "cell": list(cell),
+                "offset": round(off, 3),
+            }
             out = next((d for d in (away, toward) if d.step(cell) in self.state.known_free), None)
+            if out is None:  # no cell on this axis seen: the IR, asked, may see a way
+                ir_free = self._ir_free(cell)
+                out = next((d for d in (away, toward) if d in ir_free), None)
+                needed["ir_way"] = None if out is None else out.name
+            self.record(needed)
             if out is None:
                 continue
-            self.record(
-                {"kind": RecordKind.RECENTRE_NEEDED, "cell": list(cell), "offset": round(off, 3)}
-            )
             self.state.recentres += 1
             self._out_and_back(cell, out)
             self.bring_to(cell, recentre=False)
+
+    def _ir_free(self, cell: Cell) -> set[Direction]:
+        """The ways out of `cell` onto the maze that the IR, asked now, sees free (a SENSE)."""
+        readings: Readings = self.timed("sense", self.client.sense)
+        blocked = readings.blocked(self.state.heading_offset)
+        on_maze = self.in_bounds or (lambda _: True)
+        return {d for d in Direction if not blocked[d] and on_maze(d.step(cell))}
 
     def _out_and_back(self, cell: Cell, out: Direction) -> bool:
         """Drive from `cell` to its neighbour `out` and back (recentres); not back if the
@@ -144,7 +166,7 @@ class Corrector:
         refused: dict[tuple[Cell, Direction], int] = {}
         while True:
             seen = self.timed("vision", self.look)
-            self._check_heading(seen)
+            self._record_if(self.heading.after_look(self.state, seen, self.sight))
             if seen == target:
                 if recentre:
                     self.recentre(target)
@@ -240,31 +262,16 @@ class Corrector:
             self._refused_toward_free(cell, result.readings)
         return result
 
-    def _check_heading(self, seen: Cell | None) -> None:
-        """If the last move went another way than asked, the robot's heading belief is off by
-        that many quarter turns: remember it and ask for directions accordingly."""
-        st = self.state
-        if st.pending_move is None or seen is None:
-            return
-        start, asked, offset = st.pending_move
-        st.pending_move = None
-        if self.sight.near_centre(0.25):  # else not a clean one-cell move: no evidence
-            went = astray_offset(start, asked, seen, offset, st.heading_offset)
-            self._take_offset(went, "moved astray")
-
     def _refused_toward_free(self, cell: Cell, readings: Readings) -> None:
         """A move from `cell` toward a cell the robot has stood in was refused: no obstacle,
-        so the heading belief may be off. If its IR `readings` do not fit the known cells
-        around in the heading believed, take the nearest that fits: a wrong pick shows at the
-        next move, which goes astray or is refused. After REFUSALS_BEFORE_A_HAND in a row, a
-        hand sets the robot square on `cell`; with none left, CorrectionError."""
+        so the heading belief may be off (`HeadingBelief.after_refusal`). After
+        REFUSALS_BEFORE_A_HAND in a row, a hand sets the robot square on `cell`; with none
+        left, CorrectionError."""
         st = self.state
         st.refusals_in_a_row += 1
         log.info("a move from %s refused toward a cell stood in (%d in a row)", cell,
                  st.refusals_in_a_row)  # fmt: skip
-        if self.in_bounds is not None:
-            fit = refitted_offset(readings, cell, st.known_free, self.in_bounds, st.heading_offset)
-            self._take_offset(fit, "IR against the map")
+        self._record_if(self.heading.after_refusal(st, cell, readings))
         if st.refusals_in_a_row < REFUSALS_BEFORE_A_HAND:
             return
         st.refusals_in_a_row = 0
@@ -274,10 +281,3 @@ class Corrector:
                 "toward cells it has stood in, and no hand is left: it may stand askew, or be "
                 "wedged"
             )
-
-    def _take_offset(self, offset: int | None, reason: str) -> None:
-        """Take a new heading offset (None: keep the belief), counted and logged with why."""
-        if offset is not None:
-            self.state.heading_offset = offset
-            self.state.heading_fixes += 1
-            self.record({"kind": RecordKind.HEADING, "reason": reason, "offset": offset})

@@ -1,13 +1,20 @@
 """Which way the robot faces: from a move the camera saw go astray, or from its IR readings
 against what the camera has shown of the cells around it (a robot that refuses a move toward
-a cell it has been seen in, with a heading belief off by quarter turns no move gave away)."""
+a cell it has been seen in, with a heading belief off by quarter turns no move gave away);
+`HeadingBelief` keeps the loop's belief by them."""
 
 from __future__ import annotations
 
 from collections.abc import Callable, Container
+from typing import TYPE_CHECKING, Any
 
 from mazelab.directions import Cell, Direction
+from mazelab.interface.records import RecordKind
 from mazelab.link.results import Readings
+
+if TYPE_CHECKING:
+    from mazelab.interface.sight import Sight
+    from mazelab.interface.state import LoopState
 
 CLEAN_START_CELLS = 0.2  # a start this near the tape a move crossed gives no evidence
 
@@ -71,3 +78,44 @@ def astray_offset(
         if went.step(start) == seen and int(went) != asked and toward <= CLEAN_START_CELLS:
             return (believed + int(went) - asked) % 4
     return None
+
+
+class HeadingBelief:
+    """Keeps the loop's heading offset (`LoopState.heading_offset`, passed on each call: a
+    resume puts a new state in the loop) true to what the camera and the IR show. Each
+    change is counted, and returned as its `heading` record for the step log. Without
+    `in_bounds` a refusal's readings are not matched against the map."""
+
+    def __init__(self, in_bounds: Callable[[Cell], bool] | None) -> None:
+        self.in_bounds = in_bounds
+
+    def after_look(self, st: LoopState, seen: Cell | None, sight: Sight) -> dict[str, Any] | None:
+        """If the last MOVED (`st.pending_move`) went another way than asked, by the cell
+        `seen` now, the belief is off by that many quarter turns (unless the robot now stands
+        far from a centre: not a clean one-cell move, no evidence)."""
+        if st.pending_move is None or seen is None:
+            return None
+        start, asked, offset = st.pending_move
+        st.pending_move = None
+        if not sight.near_centre(0.25):
+            return None
+        went = astray_offset(start, asked, seen, offset, st.heading_offset)
+        return self.take(st, went, "moved astray")
+
+    def after_refusal(self, st: LoopState, cell: Cell, readings: Readings) -> dict[str, Any] | None:
+        """A move from `cell` toward a cell the robot has stood in was refused: if its IR
+        `readings` do not fit the known cells around in the heading believed, take the
+        nearest that fits (a wrong pick shows at the next move, astray or refused)."""
+        if self.in_bounds is None:
+            return None
+        fit = refitted_offset(readings, cell, st.known_free, self.in_bounds, st.heading_offset)
+        return self.take(st, fit, "IR against the map")
+
+    @staticmethod
+    def take(st: LoopState, offset: int | None, reason: str) -> dict[str, Any] | None:
+        """Take a new heading offset (None: keep the belief), counted: its record."""
+        if offset is None:
+            return None
+        st.heading_offset = offset
+        st.heading_fixes += 1
+        return {"kind": RecordKind.HEADING, "reason": reason, "offset": offset}

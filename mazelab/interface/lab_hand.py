@@ -24,27 +24,22 @@ class LabHand:
             None where no one is at hand (the real robot): nothing is ever lifted.
         max_lifts: how often the hand may be lent in a run (`LoopState.interventions`
             counts them).
-        state: the loop's state (the count, the heading belief, the pending move).
         sight: told that the robot moved.
     """
 
-    def __init__(
-        self,
-        place: Callable[[Cell], bool] | None,
-        max_lifts: int,
-        state: LoopState,
-        sight: Sight,
-    ) -> None:
+    def __init__(self, place: Callable[[Cell], bool] | None, max_lifts: int, sight: Sight) -> None:
         self.place = place
         self.max_lifts = max_lifts if place is not None else 0
-        self.state = state
         self.sight = sight
 
-    def lift(self, target: Cell, seen: Cell | None, why: str) -> dict[str, Any] | None:
-        """Lift the robot onto `target`: its `intervention` record (with `seen` and `why`),
-        for the step log; None if no lift is left, or the robot cannot stand there (a
-        claimed move into a cube)."""
-        st = self.state
+    def lift(
+        self, st: LoopState, target: Cell, seen: Cell | None, why: str
+    ) -> dict[str, Any] | None:
+        """Lift the robot onto `target`, counted in the loop's state `st` (which also forgets
+        its heading offset and pending move): its `intervention` record (with `seen` and
+        `why`), for the step log; None if no lift is left, or the robot cannot stand there (a
+        claimed move into a cube). The state is passed on each lift, not kept: a resume
+        puts a new one in the loop."""
         if self.place is None or st.interventions >= self.max_lifts:
             return None
         if not self.place(target):

@@ -2,7 +2,8 @@
 learner as the bump it was; a refusal toward a cell the camera has seen the robot in is a
 fault of the robot's, not an obstacle, is not remembered as one, and its IR readings show a
 heading belief a quarter turn off; a robot that refuses every such move gets a hand, and
-then stops the run; a walk back whose every move times out stops."""
+then stops the run; a walk back whose every move times out stops; a robot off its cell's
+centre recentres through a way its IR sees free, never at a cube."""
 
 from __future__ import annotations
 
@@ -261,6 +262,90 @@ def test_a_recentre_refused_on_its_way_out_does_not_drive_back(
         corrector.recentre(ABOVE)
         drives = [(r["cell"], r["move"]) for r in records if r["kind"] == "recentre"]
         assert drives == [([4, 0], "S")], f"one drive out (south, away from the offset): {drives}"
+    finally:
+        run.close()
+
+
+@pytest.mark.slow
+def test_a_robot_off_centre_recentres_through_a_way_its_ir_sees_free(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The robot stands 0.13 cells east of (4, 0)'s centre, and no cell east or west of it
+    has been seen: west is the border, east (4, 1) is free. The IR, asked, sees east free,
+    so the recentre drives out there and back, and the robot ends near the centre. Before,
+    only cells the camera had seen counted, and the robot drove on off centre (into a
+    corridor, its body scraped a cube and turned it askew)."""
+    run = _open(tmp_path)
+    try:
+        corrector, twin = run.loop.corrector, run.backend.twin
+        corrector.bring_to(ABOVE)
+        assert (4, 1) not in corrector.state.known_free, "east of (4, 0) is not seen yet"
+        twin.world.place_robot(ABOVE, twin.firmware.heading, offset_m=(0.02, 0.0))
+        corrector.sight.moved()
+        assert corrector.look() == ABOVE
+        records = _records(run, monkeypatch)
+        corrector.recentre(ABOVE)
+        drives = [(r["cell"], r["move"]) for r in records if r["kind"] == "recentre"]
+        assert drives == [([4, 0], "E"), ([4, 1], "W")], f"out east and back: {drives}"
+        x_m, _, _ = twin.world.true_pose()
+        centre_x_m, _ = run.maze.cell_centre_m(ABOVE)
+        assert abs(x_m - centre_x_m) < 0.007, f"{1e3 * (x_m - centre_x_m):.1f} mm off centre"
+    finally:
+        run.close()
+
+
+@pytest.mark.slow
+def test_a_recentre_reads_each_axis_from_the_latest_look(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The robot stands east of (4, 0)'s centre; its drive out east and back leaves it north
+    of the centre instead (as a drive across can). The north-south axis is judged from the
+    look after that drive, so the robot then recentres south and back too. Before, both
+    axes were judged from the first look, and the robot drove on off centre."""
+    run = _open(tmp_path)
+    try:
+        corrector, twin = run.loop.corrector, run.backend.twin
+        corrector.bring_to((4, 1))  # east of (4, 0): seen free
+        corrector.bring_to(ABOVE)
+        twin.world.place_robot(ABOVE, twin.firmware.heading, offset_m=(0.02, 0.0))
+        corrector.sight.moved()
+        assert corrector.look() == ABOVE
+        real_out_and_back = corrector._out_and_back
+
+        def leaves_it_north(cell: Cell, out: Direction) -> bool:
+            monkeypatch.setattr(corrector, "_out_and_back", real_out_and_back)  # once
+            twin.world.place_robot(ABOVE, twin.firmware.heading, offset_m=(0.0, 0.02))
+            corrector.sight.moved()
+            return True
+
+        monkeypatch.setattr(corrector, "_out_and_back", leaves_it_north)
+        records = _records(run, monkeypatch)
+        corrector.recentre(ABOVE)
+        needed = [r["offset"] for r in records if r["kind"] == "recentre_needed"]
+        assert len(needed) == 2, f"both axes need recentring, one after the other: {needed}"
+        assert needed[1] < 0, f"the second offset is north (negative): {needed}"
+        drives = [(r["cell"], r["move"]) for r in records if r["kind"] == "recentre"]
+        assert drives == [([4, 0], "S"), ([5, 0], "N")], f"out south and back: {drives}"
+    finally:
+        run.close()
+
+
+@pytest.mark.slow
+def test_no_recentre_drives_at_a_cube_or_the_border(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """On the goal (0, 5) a cube stands west and the border east: a robot off centre to the
+    east has no way out on that axis, and none is driven."""
+    run = _open(tmp_path)
+    try:
+        corrector, twin = run.loop.corrector, run.backend.twin
+        twin.world.place_robot((0, 5), twin.firmware.heading, offset_m=(0.02, 0.0))
+        corrector.sight.moved()
+        assert corrector.look() == (0, 5)
+        records = _records(run, monkeypatch)
+        corrector.recentre((0, 5))
+        drives = [(r["cell"], r["move"]) for r in records if r["kind"] == "recentre"]
+        assert drives == [], f"no way east or west of the goal is free: {drives}"
     finally:
         run.close()
 

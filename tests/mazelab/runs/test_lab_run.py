@@ -119,13 +119,14 @@ def test_a_sense_goes_out_only_when_the_robot_moved_since_the_last_reply(
 ) -> None:
     # a MOVE's reply answers the next step's query: a SENSE goes out at the start (the robot
     # left where it stood), after each return to the start and after a step whose move was
-    # followed by other commands
+    # followed by other commands; and a recentre with no seen way asks the IR for one
     summary, records = lab_run.summary, lab_run.records
     drives = (RecordKind.INTENT, RecordKind.CORRECTION, RecordKind.RECENTRE, RecordKind.RETURN)
     moves = sum(r["kind"] in drives for r in records)
     link = summary["link"]
     senses = link["frames_sent"] - link["retries"] - 1 - moves  # less the HELLO
-    expected = 1 + len(summary["actions_per_trial"]) + _steps_moved_after(records)
+    ways_asked = sum(r["kind"] == RecordKind.RECENTRE_NEEDED and "ir_way" in r for r in records)
+    expected = 1 + len(summary["actions_per_trial"]) + _steps_moved_after(records) + ways_asked
     assert senses == expected, f"{senses} SENSE commands, {expected} needed"
 
 

@@ -21,11 +21,13 @@ import pytest
 from mazelab.errors import ConfigError
 from mazelab.interface.correction import CorrectionError
 from mazelab.interface.records import COMMAND_INTENTS, RecordKind
+from mazelab.interface.state import LoopState
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
 from mazelab.runs.launch import resume_run, start_run
+from mazelab.runs.opening import open_run
 from mazelab.runs.settings import LabSettings, TwinSettings
 from mazelab.runs.summary import RunSummary
 from mazelab.simulation.simulate import SimulationConfig, run_one
@@ -114,7 +116,8 @@ def test_servo_drift_is_caught_by_vision_and_the_run_still_converges(tmp_path: P
     folder, summary = start_run(config, tmp_path / "run")
     records = StepLog.read(folder / "steps.jsonl")
     needed = [r for r in records if r["kind"] == "recentre_needed"]
-    assert summary["recentres"] == len(needed) > 0, "the drift should be seen off centre"
+    done = [r for r in needed if r.get("ir_way", "seen") is not None]  # a way out was found
+    assert summary["recentres"] == len(done) > 0, "the drift should be seen off centre"
     assert summary["corrections"] == sum(r["kind"] == "correction" for r in records)
     assert summary["interventions"] == 0, "1 % drift needs no hand"
     shortest = shortest_path_length(load_maze("lab-6x6-6"))
@@ -274,6 +277,31 @@ def test_when_corrections_run_out_the_lab_hand_places_the_robot_and_says_so(
         start_run(strict, tmp_path / "strict")
     assert (tmp_path / "strict" / "checkpoint.json").exists(), "kept for --resume"
     assert not (tmp_path / "strict" / "summary.json").exists()
+
+
+@pytest.mark.slow
+def test_a_hand_after_a_resume_counts_in_the_resumed_state(tmp_path: Path) -> None:
+    """A resume puts a new loop state in the loop (as `Run.restore` does); a hand lent after
+    it counts there and clears that state's heading offset. In 0.17.0 the hand kept the
+    state it was built with: after a resume it counted in the old one (so the run could lend
+    more hands than allowed) and left the new one's offset, and the resumed run steered off
+    what the uninterrupted one did."""
+    config = RunConfig(maze="lab-6x6-6", trials=1, seed=0, fsync=False, interventions=1)
+    run = open_run(config, tmp_path / "run")
+    try:
+        loop = run.loop
+        resumed = LoopState.from_dict(loop.state.state_dict())
+        resumed.heading_offset = 3
+        loop.state = resumed
+        assert loop.corrector._lend_a_hand(loop.state.cell, None, "a test"), "a hand is left"
+        assert (resumed.interventions, resumed.heading_offset) == (1, 0), (
+            f"counted {resumed.interventions}, offset {resumed.heading_offset}"
+        )
+        assert not loop.corrector._lend_a_hand(loop.state.cell, None, "a test"), (
+            "one hand was allowed, and it has been lent"
+        )
+    finally:
+        run.close()
 
 
 @pytest.mark.slow
