@@ -17,7 +17,7 @@ from typing import Any
 
 from mazelab.directions import Cell, Direction
 from mazelab.errors import MazelabError
-from mazelab.interface.heading import HeadingBelief, fits_heading
+from mazelab.interface.heading import HeadingBelief
 from mazelab.interface.lab_hand import LabHand
 from mazelab.interface.records import RecordKind
 from mazelab.interface.routes import first_step, off_border
@@ -143,16 +143,11 @@ class Corrector:
             self.bring_to(cell, recentre=False)
 
     def _ir_free(self, cell: Cell) -> set[Direction]:
-        """The ways out of `cell` onto the maze that the IR, asked now, sees free (a SENSE);
-        none when its readings do not fit the map in the heading believed (a robot askew)."""
+        """The ways out of `cell` onto the maze that the IR, asked now, sees free (a SENSE)."""
         readings: Readings = self.timed("sense", self.client.sense)
-        st = self.state
-        if self.in_bounds is None or not fits_heading(
-            readings, cell, st.known_free, self.in_bounds, st.heading_offset
-        ):
-            return set()
-        blocked = readings.blocked(st.heading_offset)
-        return {d for d in Direction if not blocked[d] and self.in_bounds(d.step(cell))}
+        blocked = readings.blocked(self.state.heading_offset)
+        on_maze = self.in_bounds or (lambda _: True)
+        return {d for d in Direction if not blocked[d] and on_maze(d.step(cell))}
 
     def _out_and_back(self, cell: Cell, out: Direction) -> bool:
         """Drive from `cell` to its neighbour `out` and back (recentres); not back if the

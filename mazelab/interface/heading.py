@@ -28,19 +28,7 @@ def offsets_that_fit(
     """The heading offsets (quarter turns clockwise of the heading the robot reports) under
     which its IR readings fit what is known around `cell`: nothing seen toward a cell the
     robot has stood in (`free`), and the maze's border seen on every side it lies."""
-    return [offset for offset in range(4) if fits_heading(readings, cell, free, in_bounds, offset)]
-
-
-def fits_heading(
-    readings: Readings,
-    cell: Cell,
-    free: Container[Cell],
-    in_bounds: Callable[[Cell], bool],
-    offset: int,
-) -> bool:
-    """Whether the IR readings fit what is known around `cell` with the robot facing
-    `offset` quarter turns clockwise of the heading it reports (`offsets_that_fit`)."""
-    return _fits(readings.blocked(offset), cell, free, in_bounds)
+    return [offset for offset in range(4) if _fits(readings.blocked(offset), cell, free, in_bounds)]
 
 
 def _fits(

@@ -331,32 +331,6 @@ def test_a_recentre_reads_each_axis_from_the_latest_look(
 
 
 @pytest.mark.slow
-def test_an_ir_that_does_not_fit_the_map_gives_no_way_to_recentre(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """The same robot east of (4, 0)'s centre, but turned a quarter clockwise of what its
-    firmware believes: its IR sees the border where the map has none and misses it where
-    it is, so what it calls free is not trusted and no recentre drives (an askew robot's
-    IR sent 0.18.0's first try into a cube)."""
-    run = _open(tmp_path)
-    try:
-        corrector, twin = run.loop.corrector, run.backend.twin
-        corrector.bring_to(ABOVE)
-        turned = twin.firmware.heading.turned(1)
-        twin.world.place_robot(ABOVE, turned, offset_m=(0.02, 0.0))
-        corrector.sight.moved()
-        assert corrector.look() == ABOVE
-        records = _records(run, monkeypatch)
-        corrector.recentre(ABOVE)
-        needed = [r for r in records if r["kind"] == "recentre_needed"]
-        assert [r.get("ir_way", "?") for r in needed] == [None], f"asked, no way: {needed}"
-        drives = [r for r in records if r["kind"] == "recentre"]
-        assert drives == [], f"no drive on an IR that does not fit: {drives}"
-    finally:
-        run.close()
-
-
-@pytest.mark.slow
 def test_no_recentre_drives_at_a_cube_or_the_border(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
