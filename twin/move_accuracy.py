@@ -40,10 +40,11 @@ class MoveError:
 
 
 def move_errors(
-    config: TwinConfig, moves: int, seed: int, maze: str = "lab-15x15"
+    config: TwinConfig, moves: int, seed: int, maze_name: str = "lab-15x15"
 ) -> list[MoveError]:
-    """The errors of up to `moves` MOVEs (those that end MOVED) from random free cells."""
-    grid = load_maze(maze)
+    """The errors of up to `moves` MOVEs (those that end MOVED) from random free cells of
+    the maze `maze_name`."""
+    grid = load_maze(maze_name)
     world = TwinWorld(grid, config)
     firmware = CoreFirmware(world, np.random.default_rng(0))
     rng = np.random.default_rng(seed)
