@@ -27,6 +27,7 @@ class CoreLibrary:
         self.phase = ctypes.c_int.in_dll(lib, "phase")
         self.heading = ctypes.c_int.in_dll(lib, "heading")
         self.outcome = ctypes.c_int.in_dll(lib, "outcome")
+        self.trim = ctypes.c_int.in_dll(lib, "trim")
         self.boot_id = ctypes.c_int.in_dll(lib, "boot_id")
         self.last_command_id = ctypes.c_int.in_dll(lib, "last_command_id")
         self.payload = (ctypes.c_int * 16).in_dll(lib, "payload_out")

@@ -43,6 +43,8 @@
 #define TO_LINE_LIMIT_TICKS 200
 #define SQUARE_LIMIT_TICKS 60
 #define SETTLE_TICKS 7
+#define TRIM_GAIN 2
+#define TRIM_LIMIT 60
 #define DEBOUNCE_TICKS 2
 #define MOVE_LIMIT_TICKS 500
 #define DRIVE 100
@@ -133,17 +135,32 @@ int square_tick;        /* drive tick at which squaring began, -1 before */
 int streak[3];
 int latched[3];
 int squarings;
+int square_side;        /* which sensor found the tape first: 1 left, -1 right, 0 both */
+int turned;             /* the running move began with a turn */
+int trim;               /* per mille of speed, driving straight: > 0 slows the left servo, < 0 the right */
 int frame_handled;
 
 int payload_out[MAX_PAYLOAD];
 
 /* ---- outputs ---- */
+/* Servo commands [percent of full speed]. Both wheels forward alike is driving straight:
+   the trim learned from the squarings (trim_from_squaring) slows the faster servo. */
 void set_wheels(int left, int right)
 {
+    long l;
+    long r;
     left_cmd = left;
     right_cmd = right;
-    out_pulse_left = LEFT_SERVO_STOP + (int)((long)left * (long)SERVO_SPAN / 100L);
-    out_pulse_right = RIGHT_SERVO_STOP - (int)((long)right * (long)SERVO_SPAN / 100L);
+    l = (long)left * (long)SERVO_SPAN;
+    r = (long)right * (long)SERVO_SPAN;
+    if (left == right && left > 0 && trim > 0) {
+        l = l * (long)(1000 - trim) / 1000L;
+    }
+    if (left == right && left > 0 && trim < 0) {
+        r = r * (long)(1000 + trim) / 1000L;
+    }
+    out_pulse_left = LEFT_SERVO_STOP + (int)(l / 100L);
+    out_pulse_right = RIGHT_SERVO_STOP - (int)(r / 100L);
 }
 
 void tx_push(int buf[], int n)
@@ -240,6 +257,9 @@ void core_boot(int id, int platform_letter)
     turn_carry[0] = 0;
     turn_carry[1] = 0;
     squarings = 0;
+    square_side = 0;
+    turned = 0;
+    trim = 0;
     out_tx_len = 0;
     out_motion = 0;
     core_needs = 0;
@@ -372,12 +392,33 @@ void latch_lines()
     }
 }
 
+/* A straight move reaches the tape askew by what the servos' difference turned it since the
+   last squaring (the last stretch and this approach): the tape found first by the left
+   sensor means the robot veered right, so the left servo is trimmed slower, in proportion to
+   the periods the squaring took. Turns, whose own error would swamp it, teach nothing. */
+void trim_from_squaring()
+{
+    if (turned) {
+        return;
+    }
+    trim = trim + TRIM_GAIN * square_side * (drive_ticks - square_tick);
+    if (trim > TRIM_LIMIT) {
+        trim = TRIM_LIMIT;
+    }
+    if (trim < -TRIM_LIMIT) {
+        trim = -TRIM_LIMIT;
+    }
+}
+
 /* Squaring up on the tape: each wheel stops where its own sensor found the tape and the
    other creeps on, until both have (or the limit runs out); then the last stretch. */
 void square_step()
 {
     int left;
     int right;
+    if (latched[0] && latched[2]) {
+        trim_from_squaring();
+    }
     if ((latched[0] && latched[2]) || drive_ticks - square_tick > SQUARE_LIMIT_TICKS) {
         set_wheels(DRIVE, DRIVE);
         begin_phase(PH_CENTRE, LINE_TO_CENTRE_TICKS);
@@ -416,7 +457,8 @@ void drive_step()
     latch_lines();
     if (square_tick < 0 && (latched[0] || latched[2])) {
         square_tick = drive_ticks;
-        if (!(latched[0] && latched[2])) {
+        square_side = latched[0] - latched[2];
+        if (square_side != 0) {
             squarings++;
         }
     }
@@ -463,7 +505,8 @@ int core_tick()
         report(OUT_TIMEOUT);
     }
     if (phase == PH_START) {
-        if (!start_turn()) {
+        turned = start_turn();
+        if (!turned) {
             check_front();
         }
     } else if (phase == PH_TURN) {

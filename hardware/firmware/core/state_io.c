@@ -145,6 +145,12 @@ int core_state_io(int buf[], int save)
         progress = ((long)buf[n] << 16) | ((long)buf[n + 1] & 0xFFFFL);
     }
     n = n + 2;
+    if (save) { buf[n] = square_side; } else { square_side = buf[n]; }
+    n++;
+    if (save) { buf[n] = turned; } else { turned = buf[n]; }
+    n++;
+    if (save) { buf[n] = trim; } else { trim = buf[n]; }
+    n++;
     return n;
 }
 
