@@ -132,6 +132,7 @@ class CoreFirmware:
     def load_state_dict(self, state: dict[str, Any]) -> None:
         """Restore what `state_dict` returned (on a fresh twin of the same maze and config)."""
         values = [int(v) for v in state["core"]]
+        values += [0] * (STATE_INTS - len(values))  # a shorter snapshot (0.18.0's, no trim)
         with _OWNER.lock:
             self._release_owner()
             for k, value in enumerate(values):
@@ -164,6 +165,13 @@ class CoreFirmware:
         """Moves this robot completed, across reboots (the twin's evaluation counter; STATUS
         reports the core's own count since boot)."""
         return len(self.move_log)
+
+    @property
+    def trim_per_mille(self) -> int:
+        """The straight-drive trim the core has learned from its squarings [per mille of
+        speed]: > 0 slows the left servo, < 0 the right."""
+        with self.active() as core:
+            return int(core.trim.value)
 
     @property
     def heading(self) -> Direction:

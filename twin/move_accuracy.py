@@ -7,6 +7,12 @@ next centre's line across its way (lateral) and along it, and how far its headin
 after the timed turn, after squaring up on the tape, and at the end. A robot has 0.75 in
 (19 mm) to spare on each side in a one-cell corridor, so the lateral figures say how many
 moves along one line it can make before it scrapes.
+
+`--walk` instead drives the robot on a random walk, each MOVE from where the last one ended,
+so that each move's errors carry into the next, as in a run: it reports how far each move
+ends off its centre's line and its heading, how often the robot strayed (more than 12 mm off
+its centre or 6° askew: then it is set back on the centre, as the host's recentring or a hand
+would) and the trim the firmware learned for its servos.
 """
 
 from __future__ import annotations
@@ -25,6 +31,7 @@ from twin.core_firmware import CoreFirmware
 from twin.world import TwinConfig, TwinWorld
 
 PH_TURN, PH_DRIVE = 2, 5  # the core's phases (robot_core.c) whose ends this reads
+STRAY_MM, STRAY_DEG = 12.0, 6.0  # a walk sets the robot back on its centre beyond these
 
 
 @dataclass(frozen=True)
@@ -73,6 +80,72 @@ def move_errors(
     return errors
 
 
+@dataclass(frozen=True)
+class WalkErrors:
+    """A walk's MOVEDs: each end's offset across its way [mm] and heading error [deg]
+    (signed: left of the way, counter-clockwise), the times the robot strayed, and the
+    firmware's trim at the end [per mille]."""
+
+    lateral_mm: list[float]
+    heading_deg: list[float]
+    strays: int
+    trim_per_mille: int
+
+
+def walk_errors(
+    config: TwinConfig,
+    moves: int,
+    seed: int,
+    maze_name: str = "lab-15x15",
+    stray_mm: float = STRAY_MM,
+    stray_deg: float = STRAY_DEG,
+) -> WalkErrors:
+    """`moves` MOVEs of a random walk through free neighbours of `maze_name`'s cells, from its
+    start; after a move that ends more than `stray_mm` off its centre (either axis) or
+    `stray_deg` askew, or does not end MOVED, the robot is set back on the centre."""
+    grid = load_maze(maze_name)
+    world = TwinWorld(grid, config)
+    firmware = CoreFirmware(world, np.random.default_rng(0))
+    rng = np.random.default_rng(seed)
+    cell: Cell = grid.start
+    world.place_robot(cell, firmware.heading)
+    lateral, heading, strays = [], [], 0
+    try:
+        for _ in range(moves):
+            ways = [d for d in Direction if grid.is_free(d.step(cell))]
+            way = ways[int(rng.integers(len(ways)))]
+            if firmware.move(way).outcome is not MoveOutcome.MOVED:
+                strays += 1
+                world.place_robot(cell, firmware.heading)
+                continue
+            cell = way.step(cell)
+            x_m, y_m, yaw = world.robot.pose()
+            cx_m, cy_m = grid.cell_centre_m(cell)
+            dx_m, dy_m = x_m - cx_m, y_m - cy_m
+            lateral.append(1e3 * (-dx_m * math.sin(way.yaw_rad) + dy_m * math.cos(way.yaw_rad)))
+            heading.append(_deg_off(yaw, way.yaw_rad))
+            if 1e3 * max(abs(dx_m), abs(dy_m)) > stray_mm or abs(heading[-1]) > stray_deg:
+                strays += 1
+                world.place_robot(cell, firmware.heading)
+        trim = firmware.trim_per_mille
+    finally:
+        world.close()
+    return WalkErrors(lateral, heading, strays, trim)
+
+
+def walk_line(walks: list[WalkErrors]) -> str:
+    """Strays, lateral and heading (mean and 95th percentile of the size) and trims, one line."""
+    lateral = np.array([v for w in walks for v in w.lateral_mm])
+    heading = np.array([v for w in walks for v in w.heading_deg])
+    return (
+        f"{len(lateral)} moves, strayed {sum(w.strays for w in walks)} times; lateral mean "
+        f"{lateral.mean():+.1f} mm, p95 {np.percentile(np.abs(lateral), 95):.1f} mm; heading "
+        f"mean {heading.mean():+.1f}°, p95 {np.percentile(np.abs(heading), 95):.1f}°; trim "
+        + ", ".join(f"{w.trim_per_mille:+d}" for w in walks)
+        + " per mille"
+    )
+
+
 def _phase_ends(firmware: CoreFirmware, way: Direction) -> tuple[float, float] | None:
     """Run one MOVE `way` tick by tick; the robot's yaw [rad] when its turn ended and when
     its squaring ended, or None if it did not end MOVED (or never squared up)."""
@@ -112,7 +185,21 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--moves", type=int, default=150, help="moves a seed (default 150)")
     parser.add_argument("--seeds", type=int, default=2, help="seeds 1..N (default 2)")
+    parser.add_argument("--walk", action="store_true", help="a random walk, errors carried")
     args = parser.parse_args()
+    if args.walk:
+        walks = {
+            "default noise": TwinConfig(),
+            "3% servo drift": TwinConfig(drift=0.03),
+            "-3% servo drift": TwinConfig(drift=-0.03),
+        }
+        for name, config in walks.items():
+            runs = [
+                walk_errors(dataclasses.replace(config, seed=seed), args.moves, seed)
+                for seed in range(1, args.seeds + 1)
+            ]
+            print(f"{name:15s} {walk_line(runs)}")
+        return
     conditions = {
         "no noise": TwinConfig(noise_scale=0.0),
         "default noise": TwinConfig(),

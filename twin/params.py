@@ -70,6 +70,8 @@ class FirmwareParams:
     square_limit_s: float
     settle_ticks: int
     move_time_limit_s: float
+    trim_per_square_tick: float
+    trim_limit: float
 
 
 @dataclass(frozen=True)
@@ -190,6 +192,8 @@ def load_robot_params() -> RobotParams:
             square_limit_s=num("firmware.square_limit_s"),
             settle_ticks=int(num("firmware.settle_ticks")),
             move_time_limit_s=num("firmware.move_time_limit_s"),
+            trim_per_square_tick=num("firmware.trim_per_square_tick"),
+            trim_limit=num("firmware.trim_limit"),
         ),
         servo_mismatch=num("noise.servo_mismatch"),
         servo_jitter=num("noise.servo_jitter"),

@@ -55,6 +55,8 @@ firmware:                   # calibration constants of the motion primitives
   square_limit_s: 0.6       # one sensor on the tape, the other not by then: drive on regardless
   settle_ticks: 7           # motors off, wait for the robot to come to rest (> servo ramp)
   move_time_limit_s: 5.0    # watchdog: any command running longer stops the motors
+  trim_per_square_tick: 0.002  # a straight move's squaring slows the faster servo by this a period
+  trim_limit: 0.06          # ... up to this share of its speed
 noise:                      # standard deviations at noise scale 1
   servo_mismatch: 0.005     # fixed per robot: each servo's speed gain left after trimming (0.5 %)
   servo_jitter: 0.01        # drawn per motion primitive

@@ -67,22 +67,28 @@ static int ir_front;      /* front IR count */
 static long line_from;    /* the tape under the sensors for t in [line_from, line_to] */
 static long line_to;
 static int line_left_only; /* only the left sensor ever sees the tape */
+static int line_lag;      /* > 0: the right sensor sees it this many periods late; < 0 the left */
 static long touch_at;     /* the bumper closes at t >= touch_at (-1: never) */
 static int last_phase = -1;
 static int last_left = -1;
 static int last_right = -1;
 static int last_needs = -1;
 
+static int tape_at(long late)
+{
+    return t >= line_from + late && t <= line_to + late;
+}
+
 static void sensors(void)
 {
-    int on = t >= line_from && t <= line_to;
+    int on = tape_at(0);
     in_ir[0] = ir_front;
     in_ir[1] = 20;
     in_ir[2] = 8;
     in_ir[3] = 200;
-    in_line[0] = on ? 210 : 30;
+    in_line[0] = tape_at(line_lag < 0 ? -line_lag : 0) ? 210 : 30;
     in_line[1] = on && !line_left_only ? 205 : 35;
-    in_line[2] = on && !line_left_only ? 200 : 28;
+    in_line[2] = tape_at(line_lag > 0 ? line_lag : 0) && !line_left_only ? 200 : 28;
     in_touch = touch_at >= 0 && t >= touch_at;
 }
 
@@ -172,6 +178,7 @@ static void begin(int n)
     line_from = 40;
     line_to = 43;
     line_left_only = 0;
+    line_lag = 0;
     touch_at = -1;
     last_phase = -1;
     core_boot(0x1234, 'T');
@@ -309,6 +316,17 @@ int main(void)
     begin(14);
     move(2, 1, 50);
     run_move(1000, -1, 0, 0);
+    /* 15: the trim: straight moves that find the tape left first, a turn, right first, and
+       left first again until the limit */
+    begin(15);
+    for (i = 0; i < 11; i++) {
+        t = 0;
+        line_lag = i < 3 ? 3 : i < 5 ? -5 : 8;
+        line_from = i == 2 ? 200 : 40;
+        line_to = line_from + 3;
+        move(60 + i, i < 2 ? 0 : 1, 60 + i);
+        run_move(2000, -1, 0, 0);
+    }
     out_text("end\n");
 #ifdef __AVR__
     cli();

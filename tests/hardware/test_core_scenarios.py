@@ -263,6 +263,39 @@ def test_one_sided_tape_squares_up_for_the_limit_then_drives_on(
     assert outcomes.count(MoveOutcome.MOVED) == 8, outcomes
 
 
+def test_straight_moves_trim_the_faster_servo_from_their_squarings(
+    traces: dict[int, list[Line]],
+) -> None:
+    """Scenario 15: N, N (the right sensor 3 periods late), E (a turn: no lesson), E, E (the
+    left 5 late), then E six times (the right 8 late): each straight squaring of n periods
+    moves the trim by 2n per mille (up to 60), and every straight drive after it slows one
+    servo by the trim: the left for a trim > 0, the right for one < 0."""
+    lines = traces[15]
+    stretches, run = [], []  # the last stretch's pulses, one per move
+    for line in lines:
+        if line.phase == 6:
+            run.append((line.left, line.right))
+        elif run:
+            stretches.append(run[0])
+            run = []
+    # +2*3 twice, no lesson, -2*5 twice, +2*8 until the limit
+    trims = [6, 12, 12, 2, -8, 8, 24, 40, 56, 60, 60]
+
+    def pulses(trim: int) -> tuple[int, int]:
+        left = right = 100 * SPAN
+        if trim > 0:
+            left = left * (1000 - trim) // 1000
+        else:
+            right = right * (1000 + trim) // 1000
+        return STOP_PULSE + left // 100, STOP_PULSE - right // 100
+
+    assert stretches == [pulses(trim) for trim in trims], (
+        f"last stretches' pulses {stretches}, expected from the trims {trims}"
+    )
+    outcomes = [decode_move_reply(f.payload).outcome for f in replies(lines) if f.type == 3]
+    assert outcomes == [MoveOutcome.MOVED] * 11, outcomes
+
+
 def test_a_snapshot_mid_move_restores_the_same_run(traces: dict[int, list[Line]]) -> None:
     restored = [(ln.t, ln.phase, ln.left, ln.right, ln.needs, ln.tx) for ln in traces[13]]
     straight = [(ln.t, ln.phase, ln.left, ln.right, ln.needs, ln.tx) for ln in traces[14]]

@@ -34,6 +34,8 @@ def test_c_constants_equal_the_yaml_calibration() -> None:
         "TURN": round(100 * fw.turn_command),
         "SQUARE": round(100 * fw.square_command),
         "CREEP": round(100 * fw.creep_command),
+        "TRIM_GAIN": round(1000 * fw.trim_per_square_tick),
+        "TRIM_LIMIT": round(1000 * fw.trim_limit),
     }
     defines = _defines()
     wrong = {k: (defines.get(k), v) for k, v in expected.items() if defines.get(k) != v}

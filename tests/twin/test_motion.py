@@ -99,3 +99,27 @@ def test_a_robot_that_never_sees_the_tape_stops_at_the_to_line_limit() -> None:
         assert world.robot._command == [0.0, 0.0], "motors must be off after the timeout"
     finally:
         world.close()
+
+
+def test_a_snapshot_keeps_the_trim_and_one_from_before_the_trim_loads_with_none() -> None:
+    """The core's snapshot carries the trim; 0.18.0's snapshot, three ints shorter (no
+    squaring side, turn flag or trim), loads with the trim at 0 and the rest as saved."""
+    maze = load_maze("lab-15x15")
+    world = TwinWorld(maze, TwinConfig(seed=1, drift=0.03))
+    firmware = CoreFirmware(world, np.random.default_rng(0))
+    try:
+        for _ in range(6):  # back and forth: straight moves that learn the trim
+            for way in (Direction.N, Direction.S):
+                firmware.move(way)
+        trim = firmware.trim_per_mille
+        assert trim > 0, f"3% drift (left faster) should trim the left servo: {trim}"
+        state = firmware.state_dict()
+        fresh = CoreFirmware(world, np.random.default_rng(0))
+        fresh.load_state_dict(state)
+        assert fresh.trim_per_mille == trim, "the snapshot lost the trim"
+        older = dict(state, core=state["core"][:-3])
+        fresh.load_state_dict(older)
+        assert fresh.trim_per_mille == 0, "a snapshot without the trim must load with none"
+        assert fresh.state_dict()["core"][:-3] == older["core"], "the rest must load as saved"
+    finally:
+        world.close()

@@ -1,13 +1,14 @@
 """One MOVE's accuracy on the twin, against its true pose: the squaring on the tape takes
 out most of the timed turn's heading error, and a noise-free move ends within a few
-millimetres of the next centre's line (a corridor leaves 19 mm each side)."""
+millimetres of the next centre's line (a corridor leaves 19 mm each side). On a walk with
+servo drift the firmware's trim evens the servos out."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from twin.move_accuracy import move_errors, summary_line
+from twin.move_accuracy import move_errors, summary_line, walk_errors, walk_line
 from twin.world import TwinConfig
 
 
@@ -24,3 +25,20 @@ def test_a_noise_free_move_ends_near_the_next_centre_squared_on_the_tape() -> No
     assert lateral.max() < 6.0, f"a noise-free move ends off the line: {summary_line(errors)}"
     assert np.abs([e.final_deg for e in errors]).max() < 2.5, summary_line(errors)
     assert np.abs([e.along_mm for e in errors]).max() < 3.0, summary_line(errors)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("drift", [0.03, -0.03])
+def test_on_a_walk_with_servo_drift_the_trim_takes_out_the_veer(drift: float) -> None:
+    """3% drift veers an untrimmed robot about 2–3° a move (the walk without the trim:
+    heading mean -2.9° for +3%, +1.6° for -3%, and it strayed 30 and 17 times in 400
+    moves). The trim must learn the side (the faster servo, the left for drift > 0) and take
+    the veer out of the later moves."""
+    walk = walk_errors(TwinConfig(seed=1, drift=drift), moves=80, seed=1)
+    assert len(walk.heading_deg) >= 70, walk_line([walk])
+    assert walk.trim_per_mille * np.sign(drift) >= 12, (
+        f"the trim should slow the faster servo by about 1.5-3%: {walk_line([walk])}"
+    )
+    later = np.array(walk.heading_deg[40:])
+    assert abs(later.mean()) < 1.0, f"the later moves still veer: {walk_line([walk])}"
+    assert walk.strays <= 3, f"strayed too often: {walk_line([walk])}"
