@@ -113,8 +113,7 @@ class Corrector:
         drives. It leaves on the side away from the offset where it can (toward it, the line
         sensors may already be past the tape and the drive overshoots a cell, which the
         correction then undoes). With no known-free way on an axis, a way the IR sees free
-        will do, unless a learning step found it blocked (the record's `ir_way`, None if
-        there is none). Each axis's offset is read
+        will do (the record's `ir_way`, None if there is none). Each axis's offset is read
         from the latest look: a drive out and back on one axis can leave the robot off on
         the other."""
         for axis, (east_or_south, west_or_north) in enumerate(
@@ -144,17 +143,11 @@ class Corrector:
             self.bring_to(cell, recentre=False)
 
     def _ir_free(self, cell: Cell) -> set[Direction]:
-        """The ways out of `cell` onto the maze that the IR, asked now, sees free (a SENSE),
-        but for those a learning step found blocked (a dim cube can read free)."""
+        """The ways out of `cell` onto the maze that the IR, asked now, sees free (a SENSE)."""
         readings: Readings = self.timed("sense", self.client.sense)
         blocked = readings.blocked(self.state.heading_offset)
         on_maze = self.in_bounds or (lambda _: True)
-        found_blocked = self.state.known_blocked.get(cell, set())
-        return {
-            d
-            for d in Direction
-            if not blocked[d] and on_maze(d.step(cell)) and int(d) not in found_blocked
-        }
+        return {d for d in Direction if not blocked[d] and on_maze(d.step(cell))}
 
     def _out_and_back(self, cell: Cell, out: Direction) -> bool:
         """Drive from `cell` to its neighbour `out` and back (recentres); not back if the

@@ -295,31 +295,6 @@ def test_a_robot_off_centre_recentres_through_a_way_its_ir_sees_free(
 
 
 @pytest.mark.slow
-def test_a_recentre_never_takes_a_way_a_learning_step_found_blocked(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """As above, but a learning step on (4, 0) found east blocked (a rough, dim cube can
-    read free to the IR): the IR's word does not outweigh that, so no way is driven and the
-    record says so (`ir_way` null). Before, the recentre drove at the cube it had bumped."""
-    run = _open(tmp_path)
-    try:
-        corrector, twin = run.loop.corrector, run.backend.twin
-        corrector.bring_to(ABOVE)
-        corrector.state.known_blocked[ABOVE] = {int(Direction.E)}
-        twin.world.place_robot(ABOVE, twin.firmware.heading, offset_m=(0.02, 0.0))
-        corrector.sight.moved()
-        assert corrector.look() == ABOVE
-        records = _records(run, monkeypatch)
-        corrector.recentre(ABOVE)
-        drives = [(r["cell"], r["move"]) for r in records if r["kind"] == "recentre"]
-        assert drives == [], f"east was found blocked, west is the border: {drives}"
-        needed = [r for r in records if r["kind"] == "recentre_needed"]
-        assert [r.get("ir_way", "absent") for r in needed] == [None], needed
-    finally:
-        run.close()
-
-
-@pytest.mark.slow
 def test_a_recentre_reads_each_axis_from_the_latest_look(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
