@@ -72,8 +72,7 @@ def move_errors(
             dx_m, dy_m = x_m - cx_m, y_m - cy_m
             errors.append(MoveError(
                 _deg_off(yaws[0], target), _deg_off(yaws[1], target), _deg_off(yaw, target),
-                1e3 * (-dx_m * math.sin(target) + dy_m * math.cos(target)),
-                1e3 * (dx_m * math.cos(target) + dy_m * math.sin(target)),
+                *_across_and_along_mm(dx_m, dy_m, target),
             ))  # fmt: skip
     finally:
         world.close()
@@ -122,7 +121,7 @@ def walk_errors(
             x_m, y_m, yaw = world.robot.pose()
             cx_m, cy_m = grid.cell_centre_m(cell)
             dx_m, dy_m = x_m - cx_m, y_m - cy_m
-            lateral.append(1e3 * (-dx_m * math.sin(way.yaw_rad) + dy_m * math.cos(way.yaw_rad)))
+            lateral.append(_across_and_along_mm(dx_m, dy_m, way.yaw_rad)[0])
             heading.append(_deg_off(yaw, way.yaw_rad))
             if 1e3 * max(abs(dx_m), abs(dy_m)) > stray_mm or abs(heading[-1]) > stray_deg:
                 strays += 1
@@ -163,6 +162,12 @@ def _phase_ends(firmware: CoreFirmware, way: Direction) -> tuple[float, float] |
     if outcome != MoveOutcome.MOVED or PH_DRIVE not in ends:
         return None
     return ends.get(PH_TURN, ends[PH_DRIVE]), ends[PH_DRIVE]
+
+
+def _across_and_along_mm(dx_m: float, dy_m: float, way_rad: float) -> tuple[float, float]:
+    """An offset (east, north) [m] from a centre as (left of the way, along it) [mm]."""
+    across = -dx_m * math.sin(way_rad) + dy_m * math.cos(way_rad)
+    return 1e3 * across, 1e3 * (dx_m * math.cos(way_rad) + dy_m * math.sin(way_rad))
 
 
 def _deg_off(yaw_rad: float, target_rad: float) -> float:
