@@ -22,7 +22,9 @@ from pathlib import Path
 from mazelab.errors import DeviceError
 
 log = logging.getLogger(__name__)
-SOURCES = ("protocol.c", "robot_core.c", "state_io.c", "host_build.c")
+SOURCES = (
+    "protocol.c", "robot_core.c", "motion.c", "requests.c", "state_io.c", "host_build.c"
+)  # fmt: skip
 FLAGS = ("-shared", "-fPIC", "-O2", "-fwrapv", "-std=c99")
 
 

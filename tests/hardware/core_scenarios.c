@@ -9,6 +9,8 @@
 
 #include "protocol.c"
 #include "robot_core.c"
+#include "motion.c"
+#include "requests.c"
 #include "state_io.c"
 
 #ifdef __AVR__

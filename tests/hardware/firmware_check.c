@@ -2,6 +2,8 @@
 #include "ic_stubs.h"
 #include "protocol.c"
 #include "robot_core.c"
+#include "motion.c"
+#include "requests.c"
 #include "state_io.c"
 #define main firmware_main
 #include "handyboard.c"

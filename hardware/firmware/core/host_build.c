@@ -5,4 +5,6 @@
  */
 #include "protocol.c"
 #include "robot_core.c"
+#include "motion.c"
+#include "requests.c"
 #include "state_io.c"

@@ -1,6 +1,6 @@
 /* Snapshots of the firmware core: every state variable of protocol.c and robot_core.c, copied
  * to or from one int array, so that a host (the twin) can save the robot and restore it
- * exactly. Load after robot_core.c. The same Interactive C subset as the rest of the core;
+ * exactly. Load after requests.c. The same Interactive C subset as the rest of the core;
  * longs travel as two 16-bit halves. CORE_STATE_INTS bounds the array.
  */
 
