@@ -1,4 +1,4 @@
-"""`mazelab robot --port PORT hello|sense|move DIR|stop`: the lab's link check."""
+"""`mazelab robot --port PORT hello|sense|move DIR|stop|status`: the lab's link check."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from mazelab.cli.lists import add_baud_option, non_negative_int
 from mazelab.directions import Direction
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import serial_link
-from mazelab.interface.manual import format_readings
+from mazelab.interface.manual import format_readings, format_status
 from mazelab.link.client import RetryPolicy, RobotClient
 
 
@@ -59,8 +59,7 @@ def _robot(args: argparse.Namespace) -> int:
             client.stop()
             print("stopped")
         elif args.command == "status":
-            s = client.status()
-            print(f"busy {s.busy}, last command {s.last_command_id}, moves since boot {s.moves}")
+            print(format_status(client.status()))
         stats = client.stats.as_dict()
         print("link:", ", ".join(f"{k} {v:g}" for k, v in stats.items()))
     finally:

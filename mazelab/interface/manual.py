@@ -9,6 +9,7 @@ from mazelab.directions import Direction
 from mazelab.errors import MazelabError
 from mazelab.interface.backends import Backend
 from mazelab.link.client import RobotClient
+from mazelab.link.messages import StatusReply
 from mazelab.link.results import Readings
 from mazelab.maze.model import Maze
 from mazelab.vision.calibrate import calibrate_for_maze
@@ -17,7 +18,7 @@ from mazelab.vision.track import TrackingDetector
 log = logging.getLogger(__name__)
 HELP = (
     "commands: n | e | s | w (move one cell), sense (all sensors), where (camera), "
-    "stop, link (statistics), help, quit"
+    "status (moves, servo trim), stop, link (statistics), help, quit"
 )
 
 
@@ -32,6 +33,19 @@ def format_readings(r: Readings) -> str:
             "blocked N/E/S/W " + " ".join("yes" if b else "no" for b in r.blocked()),
         ]
     )
+
+
+def format_status(s: StatusReply) -> str:
+    """A STATUS reply as the lab reads it, one line: busy, the last command, the moves since
+    boot and the servo trim the firmware has learned."""
+    if s.trim_per_mille is None:
+        trim = "no servo trim reported (firmware before c3)"
+    elif s.trim_per_mille == 0:
+        trim = "servo trim 0"
+    else:
+        side = "left" if s.trim_per_mille > 0 else "right"
+        trim = f"servo trim {abs(s.trim_per_mille) / 10:.1f}% (the {side} servo slowed)"
+    return f"busy {s.busy}, last command {s.last_command_id}, moves since boot {s.moves}, {trim}"
 
 
 class ManualSession:
@@ -73,6 +87,7 @@ class ManualSession:
             "?": lambda: HELP,
             "sense": lambda: format_readings(self.client.sense()),
             "where": self.where,
+            "status": lambda: format_status(self.client.status()),
             "stop": self._stop,
             "link": self._link,
         }

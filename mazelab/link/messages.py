@@ -146,24 +146,31 @@ def decode_move_reply(payload: bytes) -> MoveReply:
 
 @dataclass(frozen=True)
 class StatusReply:
-    """STATUS: busy, the last command id seen, moves since boot."""
+    """STATUS: busy, the last command id seen, moves since boot, and the servo trim the
+    firmware has learned [per mille of speed: > 0 slows the left servo, < 0 the right; None
+    from firmware before c3, whose reply has no trim]."""
 
     busy: bool
     last_command_id: int
     moves: int
+    trim_per_mille: int | None = None
 
 
 def encode_status_reply(reply: StatusReply) -> bytes:
-    """STATUS reply payload (4 bytes)."""
-    return bytes(
-        [int(reply.busy), reply.last_command_id & 0xFF, reply.moves >> 8 & 0xFF, reply.moves & 0xFF]
-    )
+    """STATUS reply payload (5 bytes; 4 without a trim)."""
+    fields = [int(reply.busy), reply.last_command_id & 0xFF, reply.moves >> 8 & 0xFF,
+              reply.moves & 0xFF]  # fmt: skip
+    if reply.trim_per_mille is not None:
+        fields.append(reply.trim_per_mille & 0xFF)
+    return bytes(fields)
 
 
 def decode_status_reply(payload: bytes) -> StatusReply:
-    """Inverse of `encode_status_reply`."""
-    _need(payload, 4, "STATUS reply", exact=True)
-    return StatusReply(bool(payload[0]), payload[1], payload[2] << 8 | payload[3])
+    """Inverse of `encode_status_reply` (a 4-byte reply, from firmware before c3: no trim)."""
+    if len(payload) != 4:
+        _need(payload, 5, "STATUS reply", exact=True)
+    trim = None if len(payload) == 4 else payload[4] - 256 * (payload[4] >= 128)
+    return StatusReply(bool(payload[0]), payload[1], payload[2] << 8 | payload[3], trim)
 
 
 def _need(payload: bytes, size: int, what: str, exact: bool = False) -> None:

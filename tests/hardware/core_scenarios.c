@@ -329,6 +329,7 @@ int main(void)
         move(60 + i, i < 2 ? 0 : 1, 60 + i);
         run_move(2000, -1, 0, 0);
     }
+    request(0, 80, MSG_STATUS, 0, 0, 0);
     out_text("end\n");
 #ifdef __AVR__
     cli();

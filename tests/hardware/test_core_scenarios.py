@@ -221,7 +221,7 @@ def test_nothing_but_hello_before_hello_and_after_a_reboot(
     assert errors == [ErrorCode.NEED_HELLO, ErrorCode.VERSION_MISMATCH, ErrorCode.NEED_HELLO]
     hellos = [decode_hello_reply(f.payload) for f in frames if f.type == MsgType.HELLO]
     assert [h.boot_id for h in hellos] == [0x0101, 0x0202], "a reboot draws a new boot id"
-    assert hellos[0].firmware == "mazefw-c2-T"
+    assert hellos[0].firmware == "mazefw-c3-T"
 
 
 def test_garbage_and_half_frames_between_commands_are_dropped(host_trace: str) -> None:
@@ -294,6 +294,11 @@ def test_straight_moves_trim_the_faster_servo_from_their_squarings(
     )
     outcomes = [decode_move_reply(f.payload).outcome for f in replies(lines) if f.type == 3]
     assert outcomes == [MoveOutcome.MOVED] * 11, outcomes
+    status = decode_status_reply(
+        next(f for f in replies(lines) if f.type == MsgType.STATUS).payload
+    )
+    assert status.trim_per_mille == 60, f"STATUS after them reports the trim: {status}"
+    assert status.moves == 11, f"STATUS after them: {status}"
 
 
 def test_a_snapshot_mid_move_restores_the_same_run(traces: dict[int, list[Line]]) -> None:

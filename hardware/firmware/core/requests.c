@@ -138,7 +138,8 @@ int execute()
         payload_out[1] = last_command_id & 0xFF;
         payload_out[2] = (n >> 8) & 0xFF;
         payload_out[3] = n & 0xFF;
-        return reply(frame_seq, MSG_STATUS, payload_out, 4);
+        payload_out[4] = trim & 0xFF;   /* a signed byte: per mille, > 0 the left servo slowed */
+        return reply(frame_seq, MSG_STATUS, payload_out, 5);
     }
     return reply_byte(frame_seq, MSG_ERROR, ERR_UNKNOWN_TYPE);
 }

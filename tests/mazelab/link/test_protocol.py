@@ -24,9 +24,12 @@ from mazelab.link.frames import (
     make_flags,
 )
 from mazelab.link.messages import (
+    StatusReply,
     decode_move_reply,
     decode_move_request,
     decode_readings,
+    decode_status_reply,
+    encode_status_reply,
 )
 from mazelab.link.parser import FrameParser, Role
 from mazelab.link.repair import repair_single_erasure
@@ -104,6 +107,19 @@ def test_move_vectors_decode() -> None:
     frames = {n: f for n, _, f in vectors()}
     assert decode_move_request(frames["move request W"].payload) == (Direction.W, 0xFF)
     assert decode_move_reply(frames["move reply bumped"].payload).outcome.name == "BUMPED"
+
+
+@pytest.mark.parametrize("trim", [0, 1, 60, -1, -60, -128, 127, None])
+def test_a_status_reply_carries_the_signed_trim_and_an_older_one_none(trim: int | None) -> None:
+    reply = StatusReply(busy=True, last_command_id=0xAB, moves=0x1234, trim_per_mille=trim)
+    payload = encode_status_reply(reply)
+    assert len(payload) == (4 if trim is None else 5), payload.hex()
+    assert decode_status_reply(payload) == reply, payload.hex()
+
+
+def test_a_status_reply_of_another_length_is_refused() -> None:
+    with pytest.raises(ValueError, match="STATUS reply payload has 6 bytes, expected 5"):
+        decode_status_reply(bytes(6))
 
 
 def test_chunks_of_any_size_give_the_same_frames() -> None:
