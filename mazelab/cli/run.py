@@ -29,6 +29,7 @@ from mazelab.cli.simulate import (
 from mazelab.cli.view import LiveView, NoView, add_view_options
 from mazelab.errors import ConfigError, MazelabError
 from mazelab.interface.state import LoopState
+from mazelab.link.messages import describe_trim
 from mazelab.progress import Progress
 from mazelab.runs.config import BACKENDS, DETECTORS, LAB_FIELDS, TWIN_FIELDS, RunConfig
 from mazelab.runs.folder import CHECKPOINT, fresh_folder
@@ -270,6 +271,9 @@ def _format(summary: RunSummary) -> str:
         f"({summary.get('vision_ms_per_step', 0.0):.2f} of them finding the robot in the frame; "
         f"+ {summary['fsync_ms_per_step']:.2f} ms waiting on the disk's fsyncs)",
     ]
+    if "servo_trim_per_mille" in summary:  # (summaries before 0.20.0 have none)
+        lines.append(f"robot's firmware {summary['firmware_name']}: "
+                     f"{describe_trim(summary['servo_trim_per_mille'])} at the end")  # fmt: skip
     seen_as = summary.get("camera", {}).get("seen_as", AS_MAPPED)
     if seen_as != AS_MAPPED:
         lines.append(f"camera: the frame shows the maze {seen_as} (told by its cubes; cells "

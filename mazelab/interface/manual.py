@@ -9,7 +9,7 @@ from mazelab.directions import Direction
 from mazelab.errors import MazelabError
 from mazelab.interface.backends import Backend
 from mazelab.link.client import RobotClient
-from mazelab.link.messages import StatusReply
+from mazelab.link.messages import StatusReply, describe_trim
 from mazelab.link.results import Readings
 from mazelab.maze.model import Maze
 from mazelab.vision.calibrate import calibrate_for_maze
@@ -38,14 +38,11 @@ def format_readings(r: Readings) -> str:
 def format_status(s: StatusReply) -> str:
     """A STATUS reply as the lab reads it, one line: busy, the last command, the moves since
     boot and the servo trim the firmware has learned."""
-    if s.trim_per_mille is None:
-        trim = "no servo trim reported (firmware before c3)"
-    elif s.trim_per_mille == 0:
-        trim = "servo trim 0"
-    else:
-        side = "left" if s.trim_per_mille > 0 else "right"
-        trim = f"servo trim {abs(s.trim_per_mille) / 10:.1f}% (the {side} servo slowed)"
-    return f"busy {s.busy}, last command {s.last_command_id}, moves since boot {s.moves}, {trim}"
+    return (
+        f"busy {s.busy}, last command {s.last_command_id}, moves since boot {s.moves}, "
+        + describe_trim(s.trim_per_mille)
+        + (" (firmware before c3)" if s.trim_per_mille is None else "")
+    )
 
 
 class ManualSession:

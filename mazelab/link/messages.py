@@ -165,6 +165,16 @@ def encode_status_reply(reply: StatusReply) -> bytes:
     return bytes(fields)
 
 
+def describe_trim(trim_per_mille: int | None) -> str:
+    """The servo trim as the lab reads it, e.g. "servo trim 2.4% (the left servo slowed)"."""
+    if trim_per_mille is None:
+        return "no servo trim reported"
+    if trim_per_mille == 0:
+        return "servo trim 0"
+    side = "left" if trim_per_mille > 0 else "right"
+    return f"servo trim {abs(trim_per_mille) / 10:.1f}% (the {side} servo slowed)"
+
+
 def decode_status_reply(payload: bytes) -> StatusReply:
     """Inverse of `encode_status_reply` (a 4-byte reply, from firmware before c3: no trim)."""
     if len(payload) != 4:

@@ -8,6 +8,7 @@ import time
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
+from mazelab.errors import MazelabError
 from mazelab.interface.loop import InterfaceLoop
 from mazelab.interface.state import LoopState
 from mazelab.interface.timed import TimedDetector
@@ -187,10 +188,21 @@ class Run:
             self._timing(),
             camera_record(self.loop.corrector.sight.calibration),
             None if twin is None else list(twin.world.true_cell() or ()),
+            self.servo_trim(),
         )
         write_plots(self.folder, self.maze, summary, st, self.learner)
         write_json_atomic(self.folder / SUMMARY, plain_json(summary), indent=2)
         return summary
+
+    def servo_trim(self) -> int | None:
+        """The servo trim the robot's firmware has learned [per mille of speed], from a
+        STATUS at the run's end; None from firmware that reports none, or a robot that does
+        not answer (the run's results are kept either way)."""
+        try:
+            return self.client.status().trim_per_mille
+        except MazelabError as error:
+            log.warning("servo trim not recorded: STATUS at the run's end failed (%s)", error)
+            return None
 
     def _timing(self) -> RunTiming:
         twin = self.backend.twin

@@ -84,6 +84,7 @@ class RunSummary(RobotNotes):
     render_wall_seconds: float
     physics_steps: int
     true_cell_at_end: list[int] | None  # the twin's true cell at the end (None: the lab's)
+    servo_trim_per_mille: int | None  # the firmware's learned trim at the end (STATUS; None: none)
     camera: dict[str, Any]  # the calibration the run's vision used (`camera_record`)
 
 
@@ -126,6 +127,7 @@ def run_summary(
     timing: RunTiming,
     camera: dict[str, Any],
     true_cell_at_end: list[int] | None = None,
+    servo_trim_per_mille: int | None = None,
 ) -> RunSummary:
     """The summary record of a run whose loop state is `st` and greedy path `path`."""
     steps = max(st.total_actions, 1)
@@ -172,6 +174,7 @@ def run_summary(
         "render_wall_seconds": timing.render_wall_s,
         "physics_steps": timing.physics_steps,
         "true_cell_at_end": true_cell_at_end,
+        "servo_trim_per_mille": servo_trim_per_mille,
         "camera": camera,
     }
 
