@@ -232,9 +232,13 @@ class CoreFirmware:
         return self._take_tx(core)
 
     def reboot(self) -> None:
-        """Power cycle: motors off, new boot id, no cache, no greeting; heading believed N."""
+        """Power cycle: motors off, new boot id, no cache, no greeting; heading believed N.
+        The servo trim survives, as the Handy Board's persistent globals keep it."""
+        kept = self.trim_per_mille
         self._boot(Direction.N)
-        log.info("robot rebooted, boot id %04x", self.boot_id)
+        with self.active() as core:
+            core.lib.core_keep_trim(kept, core.lib.core_trim_check(kept))
+        log.info("robot rebooted, boot id %04x, servo trim kept %+d per mille", self.boot_id, kept)
 
     # -- direct commands (the Gymnasium env, calibration, tests) ------------------------------
     def sense(self) -> Readings:

@@ -29,6 +29,13 @@
 long last_rx_ms;
 int rx_pending;
 
+/* The servo trim and its check word where a power cycle or a reset keeps them (IC's
+ * persistent globals; a new download leaves them arbitrary, and the check word then makes
+ * the core start over at 0). Declared here, after the core, so that a download forgets
+ * them: after trimming the servos by hand, load the firmware again. */
+persistent int kept_trim;
+persistent int kept_check;
+
 void sci_init()
 {
     poke(BAUD_REG, BAUD_300);
@@ -62,6 +69,16 @@ void read_sensors()
     in_line[1] = analog(LINE_MIDDLE);
     in_line[2] = analog(LINE_RIGHT);
     in_touch = digital(TOUCH_PORT);
+}
+
+/* Keep the trim the core has learned: the value, then its word (a power cut between the two
+ * leaves a pair the next boot refuses, and the trim starts over at 0). */
+void keep_trim()
+{
+    if (trim != kept_trim) {
+        kept_trim = trim;
+        kept_check = core_trim_check(trim);
+    }
 }
 
 void drive_servos()
@@ -114,6 +131,7 @@ void main()
     sci_init();
     /* the free-running timer at reset differs from power-up to power-up: a new boot id */
     core_boot((peek(TIMER_HI) << 8) | peek(TIMER_LO), 'H');
+    core_keep_trim(kept_trim, kept_check);
     drive_servos();
     rx_pending = 0;
     next_tick = mseconds();
@@ -127,6 +145,7 @@ void main()
         if (mseconds() >= next_tick) {
             next_tick = mseconds() + (long)TICK_MS;
             control_period();
+            keep_trim();
         }
     }
 }

@@ -198,6 +198,8 @@ int main(void)
     int i;
     int saved[CORE_STATE_INTS];
     int turns[8];
+    int kept[5];
+    int check[5];
     turns[0] = 1;
     turns[1] = 3;
     turns[2] = 0;
@@ -330,6 +332,34 @@ int main(void)
         run_move(2000, -1, 0, 0);
     }
     request(0, 80, MSG_STATUS, 0, 0, 0);
+    /* 16: the trim across a power cycle, as a platform keeps it: the learned 60 with its
+       word (then a straight move on it), -25 with its word, 60 with another word, 200 (past
+       the limit) with its word, and memory that holds zeros */
+    kept[0] = trim;
+    kept[1] = -25;
+    kept[2] = trim;
+    kept[3] = 200;
+    kept[4] = 0;
+    for (i = 0; i < 5; i++) {
+        check[i] = i == 2 ? core_trim_check(kept[i]) + 1 : i == 4 ? 0 : core_trim_check(kept[i]);
+    }
+    begin(16);
+    for (i = 0; i < 5; i++) {
+        t = i;
+        last_phase = -1;
+        core_boot(0x5000 + i, 'T');
+        out_int(16);
+        out_text(" kept ");
+        out_int(core_keep_trim(kept[i], check[i]));
+        out_char('\n');
+        request(0, 1, MSG_HELLO, 1, 0, 1);
+        request(0, 2, MSG_STATUS, 0, 0, 0);
+        if (i == 0) {
+            t = 0;
+            move(3, 0, 90);
+            run_move(2000, -1, 0, 0);
+        }
+    }
     out_text("end\n");
 #ifdef __AVR__
     cli();

@@ -1,4 +1,5 @@
 /* Just enough of Interactive C's Handy Board library for gcc to check handyboard.c. */
+#define persistent /* IC's globals that a reset keeps: plain globals to gcc */
 int servo0;
 int servo1;
 static int ic_memory[0x1100];

@@ -221,7 +221,7 @@ def test_nothing_but_hello_before_hello_and_after_a_reboot(
     assert errors == [ErrorCode.NEED_HELLO, ErrorCode.VERSION_MISMATCH, ErrorCode.NEED_HELLO]
     hellos = [decode_hello_reply(f.payload) for f in frames if f.type == MsgType.HELLO]
     assert [h.boot_id for h in hellos] == [0x0101, 0x0202], "a reboot draws a new boot id"
-    assert hellos[0].firmware == "mazefw-c3-T"
+    assert hellos[0].firmware == "mazefw-c4-T"
 
 
 def test_garbage_and_half_frames_between_commands_are_dropped(host_trace: str) -> None:
@@ -334,3 +334,25 @@ def test_the_trace_is_identical_under_16_bit_int(host_trace: str, tmp_path: Path
     assert printed[-1:] == ["end"], f"the AVR run did not finish: {printed[-3:]}"
     for k, (avr, host) in enumerate(zip(printed, expected, strict=True)):
         assert avr == host, f"line {k}: 16-bit AVR printed {avr!r}, the host {host!r}"
+
+
+def test_the_trim_a_platform_keeps_comes_back_only_with_its_word(
+    traces: dict[int, list[Line]], host_trace: str
+) -> None:
+    kept = [int(v.split()[2]) for v in host_trace.splitlines() if v.startswith("16 kept ")]
+    assert kept == [60, -25, 0, 0, 0], (
+        f"trims after the five boots {kept}: expected the learned 60 and -25 with their words "
+        "taken back, and another word, 200 (past the limit) and zeroed memory refused"
+    )
+    lines = traces[16]
+    statuses = [
+        decode_status_reply(f.payload).trim_per_mille
+        for f in replies(lines)
+        if f.type == MsgType.STATUS
+    ]
+    assert statuses == kept, f"STATUS after each boot reports {statuses}, the core holds {kept}"
+    stretch = next(line for line in lines if line.phase == 6)
+    assert (stretch.left, stretch.right) == (STOP_PULSE + 752, STOP_PULSE - 800), (
+        f"the first move after the boot that kept 60 drives {stretch}: the left servo should "
+        "be slowed by 6%"
+    )

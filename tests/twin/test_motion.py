@@ -123,3 +123,26 @@ def test_a_snapshot_keeps_the_trim_and_one_from_before_the_trim_loads_with_none(
         assert fresh.state_dict()["core"][:-3] == older["core"], "the rest must load as saved"
     finally:
         world.close()
+
+
+def test_a_reboot_keeps_the_trim_and_a_new_robot_starts_without() -> None:
+    """The servos' difference outlives a power cycle, and the Handy Board keeps the trim in
+    persistent memory: after a reboot (a new boot id, no greeting) the trim is the one
+    learned; a robot just loaded (a new CoreFirmware) has none."""
+    maze = load_maze("lab-15x15")
+    world = TwinWorld(maze, TwinConfig(seed=1, drift=0.03))
+    firmware = CoreFirmware(world, np.random.default_rng(0))
+    try:
+        for _ in range(6):
+            for way in (Direction.N, Direction.S):
+                firmware.move(way)
+        trim, boot_id = firmware.trim_per_mille, firmware.boot_id
+        assert trim > 0, f"3% drift (left faster) should trim the left servo: {trim}"
+        firmware.reboot()
+        assert firmware.boot_id != boot_id, "the reboot drew no new boot id"
+        assert firmware.trim_per_mille == trim, "the reboot lost the trim"
+        assert CoreFirmware(world, np.random.default_rng(0)).trim_per_mille == 0, (
+            "a robot just loaded should start without a trim"
+        )
+    finally:
+        world.close()

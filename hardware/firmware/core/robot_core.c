@@ -8,6 +8,8 @@
  * and carries out what it outputs: two servo pulses and the reply bytes.
  *
  *   core_boot(id)           power-up or reboot: forget everything, boot id `id`
+ *   core_keep_trim(t, c)    after core_boot: take back the servo trim `t` the platform kept
+ *                           across the power cycle, if `c` is its core_trim_check(t) word
  *   core_rx(b)              one byte from the radio
  *   core_next_frame()       parse the received bytes; -1 when no frame is complete, else the
  *                           sensors (NEED_* bits) core_handle() reads for it
@@ -32,7 +34,7 @@
  * in long; tests/hardware runs the core on a 16-bit-int AVR in simavr against the host build.
  */
 
-#define CORE_VERSION 3
+#define CORE_VERSION 4
 
 /* ---- calibration (the same constants as assets/robot/robot.yaml; a test checks) ---- */
 #define TICK_MS 10
@@ -47,6 +49,7 @@
 #define SETTLE_TICKS 7
 #define TRIM_GAIN 2
 #define TRIM_LIMIT 60
+#define TRIM_CHECK 23130
 #define DEBOUNCE_TICKS 2
 #define MOVE_LIMIT_TICKS 500
 #define DRIVE 100
@@ -267,4 +270,27 @@ void core_boot(int id, int platform_letter)
     core_needs = 0;
     frame_handled = 1;
     set_wheels(0, 0);
+}
+
+/* ---- the trim across a power cycle ----
+ * The servos' difference outlives a reboot, so the platform keeps the trim where a power
+ * cycle leaves it (the Handy Board's persistent globals, handyboard.c) with a check word
+ * beside it: such memory holds anything after a download. */
+
+/* The word to keep beside the trim `value`. */
+int core_trim_check(int value)
+{
+    return TRIM_CHECK - value;
+}
+
+/* After core_boot: the kept `value` becomes the trim if it is within the limit and `check`
+ * is its word; else the trim stays 0. Returns the trim. */
+int core_keep_trim(int value, int check)
+{
+    if (value >= -TRIM_LIMIT && value <= TRIM_LIMIT) {
+        if (check == core_trim_check(value)) {
+            trim = value;
+        }
+    }
+    return trim;
 }
