@@ -24,9 +24,9 @@ import numpy as np
 
 from mazelab.directions import Direction
 from mazelab.link.messages import decode_readings
-from mazelab.link.parser import ParserStats
 from mazelab.link.results import MoveOutcome, MoveResult, Readings
 from twin.core_library import CoreLibrary, core_library
+from twin.core_parser_view import CoreParserView
 from twin.world import TwinWorld
 
 log = logging.getLogger(__name__)
@@ -43,26 +43,6 @@ class _Owner:
 
 
 _OWNER = _Owner()
-
-
-class CoreParserView:
-    """The core's frame parser, seen from Python (the statistics and what it holds)."""
-
-    def __init__(self, firmware: CoreFirmware) -> None:
-        self._firmware = firmware
-
-    @property
-    def stats(self) -> ParserStats:
-        """Frames accepted, repaired, and thrown away (CRC, length)."""
-        with self._firmware.active() as core:
-            values = {name: handle.value for name, handle in core.stats.items()}
-        return ParserStats(**values)
-
-    @property
-    def buffered(self) -> int:
-        """Bytes held for an incomplete frame or not scanned yet."""
-        with self._firmware.active() as core:
-            return int(core.rx_count.value + core.queue_count.value)
 
 
 class CoreFirmware:
