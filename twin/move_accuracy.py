@@ -12,15 +12,16 @@ moves along one line it can make before it scrapes.
 so that each move's errors carry into the next, as in a run: it reports how far each move
 ends off its centre's line and its heading, how often the robot strayed (more than 12 mm off
 its centre or 6° askew: then it is set back on the centre, as the host's recentring or a hand
-would) and the trim the firmware learned for its servos.
+would) and the trim the firmware learned for its servos. `--walk --reboot-every N` switches
+the robot off and on every N moves: the trim survives a reboot, not a new download.
 """
 
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import partial
 
 import numpy as np
 
@@ -98,10 +99,14 @@ def walk_errors(
     maze_name: str = "lab-15x15",
     stray_mm: float = STRAY_MM,
     stray_deg: float = STRAY_DEG,
+    power_cycle_every: int = 0,
+    reload: bool = False,
 ) -> WalkErrors:
     """`moves` MOVEs of a random walk through free neighbours of `maze_name`'s cells, from its
     start; after a move that ends more than `stray_mm` off its centre (either axis) or
-    `stray_deg` askew, or does not end MOVED, the robot is set back on the centre."""
+    `stray_deg` askew, or does not end MOVED, the robot is set back on the centre. Every
+    `power_cycle_every` moves (0: never) the robot is switched off and on, and set square on
+    its cell: a reboot that keeps the trim, or with `reload` a new download that has none."""
     grid = load_maze(maze_name)
     world = TwinWorld(grid, config)
     firmware = CoreFirmware(world, np.random.default_rng(0))
@@ -110,7 +115,13 @@ def walk_errors(
     world.place_robot(cell, firmware.heading)
     lateral, heading, strays = [], [], 0
     try:
-        for _ in range(moves):
+        for k in range(moves):
+            if power_cycle_every and k and k % power_cycle_every == 0:
+                if reload:
+                    firmware = CoreFirmware(world, np.random.default_rng(k))
+                else:
+                    firmware.reboot()
+                world.place_robot(cell, firmware.heading)
             ways = [d for d in Direction if grid.is_free(d.step(cell))]
             way = ways[int(rng.integers(len(ways)))]
             if firmware.move(way).outcome is not MoveOutcome.MOVED:
@@ -186,24 +197,33 @@ def summary_line(errors: list[MoveError]) -> str:
     return f"{len(errors)} moves, mean/p95/max: " + ", ".join(parts)
 
 
+def _walks(moves: int, seeds: int, reboot_every: int) -> None:
+    """Print the walks' lines: with the default noise and ±3% servo drift; with
+    `reboot_every`, each after reboots (the trim kept) and after new downloads (none)."""
+    walks = {
+        "default noise": TwinConfig(),
+        "3% servo drift": TwinConfig(drift=0.03),
+        "-3% servo drift": TwinConfig(drift=-0.03),
+    }
+    cycles = {"": False} if not reboot_every else {", rebooted": False, ", reloaded": True}
+    for name, config in walks.items():
+        for cycle, reload in cycles.items():
+            walk = partial(walk_errors, power_cycle_every=reboot_every, reload=reload)
+            runs = [walk(replace(config, seed=s), moves, s) for s in range(1, seeds + 1)]
+            print(f"{name + cycle:26s} {walk_line(runs)}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--moves", type=int, default=150, help="moves a seed (default 150)")
     parser.add_argument("--seeds", type=int, default=2, help="seeds 1..N (default 2)")
     parser.add_argument("--walk", action="store_true", help="a random walk, errors carried")
+    parser.add_argument("--reboot-every", type=int, default=0, metavar="N",
+                        help="walk: switch the robot off and on every N moves, and compare "
+                        "the trim kept with a new download's (default 0: never)")  # fmt: skip
     args = parser.parse_args()
     if args.walk:
-        walks = {
-            "default noise": TwinConfig(),
-            "3% servo drift": TwinConfig(drift=0.03),
-            "-3% servo drift": TwinConfig(drift=-0.03),
-        }
-        for name, config in walks.items():
-            runs = [
-                walk_errors(dataclasses.replace(config, seed=seed), args.moves, seed)
-                for seed in range(1, args.seeds + 1)
-            ]
-            print(f"{name:15s} {walk_line(runs)}")
+        _walks(args.moves, args.seeds, args.reboot_every)
         return
     conditions = {
         "no noise": TwinConfig(noise_scale=0.0),
@@ -214,7 +234,7 @@ def main() -> None:
     for name, config in conditions.items():
         errors = []
         for seed in range(1, args.seeds + 1):
-            errors += move_errors(dataclasses.replace(config, seed=seed), args.moves, seed)
+            errors += move_errors(replace(config, seed=seed), args.moves, seed)
         print(f"{name:15s} {summary_line(errors)}")
 
 

@@ -42,3 +42,18 @@ def test_on_a_walk_with_servo_drift_the_trim_takes_out_the_veer(drift: float) ->
     later = np.array(walk.heading_deg[40:])
     assert abs(later.mean()) < 1.0, f"the later moves still veer: {walk_line([walk])}"
     assert walk.strays <= 3, f"strayed too often: {walk_line([walk])}"
+
+
+@pytest.mark.slow
+def test_a_walk_switched_off_and_on_keeps_learning_the_trim() -> None:
+    """Every 6 moves the robot is switched off and on: rebooted, it keeps the trim and goes
+    on learning it (34 per mille after 60 moves with 3% drift, no stray); a new download
+    every 6 moves starts over each time (0 at the end, 2 strays)."""
+    drift = TwinConfig(seed=1, drift=0.03)
+    rebooted = walk_errors(drift, moves=60, seed=1, power_cycle_every=6)
+    reloaded = walk_errors(drift, moves=60, seed=1, power_cycle_every=6, reload=True)
+    assert rebooted.trim_per_mille >= 24, f"the reboots lost the trim: {walk_line([rebooted])}"
+    assert reloaded.trim_per_mille <= rebooted.trim_per_mille - 12, (
+        f"a new download should start the trim over: {walk_line([reloaded])}"
+    )
+    assert rebooted.strays <= 1, f"the kept trim should keep it on line: {walk_line([rebooted])}"
