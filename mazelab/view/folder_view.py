@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from mazelab.errors import ConfigError
+from mazelab.link.messages import describe_trim
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import Maze
@@ -134,12 +135,19 @@ class RunFolderView:
                 "seed": self.config.seed,
             },
             "finished": summary is not None,
-            "summary": None
-            if summary is None
-            else {
-                k: summary.get(k)
-                for k in ("final_path_length", "final_path", "total_actions", "wall_seconds")
-            },
+            "summary": None if summary is None else _summary_view(summary),
             "learner": self.learner_view(),
             "link": self.link_stats(),
         }
+
+
+def _summary_view(summary: dict[str, Any]) -> dict[str, Any]:
+    """What the page shows of a finished run's summary: its greedy path, its actions and wall
+    time, and the servo trim its robot reported at the end (None before 0.20.0)."""
+    view = {
+        k: summary.get(k)
+        for k in ("final_path_length", "final_path", "total_actions", "wall_seconds")
+    }
+    reported = "servo_trim_per_mille" in summary
+    view["servo_trim"] = describe_trim(summary["servo_trim_per_mille"]) if reported else None
+    return view

@@ -151,6 +151,8 @@ function drawStats(state) {
     ["link frames sent / received", `${link.frames_sent ?? "–"} / ${link.frames_received ?? "–"}`],
     ["link retries", link.retries ?? "–"], ["CRC errors", link.crc_errors ?? "–"],
   ];
+  const summary = page.snapshot.summary;
+  if (summary && summary.servo_trim) rows.push(["the robot at the end", summary.servo_trim]);
   const body = document.querySelector("#stats tbody");
   body.replaceChildren(...rows.map(([k, v]) => {
     const tr = document.createElement("tr");

@@ -13,7 +13,7 @@ import pytest
 from mazelab.errors import ConfigError
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
-from mazelab.runs.folder import STEPS
+from mazelab.runs.folder import STEPS, SUMMARY
 from mazelab.view.folder_view import RunFolderView
 from mazelab.view.live import LiveFeed
 from mazelab.view.server import QUIET_S, ViewSource
@@ -58,6 +58,21 @@ def test_snapshot_names_the_maze_and_the_runs_settings(
     assert snap["run"]["trials"] == 2
     assert snap["finished"] is True
     assert snap["link"]["crc_errors"] == 2
+    assert snap["summary"]["servo_trim"] is None, "a summary without a trim shows none"
+
+
+@pytest.mark.parametrize(
+    ("trim", "shown"),
+    [(24, "servo trim 2.4% (the left servo slowed)"), (-6, "servo trim 0.6% (the right servo "
+     "slowed)"), (0, "servo trim 0"), (None, "no servo trim reported")],
+)  # fmt: skip
+def test_the_snapshot_shows_the_servo_trim_the_summary_holds(
+    finished_folder: tuple[Path, np.ndarray], trim: int | None, shown: str
+) -> None:
+    summary_path = finished_folder[0] / SUMMARY
+    summary = json.loads(summary_path.read_text())
+    summary_path.write_text(json.dumps({**summary, "servo_trim_per_mille": trim}))
+    assert RunFolderView(finished_folder[0]).snapshot()["summary"]["servo_trim"] == shown
 
 
 def test_a_folder_that_is_not_a_run_is_refused_in_one_line(tmp_path: Path) -> None:

@@ -157,6 +157,9 @@ def test_a_replay_plays_to_the_last_trial(page: Any, twin_run_folder: Path) -> N
             "document.querySelector('#play').textContent == 'play'", timeout=30_000,
         )  # fmt: skip
         assert page.inner_text("#trial") == f"trial {TRIALS} of {TRIALS}"
+        assert "the robot at the end\tservo trim" in page.inner_text("#stats"), (
+            f"the stats lack the robot's servo trim: {page.inner_text('#stats')!r}"
+        )
         assert "frames are shown live only" in page.inner_text("#camera-note")
         assert _markers(page) == {"believed": "5,0", "seen": "5,0"}, _markers(page)
         page.screenshot(path=str(_artifact("view-replay.png")))
