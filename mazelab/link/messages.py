@@ -177,8 +177,8 @@ def describe_trim(trim_per_mille: int | None) -> str:
 
 def decode_status_reply(payload: bytes) -> StatusReply:
     """Inverse of `encode_status_reply` (a 4-byte reply, from firmware before c3: no trim)."""
-    if len(payload) != 4:
-        _need(payload, 5, "STATUS reply", exact=True)
+    if len(payload) not in (4, 5):
+        raise ValueError(f"STATUS reply payload has {len(payload)} bytes, expected 4 or 5")
     trim = None if len(payload) == 4 else payload[4] - 256 * (payload[4] >= 128)
     return StatusReply(bool(payload[0]), payload[1], payload[2] << 8 | payload[3], trim)
 

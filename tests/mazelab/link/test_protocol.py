@@ -117,9 +117,10 @@ def test_a_status_reply_carries_the_signed_trim_and_an_older_one_none(trim: int 
     assert decode_status_reply(payload) == reply, payload.hex()
 
 
-def test_a_status_reply_of_another_length_is_refused() -> None:
-    with pytest.raises(ValueError, match="STATUS reply payload has 6 bytes, expected 5"):
-        decode_status_reply(bytes(6))
+@pytest.mark.parametrize("size", [0, 3, 6])
+def test_a_status_reply_of_another_length_is_refused(size: int) -> None:
+    with pytest.raises(ValueError, match=f"STATUS reply payload has {size} bytes, expected 4 or 5"):
+        decode_status_reply(bytes(size))
 
 
 def test_chunks_of_any_size_give_the_same_frames() -> None:
