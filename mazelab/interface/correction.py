@@ -81,6 +81,13 @@ class Corrector:
         self.hand = LabHand(place, max_interventions, sight)
         self.in_bounds = in_bounds
         self.heading = HeadingBelief(in_bounds)
+        client.on_reboot = self._robot_rebooted
+
+    def _robot_rebooted(self, turned: int) -> None:
+        """The robot rebooted where it stood: its firmware now believes N where it believed
+        `turned` quarter turns clockwise of N, so the heading belief turns by as much."""
+        st = self.state
+        self._record_if(self.heading.take(st, (st.heading_offset + turned) % 4, "robot rebooted"))
 
     def timed(self, phase: str, action: Callable[[], Any]) -> Any:
         """Run `action`, adding its simulated and wall time to `phase`."""

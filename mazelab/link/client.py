@@ -81,6 +81,10 @@ class RobotClient:
         self.boot_id: int | None = None
         self.firmware: str | None = None
         self.heading: Direction | None = None
+        # told the quarter turns (clockwise) by which a reboot turned the firmware's own
+        # heading: a rebooted robot believes N wherever it faces, and it faces what it
+        # believed before (the host's heading belief takes them on)
+        self.on_reboot: Callable[[int], None] | None = None
 
     # -- commands ------------------------------------------------------------------------
     def hello(self) -> HelloReply:
@@ -95,8 +99,16 @@ class RobotClient:
         if self.boot_id is not None and reply.boot_id != self.boot_id:
             self.stats.reboots += 1
             log.warning("robot rebooted (boot id %04x -> %04x)", self.boot_id, reply.boot_id)
+            self._rebooted()
         self.boot_id, self.firmware = reply.boot_id, reply.firmware
         return reply
+
+    def _rebooted(self) -> None:
+        """The firmware's heading frame turned: it believed `heading`, now believes N."""
+        turned = 0 if self.heading is None else int(self.heading)
+        self.heading = Direction.N if self.heading is not None else None
+        if turned and self.on_reboot is not None:
+            self.on_reboot(turned)
 
     def sense(self) -> Readings:
         """All sensor readings."""
@@ -137,9 +149,14 @@ class RobotClient:
         frame = self._transact(kind, payload, reply_bytes=reply_bytes, motion_s=motion_s)
         if frame.type == MsgType.ERROR and frame.payload[:1] == bytes([ErrorCode.NEED_HELLO]):
             log.warning("robot asks for HELLO (it rebooted); greeting and resending")
+            before, reboots, greeted = self.heading, self.stats.reboots, self.boot_id is not None
             self.hello()
-            if kind == MsgType.MOVE:
-                payload = move_payload(Direction(payload[0]), self._seq)
+            if greeted and self.stats.reboots == reboots:  # its old boot id drawn again
+                self.stats.reboots += 1
+                self._rebooted()
+            if kind == MsgType.MOVE:  # the same way on the floor, in the rebooted frame
+                turned = 0 if before is None else int(before)
+                payload = move_payload(Direction((payload[0] - turned) % 4), self._seq)
             frame = self._transact(kind, payload, reply_bytes=reply_bytes, motion_s=motion_s)
         if frame.type == MsgType.ERROR:
             code = frame.payload[0] if frame.payload else 0

@@ -164,6 +164,22 @@ def test_robot_reboot_is_seen_and_nothing_is_deduplicated_falsely(
     assert robot.firmware.executed_moves == 2
 
 
+def test_after_a_reboot_a_move_still_goes_its_way_on_the_floor(
+    robot: TwinRobot, client: RobotClient
+) -> None:
+    """A rebooted robot believes N wherever it faces: the MOVE resent after the re-HELLO is
+    turned into the new frame, and the host is told by how much that frame turned."""
+    turned: list[int] = []
+    client.on_reboot = turned.append
+    assert client.move(Direction.E).outcome is MoveOutcome.MOVED  # on (5, 1), facing east
+    robot.firmware.reboot()  # it now believes it faces north
+    result = client.move(Direction.N)  # north on the floor, in the frame before the reboot
+    assert turned == [1], f"the firmware's frame turned a quarter clockwise, told {turned}"
+    assert result.outcome is MoveOutcome.MOVED, result
+    assert robot.world.true_cell() == (4, 1), "the resent move went another way than north"
+    assert client.heading is Direction.W, "north on the floor is W in the rebooted frame"
+
+
 def test_rebooted_robot_executes_a_reused_sequence_number(robot: TwinRobot) -> None:
     server = robot.firmware
     hello = encode(Frame(make_flags(), 5, MsgType.HELLO, hello_payload()))

@@ -1,0 +1,49 @@
+"""A robot that reboots between learning steps (a power glitch) believes N wherever it faces:
+the run turns its heading belief with it, and goes on as if nothing had happened."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from mazelab.interface.records import RecordKind
+from mazelab.interface.state import LoopState
+from mazelab.runs.config import RunConfig
+from mazelab.runs.folder import StepLog
+from mazelab.runs.opening import open_run
+from mazelab.simulation.simulate import SimulationConfig, run_one
+
+pytestmark = pytest.mark.slow
+REBOOT_AFTER_STEPS = (15, 60)  # facing W, then S, as it happens on this run
+
+
+def test_a_run_through_reboots_takes_the_grid_runs_actions(tmp_path: Path) -> None:
+    config = RunConfig(maze="lab-6x6-6", learner="env-dyna", trials=5, seed=0, fsync=False)
+    run = open_run(config, tmp_path / "run")
+    firmware, steps, facing = run.backend.twin.firmware, [0], []
+
+    def reboot_now_and_then(state: LoopState, trials: int) -> None:
+        steps[0] += 1
+        if steps[0] in REBOOT_AFTER_STEPS:
+            facing.append(firmware.heading.name)
+            firmware.reboot()
+
+    try:
+        summary = run.run(reboot_now_and_then)
+    finally:
+        run.close()
+    assert facing == ["W", "S"], f"the reboots should find the robot facing W and S: {facing}"
+    assert summary["link"]["reboots"] == 2, summary["link"]
+    grid = SimulationConfig(maze="lab-6x6-6", learners=("env-dyna",), seeds=1, trials=5,
+                            preset="lab")  # fmt: skip
+    assert summary["actions_per_trial"] == run_one(grid, "env-dyna", 0).steps_per_trial, (
+        "the rebooted robot went astray: the run's actions differ from the grid run's"
+    )
+    assert summary["corrections"] == 0, "a move went astray after a reboot and was corrected"
+    records = StepLog.read(tmp_path / "run" / "steps.jsonl")
+    headings = [r for r in records if r["kind"] == RecordKind.HEADING]
+    assert headings == [
+        {"kind": "heading", "reason": "robot rebooted", "offset": 3},
+        {"kind": "heading", "reason": "robot rebooted", "offset": 1},
+    ], f"the heading belief should turn with each reboot: {headings}"
