@@ -31,10 +31,11 @@ class LinkFaults:
     duplicate_frame: float = 0.0
     delay_max_s: float = 0.0
     noise_burst: float = 0.0
+    reboot: float = 0.0  # the robot power-cycles, idle, as a burst from the host reaches it
     disconnect_at_s: float | None = None
 
     def __post_init__(self) -> None:
-        for name in ("drop_byte", "flip_bit", "duplicate_frame", "noise_burst"):
+        for name in ("drop_byte", "flip_bit", "duplicate_frame", "noise_burst", "reboot"):
             value = getattr(self, name)
             if not 0.0 <= value <= 1.0:
                 raise ConfigError(name, f"{value}", allowed="a probability 0..1")
@@ -66,6 +67,7 @@ class LinkCounters:
     flipped: int = 0
     duplicated: int = 0
     noise_bytes: int = 0
+    reboots: int = 0
     one_shots: list[str] = field(default_factory=list)
 
 
@@ -208,6 +210,10 @@ class SimulatedLink:
         while queue and queue[0][0] <= now:
             chunk.append(queue.popleft()[1])
         if chunk:
+            starts = self._robot_flush_at is None  # the line was quiet: a new command begins
+            if starts and not self.server.busy and self._chance(self.faults.reboot):
+                self.counters.reboots += 1
+                self.server.reboot()  # a power glitch between commands
             self._robot_flush_at = now + self.gap_s
             self._send_reply(self.server.receive(bytes(chunk)))
 

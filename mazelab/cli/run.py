@@ -96,6 +96,12 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--byte-loss", type=finite_float, default=0.0, help="twin: link byte loss (%(default)s)"
     )
+    p.add_argument(
+        "--reboots",
+        type=finite_float,
+        default=0.0,
+        help="twin: chance that the robot reboots as a command reaches it (%(default)s)",
+    )
     add_loop_options(p)
     p.add_argument(
         "--init-from", metavar="SOURCE",
@@ -231,7 +237,7 @@ def _check_alone_with_resume(args: argparse.Namespace) -> None:
 # the options one backend uses and the other does not ("twin:" and "real:" in --help)
 TWIN_ONLY = (
     *("realtime", "gui", "camera_profile", "noise_scale", "roughness_scale", "surface"),
-    *("drift", "line_miss", "byte_loss", "interventions"),
+    *("drift", "line_miss", "byte_loss", "reboots", "interventions"),
 )
 REAL_ONLY = ("port", "camera")
 

@@ -96,9 +96,8 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
             gui=twin.gui,
             camera=load_camera_profile(twin.camera_profile),
         )
-        robot = twin_robot(
-            maze, twin_config, baud=config.baud, faults=LinkFaults(drop_byte=twin.byte_loss)
-        )
+        faults = LinkFaults(drop_byte=twin.byte_loss, reboot=twin.reboots)
+        robot = twin_robot(maze, twin_config, baud=config.baud, faults=faults)
         link: Link = PacedLink(robot.link) if twin.realtime else robot.link
         camera: Camera = TwinCamera(robot.world)
         backend = Backend(

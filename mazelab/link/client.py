@@ -49,6 +49,7 @@ log = logging.getLogger(__name__)
 DEFAULT_MOTION_LIMIT_S = 6.0
 PROCESSING_MARGIN_S = 0.25
 GAP_BYTES = 3  # a quiet line this many byte times long ends the answer
+REBOOTS_IN_A_ROW = 3  # re-HELLOs for one command before its ERROR stands
 _SILENT = object()
 _GARBLED = object()
 
@@ -144,10 +145,13 @@ class RobotClient:
 
     # -- transport -----------------------------------------------------------------------
     def _command(self, kind: MsgType, payload: bytes, motion_s: float = 0.0) -> Frame:
-        """A command that needs a greeted robot: one re-HELLO if the robot rebooted."""
+        """A command that needs a greeted robot: re-HELLO and resend it if the robot rebooted
+        (up to REBOOTS_IN_A_ROW times)."""
         reply_bytes = OVERHEAD_BYTES + REPLY_PAYLOAD_BYTES[kind]
         frame = self._transact(kind, payload, reply_bytes=reply_bytes, motion_s=motion_s)
-        if frame.type == MsgType.ERROR and frame.payload[:1] == bytes([ErrorCode.NEED_HELLO]):
+        for _ in range(REBOOTS_IN_A_ROW):
+            if frame.type != MsgType.ERROR or frame.payload[:1] != bytes([ErrorCode.NEED_HELLO]):
+                break
             log.warning("robot asks for HELLO (it rebooted); greeting and resending")
             before, reboots, greeted = self.heading, self.stats.reboots, self.boot_id is not None
             self.hello()

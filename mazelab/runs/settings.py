@@ -40,6 +40,7 @@ class TwinSettings:
         drift: the servos' speed-gain difference (0.01 = 1%: the robot arcs).
         line_miss: the chance a tape crossing goes unseen (the robot loses count of cells).
         byte_loss: the chance a byte on the simulated radio link is lost.
+        reboots: the chance the robot power-cycles, idle, as a command reaches it (a glitch).
         camera_profile: a bundled camera profile (`ideal`, `webcam`, `poor`) or a .yaml file.
         realtime: pace the twin to wall time.
         gui: show PyBullet's window instead of running headless.
@@ -51,6 +52,7 @@ class TwinSettings:
     drift: float = 0.0
     line_miss: float = 0.0
     byte_loss: float = 0.0
+    reboots: float = 0.0
     camera_profile: str = "ideal"
     realtime: bool = False
     gui: bool = False
@@ -59,8 +61,10 @@ class TwinSettings:
         check_twin_physics(
             self.noise_scale, self.roughness_scale, self.surface, self.drift, self.line_miss
         )
-        if not 0.0 <= self.byte_loss <= 1.0:
-            raise ConfigError("byte_loss", f"{self.byte_loss}", allowed="a probability 0..1")
+        for name in ("byte_loss", "reboots"):
+            value = getattr(self, name)
+            if not 0.0 <= value <= 1.0:
+                raise ConfigError(name, f"{value}", allowed="a probability 0..1")
         load_camera_profile(self.camera_profile)  # an unknown profile fails here, in one line
 
 

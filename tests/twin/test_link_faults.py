@@ -180,6 +180,29 @@ def test_after_a_reboot_a_move_still_goes_its_way_on_the_floor(
     assert client.heading is Direction.W, "north on the floor is W in the rebooted frame"
 
 
+def test_a_robot_that_reboots_now_and_then_still_goes_every_way_asked() -> None:
+    """A power glitch before a fifth of the commands (`LinkFaults.reboot`): each reboot
+    turns the firmware's frame to its N, which the host takes on from `on_reboot`, so the
+    robot goes every way the host means on the floor."""
+    maze = load_maze("lab-6x6-6")
+    bot = twin_robot(maze, TwinConfig(seed=3, noise_scale=0.0), faults=LinkFaults(reboot=0.2))
+    client, offset = RobotClient(bot.link), [0]
+    client.on_reboot = lambda turned: offset.__setitem__(0, (offset[0] + turned) % 4)
+    try:
+        client.hello()
+        cell = maze.start
+        for way in "NNNNEENEWSSESEENNN":  # over free cells, to the goal
+            direction = Direction[way]
+            result = client.move(Direction((int(direction) - offset[0]) % 4))
+            assert result.outcome is MoveOutcome.MOVED, f"{way} from {cell}: {result}"
+            cell = direction.step(cell)
+            assert bot.world.true_cell() == cell, f"asked {way}, the robot is off {cell}"
+        assert bot.link.counters.reboots >= 3, bot.link.counters
+        assert client.stats.reboots >= 3, client.stats
+    finally:
+        bot.close()
+
+
 def test_rebooted_robot_executes_a_reused_sequence_number(robot: TwinRobot) -> None:
     server = robot.firmware
     hello = encode(Frame(make_flags(), 5, MsgType.HELLO, hello_payload()))

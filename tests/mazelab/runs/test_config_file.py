@@ -18,7 +18,7 @@ from mazelab.runs.settings import LabSettings, TwinSettings
 CONFIG = RunConfig(
     maze="lab-6x6-6", learner="env-dyna", trials=3, seed=4, baud=1200, checkpoint_every=9,
     twin=TwinSettings(noise_scale=0.5, surface="rough", drift=0.01, line_miss=0.02,
-                      byte_loss=0.001, camera_profile="webcam"),
+                      byte_loss=0.001, reboots=0.01, camera_profile="webcam"),
     lab=LabSettings(port="/dev/ttyUSB0", camera="2"),
 )  # fmt: skip
 
@@ -58,6 +58,7 @@ def test_the_command_lines_flat_settings_are_grouped() -> None:
     ("change", "named"),
     [
         (lambda d: d["twin"].update(drift=0.7), "field 'twin.drift': 0.7"),
+        (lambda d: d["twin"].update(reboots=1.5), "field 'twin.reboots': 1.5"),
         (lambda d: d["twin"].update(camera_profile="nope"),
          "field 'twin.camera_profile': no profile 'nope'"),
         (lambda d: d["twin"].update(colour="red"), "field 'twin.colour': unknown key"),
@@ -69,9 +70,9 @@ def test_the_command_lines_flat_settings_are_grouped() -> None:
         (lambda d: d.update(max_corrections=-1), "field 'max_corrections': -1"),
         (lambda d: d.update(link_retries=-1), "field 'link_retries': -1"),
     ],
-    ids=["out of range", "unknown profile", "unknown twin key", "unknown lab key",
-         "not a mapping", "given twice", "top-level field", "step cap", "corrections",
-         "link retries"],
+    ids=["out of range", "reboots out of range", "unknown profile", "unknown twin key",
+         "unknown lab key", "not a mapping", "given twice", "top-level field", "step cap",
+         "corrections", "link retries"],
 )  # fmt: skip
 def test_a_bad_field_is_named_as_the_file_has_it(change: Any, named: str, tmp_path: Path) -> None:
     data = CONFIG.as_dict()

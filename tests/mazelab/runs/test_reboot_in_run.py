@@ -11,7 +11,9 @@ from mazelab.interface.records import RecordKind
 from mazelab.interface.state import LoopState
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
+from mazelab.runs.launch import start_run
 from mazelab.runs.opening import open_run
+from mazelab.runs.settings import TwinSettings
 from mazelab.simulation.simulate import SimulationConfig, run_one
 
 pytestmark = pytest.mark.slow
@@ -47,3 +49,19 @@ def test_a_run_through_reboots_takes_the_grid_runs_actions(tmp_path: Path) -> No
         {"kind": "heading", "reason": "robot rebooted", "offset": 3},
         {"kind": "heading", "reason": "robot rebooted", "offset": 1},
     ], f"the heading belief should turn with each reboot: {headings}"
+
+
+def test_a_run_with_reboots_as_a_twin_fault_converges_uncorrected(tmp_path: Path) -> None:
+    """`--reboots 0.05`: the twin's robot power-cycles before about one command in twenty."""
+    config = RunConfig(maze="lab-6x6-6", learner="env-dyna", trials=5, seed=0, fsync=False,
+                       twin=TwinSettings(reboots=0.05))  # fmt: skip
+    _, summary = start_run(config, tmp_path / "run")
+    assert summary["link"]["reboots"] >= 5, f"too few reboots to show: {summary['link']}"
+    grid = SimulationConfig(maze="lab-6x6-6", learners=("env-dyna",), seeds=1, trials=5,
+                            preset="lab")  # fmt: skip
+    assert summary["actions_per_trial"] == run_one(grid, "env-dyna", 0).steps_per_trial, (
+        "the rebooted robot went astray: the run's actions differ from the grid run's"
+    )
+    assert summary["corrections"] == 0, "a move went astray after a reboot and was corrected"
+    records = StepLog.read(tmp_path / "run" / "steps.jsonl")
+    assert any(r.get("reason") == "robot rebooted" for r in records), "no heading turned"
