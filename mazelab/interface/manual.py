@@ -22,15 +22,17 @@ HELP = (
 )
 
 
-def format_readings(r: Readings) -> str:
-    """The sensors as the lab reads them, one per line."""
+def format_readings(r: Readings, turned: int = 0) -> str:
+    """The sensors as the lab reads them, one per line; the heading and the blocked ways on
+    the floor, for a robot whose own heading frame a reboot `turned` (quarter turns)."""
+    believed = f" (it believes {r.heading.name}: it rebooted)" if turned % 4 else ""
     return "\n".join(
         [
-            f"heading {r.heading.name}",
+            f"heading {r.heading.turned(turned).name}{believed}",
             f"IR front/right/back/left counts {list(r.ir_counts)} detected {list(r.ir_detected)}",
             f"line left/middle/right counts {list(r.line_counts)} detected {list(r.line_detected)}",
             f"touch {r.touch}",
-            "blocked N/E/S/W " + " ".join("yes" if b else "no" for b in r.blocked()),
+            "blocked N/E/S/W " + " ".join("yes" if b else "no" for b in r.blocked(turned)),
         ]
     )
 
@@ -54,6 +56,9 @@ class ManualSession:
         self.client = RobotClient(backend.link)
         self.calibration = calibrate_for_maze(backend.camera.grab(), maze)
         self.detector = TrackingDetector()
+        self.turned = 0  # quarter turns the robot's own frame turned at its reboots
+        self.rebooted = False
+        self.client.on_reboot = self._on_reboot
         hello = self.client.hello()
         self.greeting = (
             f"robot: firmware {hello.firmware}, protocol {hello.version}, "
@@ -82,7 +87,7 @@ class ManualSession:
             "": lambda: HELP,
             "help": lambda: HELP,
             "?": lambda: HELP,
-            "sense": lambda: format_readings(self.client.sense()),
+            "sense": lambda: format_readings(self.client.sense(), self.turned),
             "where": self.where,
             "status": lambda: format_status(self.client.status()),
             "stop": self._stop,
@@ -94,12 +99,20 @@ class ManualSession:
             direction = Direction.parse(word)
         except ValueError:
             return f"unknown command {line.strip()!r}; {HELP}"
-        result = self.client.move(direction)
+        self.rebooted = False
+        result = self.client.move(Direction((int(direction) - self.turned) % 4))
+        note = "the robot rebooted; n, e, s, w keep their ways on the floor\n"
+        note = note if self.rebooted else ""
         return (
-            f"move {direction.name}: {result.outcome.name} in {result.duration_s:.2f} s, heading "
-            f"{result.readings.heading.name}, IR detected {list(result.readings.ir_detected)}\n"
-            + self.where()
+            f"{note}move {direction.name}: {result.outcome.name} in {result.duration_s:.2f} s, "
+            f"heading {result.readings.heading.turned(self.turned).name}, IR detected "
+            f"{list(result.readings.ir_detected)}\n" + self.where()
         )
+
+    def _on_reboot(self, turned: int) -> None:
+        """A reboot turned the robot's own heading frame (it believes N where it stands)."""
+        self.turned = (self.turned + turned) % 4
+        self.rebooted = True
 
     def _stop(self) -> str:
         self.client.stop()

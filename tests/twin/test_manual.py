@@ -7,6 +7,11 @@ import io
 import pytest
 
 from mazelab.cli.main import main
+from mazelab.interface.backends import open_backend
+from mazelab.interface.manual import ManualSession
+from mazelab.maze.io import load_maze
+from mazelab.runs.config import RunConfig
+from mazelab.runs.settings import TwinSettings
 
 
 def test_manual_session_drives_senses_and_sees(
@@ -23,3 +28,27 @@ def test_manual_session_drives_senses_and_sees(
     assert "move W: BLOCKED" in out, "the west border is in front of it"
     assert "moves since boot 2, servo trim 0" in out, "no straight squaring yet, no trim"
     assert "unknown command 'fly'" in out
+
+
+def test_after_a_reboot_manual_moves_keep_their_ways_on_the_floor() -> None:
+    """A robot that rebooted believes N wherever it faces: `n` still drives it north, the
+    session says it rebooted, and the heading and blocked ways it prints are the floor's."""
+    config = RunConfig(maze="lab-6x6-6", twin=TwinSettings(noise_scale=0.0))
+    maze = load_maze(config.maze)
+    session = ManualSession(open_backend(config, maze), maze)
+    try:
+        assert "move E: MOVED" in (session.execute("e") or "")  # on [5, 1], facing east
+        session.backend.twin.firmware.reboot()
+        out = session.execute("n") or ""
+        assert out.startswith("the robot rebooted"), out
+        assert "move N: MOVED" in out, out
+        assert "heading N" in out, f"the heading printed should be the floor's: {out}"
+        assert "camera: cell [4, 1]" in out, f"n after the reboot went another way: {out}"
+        again = session.execute("n") or ""  # a command of its own, in the rebooted frame
+        assert "camera: cell [3, 1]" in again, f"the next n went another way: {again}"
+        assert "move S: MOVED" in (session.execute("s") or ""), "back to [4, 1]"
+        sensed = session.execute("sense") or ""
+        assert "heading S (it believes E: it rebooted)" in sensed, sensed
+        assert "blocked N/E/S/W no yes no no" in sensed, f"the cube east of [4, 1]: {sensed}"
+    finally:
+        session.close()
