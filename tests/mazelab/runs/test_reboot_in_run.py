@@ -14,6 +14,7 @@ from mazelab.runs.folder import StepLog
 from mazelab.runs.launch import start_run
 from mazelab.runs.opening import open_run
 from mazelab.runs.settings import TwinSettings
+from mazelab.runs.summary import RunSummary
 from mazelab.simulation.simulate import SimulationConfig, run_one
 
 pytestmark = pytest.mark.slow
@@ -37,12 +38,7 @@ def test_a_run_through_reboots_takes_the_grid_runs_actions(tmp_path: Path) -> No
         run.close()
     assert facing == ["W", "S"], f"the reboots should find the robot facing W and S: {facing}"
     assert summary["link"]["reboots"] == 2, summary["link"]
-    grid = SimulationConfig(maze="lab-6x6-6", learners=("env-dyna",), seeds=1, trials=5,
-                            preset="lab")  # fmt: skip
-    assert summary["actions_per_trial"] == run_one(grid, "env-dyna", 0).steps_per_trial, (
-        "the rebooted robot went astray: the run's actions differ from the grid run's"
-    )
-    assert summary["corrections"] == 0, "a move went astray after a reboot and was corrected"
+    _assert_the_grid_runs_actions_uncorrected(summary)
     records = StepLog.read(tmp_path / "run" / "steps.jsonl")
     headings = [r for r in records if r["kind"] == RecordKind.HEADING]
     assert headings == [
@@ -57,11 +53,16 @@ def test_a_run_with_reboots_as_a_twin_fault_converges_uncorrected(tmp_path: Path
                        twin=TwinSettings(reboots=0.05))  # fmt: skip
     _, summary = start_run(config, tmp_path / "run")
     assert summary["link"]["reboots"] >= 5, f"too few reboots to show: {summary['link']}"
+    _assert_the_grid_runs_actions_uncorrected(summary)
+    records = StepLog.read(tmp_path / "run" / "steps.jsonl")
+    assert any(r.get("reason") == "robot rebooted" for r in records), "no heading turned"
+
+
+def _assert_the_grid_runs_actions_uncorrected(summary: RunSummary) -> None:
+    """The twin run took the grid run's actions (seed 0, 5 trials), and no correction."""
     grid = SimulationConfig(maze="lab-6x6-6", learners=("env-dyna",), seeds=1, trials=5,
                             preset="lab")  # fmt: skip
     assert summary["actions_per_trial"] == run_one(grid, "env-dyna", 0).steps_per_trial, (
         "the rebooted robot went astray: the run's actions differ from the grid run's"
     )
     assert summary["corrections"] == 0, "a move went astray after a reboot and was corrected"
-    records = StepLog.read(tmp_path / "run" / "steps.jsonl")
-    assert any(r.get("reason") == "robot rebooted" for r in records), "no heading turned"
