@@ -57,7 +57,6 @@ class ManualSession:
         self.calibration = calibrate_for_maze(backend.camera.grab(), maze)
         self.detector = TrackingDetector()
         self.turned = 0  # quarter turns the robot's own frame turned at its reboots
-        self.rebooted = False
         self.client.on_reboot = self._on_reboot
         hello = self.client.hello()
         self.greeting = (
@@ -99,10 +98,10 @@ class ManualSession:
             direction = Direction.parse(word)
         except ValueError:
             return f"unknown command {line.strip()!r}; {HELP}"
-        self.rebooted = False
+        reboots = self.client.stats.reboots
         result = self.client.move(Direction((int(direction) - self.turned) % 4))
-        note = "the robot rebooted; n, e, s, w keep their ways on the floor\n"
-        note = note if self.rebooted else ""
+        rebooted = self.client.stats.reboots > reboots
+        note = "the robot rebooted; n, e, s, w keep their ways on the floor\n" if rebooted else ""
         return (
             f"{note}move {direction.name}: {result.outcome.name} in {result.duration_s:.2f} s, "
             f"heading {result.readings.heading.turned(self.turned).name}, IR detected "
@@ -112,7 +111,6 @@ class ManualSession:
     def _on_reboot(self, turned: int) -> None:
         """A reboot turned the robot's own heading frame (it believes N where it stands)."""
         self.turned = (self.turned + turned) % 4
-        self.rebooted = True
 
     def _stop(self) -> str:
         self.client.stop()

@@ -177,6 +177,8 @@ class Run:
         """The learner's greedy path, the summary and the plots."""
         st, twin = self.loop.state, self.backend.twin
         path = final_path(self.learner, self.maze, st)
+        link, timing = self.client.stats.as_dict(), self._timing()
+        trim = self.servo_trim()  # after the run's link and timing figures: they leave it out
         summary = run_summary(
             self.config,
             self.notes(),
@@ -184,11 +186,11 @@ class Run:
             st,
             path,
             shortest_path_length(self.maze),
-            self.client.stats.as_dict(),
-            self._timing(),
+            link,
+            timing,
             camera_record(self.loop.corrector.sight.calibration),
             None if twin is None else list(twin.world.true_cell() or ()),
-            self.servo_trim(),
+            trim,
         )
         write_plots(self.folder, self.maze, summary, st, self.learner)
         write_json_atomic(self.folder / SUMMARY, plain_json(summary), indent=2)
