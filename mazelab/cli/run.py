@@ -254,6 +254,13 @@ def _config_from_args(args: argparse.Namespace) -> RunConfig:
         return RunConfig.from_flat({**values, "overrides": overrides, "fsync": not args.no_fsync})
 
 
+def _timeouts(summary: RunSummary) -> str:
+    """The time-outs, and how many ended in the cell the MOVE was sent to (since 0.21.0)."""
+    arrived = summary.get("timeouts_arrived", 0)
+    made = f" ({arrived} in the cell asked: moves made)" if arrived else ""
+    return f"{summary['timeouts']}{made}"
+
+
 def _format(summary: RunSummary) -> str:
     actions = summary["actions_per_trial"]
     path = summary["final_path_length"]
@@ -270,7 +277,7 @@ def _format(summary: RunSummary) -> str:
         ),
         f"corrections {summary['corrections']}, interventions {summary['interventions']}, "
         f"refused moves {summary['blocked']} (the IR saw an obstacle), "
-        f"collisions {summary['touches']} (the bumper), timeouts {summary['timeouts']}, "
+        f"collisions {summary['touches']} (the bumper), timeouts {_timeouts(summary)}, "
         f"link retries {summary['link']['retries']}, CRC errors {summary['link']['crc_errors']}",
         f"robot time {summary['robot_seconds']:.0f} s in {summary['wall_seconds']:.1f} s wall; "
         f"host {summary['host_ms_per_step']:.2f} ms per step "

@@ -229,9 +229,14 @@ class InterfaceLoop:
 
     def _verified_next(self, cell: Cell, direction: Direction, result: MoveResult) -> Cell:
         """The cell the learner moves to: where the move was meant to go if it reported
-        MOVED, the camera agrees or the robot can be corrected there; else where it was."""
+        MOVED, the camera agrees or the robot can be corrected there; where it was meant to
+        go, too, if it timed out there (`_timed_out_in`); else where it was."""
         claimed = direction.step(cell)
-        if result.outcome is not MoveOutcome.MOVED or not self.maze.in_bounds(claimed):
+        if not self.maze.in_bounds(claimed):
+            return cell
+        if result.outcome is MoveOutcome.TIMEOUT:
+            return claimed if self._timed_out_in(claimed) else cell
+        if result.outcome is not MoveOutcome.MOVED:
             return cell
         try:
             self.corrector.bring_to(claimed, recentre=False)  # the next step's look recentres
@@ -240,6 +245,17 @@ class InterfaceLoop:
             self.record({"kind": RecordKind.UNCONFIRMED, "cell": list(claimed)})
             return cell
         return claimed
+
+    def _timed_out_in(self, claimed: Cell) -> bool:
+        """Whether the camera sees a robot whose MOVE timed out in the cell it was sent to:
+        a drive whose line sensors missed the tape stops at the to-line limit a little past
+        it, short of the cell's centre (the next look recentres it), and the move was made.
+        Counted in `timeouts_arrived`."""
+        if self.corrector.timed("vision", self.corrector.look) != claimed:
+            return False
+        self.state.timeouts_arrived += 1
+        log.info("a MOVE timed out in the cell it was sent to, %s: taken as made", list(claimed))
+        return True
 
     def _move(self, cell: Cell, direction: Direction) -> MoveResult:
         """MOVE, its time split into the link's airtime and the robot's motion."""

@@ -20,7 +20,8 @@ COUNTERS = (
     "gave_up",
     "recentres",
     "interventions",
-)
+)  # 0.10.0's checkpoints list these, in this order
+ADDED_COUNTERS = ("timeouts_arrived",)  # since 0.21.0; 0 in an older checkpoint
 
 
 @dataclass
@@ -39,6 +40,7 @@ class LoopState:
     blocked: int = 0
     touches: int = 0
     timeouts: int = 0
+    timeouts_arrived: int = 0  # ... of them in the cell the MOVE was sent to: moves made
     return_moves: int = 0
     gave_up: int = 0
     recentres: int = 0
@@ -60,7 +62,7 @@ class LoopState:
             "actions_per_trial": list(self.actions_per_trial),
             "known_free": sorted([list(c) for c in self.known_free]),
             "known_blocked": [[list(c), sorted(d)] for c, d in sorted(self.known_blocked.items())],
-            "counters": {name: getattr(self, name) for name in COUNTERS},
+            "counters": {name: getattr(self, name) for name in COUNTERS + ADDED_COUNTERS},
             "heading_offset": self.heading_offset,
             "heading_fixes": self.heading_fixes,
             "refusals_in_a_row": self.refusals_in_a_row,
@@ -90,6 +92,8 @@ class LoopState:
         counters = by_name(data["counters"], COUNTERS)
         for name in COUNTERS:
             setattr(state, name, int(counters[name]))
+        for name in ADDED_COUNTERS:
+            setattr(state, name, int(counters.get(name, 0)))
         offset, fixes = data["heading"] if "heading" in data else (
             data["heading_offset"], data["heading_fixes"]
         )  # fmt: skip

@@ -68,6 +68,7 @@ class RunSummary(RobotNotes):
     blocked: int
     touches: int
     timeouts: int
+    timeouts_arrived: int
     return_moves: int
     gave_up: int
     link: dict[str, int]
@@ -153,6 +154,7 @@ def run_summary(
         "blocked": st.blocked,
         "touches": st.touches,
         "timeouts": st.timeouts,
+        "timeouts_arrived": st.timeouts_arrived,
         "return_moves": st.return_moves,
         "gave_up": st.gave_up,
         "link": {

@@ -101,8 +101,17 @@ def test_missed_lines_are_corrected_logged_and_the_run_still_converges(tmp_path:
     config = RunConfig(
         maze="lab-6x6-6", trials=25, seed=2, fsync=False, twin=TwinSettings(line_miss=0.02)
     )
-    summary, _ = _converged_with_logged_corrections(config, tmp_path / "run")
+    summary, records = _converged_with_logged_corrections(config, tmp_path / "run")
     assert summary["timeouts"] > 0, "2 % missed tape crossings should leave the robot short"
+    steps = [r for r in records if r["kind"] in ("intent", "result")]
+    arrived = [
+        result for intent, result in zip(steps[::2], steps[1::2], strict=True)
+        if result["outcome"] == "TIMEOUT" and result["cell"] != intent["cell"]
+    ]  # fmt: skip
+    assert len(arrived) == summary["timeouts_arrived"] > 0, (
+        "a drive past an unseen tape should time out in its cell, and count as a move made"
+    )
+    assert all(r["seen"] == r["cell"] for r in arrived), "the camera should have seen it there"
 
 
 @pytest.mark.slow

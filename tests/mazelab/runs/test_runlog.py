@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from mazelab.errors import ConfigError
-from mazelab.interface.state import LoopState
+from mazelab.interface.state import COUNTERS, LoopState
 from mazelab.runs.folder import StepLog, write_json_atomic
 
 
@@ -104,7 +104,7 @@ def test_loop_state_of_0_10_with_lists_loads_the_same() -> None:
     data = state.state_dict()
     old = {
         **{k: v for k, v in data.items() if k not in ("heading_offset", "heading_fixes")},
-        "counters": list(data["counters"].values()),
+        "counters": [data["counters"][name] for name in COUNTERS],  # (0.10.0's nine)
         "heading": [3, 1],
         "pending_move": [[2, 3], 1],
     }
