@@ -11,7 +11,7 @@ from typing import Any
 
 import pytest
 
-from mazelab.interface.state import COUNTERS, LoopState
+from mazelab.interface.state import ADDED_COUNTERS, COUNTERS, LoopState
 from mazelab.link.parser import PARSER_STATS
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
@@ -80,7 +80,7 @@ def whole_and_stopped(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, P
 def test_a_checkpoint_names_its_fields(whole_and_stopped: tuple[Path, Path]) -> None:
     _, stopped = whole_and_stopped
     data = json.loads((stopped / "checkpoint.json").read_text())
-    assert set(data["loop"]["counters"]) == set(COUNTERS)
+    assert set(data["loop"]["counters"]) == {*COUNTERS, *ADDED_COUNTERS}
     assert {"heading_offset", "heading_fixes", "pending_move"} <= set(data["loop"])
     assert set(data["client"]["parser"]["stats"]) == set(PARSER_STATS)
     assert set(data["twin"]["clock"]) == {"ticks", "tick_s", "offset_s"}
