@@ -158,12 +158,21 @@ class Corrector:
 
     def _out_and_back(self, cell: Cell, out: Direction) -> bool:
         """Drive from `cell` to its neighbour `out` and back (recentres); not back if the
-        robot did not go (False)."""
+        robot did not go (False; a time-out in the neighbour, `timed_out_in`, went)."""
         result = self.timed("correction", partial(self.drive, cell, out, RecordKind.RECENTRE))
-        if result.outcome is MoveOutcome.MOVED:
+        went = result.outcome is MoveOutcome.MOVED or self.timed_out_in(result, out.step(cell))
+        if went:
             back = partial(self.drive, out.step(cell), out.opposite, RecordKind.RECENTRE)
             self.timed("correction", back)
-        return result.outcome is MoveOutcome.MOVED
+        return went
+
+    def timed_out_in(self, result: MoveResult, cell: Cell) -> bool:
+        """Whether `result` is a time-out after which the camera sees the robot in `cell`, the
+        one the MOVE was sent to: a drive whose line sensors missed the tape (or stood past
+        it) creeps on to the to-line limit, past it, short of the cell's centre: it went."""
+        if result.outcome is not MoveOutcome.TIMEOUT:
+            return False
+        return bool(self.timed("vision", self.look) == cell)
 
     def bring_to(self, target: Cell, recentre: bool = True) -> int:
         """Command the robot until vision sees it on `target`, near its centre; returns the

@@ -235,7 +235,7 @@ class InterfaceLoop:
         if not self.maze.in_bounds(claimed):
             return cell
         if result.outcome is MoveOutcome.TIMEOUT:
-            return claimed if self._timed_out_in(claimed) else cell
+            return claimed if self._timed_out_in(result, claimed) else cell
         if result.outcome is not MoveOutcome.MOVED:
             return cell
         try:
@@ -246,12 +246,11 @@ class InterfaceLoop:
             return cell
         return claimed
 
-    def _timed_out_in(self, claimed: Cell) -> bool:
-        """Whether the camera sees a robot whose MOVE timed out in the cell it was sent to:
-        a drive whose line sensors missed the tape stops at the to-line limit a little past
-        it, short of the cell's centre (the next look recentres it), and the move was made.
-        Counted in `timeouts_arrived`."""
-        if self.corrector.timed("vision", self.corrector.look) != claimed:
+    def _timed_out_in(self, result: MoveResult, claimed: Cell) -> bool:
+        """Whether the step's MOVE timed out in the cell it was sent to
+        (`Corrector.timed_out_in`; the next look recentres the robot), counted in
+        `timeouts_arrived`."""
+        if not self.corrector.timed_out_in(result, claimed):
             return False
         self.state.timeouts_arrived += 1
         log.info("a MOVE timed out in the cell it was sent to, %s: taken as made", list(claimed))

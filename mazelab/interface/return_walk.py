@@ -17,7 +17,8 @@ MOVES_PER_CELL = 4  # the walk's moves, per cell of the maze, before it gives up
 
 def walk_to_start(corrector: Corrector, maze: Maze) -> None:
     """Drive the robot from the corrector's cell to `maze.start`, a cell at a time, each move
-    logged as a return and confirmed by the camera; raises CorrectionError when no known way
+    logged as a return and confirmed by the camera (a move that times out in the next cell
+    got there: `Corrector.timed_out_in`); raises CorrectionError when no known way
     is left, or none got there in four moves a cell of the maze."""
     st = corrector.state
     corrector.bring_to(st.cell)
@@ -40,7 +41,7 @@ def walk_to_start(corrector: Corrector, maze: Maze) -> None:
         result = corrector.drive(st.cell, direction, RecordKind.RETURN)
         st.return_moves += 1
         claimed = direction.step(st.cell)
-        if result.outcome is MoveOutcome.MOVED:
+        if result.outcome is MoveOutcome.MOVED or corrector.timed_out_in(result, claimed):
             try:
                 corrector.bring_to(claimed)
                 st.cell = claimed

@@ -1,7 +1,8 @@
 """A MOVE that times out: taken as made when the camera sees the robot in the cell it was
 sent to (its line sensors missed the tape, and the to-line limit stopped it a little past
-it), the robot then recentred there; a stay, as before, when the camera sees it where it
-was. On the twin's physics, camera and firmware core, lab-6x6-6."""
+it), the robot then recentred there, in a learning step, a recentre and the walk back; a
+stay, as before, when the camera sees it where it was. On the twin's physics, camera and
+firmware core, lab-6x6-6."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ import pytest
 
 from mazelab.directions import Direction
 from mazelab.interface.correction import RECENTRE_CELLS
+from mazelab.interface.return_walk import walk_to_start
 from mazelab.interface.state import LoopState
 from mazelab.link.results import MoveOutcome, MoveResult
 from mazelab.runs.config import RunConfig
@@ -68,11 +70,46 @@ def test_a_move_whose_tape_went_unseen_times_out_in_its_cell_and_is_taken(
     assert st.timeouts_arrived == 1
     short = -run.loop.corrector.sight.offset_toward(Direction.N)
     assert short > RECENTRE_CELLS, f"the drive should stop short of the centre (by {short})"
-    moves = len(twin.firmware.move_log)
+    moves, recentres = len(twin.firmware.move_log), st.recentres
     run.loop.corrector.bring_to(ABOVE)  # what the next step's look does
     assert twin.world.true_cell() == ABOVE
     assert run.loop.corrector.sight.near_centre(RECENTRE_CELLS), "it should be recentred"
     assert len(twin.firmware.move_log) - moves == 2, "out to the start and back should do it"
+    assert st.recentres == recentres + 1, "as one recentre"
+    assert st.corrections == 0, (
+        "the way out to the start times out there too (the line sensors stand past the tape): "
+        "the robot went, and drives back as the recentre's, not as a correction"
+    )
+
+
+@pytest.mark.slow
+def test_a_walk_back_whose_move_times_out_in_the_next_cell_goes_on_from_there(
+    run: Run, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The walk back to the start, from the cell north of it, its one move's tape unseen."""
+    twin, st, corrector = run.backend.twin, run.loop.state, run.loop.corrector
+    assert twin is not None
+    corrector.bring_to(ABOVE)  # (a correction)
+    st.cell, corrections = ABOVE, st.corrections
+    real_move = run.client.move
+
+    def blind_once(command: Direction) -> MoveResult:
+        monkeypatch.setattr(run.client, "move", real_move)
+        twin.world.line.miss_rate = 1.0
+        try:
+            return real_move(command)
+        finally:
+            twin.world.line.miss_rate = 0.0
+
+    monkeypatch.setattr(run.client, "move", blind_once)
+    records: list[dict[str, Any]] = []
+    corrector.record = records.append
+    walk_to_start(corrector, run.maze)
+    outcomes = [r["outcome"] for r in records if r["kind"] == "return_result"]
+    assert outcomes == ["TIMEOUT"], f"one move back, timed out in the start: {outcomes}"
+    assert (st.cell, twin.world.true_cell()) == (START, START)
+    assert st.corrections == corrections, "the robot got there: nothing to correct"
+    assert corrector.sight.near_centre(RECENTRE_CELLS), "and it is recentred there"
 
 
 @pytest.mark.slow
