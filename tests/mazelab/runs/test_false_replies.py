@@ -19,6 +19,7 @@ from mazelab.link.results import MoveOutcome, MoveResult
 from mazelab.runs.config import RunConfig
 from mazelab.runs.opening import open_run
 from mazelab.runs.run import Run
+from tests.mazelab.runs.stepping import step_toward
 
 START, ABOVE, BESIDE = (5, 0), (4, 0), (5, 1)  # lab-6x6-6: a cube east of BESIDE
 
@@ -38,19 +39,10 @@ def _step_with_a_false_reply(
         return MoveResult(outcome, client.sense(), 1.0)
 
     patch.setattr(client, "move", lies)
-    updates: list[tuple[Any, ...]] = []
-    learner_update = run.learner.update
-
-    def update(*args: Any) -> None:
-        updates.append(args)
-        learner_update(*args)
-
-    patch.setattr(run.learner, "act", lambda *_: int(move))
-    patch.setattr(run.learner, "update", update)
-    loop.step()
+    update = step_toward(run, move, patch)
     assert run.backend.twin.world.true_cell() == cell, "the robot should not have moved"
     assert loop.state.cell == cell, "the learner's cell should stay where the robot is"
-    return updates[0]
+    return update
 
 
 def _turn_a_quarter_off(run: Run, cell: Cell) -> None:

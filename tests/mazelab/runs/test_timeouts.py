@@ -20,6 +20,7 @@ from mazelab.link.results import MoveOutcome, MoveResult
 from mazelab.runs.config import RunConfig
 from mazelab.runs.opening import open_run
 from mazelab.runs.run import Run
+from tests.mazelab.runs.stepping import step_toward
 
 START, ABOVE = (5, 0), (4, 0)  # lab-6x6-6's start, and the free cell north of it
 
@@ -30,22 +31,6 @@ def run(tmp_path: Path) -> Iterator[Run]:
     opened = open_run(config, tmp_path / "run")
     yield opened
     opened.close()
-
-
-def _one_step(run: Run, move: Direction, patch: pytest.MonkeyPatch) -> tuple[Any, ...]:
-    """One loop step from the start whose learner picks `move`; the learner's update
-    arguments."""
-    updates: list[tuple[Any, ...]] = []
-    learner_update = run.learner.update
-
-    def update(*args: Any) -> None:
-        updates.append(args)
-        learner_update(*args)
-
-    patch.setattr(run.learner, "act", lambda *_: int(move))
-    patch.setattr(run.learner, "update", update)
-    run.loop.step()
-    return updates[0]
 
 
 @pytest.mark.slow
@@ -59,7 +44,7 @@ def test_a_move_whose_tape_went_unseen_times_out_in_its_cell_and_is_taken(
     assert twin is not None
     assert st.cell == START
     twin.world.line.miss_rate = 1.0
-    state, action, _, nxt, _, info = _one_step(run, Direction.N, monkeypatch)
+    state, action, _, nxt, _, info = step_toward(run, Direction.N, monkeypatch)
     twin.world.line.miss_rate = 0.0
     assert twin.firmware.move_log, "the MOVE should have run on the firmware core"
     assert st.timeouts == 1, "the unseen tape should end the drive at the to-line limit"
@@ -126,7 +111,7 @@ def test_a_time_out_where_the_robot_stood_is_a_stay(
         return MoveResult(MoveOutcome.TIMEOUT, client.sense(), 5.0)
 
     monkeypatch.setattr(client, "move", stuck)
-    state, _, _, nxt, _, info = _one_step(run, Direction.N, monkeypatch)
+    state, _, _, nxt, _, info = step_toward(run, Direction.N, monkeypatch)
     assert st.cell == START, "a robot the camera sees where it was stays"
     assert nxt == state, "the learner should see a stay"
     assert not info["bumped"], "a time-out is no bump"
