@@ -69,7 +69,7 @@ def _converged_with_logged_corrections(
     folder, summary = start_run(config, folder)
     records = StepLog.read(folder / "steps.jsonl")
     corrections = [r for r in records if r["kind"] == "correction"]
-    assert summary["corrections"] == len(corrections) > 0, "the fault should need corrections"
+    assert summary["corrections"] == len(corrections), "every correction should be logged"
     assert all(r["kind"] == "correction_result" for r in _following(records, "correction"))
     _every_kind_known_and_every_command_answered(records)
     shortest = shortest_path_length(load_maze("lab-6x6-6"))
@@ -97,21 +97,29 @@ def _every_kind_known_and_every_command_answered(records: list[dict[str, Any]]) 
 
 
 @pytest.mark.slow
-def test_missed_lines_are_corrected_logged_and_the_run_still_converges(tmp_path: Path) -> None:
+def test_missed_lines_are_moves_made_then_recentred_and_the_run_still_converges(
+    tmp_path: Path,
+) -> None:
     config = RunConfig(
         maze="lab-6x6-6", trials=25, seed=2, fsync=False, twin=TwinSettings(line_miss=0.02)
     )
     summary, records = _converged_with_logged_corrections(config, tmp_path / "run")
     assert summary["timeouts"] > 0, "2 % missed tape crossings should leave the robot short"
-    steps = [r for r in records if r["kind"] in ("intent", "result")]
+    steps = [i for i, r in enumerate(records) if r["kind"] in ("intent", "result")]
     arrived = [
         result for intent, result in zip(steps[::2], steps[1::2], strict=True)
-        if result["outcome"] == "TIMEOUT" and result["cell"] != intent["cell"]
+        if records[result]["outcome"] == "TIMEOUT"
+        and records[result]["cell"] != records[intent]["cell"]
     ]  # fmt: skip
     assert len(arrived) == summary["timeouts_arrived"] > 0, (
         "a drive past an unseen tape should time out in its cell, and count as a move made"
     )
-    assert all(r["seen"] == r["cell"] for r in arrived), "the camera should have seen it there"
+    for i in arrived:
+        assert records[i]["seen"] == records[i]["cell"], "the camera should have seen it there"
+        until_next = records[i + 1 : next((k for k in steps if k > i), len(records))]
+        assert any(r["kind"] == "recentre_needed" for r in until_next), (
+            f"record {i}: a robot stopped short of the centre should be recentred"
+        )
 
 
 @pytest.mark.slow
