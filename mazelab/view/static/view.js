@@ -49,6 +49,10 @@ function fold(records, upTo, goals) {
         s.seen = s.believed;
       }
       pendingReturn = null;
+    } else if (r.kind === "recentre_needed") {
+      // the camera has just seen the robot off its centre here (after a walk back's move
+      // that timed out in the next cell, since 0.21.0, this is the first record to say so)
+      s.seen = r.cell; s.believed = r.cell;
     } else if (r.kind === "intervention") {
       s.interventions += 1;
     }

@@ -23,7 +23,7 @@ from mazelab.runs.folder import CHECKPOINT, STEPS
 from mazelab.runs.launch import start_run
 from mazelab.view.server import ViewServer, ViewSource, bind
 from tests.conftest import REPO_ROOT
-from tests.mazelab.view.conftest import TRIALS
+from tests.mazelab.view.conftest import TRIALS, write_folder
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 ARTIFACTS = REPO_ROOT / "test-artifacts"
@@ -163,6 +163,36 @@ def test_a_replay_plays_to_the_last_trial(page: Any, twin_run_folder: Path) -> N
         assert "frames are shown live only" in page.inner_text("#camera-note")
         assert _markers(page) == {"believed": "5,0", "seen": "5,0"}, _markers(page)
         page.screenshot(path=str(_artifact("view-replay.png")))
+    finally:
+        server.stop()
+
+
+WALK_BACK_TIMED_OUT: list[dict[str, object]] = [
+    {"kind": "hello"},
+    {"kind": "intent", "trial": 1, "step": 1, "cell": [5, 0], "move": "N", "epsilon": 0.0},
+    {"kind": "result", "trial": 1, "step": 1, "outcome": "MOVED", "cell": [4, 0], "seen": [4, 0]},
+    {"kind": "return", "cell": [4, 0], "move": "S"},
+    {"kind": "return_result", "outcome": "TIMEOUT"},  # in the start, short of its centre
+    {"kind": "recentre_needed", "cell": [5, 0], "offset": -0.3},
+    {"kind": "recentre", "cell": [5, 0], "move": "N"},
+    {"kind": "recentre_result", "outcome": "TIMEOUT"},
+    {"kind": "recentre", "cell": [4, 0], "move": "S"},
+    {"kind": "recentre_result", "outcome": "MOVED"},
+]
+
+
+@pytest.mark.slow
+def test_a_walk_back_that_times_out_in_the_start_leaves_the_markers_there(
+    page: Any, tmp_path: Path
+) -> None:
+    write_folder(tmp_path / "run", WALK_BACK_TIMED_OUT, finished=True)
+    server = ViewServer(ViewSource(tmp_path / "run"), bind("127.0.0.1", 0)).start()
+    try:
+        page.goto(server.url)
+        page.wait_for_selector("#replay:not([hidden])", timeout=30_000)
+        assert _markers(page) == {"believed": "5,0", "seen": "5,0"}, (
+            f"the walk back timed out in the start, and was recentred there: {_markers(page)}"
+        )
     finally:
         server.stop()
 
