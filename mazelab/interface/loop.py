@@ -192,7 +192,7 @@ class InterfaceLoop:
         to): that way is then known to be blocked, and the learner sees a bump, as on the
         grid. A refusal toward a cell the camera has seen the robot in is no obstacle (the
         obstacles fill cells): a fault of the robot's (its heading belief off, a scrape), so
-        not remembered, and the learner sees a stay, as after a time-out."""
+        not remembered, and the learner sees a stay, as after a time-out where it began."""
         st = self.state
         refused = result.outcome in REFUSALS
         st.bumps += refused
