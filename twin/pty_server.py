@@ -3,12 +3,15 @@
 The host opens the slave device like any serial port; bytes take their airtime at the
 configured baud rate in both directions (scaled by the speed): the robot sees a host byte only
 when it would have arrived over the radio, and its replies leave as fast as the radio allows.
-The robot's moves take their simulated time (scaled likewise).
+The robot's moves take their simulated time (scaled likewise). The radio can lose bytes
+either way, and the robot can reboot as a command reaches it, as on the twin's in-process
+link (`LinkFaults.drop_byte` and `reboot`, seeded from the twin's seed).
 """
 
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import logging
 import os
 import queue
@@ -21,10 +24,12 @@ from dataclasses import dataclass, field
 
 import cv2
 
+from mazelab.errors import ConfigError
 from mazelab.link.frames import airtime_s
 from mazelab.maze.model import Maze
+from mazelab.seeding import make_rng
 from twin.link_factory import TwinRobot, twin_robot
-from twin.sim_link import GAP_BYTES
+from twin.sim_link import GAP_BYTES, LinkCounters, LinkFaults
 from twin.world import TwinConfig
 
 log = logging.getLogger(__name__)
@@ -40,13 +45,25 @@ class PtyServer:
     """Serves one twin robot on a pty until `stop()`."""
 
     def __init__(
-        self, maze: Maze, config: TwinConfig | None = None, *, speed: float = 1.0, baud: int = 300
+        self,
+        maze: Maze,
+        config: TwinConfig | None = None,
+        *,
+        speed: float = 1.0,
+        baud: int = 300,
+        faults: LinkFaults | None = None,
     ) -> None:
         if speed <= 0:
             raise ValueError(f"speed {speed} (allowed: > 0)")
+        self.faults = faults or LinkFaults()
+        kinds = dataclasses.replace(self.faults, drop_byte=0.0, reboot=0.0)
+        if kinds != LinkFaults():
+            raise ConfigError("faults", f"{kinds}", allowed="drop_byte and reboot on a pty")
         self.speed = speed
         self.baud = baud
         self.robot: TwinRobot = twin_robot(maze, config, baud=baud)
+        self.counters = LinkCounters()
+        self._fault_rng = make_rng(self.robot.world.config.seed, "twin/pty")
         self.master, slave = os.openpty()
         tty.setraw(slave)
         self.device = os.ttyname(slave)
@@ -87,22 +104,41 @@ class PtyServer:
     def _virtual_now(self, start_wall: float) -> float:
         return (time.monotonic() - start_wall) * self.speed
 
+    def _lost(self) -> bool:
+        """Whether the radio loses the byte on the air (each byte's own chance)."""
+        chance = self.faults.drop_byte
+        if chance > 0 and self._fault_rng.random() < chance:
+            self.counters.dropped += 1
+            return True
+        return False
+
     def _queue(self, data: bytes, now_v: float) -> None:
         t = max(now_v, self._free_at)
         byte_s = airtime_s(1, self.baud)
+        self.counters.bytes_to_host += len(data)
         for byte in data:
-            t += byte_s
-            self._outgoing.append((t, byte))
+            t += byte_s  # a lost byte takes its airtime too
+            if not self._lost():
+                self._outgoing.append((t, byte))
         self._free_at = t
 
     def _arrive(self, data: bytes, now_v: float) -> None:
         """Host bytes put on the radio now: each reaches the robot after its airtime."""
         t = max(now_v, self._rx_free_at)
         byte_s = airtime_s(1, self.baud)
+        self.counters.bytes_to_robot += len(data)
         for byte in data:
             t += byte_s
-            self._incoming.append((t, byte))
+            if not self._lost():
+                self._incoming.append((t, byte))
         self._rx_free_at = t
+
+    def _maybe_reboot(self) -> None:
+        """A power glitch, with the faults' chance, as a command begins to reach an idle robot."""
+        chance = self.faults.reboot
+        if chance > 0 and not self.robot.firmware.busy and self._fault_rng.random() < chance:
+            self.counters.reboots += 1
+            self.robot.firmware.reboot()
 
     def _arrived(self, now_v: float) -> tuple[bytes, float | None]:
         """The host bytes that have reached the robot by `now_v`, and when the last one did."""
@@ -162,6 +198,8 @@ class PtyServer:
                     self._read_host(self._virtual_now(start_wall))
                 arrived, at_v = self._arrived(self._virtual_now(start_wall))
                 if arrived and at_v is not None:
+                    if last_rx_v is None:  # the line was quiet: a new command begins
+                        self._maybe_reboot()
                     last_rx_v = at_v
                     self._queue(server.receive(arrived), max(clock.now_s, at_v))
         finally:

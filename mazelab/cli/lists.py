@@ -14,6 +14,7 @@ from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from typing import Any
 
 from mazelab.errors import ConfigError
+from mazelab.vision.camera_profile import camera_profile_names
 
 MAX_PORT = 65535
 
@@ -45,6 +46,48 @@ def add_noise_scale_option(parser: argparse.ArgumentParser, scope: str = "twin: 
     parser.add_argument(
         "--noise-scale", type=finite_float, default=1.0,
         help=f"{scope}every noise source, times its calibrated size (%(default)s; 0: none)",
+    )  # fmt: skip
+
+
+def add_camera_profile_option(parser: argparse.ArgumentParser, scope: str = "twin: ") -> None:
+    """`--camera-profile`, the twin camera's mounting and flaws."""
+    parser.add_argument(
+        "--camera-profile", default="ideal", metavar="PROFILE",
+        help=f"{scope}the camera's mounting and flaws, {', '.join(camera_profile_names())} or "
+        "a .yaml file (%(default)s)",
+    )  # fmt: skip
+
+
+TWIN_FAULT_OPTIONS = ("roughness_scale", "surface", "drift", "line_miss", "byte_loss", "reboots")
+"""The destinations of `add_twin_fault_options`: fields of `TwinSettings` by the same names."""
+
+
+def add_twin_fault_options(parser: argparse.ArgumentParser, scope: str = "twin: ") -> None:
+    """The twin's obstacle surfaces and its faults: servo drift, missed tape, link byte loss,
+    reboots (`mazelab run` and `mazelab twin serve` alike)."""
+    parser.add_argument(
+        "--roughness-scale", type=finite_float, default=1.0,
+        help=f"{scope}rough obstacles' roughness, times their surface file's (%(default)s)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--surface", choices=["smooth", "rough"], help=f"{scope}every obstacle this surface"
+    )
+    parser.add_argument(
+        "--drift", type=finite_float, default=0.0,
+        help=f"{scope}servo gain difference (%(default)s)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--line-miss", type=finite_float, default=0.0,
+        help=f"{scope}chance that a tape crossing goes unseen (the robot loses count; "
+        "%(default)s)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--byte-loss", type=finite_float, default=0.0,
+        help=f"{scope}link byte loss (%(default)s)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--reboots", type=finite_float, default=0.0,
+        help=f"{scope}chance that the robot reboots as a command reaches it (%(default)s)",
     )  # fmt: skip
 
 

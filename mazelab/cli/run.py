@@ -11,10 +11,11 @@ from typing import Any
 from learners.registry import LEARNERS, learner_names
 from mazelab.cli.lists import (
     add_baud_option,
+    add_camera_profile_option,
     add_maze_option,
     add_noise_scale_option,
+    add_twin_fault_options,
     check_backend_options,
-    finite_float,
     options_named,
     positive_int,
     seed_int,
@@ -35,7 +36,6 @@ from mazelab.runs.config import BACKENDS, DETECTORS, LAB_FIELDS, TWIN_FIELDS, Ru
 from mazelab.runs.folder import CHECKPOINT, fresh_folder
 from mazelab.runs.summary import RunSummary
 from mazelab.simulation.presets import PRESETS
-from mazelab.vision.camera_profile import camera_profile_names
 from mazelab.vision.types import AS_MAPPED
 
 
@@ -70,38 +70,10 @@ def register(sub: Any) -> None:
         help="disc: local contrast, trusted detections only (%(default)s); blob: the earlier "
         "global threshold; paper: the paper's six-pixel scan",
     )  # fmt: skip
-    p.add_argument(
-        "--camera-profile", default="ideal", metavar="PROFILE",
-        help=f"twin: the camera's mounting and flaws, {', '.join(camera_profile_names())} or "
-        "a .yaml file (%(default)s)",
-    )  # fmt: skip
+    add_camera_profile_option(p)
     p.add_argument("--record", help="record the camera to FILE.mp4")
     add_noise_scale_option(p)
-    p.add_argument(
-        "--roughness-scale", type=finite_float, default=1.0,
-        help="twin: rough obstacles' roughness, times their surface file's (%(default)s)",
-    )  # fmt: skip
-    p.add_argument(
-        "--surface", choices=["smooth", "rough"], help="twin: every obstacle this surface"
-    )
-    p.add_argument(
-        "--drift", type=finite_float, default=0.0, help="twin: servo gain difference (%(default)s)"
-    )
-    p.add_argument(
-        "--line-miss",
-        type=finite_float,
-        default=0.0,
-        help="twin: chance that a tape crossing goes unseen (the robot loses count; %(default)s)",
-    )
-    p.add_argument(
-        "--byte-loss", type=finite_float, default=0.0, help="twin: link byte loss (%(default)s)"
-    )
-    p.add_argument(
-        "--reboots",
-        type=finite_float,
-        default=0.0,
-        help="twin: chance that the robot reboots as a command reaches it (%(default)s)",
-    )
+    add_twin_fault_options(p)
     add_loop_options(p)
     p.add_argument(
         "--init-from", metavar="SOURCE",

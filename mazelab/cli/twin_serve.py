@@ -9,16 +9,23 @@ import sys
 from typing import Any
 
 from mazelab.cli.lists import (
+    TWIN_FAULT_OPTIONS,
     add_baud_option,
+    add_camera_profile_option,
     add_maze_option,
     add_noise_scale_option,
+    add_twin_fault_options,
     finite_float,
+    options_named,
     port_number,
     seed_int,
 )
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import camera_http_server, twin_pty_server
 from mazelab.maze.io import load_maze
+from mazelab.runs.settings import TwinSettings
+
+SETTINGS = ("noise_scale", "camera_profile", *TWIN_FAULT_OPTIONS)  # TwinSettings' fields
 
 
 def register(sub: Any) -> None:
@@ -34,6 +41,8 @@ def register(sub: Any) -> None:
     )
     add_baud_option(serve)
     add_noise_scale_option(serve, scope="")
+    add_twin_fault_options(serve, scope="")
+    add_camera_profile_option(serve, scope="the --camera-port camera: ")
     serve.add_argument(
         "--camera-port",
         type=port_number,
@@ -48,12 +57,21 @@ def _serve(args: argparse.Namespace) -> int:
         raise ConfigError("--pty", "missing", allowed="--pty (the only transport so far)")
     if args.speed <= 0:
         raise ConfigError("--speed", f"{args.speed}", allowed="> 0")
+    if args.camera_profile != "ideal" and args.camera_port is None:
+        raise ConfigError(
+            "--camera-profile",
+            "given without --camera-port, so no camera is served",
+            allowed="--camera-port PORT with it",
+        )
+    with options_named(SETTINGS):
+        settings = TwinSettings(**{name: getattr(args, name) for name in SETTINGS})
     server = twin_pty_server(
-        load_maze(args.maze), args.seed, args.noise_scale, speed=args.speed, baud=args.baud
+        load_maze(args.maze), args.seed, settings, speed=args.speed, baud=args.baud
     )
     signal.signal(signal.SIGTERM, lambda *_: server.stop())
     print(
-        f"twin robot on {server.device} (maze {args.maze}, {args.baud} baud, speed x{args.speed:g})"
+        f"twin robot on {server.device} (maze {args.maze}, {args.baud} baud, speed "
+        f"x{args.speed:g}{_faults_text(settings)})"
     )
     camera = None
     if args.camera_port is not None:
@@ -68,4 +86,20 @@ def _serve(args: argparse.Namespace) -> int:
     finally:
         if camera is not None:
             camera.close()
+    counted = server.counters
+    print(
+        f"served {counted.bytes_to_robot} bytes to the robot and {counted.bytes_to_host} to the "
+        f"host; {counted.dropped} lost on the air, {counted.reboots} reboots"
+    )
     return 0
+
+
+def _faults_text(settings: TwinSettings) -> str:
+    """The faults and surfaces that differ from a plain twin, as `, name value` parts."""
+    plain = TwinSettings()
+    parts = [
+        f", {name.replace('_', ' ')} {getattr(settings, name)}"
+        for name in (*TWIN_FAULT_OPTIONS, "camera_profile")
+        if getattr(settings, name) != getattr(plain, name)
+    ]
+    return "".join(parts)

@@ -6,12 +6,17 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from mazelab.cli.lists import add_maze_option, check_backend_options, positive_int, seed_int
+from mazelab.cli.lists import (
+    add_camera_profile_option,
+    add_maze_option,
+    check_backend_options,
+    positive_int,
+    seed_int,
+)
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import lab_camera, twin_camera, twin_world
 from mazelab.maze.io import load_maze
 from mazelab.runs.folder import fresh_folder
-from mazelab.vision.camera_profile import camera_profile_names
 
 
 def register(sub: Any) -> None:
@@ -28,10 +33,7 @@ def register(sub: Any) -> None:
         "--camera", default="0",
         help="real: device index, stream URL, video file or image file (%(default)s)",
     )  # fmt: skip
-    check.add_argument(
-        "--camera-profile", default="ideal", metavar="PROFILE",
-        help=f"twin: {', '.join(camera_profile_names())} or a .yaml file (%(default)s)",
-    )  # fmt: skip
+    add_camera_profile_option(check)
     check.add_argument(
         "--frames", type=positive_int, default=1,
         help="calibrate on the median of this many frames (%(default)s)",

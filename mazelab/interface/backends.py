@@ -15,6 +15,7 @@ from mazelab.directions import Cell
 from mazelab.link.port import Link
 from mazelab.maze.model import Maze
 from mazelab.runs.config import RunConfig
+from mazelab.runs.settings import TwinSettings
 from mazelab.vision.camera import Camera, RecordingCamera
 from mazelab.vision.camera_profile import load_camera_profile
 
@@ -81,23 +82,12 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
     if config.backend == "twin":
         from twin.camera_source import TwinCamera
         from twin.link_factory import twin_robot
-        from twin.sim_link import LinkFaults
         from twin.snapshot import restore, snapshot
-        from twin.world import TwinConfig
 
         twin = config.twin
-        twin_config = TwinConfig(
-            seed=config.seed,
-            noise_scale=twin.noise_scale,
-            roughness_scale=twin.roughness_scale,
-            surface=twin.surface,
-            drift=twin.drift,
-            line_miss=twin.line_miss,
-            gui=twin.gui,
-            camera=load_camera_profile(twin.camera_profile),
+        robot = twin_robot(
+            maze, _twin_config(config.seed, twin), baud=config.baud, faults=_link_faults(twin)
         )
-        faults = LinkFaults(drop_byte=twin.byte_loss, reboot=twin.reboots)
-        robot = twin_robot(maze, twin_config, baud=config.baud, faults=faults)
         link: Link = PacedLink(robot.link) if twin.realtime else robot.link
         camera: Camera = TwinCamera(robot.world)
         backend = Backend(
@@ -168,12 +158,37 @@ def twin_camera(world: Any) -> Camera:
     return TwinCamera(world)
 
 
-def twin_pty_server(maze: Maze, seed: int, noise_scale: float, speed: float, baud: int) -> Any:
-    """A twin robot behind a new pseudo-terminal (`.device`, `.serve()`, `.stop()`)."""
-    from twin.pty_server import PtyServer
+def _twin_config(seed: int, twin: TwinSettings) -> Any:
+    """How the twin is built (`twin.world.TwinConfig`) from a run's or a server's settings."""
     from twin.world import TwinConfig
 
-    return PtyServer(maze, TwinConfig(seed=seed, noise_scale=noise_scale), speed=speed, baud=baud)
+    return TwinConfig(
+        seed=seed,
+        noise_scale=twin.noise_scale,
+        roughness_scale=twin.roughness_scale,
+        surface=twin.surface,
+        drift=twin.drift,
+        line_miss=twin.line_miss,
+        gui=twin.gui,
+        camera=load_camera_profile(twin.camera_profile),
+    )
+
+
+def _link_faults(twin: TwinSettings) -> Any:
+    """The radio's faults (`twin.sim_link.LinkFaults`) of the twin's settings."""
+    from twin.sim_link import LinkFaults
+
+    return LinkFaults(drop_byte=twin.byte_loss, reboot=twin.reboots)
+
+
+def twin_pty_server(maze: Maze, seed: int, twin: TwinSettings, speed: float, baud: int) -> Any:
+    """A twin robot, built and faulted as `twin` says, behind a new pseudo-terminal
+    (`.device`, `.serve()`, `.stop()`, `.counters`)."""
+    from twin.pty_server import PtyServer
+
+    return PtyServer(
+        maze, _twin_config(seed, twin), speed=speed, baud=baud, faults=_link_faults(twin)
+    )
 
 
 def camera_http_server(render_png: Callable[[], bytes], port: int) -> Any:

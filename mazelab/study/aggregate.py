@@ -15,8 +15,10 @@ from mazelab.stats import band_ci95, mean_ci95, t975
 Record = dict[str, Any]
 METRICS = (
     "total_actions", "corrections", "interventions", "bumps", "touches", "timeouts",
-    "settle_trial", "ir_false_positive_rate", "ir_false_negative_rate", "run_wall_seconds",
+    "timeouts_arrived", "settle_trial", "ir_false_positive_rate", "ir_false_negative_rate",
+    "run_wall_seconds",
 )  # fmt: skip
+"""A run's figures, a CSV column each; one a record from an older version lacks is blank."""
 CSV_FIELDS = ("key", "status", "setting", "learner", "seed", *METRICS, "final_path_length",
               "error")  # fmt: skip
 
@@ -36,7 +38,7 @@ def flat(record: Record) -> dict[str, Any]:
             elif name == "run_wall_seconds":
                 row[name] = round(record["run_wall_seconds"], 3)
             else:
-                row[name] = result[name]
+                row[name] = result.get(name)  # (timeouts_arrived: none before 0.22.0)
         row["final_path_length"] = result["final_path_length"]
     return row
 

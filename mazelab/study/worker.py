@@ -144,6 +144,7 @@ def _result(
         "blocked": summary["blocked"],
         "touches": summary["touches"],
         "timeouts": summary["timeouts"],
+        "timeouts_arrived": summary["timeouts_arrived"],
         "ir": ir,
         "detection": curves,
     }

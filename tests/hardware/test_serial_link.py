@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import os
 import shutil
-import subprocess
-import sys
 import tempfile
 import time
 from collections.abc import Iterator
@@ -21,6 +19,7 @@ from mazelab.link.client import RetryPolicy, RobotClient
 from mazelab.link.frames import Frame, MsgType, encode, make_flags
 from mazelab.link.parser import FrameParser
 from mazelab.link.results import MoveOutcome
+from tests.hardware.serving import twin_served
 
 
 def test_loop_url_round_trips_bytes() -> None:
@@ -128,19 +127,8 @@ def test_silent_loopback_raises_link_down_quickly() -> None:
 @pytest.fixture
 def served() -> Iterator[str]:
     """`mazelab twin serve --pty` in a subprocess; yields its device path."""
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "mazelab", "twin", "serve", "--pty", "--maze", "lab-6x6-6",
-         "--speed", "20", "--noise-scale", "0"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-    )  # fmt: skip
-    try:
-        assert proc.stdout is not None
-        line = proc.stdout.readline()
-        assert line.startswith("twin robot on /dev/"), f"unexpected banner {line!r}"
-        yield line.split()[3]
-    finally:
-        proc.terminate()
-        proc.wait(timeout=10)
+    with twin_served("--maze", "lab-6x6-6", "--speed", "20", "--noise-scale", "0") as twin:
+        yield twin.device
 
 
 @pytest.mark.slow

@@ -31,6 +31,7 @@ from mazelab.runs.opening import open_run
 from mazelab.runs.settings import LabSettings, TwinSettings
 from mazelab.runs.summary import RunSummary
 from mazelab.simulation.simulate import SimulationConfig, run_one
+from tests.hardware.serving import twin_served
 from tests.mazelab.interface.test_records import documented_fields
 
 NEAR_MAZE = """\
@@ -155,20 +156,9 @@ def near_maze(tmp_path: Path) -> Path:
 @pytest.fixture
 def served_twin(near_maze: Path) -> Iterator[tuple[str, str]]:
     """`mazelab twin serve --pty --camera-port 0`: yields (device, camera URL)."""
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "mazelab", "twin", "serve", "--pty", "--maze", str(near_maze),
-         "--speed", "50", "--camera-port", "0"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-    )  # fmt: skip
-    try:
-        assert proc.stdout is not None
-        banner, camera = proc.stdout.readline(), proc.stdout.readline()
-        assert banner.startswith("twin robot on /dev/"), banner
-        assert camera.startswith("camera on snapshot:http://"), camera
-        yield banner.split()[3], camera.split()[2]
-    finally:
-        proc.terminate()
-        proc.wait(timeout=10)
+    with twin_served("--maze", str(near_maze), "--speed", "50", "--camera-port", "0") as twin:
+        assert twin.camera_url is not None
+        yield twin.device, twin.camera_url
 
 
 @pytest.mark.slow

@@ -124,6 +124,28 @@ def test_settle_trial_and_ir_errors_against_the_true_maze() -> None:
     assert ir["false_negative_rate"] == 0.5
 
 
+def _record(seed: int, **result: Any) -> dict[str, Any]:
+    base = {"total_actions": 50, "corrections": 2, "interventions": 0, "bumps": 1, "touches": 0,
+            "timeouts": 3, "settle_trial": 2, "final_path_length": 12,
+            "actions_per_trial": [38, 12], "ir": {"false_positive_rate": 0.0,
+            "false_negative_rate": 0.1}, "detection": {}}  # fmt: skip
+    return {"key": f"smooth-q-s{seed}", "status": "ok", "run_wall_seconds": 1.0,
+            "spec": {"setting": "smooth", "learner": "q", "seed": seed},
+            "result": {**base, **result}}  # fmt: skip
+
+
+def test_a_study_counts_the_timeouts_that_arrived_and_leaves_older_records_blank() -> None:
+    from mazelab.study.aggregate import flat, group_stats
+
+    older, newer = _record(0), _record(1, timeouts_arrived=3)  # before 0.22.0, and now
+    assert flat(older)["timeouts_arrived"] is None, "a 0.21.0 record has no such count"
+    assert flat(newer)["timeouts_arrived"] == 3
+    stats = group_stats([older, newer])["smooth/q"]
+    assert stats["timeouts_arrived"]["n"] == 1, "the mean is over the records that count it"
+    assert stats["timeouts_arrived"]["mean"] == 3.0
+    assert stats["timeouts"]["n"] == 2
+
+
 @pytest.mark.slow
 def test_a_study_runs_every_run_through_its_camera_profile(tmp_path: Path) -> None:
     spec = StudySpec(**{**SMALL.as_dict(), "surfaces": ("smooth",), "seeds": 1, "trials": 1,

@@ -1,0 +1,114 @@
+"""`mazelab twin serve` with the twin's faults: a lab's host rehearsed through pyserial
+against a robot that loses bytes, misses tape and reboots."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from hardware.serial_link import SerialLink
+from mazelab.cli.main import main
+from mazelab.directions import Direction
+from mazelab.errors import ConfigError
+from mazelab.link.client import RobotClient
+from mazelab.link.frames import airtime_s
+from mazelab.link.results import MoveOutcome
+from mazelab.maze.io import load_maze
+from tests.hardware.serving import twin_served
+from twin.pty_server import PtyServer
+from twin.sim_link import LinkFaults
+from twin.world import TwinConfig
+
+
+def _server(faults: LinkFaults, seed: int = 0) -> PtyServer:
+    return PtyServer(load_maze("lab-6x6-6"), TwinConfig(seed=seed), baud=300, faults=faults)
+
+
+def test_a_lost_byte_never_arrives_but_takes_its_airtime() -> None:
+    server = _server(LinkFaults(drop_byte=1.0))
+    try:
+        server._arrive(b"\x55\xa7\x04", 1.0)
+        server._queue(b"\x55\x01", 1.0)
+        got, last = server._arrived(10.0)
+        assert (got, last) == (b"", None), "every byte lost, none reaches the robot"
+        assert not server._outgoing, "nor the host"
+        assert server._rx_free_at == pytest.approx(1.0 + 3 * airtime_s(1, 300)), (
+            "the lost bytes still held the air for their airtime"
+        )
+        counted = server.counters
+        assert (counted.bytes_to_robot, counted.bytes_to_host, counted.dropped) == (3, 2, 5)
+    finally:
+        server.close()
+
+
+def test_the_same_seed_loses_the_same_bytes() -> None:
+    lost = []
+    for seed in (4, 4, 5):
+        server = _server(LinkFaults(drop_byte=0.5), seed)
+        try:
+            server._arrive(bytes(range(64)), 0.0)
+            lost.append(set(range(64)) - set(server._arrived(100.0)[0]))
+        finally:
+            server.close()
+    assert lost[0] == lost[1], "one seed, one pattern of losses"
+    assert lost[0] != lost[2], "another seed, another pattern"
+    assert 16 <= len(lost[0]) <= 48, f"about half of 64 lost at 0.5: {len(lost[0])}"
+
+
+def test_a_reboot_comes_only_to_an_idle_robot() -> None:
+    server = _server(LinkFaults(reboot=1.0))
+    try:
+        firmware = server.robot.firmware
+        boot_id = firmware.boot_id
+        server._maybe_reboot()
+        assert server.counters.reboots == 1
+        assert firmware.boot_id != boot_id, "a rebooted robot draws a new boot id"
+    finally:
+        server.close()
+
+
+def test_a_fault_the_pty_does_not_model_is_refused() -> None:
+    with pytest.raises(ConfigError, match="drop_byte and reboot"):
+        _server(LinkFaults(flip_bit=0.1))
+
+
+@pytest.mark.parametrize(
+    ("options", "named"),
+    [
+        (["--byte-loss", "2"], "--byte-loss"),
+        (["--drift", "0.7"], "--drift"),
+        (["--camera-profile", "webcam"], "--camera-profile"),
+    ],
+)
+def test_serve_refuses_a_bad_fault_in_one_line(
+    options: list[str], named: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["twin", "serve", "--pty", *options]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1, f"one line: {err!r}"
+    assert named in err, f"the option named: {err!r}"
+
+
+@pytest.mark.slow
+def test_a_served_twin_with_faults_misses_tape_and_loses_bytes_through_pyserial() -> None:
+    """Every tape crossing unseen: the MOVE times out, once however often the lossy radio
+    makes the host retry; the server counts the bytes it lost."""
+    options = ("--maze", "lab-6x6-6", "--speed", "50", "--noise-scale", "0", "--seed", "3",
+               "--line-miss", "1", "--byte-loss", "0.1")  # fmt: skip
+    with twin_served(*options) as twin:
+        assert "line miss 1.0, byte loss 0.1" in twin.banner, twin.banner
+        link = SerialLink(twin.device, 300)
+        try:
+            client = RobotClient(link)
+            client.hello()
+            assert client.move(Direction.N).outcome is MoveOutcome.TIMEOUT, "no tape seen"
+            assert client.status().moves == 1, "the move ran once"
+            retried = client.stats.retries + client.stats.repaired
+        finally:
+            link.close()
+    lost = re.search(r"(\d+) lost on the air, (\d+) reboots", twin.closing)
+    assert lost is not None, f"the server's last line: {twin.closing!r}"
+    assert int(lost[1]) > 0, f"the radio lost bytes: {twin.closing!r}"
+    assert int(lost[2]) == 0, f"no reboot was asked for: {twin.closing!r}"
+    assert retried > 0, "the host retried or repaired what the radio lost"
