@@ -112,3 +112,20 @@ def test_a_served_twin_with_faults_misses_tape_and_loses_bytes_through_pyserial(
     assert int(lost[1]) > 0, f"the radio lost bytes: {twin.closing!r}"
     assert int(lost[2]) == 0, f"no reboot was asked for: {twin.closing!r}"
     assert retried > 0, "the host retried or repaired what the radio lost"
+
+
+def test_the_served_twin_is_built_as_its_settings_say() -> None:
+    from mazelab.interface.backends import twin_pty_server
+    from mazelab.runs.settings import TwinSettings
+    from mazelab.vision.camera_profile import load_camera_profile
+
+    settings = TwinSettings(drift=0.02, line_miss=0.05, surface="rough", byte_loss=0.1,
+                            reboots=0.01, camera_profile="webcam")  # fmt: skip
+    server = twin_pty_server(load_maze("lab-6x6-6"), 7, settings, speed=1.0, baud=300)
+    try:
+        built = server.robot.world.config
+        assert (built.seed, built.drift, built.line_miss, built.surface) == (7, 0.02, 0.05, "rough")
+        assert built.camera == load_camera_profile("webcam"), "the served camera's flaws"
+        assert (server.faults.drop_byte, server.faults.reboot) == (0.1, 0.01)
+    finally:
+        server.close()
