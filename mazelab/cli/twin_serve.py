@@ -35,7 +35,12 @@ def register(sub: Any) -> None:
     serve = actions.add_parser("serve", help="serve a twin robot on a serial device")
     serve.add_argument("--pty", action="store_true", help="on a new pseudo-terminal (required)")
     add_maze_option(serve, "lab-15x15")
-    serve.add_argument("--seed", type=seed_int, default=0, help="its noise seed (%(default)s)")
+    serve.add_argument(
+        "--seed",
+        type=seed_int,
+        default=0,
+        help="the seed of its noise and its faults (%(default)s)",
+    )
     serve.add_argument(
         "--speed", type=finite_float, default=1.0, help="times faster than real time (%(default)s)"
     )
