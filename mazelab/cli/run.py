@@ -233,6 +233,12 @@ def _timeouts(summary: RunSummary) -> str:
     return f"{summary['timeouts']}{made}"
 
 
+def _reboots(summary: RunSummary) -> str:
+    """The robot's reboots the host saw (a new boot id), when there were any."""
+    seen = summary["link"].get("reboots", 0)
+    return f", robot reboots {seen} (each greeted again)" if seen else ""
+
+
 def _format(summary: RunSummary) -> str:
     actions = summary["actions_per_trial"]
     path = summary["final_path_length"]
@@ -250,7 +256,8 @@ def _format(summary: RunSummary) -> str:
         f"corrections {summary['corrections']}, interventions {summary['interventions']}, "
         f"refused moves {summary['blocked']} (the IR saw an obstacle), "
         f"collisions {summary['touches']} (the bumper), timeouts {_timeouts(summary)}, "
-        f"link retries {summary['link']['retries']}, CRC errors {summary['link']['crc_errors']}",
+        f"link retries {summary['link']['retries']}, CRC errors {summary['link']['crc_errors']}"
+        + _reboots(summary),
         f"robot time {summary['robot_seconds']:.0f} s in {summary['wall_seconds']:.1f} s wall; "
         f"host {summary['host_ms_per_step']:.2f} ms per step "
         f"({summary.get('vision_ms_per_step', 0.0):.2f} of them finding the robot in the frame; "

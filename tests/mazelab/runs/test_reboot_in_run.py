@@ -3,17 +3,17 @@ the run turns its heading belief with it, and goes on as if nothing had happened
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
 
+from mazelab.cli.main import main
 from mazelab.interface.records import RecordKind
 from mazelab.interface.state import LoopState
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog
-from mazelab.runs.launch import start_run
 from mazelab.runs.opening import open_run
-from mazelab.runs.settings import TwinSettings
 from mazelab.runs.summary import RunSummary
 from mazelab.simulation.simulate import SimulationConfig, run_one
 
@@ -47,12 +47,18 @@ def test_a_run_through_reboots_takes_the_grid_runs_actions(tmp_path: Path) -> No
     ], f"the heading belief should turn with each reboot: {headings}"
 
 
-def test_a_run_with_reboots_as_a_twin_fault_converges_uncorrected(tmp_path: Path) -> None:
-    """`--reboots 0.05`: the twin's robot power-cycles before about one command in twenty."""
-    config = RunConfig(maze="lab-6x6-6", learner="env-dyna", trials=5, seed=0, fsync=False,
-                       twin=TwinSettings(reboots=0.05))  # fmt: skip
-    _, summary = start_run(config, tmp_path / "run")
-    assert summary["link"]["reboots"] >= 5, f"too few reboots to show: {summary['link']}"
+def test_a_run_with_reboots_as_a_twin_fault_converges_uncorrected(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`--reboots 0.05`: the twin's robot power-cycles before about one command in twenty;
+    the summary's line says how often."""
+    assert main(["run", "--maze", "lab-6x6-6", "--learner", "env-dyna", "--trials", "5",
+                 "--seed", "0", "--no-fsync", "--reboots", "0.05",
+                 "--out", str(tmp_path / "run")]) == 0  # fmt: skip
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    reboots = summary["link"]["reboots"]
+    assert reboots >= 5, f"too few reboots to show: {summary['link']}"
+    assert f"robot reboots {reboots} (each greeted again)" in capsys.readouterr().out
     _assert_the_grid_runs_actions_uncorrected(summary)
     records = StepLog.read(tmp_path / "run" / "steps.jsonl")
     assert any(r.get("reason") == "robot rebooted" for r in records), "no heading turned"
