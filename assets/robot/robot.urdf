@@ -87,6 +87,13 @@
       <mass value="0.005"/>
       <inertia ixx="0.0000001" ixy="0" ixz="0" iyy="0.0000001" iyz="0" izz="0.0000001"/>
     </inertial>
+    <!-- a 1 mm speck inside the ball: a link without a visual is drawn from its collision
+         ball, which the body hides from any camera within 41 degrees of vertical; drawing
+         it took 7% of each render of the robot -->
+    <visual>
+      <geometry><box size="0.001 0.001 0.001"/></geometry>
+      <material name="body_black"/>
+    </visual>
     <collision>
       <geometry><sphere radius="0.00635"/></geometry>
     </collision>
@@ -103,6 +110,13 @@
       <mass value="0.005"/>
       <inertia ixx="0.0000001" ixy="0" ixz="0" iyy="0.0000001" iyz="0" izz="0.0000001"/>
     </inertial>
+    <!-- a 1 mm speck inside the ball: a link without a visual is drawn from its collision
+         ball, which the body hides from any camera within 41 degrees of vertical; drawing
+         it took 7% of each render of the robot -->
+    <visual>
+      <geometry><box size="0.001 0.001 0.001"/></geometry>
+      <material name="body_black"/>
+    </visual>
     <collision>
       <geometry><sphere radius="0.00635"/></geometry>
     </collision>
