@@ -4,6 +4,7 @@ against a robot that loses bytes, misses tape and reboots."""
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import pytest
 
@@ -15,6 +16,9 @@ from mazelab.link.client import RobotClient
 from mazelab.link.frames import airtime_s
 from mazelab.link.results import MoveOutcome
 from mazelab.maze.io import load_maze
+from mazelab.runs.config import RunConfig
+from mazelab.runs.launch import start_run
+from mazelab.runs.settings import LabSettings
 from tests.hardware.serving import twin_served
 from twin.pty_server import PtyServer
 from twin.sim_link import LinkFaults
@@ -129,3 +133,27 @@ def test_the_served_twin_is_built_as_its_settings_say() -> None:
         assert (server.faults.drop_byte, server.faults.reboot) == (0.1, 0.01)
     finally:
         server.close()
+
+
+@pytest.mark.slow
+def test_a_lab_run_through_a_served_twin_that_reboots_and_misses_tape(tmp_path: Path) -> None:
+    """`mazelab run --backend real` against `twin serve --reboots 0.03 --line-miss 0.05`:
+    the host sees every reboot the server made, takes the time-outs in the cell asked as
+    moves made, and the run ends its trials."""
+    options = ("--maze", "lab-6x6-6", "--speed", "50", "--camera-port", "0", "--seed", "2",
+               "--reboots", "0.03", "--line-miss", "0.05")  # fmt: skip
+    with twin_served(*options) as twin:
+        assert twin.camera_url is not None
+        config = RunConfig(maze="lab-6x6-6", learner="env-dyna", trials=3, seed=2,
+                           backend="real", lab=LabSettings(port=twin.device,
+                                                           camera=twin.camera_url))  # fmt: skip
+        _, summary = start_run(config, tmp_path / "run")
+    served = re.search(r"(\d+) reboots", twin.closing)
+    assert served is not None, f"the server's last line: {twin.closing!r}"
+    assert int(served[1]) >= 2, f"too few reboots to show: {twin.closing!r}"
+    assert summary["link"]["reboots"] == int(served[1]), "the host missed a reboot"
+    assert len(summary["actions_per_trial"]) == 3
+    assert summary["timeouts"] >= 1, "5% missed tape should time a move out"
+    assert summary["timeouts_arrived"] == summary["timeouts"], (
+        "each time-out ended in the cell asked, as the firmware's to-line limit leaves it"
+    )
