@@ -14,6 +14,8 @@ from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from typing import Any
 
 from mazelab.errors import ConfigError
+from mazelab.maze.io import load_maze
+from mazelab.maze.model import Maze
 from mazelab.vision.camera_profile import camera_profile_names
 
 MAX_PORT = 65535
@@ -31,6 +33,13 @@ def add_list_option(
 def add_maze_option(parser: argparse.ArgumentParser, default: str) -> None:
     """`--maze NAME|FILE.yaml`."""
     parser.add_argument("--maze", default=default, help="bundled name or YAML path (%(default)s)")
+
+
+def maze_of(args: argparse.Namespace) -> Maze:
+    """The maze `--maze` names; an unknown one, or a bad file, is refused naming `--maze`
+    (a bad field inside the file keeps the file's name and field)."""
+    with options_named(("maze",)):
+        return load_maze(args.maze)
 
 
 def add_baud_option(parser: argparse.ArgumentParser) -> None:

@@ -11,6 +11,7 @@ from mazelab.cli.lists import (
     add_maze_option,
     add_noise_scale_option,
     check_backend_options,
+    maze_of,
     seed_int,
 )
 from mazelab.runs.config import BACKENDS, RunConfig
@@ -39,7 +40,6 @@ def register(sub: Any) -> None:
 def _manual(args: argparse.Namespace) -> int:
     from mazelab.interface.backends import open_backend
     from mazelab.interface.manual import ManualSession
-    from mazelab.maze.io import load_maze
 
     check_backend_options(args, args.default_of, ("seed", "noise_scale"), ("port", "camera"))
     config = RunConfig(
@@ -50,7 +50,7 @@ def _manual(args: argparse.Namespace) -> int:
         twin=TwinSettings(noise_scale=args.noise_scale),
         lab=LabSettings(port=args.port, camera=args.camera),
     )
-    maze = load_maze(config.maze)
+    maze = maze_of(args)
     session = ManualSession(open_backend(config, maze), maze)
     interactive = sys.stdin.isatty()
     try:

@@ -16,13 +16,13 @@ from mazelab.cli.lists import (
     add_noise_scale_option,
     add_twin_fault_options,
     finite_float,
+    maze_of,
     options_named,
     port_number,
     seed_int,
 )
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import camera_http_server, twin_pty_server
-from mazelab.maze.io import load_maze
 from mazelab.runs.settings import TwinSettings
 
 SETTINGS = ("noise_scale", "camera_profile", *TWIN_FAULT_OPTIONS)  # TwinSettings' fields
@@ -70,9 +70,7 @@ def _serve(args: argparse.Namespace) -> int:
         )
     with options_named(SETTINGS):
         settings = TwinSettings(**{name: getattr(args, name) for name in SETTINGS})
-    server = twin_pty_server(
-        load_maze(args.maze), args.seed, settings, speed=args.speed, baud=args.baud
-    )
+    server = twin_pty_server(maze_of(args), args.seed, settings, speed=args.speed, baud=args.baud)
     signal.signal(signal.SIGTERM, lambda *_: server.stop())
     print(
         f"twin robot on {server.device} (maze {args.maze}, {args.baud} baud, speed "

@@ -10,12 +10,12 @@ from mazelab.cli.lists import (
     add_camera_profile_option,
     add_maze_option,
     check_backend_options,
+    maze_of,
     positive_int,
     seed_int,
 )
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import lab_camera, twin_camera, twin_world
-from mazelab.maze.io import load_maze
 from mazelab.runs.folder import fresh_folder
 
 
@@ -54,7 +54,7 @@ def _check(args: argparse.Namespace) -> int:
     from mazelab.vision.types import AS_MAPPED
 
     check_backend_options(args, args.default_of, ("camera_profile", "seed"), ("camera",))
-    maze = load_maze(args.maze)
+    maze = maze_of(args)
     out = fresh_folder(args.out, Path("runs"), "vision-check")  # never over an earlier check
     camera: Any
     if args.backend == "twin":

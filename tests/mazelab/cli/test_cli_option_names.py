@@ -55,6 +55,31 @@ def test_simulate_names_the_option(tmp_path: Path, capsys: pytest.CaptureFixture
 
 
 @pytest.mark.parametrize(
+    "argv",
+    [["twin", "serve", "--pty"], ["vision", "check"], ["manual"]],
+    ids=["twin serve", "vision check", "manual"],
+)
+def test_every_command_names_maze_as_typed(
+    argv: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main([*argv, "--maze", "nowhere"]) == 2
+    err = capsys.readouterr().err
+    assert "field '--maze': unknown maze 'nowhere'" in err, err
+    assert err.count("\n") == 1, err
+
+
+def test_a_bad_field_in_a_maze_file_keeps_the_files_name(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("rows: 0\ncols: 6\nstart: [0, 0]\ngoal: [0, 5]\n")
+    assert main(["vision", "check", "--maze", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert str(bad) in err, err
+    assert "--maze" not in err, f"a field of the file, not the option: {err}"
+
+
+@pytest.mark.parametrize(
     ("argv", "named"),
     [
         (["surfaces", "--maze", "nowhere"], "field '--maze': unknown maze 'nowhere'"),
