@@ -5,7 +5,8 @@ configured baud rate in both directions (scaled by the speed): the robot sees a 
 when it would have arrived over the radio, and its replies leave as fast as the radio allows.
 The robot's moves take their simulated time (scaled likewise). The radio can lose bytes
 either way, and the robot can reboot as a command reaches it, as on the twin's in-process
-link (`LinkFaults.drop_byte` and `reboot`, seeded from the twin's seed).
+link (`LinkFaults.drop_byte` and `reboot`, seeded from the twin's seed), and it can fall
+silent for good (`disconnect_at_s`, counted from the host's first byte).
 """
 
 from __future__ import annotations
@@ -56,9 +57,11 @@ class PtyServer:
         if speed <= 0:
             raise ValueError(f"speed {speed} (allowed: > 0)")
         self.faults = faults or LinkFaults()
-        kinds = dataclasses.replace(self.faults, drop_byte=0.0, reboot=0.0)
+        kinds = dataclasses.replace(self.faults, drop_byte=0.0, reboot=0.0, disconnect_at_s=None)
         if kinds != LinkFaults():
-            raise ConfigError("faults", f"{kinds}", allowed="drop_byte and reboot on a pty")
+            raise ConfigError(
+                "faults", f"{kinds}", allowed="drop_byte, reboot and disconnect_at_s on a pty"
+            )
         self.speed = speed
         self.baud = baud
         self.robot: TwinRobot = twin_robot(maze, config, baud=baud)
@@ -73,6 +76,7 @@ class PtyServer:
         self._free_at = 0.0
         self._incoming: deque[tuple[float, int]] = deque()  # (arrival [virtual s], byte)
         self._rx_free_at = 0.0
+        self._first_byte_v: float | None = None  # when the host's first byte came [virtual s]
         self._frame_requests: queue.Queue[_FrameRequest] = queue.Queue()
         self._wake_r, self._wake_w = os.pipe()
 
@@ -104,6 +108,16 @@ class PtyServer:
     def _virtual_now(self, start_wall: float) -> float:
         return (time.monotonic() - start_wall) * self.speed
 
+    @property
+    def silent(self) -> bool:
+        """Whether the robot has fallen silent: `LinkFaults.disconnect_at_s` of its time have
+        passed since the host's first byte (a flat battery, a radio out of range). It hears
+        and answers nothing after."""
+        after, first = self.faults.disconnect_at_s, self._first_byte_v
+        if after is None or first is None:
+            return False
+        return self.robot.world.clock.now_s - first >= after
+
     def _lost(self) -> bool:
         """Whether the radio loses the byte on the air (each byte's own chance)."""
         chance = self.faults.drop_byte
@@ -115,6 +129,8 @@ class PtyServer:
     def _queue(self, data: bytes, now_v: float) -> None:
         t = max(now_v, self._free_at)
         byte_s = airtime_s(1, self.baud)
+        if self.silent:
+            return
         self.counters.bytes_to_host += len(data)
         for byte in data:
             t += byte_s  # a lost byte takes its airtime too
@@ -127,6 +143,10 @@ class PtyServer:
         t = max(now_v, self._rx_free_at)
         byte_s = airtime_s(1, self.baud)
         self.counters.bytes_to_robot += len(data)
+        if self._first_byte_v is None:
+            self._first_byte_v = now_v
+        if self.silent:
+            return
         for byte in data:
             t += byte_s
             if not self._lost():

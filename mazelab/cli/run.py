@@ -132,7 +132,7 @@ def _run(args: argparse.Namespace) -> int:
     try:
         view.running()
         if config is None:
-            summary = resume_run(folder, progress, view.feed)
+            summary = resume_run(folder, progress, view.feed, **_relocation(args))
         else:
             with options_named(RUN_OPTIONS):
                 folder, summary = start_run(config, folder, progress, view.feed)
@@ -190,8 +190,16 @@ _BACKEND_NAMES = {"twin": "twin", "real": "real robot"}
 # and what is not run's own (the command's global options, the dispatch)
 WITH_RESUME = frozenset(
     {"resume", "view", "view_port", "view_host", "handler", "default_of", "command", "debug"}
-    | {"verbose"}
+    | {"verbose", "port", "camera"}  # a lab run's robot and camera where they are now
 )
+
+
+def _relocation(args: argparse.Namespace) -> dict[str, str | None]:
+    """`--port` and `--camera` given with --resume (None: as config.yaml has them)."""
+    return {
+        name: getattr(args, name) if getattr(args, name) != args.default_of(name) else None
+        for name in ("port", "camera")
+    }
 
 
 def _check_alone_with_resume(args: argparse.Namespace) -> None:
@@ -202,7 +210,8 @@ def _check_alone_with_resume(args: argparse.Namespace) -> None:
             raise ConfigError(
                 "--" + dest.replace("_", "-"),
                 "given with --resume, where the run keeps the settings of its config.yaml",
-                allowed="--resume FOLDER alone, or with --view, --view-port, --view-host",
+                allowed="--resume FOLDER alone, or with --view, --view-port, --view-host, and "
+                "for a lab run --port and --camera",
             )
 
 

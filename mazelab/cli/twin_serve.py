@@ -49,6 +49,11 @@ def register(sub: Any) -> None:
     add_twin_fault_options(serve, scope="")
     add_camera_profile_option(serve, scope="the --camera-port camera: ")
     serve.add_argument(
+        "--silent-after", type=finite_float, default=None, metavar="SECONDS",
+        help="the robot stops answering for good this many seconds of its time after the "
+        "host's first byte (a flat battery, a radio out of range)",
+    )  # fmt: skip
+    serve.add_argument(
         "--camera-port",
         type=port_number,
         default=None,
@@ -68,13 +73,19 @@ def _serve(args: argparse.Namespace) -> int:
             "given without --camera-port, so no camera is served",
             allowed="--camera-port PORT with it",
         )
+    if args.silent_after is not None and not args.silent_after > 0:
+        raise ConfigError("--silent-after", f"{args.silent_after}", allowed="> 0 seconds")
     with options_named(SETTINGS):
         settings = TwinSettings(**{name: getattr(args, name) for name in SETTINGS})
-    server = twin_pty_server(maze_of(args), args.seed, settings, speed=args.speed, baud=args.baud)
+    server = twin_pty_server(
+        maze_of(args), args.seed, settings, args.speed, args.baud, args.silent_after
+    )
     signal.signal(signal.SIGTERM, lambda *_: server.stop())
     print(
         f"twin robot on {server.device} (maze {args.maze}, {args.baud} baud, speed "
-        f"x{args.speed:g}{_faults_text(settings)})"
+        f"x{args.speed:g}{_faults_text(settings)}"
+        + ("" if args.silent_after is None else f", silent after {args.silent_after:g} s")
+        + ")"
     )
     camera = None
     if args.camera_port is not None:
@@ -93,6 +104,7 @@ def _serve(args: argparse.Namespace) -> int:
     print(
         f"served {counted.bytes_to_robot} bytes to the robot and {counted.bytes_to_host} to the "
         f"host; {counted.dropped} lost on the air, {counted.reboots} reboots"
+        + ("; the robot had fallen silent" if server.silent else "")
     )
     return 0
 

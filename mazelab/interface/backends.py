@@ -181,14 +181,23 @@ def _link_faults(twin: TwinSettings) -> Any:
     return LinkFaults(drop_byte=twin.byte_loss, reboot=twin.reboots)
 
 
-def twin_pty_server(maze: Maze, seed: int, twin: TwinSettings, speed: float, baud: int) -> Any:
+def twin_pty_server(
+    maze: Maze,
+    seed: int,
+    twin: TwinSettings,
+    speed: float,
+    baud: int,
+    silent_after_s: float | None = None,
+) -> Any:
     """A twin robot, built and faulted as `twin` says, behind a new pseudo-terminal
-    (`.device`, `.serve()`, `.stop()`, `.counters`)."""
+    (`.device`, `.serve()`, `.stop()`, `.counters`, `.silent`); it stops answering for good
+    once `silent_after_s` of its time have passed."""
+    from dataclasses import replace
+
     from twin.pty_server import PtyServer
 
-    return PtyServer(
-        maze, _twin_config(seed, twin), speed=speed, baud=baud, faults=_link_faults(twin)
-    )
+    faults = replace(_link_faults(twin), disconnect_at_s=silent_after_s)
+    return PtyServer(maze, _twin_config(seed, twin), speed=speed, baud=baud, faults=faults)
 
 
 def camera_http_server(render_png: Callable[[], bytes], port: int) -> Any:

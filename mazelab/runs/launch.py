@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import shutil
 from pathlib import Path
 
@@ -40,15 +41,38 @@ def start_run(
 
 
 def resume_run(
-    folder: Path, progress: Progress | None = None, feed: LiveFeed | None = None
+    folder: Path,
+    progress: Progress | None = None,
+    feed: LiveFeed | None = None,
+    *,
+    port: str | None = None,
+    camera: str | None = None,
 ) -> RunSummary:
-    """Continue a run from its checkpoint (from the start if it has none)."""
+    """Continue a run from its checkpoint (from the start if it has none); a lab run's robot
+    on another `port`, or its camera as another `camera`, if given (config.yaml then says so)."""
     if not (folder / CONFIG).exists():
         raise ConfigError("--resume", f"{folder} has no {CONFIG}", allowed="a run folder")
     if (folder / SUMMARY).exists():
         raise ConfigError("--resume", f"{folder} is already complete ({SUMMARY} exists)")
-    run = open_run(RunConfig.read(folder / CONFIG), folder, resume=True, feed=feed)
+    config = relocated(RunConfig.read(folder / CONFIG), port=port, camera=camera)
+    run = open_run(config, folder, resume=True, feed=feed)
     try:
         return run.run(progress)
     finally:
         run.close()
+
+
+def relocated(config: RunConfig, *, port: str | None, camera: str | None) -> RunConfig:
+    """`config` with the lab robot's serial port and the lab's camera where they are now (a
+    USB adapter plugged in again comes back as another device); those given only. Where the
+    robot and camera are found is no setting of the run's: its results do not depend on it."""
+    given = {name: value for name, value in (("port", port), ("camera", camera)) if value}
+    if not given:
+        return config
+    if config.backend != "real":
+        raise ConfigError(
+            "--" + next(iter(given)),
+            f"given with --resume of a --backend {config.backend} run",
+            allowed="--port and --camera for a run of --backend real",
+        )
+    return dataclasses.replace(config, lab=dataclasses.replace(config.lab, **given))

@@ -3,6 +3,7 @@ against a robot that loses bytes, misses tape and reboots."""
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
@@ -73,7 +74,7 @@ def test_a_reboot_comes_only_to_an_idle_robot() -> None:
 
 
 def test_a_fault_the_pty_does_not_model_is_refused() -> None:
-    with pytest.raises(ConfigError, match="drop_byte and reboot"):
+    with pytest.raises(ConfigError, match="drop_byte, reboot and disconnect_at_s"):
         _server(LinkFaults(flip_bit=0.1))
 
 
@@ -156,4 +157,71 @@ def test_a_lab_run_through_a_served_twin_that_reboots_and_misses_tape(tmp_path: 
     assert summary["timeouts"] >= 1, "5% missed tape should time a move out"
     assert summary["timeouts_arrived"] == summary["timeouts"], (
         "each time-out ended in the cell asked, as the firmware's to-line limit leaves it"
+    )
+
+
+def test_a_silent_robot_hears_and_answers_nothing_after_its_time() -> None:
+    server = _server(LinkFaults(disconnect_at_s=5.0))
+    try:
+        server._arrive(b"\x55", 0.0)  # the host's first byte: the count starts
+        assert not server.silent
+        server.robot.world.clock.advance_s(5.0)
+        assert server.silent, "5 s of the robot's time after the first byte"
+        server._arrive(b"\xa7\x04", 5.0)
+        server._queue(b"\x55\x01", 5.0)
+        assert server._arrived(100.0)[0] == b"\x55", "nothing reaches a silent robot"
+        assert not server._outgoing, "and it answers nothing"
+    finally:
+        server.close()
+
+
+def test_resume_takes_a_lab_runs_new_port_and_camera_and_refuses_them_for_the_twin(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from mazelab.runs.launch import relocated
+
+    lab = RunConfig(maze="lab-6x6-6", backend="real",
+                    lab=LabSettings(port="/dev/ttyUSB0", camera="1"))  # fmt: skip
+    moved = relocated(lab, port="/dev/ttyUSB1", camera=None)
+    assert (moved.lab.port, moved.lab.camera) == ("/dev/ttyUSB1", "1"), "only what is given"
+    assert relocated(lab, port=None, camera=None) is lab
+    folder = tmp_path / "twin-run"
+    folder.mkdir()
+    RunConfig(maze="lab-6x6-6").write(folder / "config.yaml")
+    assert main(["run", "--resume", str(folder), "--port", "/dev/ttyUSB1"]) == 2
+    err = capsys.readouterr().err
+    assert "field '--port': given with --resume of a --backend twin run" in err, err
+    assert err.count("\n") == 1, err
+
+
+@pytest.mark.slow
+def test_a_lab_run_whose_robot_falls_silent_resumes_on_another_port(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The robot stops answering mid-run: the run stops in one line and keeps its folder.
+    Resumed against a robot on another port and camera, it ends as the grid run does."""
+    from mazelab.simulation.simulate import SimulationConfig, run_one
+
+    folder = tmp_path / "run"
+    served = ("--maze", "lab-6x6-6", "--speed", "50", "--camera-port", "0")
+    with twin_served(*served, "--silent-after", "200") as first:
+        assert first.camera_url is not None
+        assert main(["run", "--backend", "real", "--port", first.device, "--camera",
+                     first.camera_url, "--maze", "lab-6x6-6", "--learner", "env-dyna",
+                     "--trials", "3", "--seed", "1", "--link-retries", "2",
+                     "--out", str(folder)]) == 2  # fmt: skip
+    err = capsys.readouterr().err
+    assert "robot does not answer" in err, err
+    assert f"the run is kept: mazelab run --resume {folder}" in err, err
+    assert "fallen silent" in first.closing, first.closing
+    with twin_served(*served) as second:
+        assert second.camera_url is not None
+        assert main(["run", "--resume", str(folder), "--port", second.device,
+                     "--camera", second.camera_url]) == 0  # fmt: skip
+    summary = json.loads((folder / "summary.json").read_text())
+    grid = SimulationConfig(maze="lab-6x6-6", learners=("env-dyna",), seeds=1, trials=3,
+                            preset="lab", first_seed=1)  # fmt: skip
+    assert summary["actions_per_trial"] == run_one(grid, "env-dyna", 1).steps_per_trial
+    assert RunConfig.read(folder / "config.yaml").lab.camera == second.camera_url, (
+        "config.yaml should say where the camera is now"
     )
