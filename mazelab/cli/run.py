@@ -63,8 +63,9 @@ def register(sub: Any) -> None:
     p.add_argument("--port", help="real: serial port or pyserial URL")
     add_baud_option(p)
     p.add_argument(
-        "--camera", default="0", help="real: device index, URL or video file (%(default)s)"
-    )
+        "--camera", default=None,  # None: not given (a resume keeps config.yaml's)
+        help="real: device index, URL or video file (0)",
+    )  # fmt: skip
     p.add_argument(
         "--detector", default="disc", choices=DETECTORS,
         help="disc: local contrast, trusted detections only (%(default)s); blob: the earlier "
@@ -227,6 +228,8 @@ def _config_from_args(args: argparse.Namespace) -> RunConfig:
     """The options that are RunConfig fields, by name, plus learner overrides and fsync."""
     check_backend_options(args, args.default_of, TWIN_ONLY, REAL_ONLY)
     values = {k: v for k, v in vars(args).items() if k in RUN_OPTIONS - set(OVERRIDES)}
+    if values.get("camera") is None:
+        values.pop("camera", None)  # the lab's default camera, device 0
     values["max_steps_per_trial"] = args.trial_step_cap  # the learner's has the field's name
     overrides = collect_overrides(args)
     if args.learner in LEARNERS:  # (an unknown one is refused by RunConfig, with the choices)

@@ -192,6 +192,8 @@ def test_resume_takes_a_lab_runs_new_port_and_camera_and_refuses_them_for_the_tw
     err = capsys.readouterr().err
     assert "field '--port': given with --resume of a --backend twin run" in err, err
     assert err.count("\n") == 1, err
+    assert main(["run", "--resume", str(folder), "--camera", "0"]) == 2, "device 0 is given too"
+    assert "field '--camera': given with --resume" in capsys.readouterr().err
 
 
 @pytest.mark.slow
