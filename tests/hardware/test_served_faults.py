@@ -1,5 +1,6 @@
 """`mazelab twin serve` with the twin's faults: a lab's host rehearsed through pyserial
-against a robot that loses bytes, misses tape and reboots."""
+against a robot that loses bytes, misses tape, reboots or falls silent, and a lab run
+resumed with its robot on another port."""
 
 from __future__ import annotations
 
