@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import logging
+import time
 import urllib.request
+from collections.abc import Callable
 from pathlib import Path
 
 import cv2
@@ -14,6 +16,23 @@ from mazelab.vision.camera import quiet_opencv
 
 log = logging.getLogger(__name__)
 FRAME_SIZE = (512, 480)  # the paper's 512 × 480 frames
+GRAB_TRIES = 3  # a lab camera drops a frame now and then: tries before a grab gives up
+GRAB_PAUSE_S = 0.1  # before the second try; twice that before the third
+
+
+def _retried(read: Callable[[], np.ndarray], source: object) -> np.ndarray:
+    """`read()`, tried again after a short pause when it fails (a dropped frame, an HTTP
+    request that timed out), GRAB_TRIES times in all; the last failure says how many."""
+    for attempt in range(1, GRAB_TRIES):
+        try:
+            return read()
+        except DeviceError as exc:
+            log.warning("camera %r: %s; trying again", source, exc)
+            time.sleep(GRAB_PAUSE_S * attempt)
+    try:
+        return read()
+    except DeviceError as exc:
+        raise DeviceError(f"{exc} ({GRAB_TRIES} tries)") from None
 
 
 class OpenCVCamera:
@@ -33,7 +52,11 @@ class OpenCVCamera:
             )
 
     def grab(self) -> np.ndarray:
-        """The next frame as uint8 gray at `size`; DeviceError when none can be read."""
+        """The next frame as uint8 gray at `size`; DeviceError when none can be read in
+        GRAB_TRIES tries."""
+        return _retried(self._read, self.source)
+
+    def _read(self) -> np.ndarray:
         ok, frame = self._capture.read()
         if not ok or frame is None:
             raise DeviceError(f"field '--camera': no frame could be read from {self.source!r}")
@@ -65,10 +88,14 @@ class SnapshotCamera:
         self.url = url
         self.size = size
         self.timeout_s = timeout_s
-        self.grab()  # fail now, in one line, if nothing answers
+        self._fetch()  # fail now, in one line, if nothing answers
 
     def grab(self) -> np.ndarray:
-        """Fetch and decode one frame; DeviceError when the URL does not give an image."""
+        """Fetch and decode one frame; DeviceError when the URL gives no image in
+        GRAB_TRIES tries."""
+        return _retried(self._fetch, self.url)
+
+    def _fetch(self) -> np.ndarray:
         try:
             with urllib.request.urlopen(self.url, timeout=self.timeout_s) as reply:
                 data = reply.read()
