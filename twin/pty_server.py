@@ -43,7 +43,8 @@ class _FrameRequest:
 
 
 class PtyServer:
-    """Serves one twin robot on a pty until `stop()`."""
+    """Serves one twin robot on a pty until `stop()`, with the radio's and the robot's
+    `faults` (lost bytes, reboots, falling silent); `counters` says what it served and lost."""
 
     def __init__(
         self,
@@ -127,10 +128,11 @@ class PtyServer:
         return False
 
     def _queue(self, data: bytes, now_v: float) -> None:
-        t = max(now_v, self._free_at)
-        byte_s = airtime_s(1, self.baud)
+        """The robot's reply bytes put on the radio: each leaves after the one before it."""
         if self.silent:
             return
+        t = max(now_v, self._free_at)
+        byte_s = airtime_s(1, self.baud)
         self.counters.bytes_to_host += len(data)
         for byte in data:
             t += byte_s  # a lost byte takes its airtime too
