@@ -3,9 +3,7 @@ the run goes on; one that stays down is one line that says how often it was trie
 
 from __future__ import annotations
 
-import threading
 from collections.abc import Iterator
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 
 import cv2
 import numpy as np
@@ -13,45 +11,35 @@ import pytest
 
 from hardware.camera import GRAB_TRIES, SnapshotCamera
 from mazelab.errors import DeviceError
+from twin.camera_server import CameraHttpServer
 
 FRAME = np.full((480, 512), 77, np.uint8)
 
 
 class _Flaky:
-    """An HTTP snapshot server that fails the requests whose numbers are in `failing`."""
+    """The twin's snapshot server (`CameraHttpServer`, which answers 503 when a frame fails)
+    serving one fixed frame, failing the requests whose numbers are in `failing`."""
 
     def __init__(self) -> None:
         self.failing: set[int] = set()
         self.requests = 0
-        png = cv2.imencode(".png", FRAME)[1].tobytes()
-        flaky = self
+        self._png = cv2.imencode(".png", FRAME)[1].tobytes()
+        self.server = CameraHttpServer(self._render)
+        self.url = self.server.url
+        self.server.start()
 
-        class Handler(BaseHTTPRequestHandler):
-            def do_GET(self) -> None:
-                flaky.requests += 1
-                if flaky.requests in flaky.failing:
-                    self.send_error(503, "camera busy")
-                    return
-                self.send_response(200)
-                self.send_header("Content-Type", "image/png")
-                self.send_header("Content-Length", str(len(png)))
-                self.end_headers()
-                self.wfile.write(png)
-
-            def log_message(self, *args: object) -> None:
-                """Quiet."""
-
-        self.server = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
-        self.url = f"http://127.0.0.1:{self.server.server_address[1]}/frame.png"
-        threading.Thread(target=self.server.serve_forever, daemon=True).start()
+    def _render(self) -> bytes:
+        self.requests += 1
+        if self.requests in self.failing:
+            raise RuntimeError("camera busy")
+        return self._png
 
 
 @pytest.fixture
 def flaky() -> Iterator[_Flaky]:
     server = _Flaky()
     yield server
-    server.server.shutdown()
-    server.server.server_close()
+    server.server.close()
 
 
 def test_a_dropped_snapshot_is_fetched_again(flaky: _Flaky) -> None:
