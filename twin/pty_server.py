@@ -34,6 +34,7 @@ from twin.sim_link import GAP_BYTES, LinkCounters, LinkFaults
 from twin.world import TwinConfig
 
 log = logging.getLogger(__name__)
+IDLE_WAIT_S = 0.05  # an idle robot's loop wakes this often [wall s], to notice stop()
 
 
 @dataclass
@@ -188,6 +189,14 @@ class PtyServer:
         if data:
             self._arrive(data, now_v)
 
+    def _until_due(self, wait_v: float, now_v: float) -> float:
+        """Wall seconds to wait: `wait_v` of virtual time, or less if a byte on the air
+        arrives sooner."""
+        for pending in (self._outgoing, self._incoming):
+            if pending:
+                wait_v = min(wait_v, max(0.0, pending[0][0] - now_v))
+        return wait_v / self.speed
+
     def serve(self) -> None:
         """Run until stopped: read the host's bytes, run the robot, write replies on time."""
         world, server = self.robot.world, self.robot.firmware
@@ -207,12 +216,14 @@ class PtyServer:
                     last_rx_v = None
                     self._queue(server.flush(), clock.now_s)
                 self._write_due(now_v)
-                wait_v = tick_s if server.busy else gap_v / 3
-                for pending in (self._outgoing, self._incoming):
-                    if pending:
-                        wait_v = min(wait_v, max(0.0, pending[0][0] - now_v))
+                if server.busy:
+                    wait_v = tick_s
+                elif last_rx_v is not None:  # a burst may be ending: watch for its gap
+                    wait_v = gap_v / 3
+                else:  # idle: the host's bytes or a frame request wake the loop at once
+                    wait_v = IDLE_WAIT_S * self.speed
                 ready, _, _ = select.select(
-                    [self.master, self._wake_r], [], [], wait_v / self.speed
+                    [self.master, self._wake_r], [], [], self._until_due(wait_v, now_v)
                 )
                 if self._wake_r in ready:
                     self._serve_frames()
