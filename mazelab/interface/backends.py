@@ -6,7 +6,7 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import partial
 from pathlib import Path
 from typing import Any
@@ -192,8 +192,6 @@ def twin_pty_server(
     """A twin robot, built and faulted as `twin` says, behind a new pseudo-terminal
     (`.device`, `.serve()`, `.stop()`, `.counters`, `.silent`); it stops answering for good
     once `silent_after_s` of its time have passed."""
-    from dataclasses import replace
-
     from twin.pty_server import PtyServer
 
     faults = replace(_link_faults(twin), disconnect_at_s=silent_after_s)
