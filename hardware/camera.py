@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import time
+import urllib.error
 import urllib.request
 from collections.abc import Callable
 from pathlib import Path
@@ -20,19 +21,32 @@ GRAB_TRIES = 3  # a lab camera drops a frame now and then: tries before a grab g
 GRAB_PAUSE_S = 0.1  # before the second try; twice that before the third
 
 
-def _retried(read: Callable[[], np.ndarray], source: object) -> np.ndarray:
-    """`read()`, tried again after a short pause when it fails (a dropped frame, an HTTP
-    request that timed out), GRAB_TRIES times in all; the last failure says how many."""
-    for attempt in range(1, GRAB_TRIES):
+class NoFrame(DeviceError):
+    """The camera answered, but without a frame (a dropped frame, an HTTP error status)."""
+
+
+class RetriedGrab:
+    """`read()`, tried again after a short pause when it fails, GRAB_TRIES times in all (a
+    dropped frame, an HTTP request that timed out); the last failure says how many.
+    `retries` counts the tries made again, over all calls."""
+
+    def __init__(self, read: Callable[[], np.ndarray]) -> None:
+        self.read = read
+        self.retries = 0
+
+    def __call__(self, retried: type[DeviceError] = DeviceError) -> np.ndarray:
+        """The frame; failures of kind `retried` are tried again (others end it at once)."""
+        for attempt in range(1, GRAB_TRIES):
+            try:
+                return self.read()
+            except retried as exc:
+                log.info("%s; trying again", exc)  # (the run's summary counts them)
+                self.retries += 1
+                time.sleep(GRAB_PAUSE_S * attempt)
         try:
-            return read()
+            return self.read()
         except DeviceError as exc:
-            log.warning("camera %r: %s; trying again", source, exc)
-            time.sleep(GRAB_PAUSE_S * attempt)
-    try:
-        return read()
-    except DeviceError as exc:
-        raise DeviceError(f"{exc} ({GRAB_TRIES} tries)") from None
+            raise DeviceError(f"{exc} ({GRAB_TRIES} tries)") from None
 
 
 class OpenCVCamera:
@@ -50,11 +64,17 @@ class OpenCVCamera:
                 f"field '--camera': {kind} {source!r} does not open "
                 "(allowed: a device index such as 0, a stream URL or a video file)"
             )
+        self._grab = RetriedGrab(self._read)
+
+    @property
+    def grab_retries(self) -> int:
+        """Grabs tried again so far (a frame the device dropped)."""
+        return self._grab.retries
 
     def grab(self) -> np.ndarray:
         """The next frame as uint8 gray at `size`; DeviceError when none can be read in
         GRAB_TRIES tries."""
-        return _retried(self._read, self.source)
+        return self._grab()
 
     def _read(self) -> np.ndarray:
         ok, frame = self._capture.read()
@@ -88,17 +108,27 @@ class SnapshotCamera:
         self.url = url
         self.size = size
         self.timeout_s = timeout_s
-        self._fetch()  # fail now, in one line, if nothing answers
+        self._grab = RetriedGrab(self._fetch)
+        self._grab(retried=NoFrame)  # fail now, in one line, if nothing answers
+
+    @property
+    def grab_retries(self) -> int:
+        """Requests tried again so far, the one at start-up included."""
+        return self._grab.retries
 
     def grab(self) -> np.ndarray:
         """Fetch and decode one frame; DeviceError when the URL gives no image in
         GRAB_TRIES tries."""
-        return _retried(self._fetch, self.url)
+        return self._grab()
 
     def _fetch(self) -> np.ndarray:
         try:
             with urllib.request.urlopen(self.url, timeout=self.timeout_s) as reply:
                 data = reply.read()
+        except urllib.error.HTTPError as exc:
+            raise NoFrame(
+                f"field '--camera': snapshot URL {self.url!r} answered without a frame ({exc})"
+            ) from None
         except (OSError, ValueError) as exc:
             raise DeviceError(
                 f"field '--camera': snapshot URL {self.url!r} does not answer ({exc})"
@@ -106,7 +136,7 @@ class SnapshotCamera:
         with quiet_opencv():
             image = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_GRAYSCALE)
         if image is None:
-            raise DeviceError(f"field '--camera': {self.url!r} did not return an image")
+            raise NoFrame(f"field '--camera': {self.url!r} did not return an image")
         if (image.shape[1], image.shape[0]) != self.size:
             image = cv2.resize(image, self.size, interpolation=cv2.INTER_AREA)
         out: np.ndarray = image.astype(np.uint8)
@@ -135,6 +165,7 @@ class ImageFileCamera:
                 f"field '--camera': image {path!r} cannot be read as an image {allowed}"
             )
         self.image: np.ndarray = np.asarray(image, np.uint8)
+        self.grab_retries = 0  # an image is always there
 
     def grab(self) -> np.ndarray:
         """The image (a copy)."""

@@ -6,7 +6,8 @@ when it would have arrived over the radio, and its replies leave as fast as the 
 The robot's moves take their simulated time (scaled likewise). The radio can lose bytes
 either way, and the robot can reboot as a command reaches it, as on the twin's in-process
 link (`LinkFaults.drop_byte` and `reboot`, seeded from the twin's seed), and it can fall
-silent for good (`disconnect_at_s`, counted from the host's first byte).
+silent for good (`disconnect_at_s`, counted from the host's first byte). Frames for the
+served camera (`render_png`) can be dropped, each with its chance, as a USB camera drops one.
 """
 
 from __future__ import annotations
@@ -37,15 +38,22 @@ log = logging.getLogger(__name__)
 IDLE_WAIT_S = 0.05  # an idle robot's loop wakes this often [wall s], to notice stop()
 
 
+class FrameDropped(RuntimeError):
+    """The served camera dropped the frame asked for (`PtyServer.frame_drop`)."""
+
+
 @dataclass
 class _FrameRequest:
     done: threading.Event = field(default_factory=threading.Event)
     png: bytes | None = None
+    dropped: bool = False
 
 
 class PtyServer:
     """Serves one twin robot on a pty until `stop()`, with the radio's and the robot's
-    `faults` (lost bytes, reboots, falling silent); `counters` says what it served and lost."""
+    `faults` (lost bytes, reboots, falling silent) and its camera's dropped frames (each
+    `render_png` fails with chance `frame_drop`); `counters` says what it served and lost,
+    `frames_served` and `frames_dropped` what the camera did."""
 
     def __init__(
         self,
@@ -55,9 +63,12 @@ class PtyServer:
         speed: float = 1.0,
         baud: int = 300,
         faults: LinkFaults | None = None,
+        frame_drop: float = 0.0,
     ) -> None:
         if speed <= 0:
             raise ValueError(f"speed {speed} (allowed: > 0)")
+        if not 0.0 <= frame_drop < 1.0:
+            raise ConfigError("frame_drop", f"{frame_drop}", allowed="0 <= chance < 1")
         self.faults = faults or LinkFaults()
         kinds = dataclasses.replace(self.faults, drop_byte=0.0, reboot=0.0, disconnect_at_s=None)
         if kinds != LinkFaults():
@@ -69,6 +80,9 @@ class PtyServer:
         self.robot: TwinRobot = twin_robot(maze, config, baud=baud)
         self.counters = LinkCounters()
         self._fault_rng = make_rng(self.robot.world.config.seed, "twin/pty")
+        self.frame_drop = frame_drop
+        self._frame_rng = make_rng(self.robot.world.config.seed, "twin/pty-camera")
+        self.frames_served = self.frames_dropped = 0
         self.master, slave = os.openpty()
         tty.setraw(slave)
         self.device = os.ttyname(slave)
@@ -83,11 +97,15 @@ class PtyServer:
         self._wake_r, self._wake_w = os.pipe()
 
     def render_png(self, timeout_s: float = 10.0) -> bytes:
-        """A camera frame as PNG, rendered by the serving loop (call from any thread)."""
+        """A camera frame as PNG, rendered by the serving loop (call from any thread);
+        FrameDropped when the camera drops it."""
         request = _FrameRequest()
         self._frame_requests.put(request)
         os.write(self._wake_w, b"f")
-        if not request.done.wait(timeout_s) or request.png is None:
+        answered = request.done.wait(timeout_s)
+        if request.dropped:
+            raise FrameDropped("the served camera dropped the frame")
+        if not answered or request.png is None:
             raise TimeoutError("the twin did not render a frame")
         return request.png
 
@@ -99,8 +117,13 @@ class PtyServer:
                 request = self._frame_requests.get_nowait()
             except queue.Empty:
                 return
-            ok, png = cv2.imencode(".png", self.robot.world.camera_frame())
-            request.png = png.tobytes() if ok else None
+            if self.frame_drop > 0 and self._frame_rng.random() < self.frame_drop:
+                self.frames_dropped += 1
+                request.dropped = True
+            else:
+                ok, png = cv2.imencode(".png", self.robot.world.camera_frame())
+                request.png = png.tobytes() if ok else None
+                self.frames_served += 1
             request.done.set()
 
     def stop(self) -> None:

@@ -251,6 +251,12 @@ def _reboots(summary: RunSummary) -> str:
     return f", robot reboots {seen} (each greeted again)" if seen else ""
 
 
+def _grab_retries(summary: RunSummary) -> str:
+    """The lab camera's grabs tried again, when there were any (none before 0.23.0)."""
+    retried = summary.get("camera", {}).get("grab_retries", 0)
+    return f", camera grabs tried again {retried}" if retried else ""
+
+
 def _format(summary: RunSummary) -> str:
     actions = summary["actions_per_trial"]
     path = summary["final_path_length"]
@@ -269,7 +275,8 @@ def _format(summary: RunSummary) -> str:
         f"refused moves {summary['blocked']} (the IR saw an obstacle), "
         f"collisions {summary['touches']} (the bumper), timeouts {_timeouts(summary)}, "
         f"link retries {summary['link']['retries']}, CRC errors {summary['link']['crc_errors']}"
-        + _reboots(summary),
+        + _reboots(summary)
+        + _grab_retries(summary),
         f"robot time {summary['robot_seconds']:.0f} s in {summary['wall_seconds']:.1f} s wall; "
         f"host {summary['host_ms_per_step']:.2f} ms per step "
         f"({summary.get('vision_ms_per_step', 0.0):.2f} of them finding the robot in the frame; "

@@ -54,6 +54,11 @@ def register(sub: Any) -> None:
         "host's first byte (a flat battery, a radio out of range)",
     )  # fmt: skip
     serve.add_argument(
+        "--camera-drops", type=finite_float, default=0.0, metavar="CHANCE",
+        help="the --camera-port camera: chance that a frame asked for is dropped (HTTP 503), "
+        "as a USB camera drops one now and then (%(default)s)",
+    )  # fmt: skip
+    serve.add_argument(
         "--camera-port",
         type=port_number,
         default=None,
@@ -67,24 +72,29 @@ def _serve(args: argparse.Namespace) -> int:
         raise ConfigError("--pty", "missing", allowed="--pty (the only transport so far)")
     if args.speed <= 0:
         raise ConfigError("--speed", f"{args.speed}", allowed="> 0")
-    if args.camera_profile != "ideal" and args.camera_port is None:
-        raise ConfigError(
-            "--camera-profile",
-            "given without --camera-port, so no camera is served",
-            allowed="--camera-port PORT with it",
-        )
+    for name, given in (("--camera-profile", args.camera_profile != "ideal"),
+                        ("--camera-drops", args.camera_drops != 0.0)):  # fmt: skip
+        if given and args.camera_port is None:
+            raise ConfigError(
+                name, "given without --camera-port, so no camera is served",
+                allowed="--camera-port PORT with it",
+            )  # fmt: skip
+    if not 0.0 <= args.camera_drops < 1.0:
+        raise ConfigError("--camera-drops", f"{args.camera_drops}", allowed="0 <= chance < 1")
     if args.silent_after is not None and not args.silent_after > 0:
         raise ConfigError("--silent-after", f"{args.silent_after}", allowed="> 0 seconds")
     with options_named(SETTINGS):
         settings = TwinSettings(**{name: getattr(args, name) for name in SETTINGS})
     server = twin_pty_server(
-        maze_of(args), args.seed, settings, args.speed, args.baud, args.silent_after
-    )
+        maze_of(args), args.seed, settings, args.speed, args.baud, args.silent_after,
+        args.camera_drops,
+    )  # fmt: skip
     signal.signal(signal.SIGTERM, lambda *_: server.stop())
     print(
         f"twin robot on {server.device} (maze {args.maze}, {args.baud} baud, speed "
         f"x{args.speed:g}{_faults_text(settings)}"
         + ("" if args.silent_after is None else f", silent after {args.silent_after:g} s")
+        + ("" if not args.camera_drops else f", camera drops {args.camera_drops:g}")
         + ")"
     )
     camera = None
@@ -105,7 +115,9 @@ def _serve(args: argparse.Namespace) -> int:
         f"served {counted.bytes_to_robot} bytes to the robot and {counted.bytes_to_host} to the "
         f"host; {counted.dropped} lost on the air, {counted.reboots} reboots"
         + ("; the robot had fallen silent" if server.silent else "")
-    )
+        + ("" if camera is None else
+           f"; camera frames {server.frames_served} served, {server.frames_dropped} dropped")
+    )  # fmt: skip
     return 0
 
 

@@ -34,6 +34,8 @@ class Backend:
     restore: Callable[[dict[str, Any], Path], None] | None = None
     # lift the robot onto a cell (the twin's hand); False where it cannot stand (a cube)
     place: Callable[[Cell], bool] | None = None
+    # the lab camera's grabs tried again so far (a dropped frame); the twin's never fail
+    grab_retries: Callable[[], int] | None = None
 
     def close(self) -> None:
         """Release camera, link and simulator."""
@@ -106,11 +108,13 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
         assert config.lab.port is not None
         serial_link = SerialLink(config.lab.port, config.baud)
         try:
-            camera = open_camera(config.lab.camera)
+            lab_camera = open_camera(config.lab.camera)
         except Exception:
             serial_link.close()
             raise
-        backend = Backend("real", serial_link, camera)
+        backend = Backend(
+            "real", serial_link, lab_camera, grab_retries=lambda: lab_camera.grab_retries
+        )
     if config.record:
         backend.camera = RecordingCamera(backend.camera, config.record)
     return backend
@@ -188,14 +192,19 @@ def twin_pty_server(
     speed: float,
     baud: int,
     silent_after_s: float | None = None,
+    frame_drop: float = 0.0,
 ) -> Any:
     """A twin robot, built and faulted as `twin` says, behind a new pseudo-terminal
-    (`.device`, `.serve()`, `.stop()`, `.counters`, `.silent`); it stops answering for good
-    once `silent_after_s` of its time have passed."""
+    (`.device`, `.serve()`, `.stop()`, `.counters`, `.silent`, `.render_png()`); it stops
+    answering for good once `silent_after_s` of its time have passed, and its camera drops
+    each frame asked for with chance `frame_drop`."""
     from twin.pty_server import PtyServer
 
     faults = replace(_link_faults(twin), disconnect_at_s=silent_after_s)
-    return PtyServer(maze, _twin_config(seed, twin), speed=speed, baud=baud, faults=faults)
+    return PtyServer(
+        maze, _twin_config(seed, twin), speed=speed, baud=baud, faults=faults,
+        frame_drop=frame_drop,
+    )  # fmt: skip
 
 
 def camera_http_server(render_png: Callable[[], bytes], port: int) -> Any:

@@ -69,6 +69,7 @@ class Run:
         self.snapshot_wall_s = 0.0
         self.checkpoint_sync_s = 0.0  # fsyncs of checkpoint.json: waiting on the disk
         self.bullet_name: str | None = None  # the twin's physics file beside the checkpoint
+        self.grab_retries_before = 0  # the camera's, before a resume (a checkpoint's count)
 
     def notes(self) -> RobotNotes:
         """What answered HELLO, and what a warm start carried over."""
@@ -91,6 +92,7 @@ class Run:
             "client": self.client.state_dict(),
             "vision": self.loop.corrector.sight.state_dict(),
             "readings": None if fresh is None else fresh.as_dict(),
+            "grab_retries": self.grab_retries(),
         }
         old = self.bullet_name  # the physics file the checkpoint on disk names
         if self.backend.snapshot is not None:
@@ -107,6 +109,7 @@ class Run:
         """Put the learner, the loop, the client and (on the twin) the simulator back as the
         checkpoint `data` holds them; physics files it does not name are removed."""
         self.bullet_name = data.get("twin_bullet")
+        self.grab_retries_before = data.get("grab_retries", 0)  # (none before 0.23.0)
         self.learner.load_state_dict(data["learner"])
         self.schedule.load_state_dict(data["schedule"])
         self.loop.state = LoopState.from_dict(data["loop"])
@@ -160,6 +163,12 @@ class Run:
         self.loop_vision_s += self._vision_s() - vision0
         return self.finish()
 
+    def grab_retries(self) -> int:
+        """The lab camera's grabs tried again in the whole run (a dropped frame); 0 on the
+        twin."""
+        counted = self.backend.grab_retries
+        return self.grab_retries_before + (0 if counted is None else counted())
+
     def _vision_s(self) -> float:
         """The host's time so far in the detector."""
         return self.detector.spent_s
@@ -188,7 +197,7 @@ class Run:
             shortest_path_length(self.maze),
             link,
             timing,
-            camera_record(self.loop.corrector.sight.calibration),
+            camera_record(self.loop.corrector.sight.calibration, self.grab_retries()),
             None if twin is None else list(twin.world.true_cell() or ()),
             trim,
         )

@@ -100,10 +100,11 @@ def robot_record(client: RobotClient) -> RobotNotes:
     }
 
 
-def camera_record(calibration: Calibration) -> dict[str, Any]:
+def camera_record(calibration: Calibration, grab_retries: int) -> dict[str, Any]:
     """What calibration found: the tape crossings fitted, their residual, the cell's size in
     pixels, the lens, which way the frame shows the maze, the share of the free inner lines
-    that show tape, and how far the inner crossings' own fit lies from the grid [cells]."""
+    that show tape, and how far the inner crossings' own fit lies from the grid [cells];
+    and the grabs the camera tried again (a frame it dropped)."""
     share, gap = calibration.lines_on_tape, calibration.inner_fit_gap_cells
     return {
         "tape_crossings": calibration.points,
@@ -114,6 +115,7 @@ def camera_record(calibration: Calibration) -> dict[str, Any]:
         "seen_as": calibration.seen_as,
         "lines_on_tape": None if share is None else round(share, 3),
         "inner_fit_gap_cells": None if gap is None else round(gap, 4),
+        "grab_retries": grab_retries,
     }
 
 

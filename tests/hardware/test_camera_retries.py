@@ -1,5 +1,6 @@
 """A lab camera that drops a frame now and then: a grab tries again before it gives up, and
-the run goes on; one that stays down is one line that says how often it was tried."""
+the run goes on, counting the tries made again; one that stays down is one line that says how
+often it was tried; a URL where nothing answers is refused at once."""
 
 from __future__ import annotations
 
@@ -48,6 +49,7 @@ def test_a_dropped_snapshot_is_fetched_again(flaky: _Flaky) -> None:
     assert np.array_equal(camera.grab(), FRAME), "request 2 failed, request 3 gave the frame"
     assert np.array_equal(camera.grab(), FRAME), "requests 4 and 5 failed, request 6 gave it"
     assert flaky.requests == 6
+    assert camera.grab_retries == 3, "requests 2, 4 and 5 were tried again"
 
 
 def test_a_camera_that_stays_down_is_one_line_saying_how_often_it_was_tried(
@@ -64,8 +66,21 @@ def test_a_camera_that_stays_down_is_one_line_saying_how_often_it_was_tried(
     assert flaky.requests == 1 + GRAB_TRIES, "it tried GRAB_TRIES times, no more"
 
 
-def test_a_camera_that_does_not_answer_at_start_up_is_refused_at_once(flaky: _Flaky) -> None:
+def test_a_dropped_frame_at_start_up_is_fetched_again(flaky: _Flaky) -> None:
     flaky.failing = {1}
-    with pytest.raises(DeviceError, match="does not answer"):
-        SnapshotCamera(flaky.url)
-    assert flaky.requests == 1, "a wrong URL is refused on its first request"
+    camera = SnapshotCamera(flaky.url)
+    assert flaky.requests == 2, "the server answered 503 once: a dropped frame, tried again"
+    assert camera.grab_retries == 1
+
+
+def test_a_url_where_nothing_answers_is_refused_at_once(
+    flaky: _Flaky, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    pauses: list[float] = []
+    monkeypatch.setattr("hardware.camera.time.sleep", pauses.append)
+    url = flaky.url
+    flaky.server.close()  # nothing listens on its port now
+    with pytest.raises(DeviceError, match="does not answer") as refused:
+        SnapshotCamera(url)
+    assert "tries" not in str(refused.value), str(refused.value)
+    assert pauses == [], "a wrong URL is refused on its first request, with no pause"

@@ -85,6 +85,8 @@ def test_a_fault_the_pty_does_not_model_is_refused() -> None:
         (["--byte-loss", "2"], "--byte-loss"),
         (["--drift", "0.7"], "--drift"),
         (["--camera-profile", "webcam"], "--camera-profile"),
+        (["--camera-drops", "0.1"], "--camera-drops"),
+        (["--camera-port", "0", "--camera-drops", "1"], "--camera-drops"),
     ],
 )
 def test_serve_refuses_a_bad_fault_in_one_line(
@@ -161,6 +163,37 @@ def test_a_lab_run_through_a_served_twin_that_reboots_and_misses_tape(tmp_path: 
     )
 
 
+@pytest.mark.slow
+def test_a_lab_run_whose_camera_drops_frames_counts_them_and_learns_as_the_grid_run(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`twin serve --camera-drops 0.1`: every dropped frame is fetched again, the summary
+    counts each try made again, and the run takes the grid run's actions."""
+    from mazelab.simulation.simulate import SimulationConfig, run_one
+
+    folder = tmp_path / "run"
+    options = ("--maze", "lab-6x6-6", "--speed", "50", "--camera-port", "0", "--seed", "1",
+               "--camera-drops", "0.1")  # fmt: skip
+    with twin_served(*options) as twin:
+        assert "camera drops 0.1" in twin.banner, twin.banner
+        assert twin.camera_url is not None
+        assert main(["run", "--backend", "real", "--port", twin.device, "--camera",
+                     twin.camera_url, "--maze", "lab-6x6-6", "--learner", "env-dyna",
+                     "--trials", "3", "--seed", "1", "--out", str(folder)]) == 0  # fmt: skip
+    dropped = re.search(r"camera frames (\d+) served, (\d+) dropped", twin.closing)
+    assert dropped is not None, f"the server's last line: {twin.closing!r}"
+    assert int(dropped[2]) > 0, f"10% of the frames should drop: {twin.closing!r}"
+    summary = json.loads((folder / "summary.json").read_text())
+    assert summary["camera"]["grab_retries"] == int(dropped[2]), (
+        "each frame the server dropped is a grab tried again"
+    )
+    out = capsys.readouterr().out
+    assert f"camera grabs tried again {dropped[2]}" in out, out
+    grid = SimulationConfig(maze="lab-6x6-6", learners=("env-dyna",), seeds=1, trials=3,
+                            preset="lab", first_seed=1)  # fmt: skip
+    assert summary["actions_per_trial"] == run_one(grid, "env-dyna", 1).steps_per_trial
+
+
 def test_a_silent_robot_hears_and_answers_nothing_after_its_time() -> None:
     server = _server(LinkFaults(disconnect_at_s=5.0))
     try:
@@ -202,17 +235,18 @@ def test_a_lab_run_whose_robot_falls_silent_resumes_on_another_port(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """The robot stops answering mid-run: the run stops in one line and keeps its folder.
-    Resumed against a robot on another port and camera, it ends as the grid run does."""
+    Resumed against a robot on another port and camera, it ends as the grid run does, and
+    the first camera's dropped frames stay counted."""
     from mazelab.simulation.simulate import SimulationConfig, run_one
 
     folder = tmp_path / "run"
     served = ("--maze", "lab-6x6-6", "--speed", "50", "--camera-port", "0")
-    with twin_served(*served, "--silent-after", "200") as first:
+    with twin_served(*served, "--silent-after", "200", "--camera-drops", "0.1") as first:
         assert first.camera_url is not None
         assert main(["run", "--backend", "real", "--port", first.device, "--camera",
                      first.camera_url, "--maze", "lab-6x6-6", "--learner", "env-dyna",
                      "--trials", "3", "--seed", "1", "--link-retries", "2",
-                     "--out", str(folder)]) == 2  # fmt: skip
+                     "--checkpoint-every", "5", "--out", str(folder)]) == 2  # fmt: skip
     err = capsys.readouterr().err
     assert "robot does not answer" in err, err
     assert f"the run is kept: mazelab run --resume {folder}" in err, err
@@ -225,6 +259,11 @@ def test_a_lab_run_whose_robot_falls_silent_resumes_on_another_port(
     grid = SimulationConfig(maze="lab-6x6-6", learners=("env-dyna",), seeds=1, trials=3,
                             preset="lab", first_seed=1)  # fmt: skip
     assert summary["actions_per_trial"] == run_one(grid, "env-dyna", 1).steps_per_trial
+    dropped = re.search(r"(\d+) dropped", first.closing)
+    assert dropped is not None, first.closing
+    assert 0 < summary["camera"]["grab_retries"] <= int(dropped[1]), (
+        f"the first camera's drops up to the last checkpoint are counted: {summary['camera']}"
+    )
     assert RunConfig.read(folder / "config.yaml").lab.camera == second.camera_url, (
         "config.yaml should say where the camera is now"
     )
