@@ -34,12 +34,12 @@ class RetriedGrab:
         self.read = read
         self.retries = 0
 
-    def __call__(self, retried: type[DeviceError] = DeviceError) -> np.ndarray:
-        """The frame; failures of kind `retried` are tried again (others end it at once)."""
+    def __call__(self, retry_on: type[DeviceError] = DeviceError) -> np.ndarray:
+        """The frame; failures of kind `retry_on` are tried again (others end it at once)."""
         for attempt in range(1, GRAB_TRIES):
             try:
                 return self.read()
-            except retried as exc:
+            except retry_on as exc:
                 log.info("%s; trying again", exc)  # (the run's summary counts them)
                 self.retries += 1
                 time.sleep(GRAB_PAUSE_S * attempt)
@@ -109,7 +109,7 @@ class SnapshotCamera:
         self.size = size
         self.timeout_s = timeout_s
         self._grab = RetriedGrab(self._fetch)
-        self._grab(retried=NoFrame)  # fail now, in one line, if nothing answers
+        self._grab(retry_on=NoFrame)  # fail now, in one line, if nothing answers
 
     @property
     def grab_retries(self) -> int:

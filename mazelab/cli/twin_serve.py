@@ -79,16 +79,15 @@ def _serve(args: argparse.Namespace) -> int:
                 name, "given without --camera-port, so no camera is served",
                 allowed="--camera-port PORT with it",
             )  # fmt: skip
-    if not 0.0 <= args.camera_drops < 1.0:
-        raise ConfigError("--camera-drops", f"{args.camera_drops}", allowed="0 <= chance < 1")
     if args.silent_after is not None and not args.silent_after > 0:
         raise ConfigError("--silent-after", f"{args.silent_after}", allowed="> 0 seconds")
     with options_named(SETTINGS):
         settings = TwinSettings(**{name: getattr(args, name) for name in SETTINGS})
-    server = twin_pty_server(
-        maze_of(args), args.seed, settings, args.speed, args.baud, args.silent_after,
-        args.camera_drops,
-    )  # fmt: skip
+    with options_named((), {"frame_drop": "--camera-drops"}):
+        server = twin_pty_server(
+            maze_of(args), args.seed, settings, args.speed, args.baud, args.silent_after,
+            args.camera_drops,
+        )  # fmt: skip
     signal.signal(signal.SIGTERM, lambda *_: server.stop())
     print(
         f"twin robot on {server.device} (maze {args.maze}, {args.baud} baud, speed "
