@@ -241,12 +241,15 @@ def test_a_lab_run_whose_robot_falls_silent_resumes_on_another_port(
 
     folder = tmp_path / "run"
     served = ("--maze", "lab-6x6-6", "--speed", "50", "--camera-port", "0")
+    # The robot falls silent after 200 s of its time, 4 s of wall time at 50x: a checkpoint
+    # after every step keeps the camera's first drops (its 9th and 12th frames at seed 0)
+    # counted however slow the machine.
     with twin_served(*served, "--silent-after", "200", "--camera-drops", "0.1") as first:
         assert first.camera_url is not None
         assert main(["run", "--backend", "real", "--port", first.device, "--camera",
                      first.camera_url, "--maze", "lab-6x6-6", "--learner", "env-dyna",
                      "--trials", "3", "--seed", "1", "--link-retries", "2",
-                     "--checkpoint-every", "5", "--out", str(folder)]) == 2  # fmt: skip
+                     "--checkpoint-every", "1", "--out", str(folder)]) == 2  # fmt: skip
     err = capsys.readouterr().err
     assert "robot does not answer" in err, err
     assert f"the run is kept: mazelab run --resume {folder}" in err, err
