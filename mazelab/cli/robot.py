@@ -1,4 +1,5 @@
-"""`mazelab robot --port PORT hello|sense|move DIR|stop|status`: the lab's link check."""
+"""`mazelab robot --port PORT hello|sense|move DIR|stop|status|trim [PER_MILLE]`: the lab's
+link check, and the servo trim read or set."""
 
 from __future__ import annotations
 
@@ -7,10 +8,11 @@ from typing import Any
 
 from mazelab.cli.lists import add_baud_option, non_negative_int
 from mazelab.directions import Direction
-from mazelab.errors import ConfigError
+from mazelab.errors import ConfigError, ProtocolError
 from mazelab.interface.backends import serial_link
 from mazelab.interface.manual import format_readings, format_status
 from mazelab.link.client import RetryPolicy, RobotClient
+from mazelab.link.messages import TRIM_LIMIT_PER_MILLE, describe_trim
 
 
 def register(sub: Any) -> None:
@@ -24,20 +26,44 @@ def register(sub: Any) -> None:
         default=3,
         help="retries after a silent timeout before giving up (%(default)s)",
     )
-    p.add_argument("command", choices=["hello", "sense", "move", "stop", "status"])
-    p.add_argument("direction", nargs="?", help="N, E, S or W (for move)")
+    p.add_argument("command", choices=["hello", "sense", "move", "stop", "status", "trim"])
+    p.add_argument(
+        "value", nargs="?", metavar="DIRECTION|PER_MILLE",
+        help="move: N, E, S or W; trim: the servo trim to set, per mille of speed "
+        f"(-{TRIM_LIMIT_PER_MILLE} to {TRIM_LIMIT_PER_MILLE}; > 0 slows the left servo; 0 "
+        "forgets the one learned, after trimming the servos by hand); trim alone prints it",
+    )  # fmt: skip
     p.set_defaults(handler=_robot)
 
 
-def _robot(args: argparse.Namespace) -> int:
-    if args.command == "move" and args.direction is None:
+def _direction(args: argparse.Namespace) -> Direction | None:
+    """`move`'s direction; ConfigError when it is missing or not a direction."""
+    if args.command != "move":
+        return None
+    if args.value is None:
         raise ConfigError("direction", "missing for move", allowed="N, E, S, W")
-    direction = None
-    if args.direction is not None:
-        try:
-            direction = Direction.parse(args.direction)
-        except ValueError as exc:
-            raise ConfigError("direction", str(exc)) from None
+    try:
+        return Direction.parse(args.value)
+    except ValueError as exc:
+        raise ConfigError("direction", str(exc)) from None
+
+
+def _trim(args: argparse.Namespace) -> int | None:
+    """`trim`'s per mille to set (None: print the trim); ConfigError when out of range."""
+    if args.command != "trim" or args.value is None:
+        return None
+    allowed = f"an integer from -{TRIM_LIMIT_PER_MILLE} to {TRIM_LIMIT_PER_MILLE}"
+    try:
+        value = int(args.value)
+    except ValueError:
+        raise ConfigError("trim", repr(args.value), allowed=allowed) from None
+    if abs(value) > TRIM_LIMIT_PER_MILLE:
+        raise ConfigError("trim", str(value), allowed=allowed)
+    return value
+
+
+def _robot(args: argparse.Namespace) -> int:
+    direction, trim = _direction(args), _trim(args)
     link = serial_link(args.port, args.baud)
     try:
         client = RobotClient(link, RetryPolicy(retries=args.retries))
@@ -60,8 +86,25 @@ def _robot(args: argparse.Namespace) -> int:
             print("stopped")
         elif args.command == "status":
             print(format_status(client.status()))
+        elif args.command == "trim":
+            print(_trimmed(client, hello.firmware, trim))
         stats = client.stats.as_dict()
         print("link:", ", ".join(f"{k} {v:g}" for k, v in stats.items()))
     finally:
         link.close()
     return 0
+
+
+def _trimmed(client: RobotClient, firmware: str, trim: int | None) -> str:
+    """The robot's servo trim, after setting it to `trim` if given."""
+    if trim is None:
+        return describe_trim(client.status().trim_per_mille)
+    try:
+        return f"set: {describe_trim(client.set_trim(trim))}"
+    except ProtocolError as exc:
+        if "UNKNOWN_TYPE" not in str(exc):
+            raise
+        raise ProtocolError(
+            f"{exc}: firmware {firmware} knows no TRIM (core version 5 and later do); load "
+            "the firmware again to forget its trim"
+        ) from None

@@ -38,8 +38,10 @@ from mazelab.link.messages import (
     decode_move_reply,
     decode_readings,
     decode_status_reply,
+    decode_trim,
     hello_payload,
     move_payload,
+    trim_payload,
 )
 from mazelab.link.parser import FrameParser
 from mazelab.link.port import Link, LinkStats
@@ -142,6 +144,12 @@ class RobotClient:
     def status(self) -> StatusReply:
         """Busy flag, last command id and move count."""
         return decode_status_reply(self._command(MsgType.STATUS, b"").payload)
+
+    def set_trim(self, trim_per_mille: int) -> int:
+        """Have the firmware drive with this servo trim [per mille; 0 forgets the one it
+        learned]; returns the trim it now holds. ProtocolError from firmware before core
+        version 5, which knows no TRIM."""
+        return decode_trim(self._command(MsgType.TRIM, trim_payload(trim_per_mille)).payload)
 
     # -- transport -----------------------------------------------------------------------
     def _command(self, kind: MsgType, payload: bytes, motion_s: float = 0.0) -> Frame:

@@ -47,6 +47,7 @@ class MsgType(WireCode):
     MOVE = 0x03
     STOP = 0x04
     STATUS = 0x05
+    TRIM = 0x06  # since core version 5
     BUSY = 0x0E
     ERROR = 0x0F
 
@@ -63,11 +64,13 @@ class ErrorCode(WireCode):
 # payload bytes of each type's requests and replies (a HELLO reply's length varies)
 REQUEST_PAYLOAD_BYTES = {
     MsgType.SENSE: 0, MsgType.MOVE: 2, MsgType.STOP: 0, MsgType.STATUS: 0, MsgType.HELLO: 1,
+    MsgType.TRIM: 1,
 }  # fmt: skip
 REPLY_PAYLOAD_BYTES = {
-    MsgType.SENSE: 9, MsgType.MOVE: 3, MsgType.STOP: 0, MsgType.STATUS: 4, MsgType.BUSY: 1,
-    MsgType.ERROR: 1,
+    MsgType.SENSE: 9, MsgType.MOVE: 3, MsgType.STOP: 0, MsgType.STATUS: 5, MsgType.TRIM: 1,
+    MsgType.BUSY: 1, MsgType.ERROR: 1,
 }  # fmt: skip
+OLDER_REPLY_PAYLOAD_BYTES = {MsgType.STATUS: 4}  # firmware before c3: no trim
 
 
 @dataclass(frozen=True)

@@ -1,5 +1,5 @@
-"""The protocol's message payloads: HELLO, MOVE, readings, move outcome and STATUS, each
-with its encoder and decoder. Pure, no I/O; the frames around them are in `protocol`."""
+"""The protocol's message payloads: HELLO, MOVE, readings, move outcome, STATUS and TRIM,
+each with its encoder and decoder. Pure, no I/O; the frames around them are in `protocol`."""
 
 from __future__ import annotations
 
@@ -179,8 +179,28 @@ def decode_status_reply(payload: bytes) -> StatusReply:
     """Inverse of `encode_status_reply` (a 4-byte reply, from firmware before c3: no trim)."""
     if len(payload) not in (4, 5):
         raise ValueError(f"STATUS reply payload has {len(payload)} bytes, expected 4 or 5")
-    trim = None if len(payload) == 4 else payload[4] - 256 * (payload[4] >= 128)
+    trim = None if len(payload) == 4 else decode_trim(payload[4:])
     return StatusReply(bool(payload[0]), payload[1], payload[2] << 8 | payload[3], trim)
+
+
+TRIM_LIMIT_PER_MILLE = 60  # the firmware's TRIM_LIMIT: a trim set or learned stays within it
+
+
+def trim_payload(trim_per_mille: int) -> bytes:
+    """TRIM request: the servo trim to drive with [per mille], a signed byte; ValueError
+    outside ±TRIM_LIMIT_PER_MILLE (the firmware refuses it too)."""
+    if not -TRIM_LIMIT_PER_MILLE <= trim_per_mille <= TRIM_LIMIT_PER_MILLE:
+        raise ValueError(
+            f"trim {trim_per_mille} per mille (allowed: -{TRIM_LIMIT_PER_MILLE} to "
+            f"{TRIM_LIMIT_PER_MILLE})"
+        )
+    return bytes([trim_per_mille & 0xFF])
+
+
+def decode_trim(payload: bytes) -> int:
+    """The signed per-mille trim of a TRIM request or reply."""
+    _need(payload, 1, "TRIM", exact=True)
+    return payload[0] - 256 * (payload[0] >= 128)
 
 
 def _need(payload: bytes, size: int, what: str, exact: bool = False) -> None:

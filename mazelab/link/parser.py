@@ -14,6 +14,7 @@ from mazelab.link.frames import (
     MAX_FRAME_BYTES,
     MAX_LEN,
     MIN_LEN,
+    OLDER_REPLY_PAYLOAD_BYTES,
     OVERHEAD_BYTES,
     PREAMBLE,
     PROTOCOL_VERSION,
@@ -26,6 +27,7 @@ from mazelab.link.frames import (
     MsgType,
     make_flags,
 )
+from mazelab.link.messages import TRIM_LIMIT_PER_MILLE, decode_trim
 from mazelab.link.repair import repair_single_erasure
 from mazelab.state_keys import by_name
 
@@ -218,6 +220,8 @@ def _plausible_request(frame: Frame) -> bool:
         return False
     if frame.type == MsgType.MOVE:
         return payload[0] <= 3
+    if frame.type == MsgType.TRIM:
+        return abs(decode_trim(payload)) <= TRIM_LIMIT_PER_MILLE
     return frame.type != MsgType.HELLO or payload[0] == PROTOCOL_VERSION
 
 
@@ -225,7 +229,8 @@ def _plausible_reply(frame: Frame) -> bool:
     payload = frame.payload
     if frame.flags != make_flags(ack=True, source=SOURCE_ROBOT):
         return False
-    if REPLY_PAYLOAD_BYTES.get(frame.type) != len(payload):  # type: ignore[call-overload]
+    kind: Any = frame.type  # a byte off the wire: the tables' keys are MsgType
+    if len(payload) not in (REPLY_PAYLOAD_BYTES.get(kind), OLDER_REPLY_PAYLOAD_BYTES.get(kind)):
         return False
     checks = {
         MsgType.SENSE: lambda: payload[8] <= 3,

@@ -360,6 +360,21 @@ int main(void)
             run_move(2000, -1, 0, 0);
         }
     }
+    /* 17: the trim set by TRIM: 25, STATUS, -60 (the byte 196), past the limit (61, the
+       byte 195), two bytes, then 30 and a straight move on it, a TRIM during that move,
+       and 0 (forgotten) */
+    begin(17);
+    request(0, 2, MSG_TRIM, 25, 0, 1);
+    request(0, 3, MSG_STATUS, 0, 0, 0);
+    request(0, 4, MSG_TRIM, 196, 0, 1);
+    request(0, 5, MSG_TRIM, 61, 0, 1);
+    request(0, 6, MSG_TRIM, 195, 0, 1);
+    request(0, 7, MSG_TRIM, 0, 0, 2);
+    request(0, 8, MSG_TRIM, 30, 0, 1);
+    move(9, 0, 91);
+    run_move(2000, 20, MSG_TRIM, 10);
+    request(0, 11, MSG_TRIM, 0, 0, 1);
+    request(0, 12, MSG_STATUS, 0, 0, 0);
     out_text("end\n");
 #ifdef __AVR__
     cli();

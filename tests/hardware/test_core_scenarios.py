@@ -22,7 +22,12 @@ from pathlib import Path
 import pytest
 
 from mazelab.link.frames import ErrorCode, Frame, MsgType
-from mazelab.link.messages import decode_hello_reply, decode_move_reply, decode_status_reply
+from mazelab.link.messages import (
+    decode_hello_reply,
+    decode_move_reply,
+    decode_status_reply,
+    decode_trim,
+)
 from mazelab.link.parser import FrameParser
 from mazelab.link.results import MoveOutcome
 from tests.conftest import REPO_ROOT
@@ -221,7 +226,7 @@ def test_nothing_but_hello_before_hello_and_after_a_reboot(
     assert errors == [ErrorCode.NEED_HELLO, ErrorCode.VERSION_MISMATCH, ErrorCode.NEED_HELLO]
     hellos = [decode_hello_reply(f.payload) for f in frames if f.type == MsgType.HELLO]
     assert [h.boot_id for h in hellos] == [0x0101, 0x0202], "a reboot draws a new boot id"
-    assert hellos[0].firmware == "mazefw-c4-T"
+    assert hellos[0].firmware == "mazefw-c5-T"
 
 
 def test_garbage_and_half_frames_between_commands_are_dropped(host_trace: str) -> None:
@@ -355,4 +360,30 @@ def test_the_trim_a_platform_keeps_comes_back_only_with_its_word(
     assert (stretch.left, stretch.right) == (STOP_PULSE + 752, STOP_PULSE - 800), (
         f"the first move after the boot that kept 60 drives {stretch}: the left servo should "
         "be slowed by 6%"
+    )
+
+
+def test_trim_sets_the_trim_within_its_limit_and_a_move_drives_with_it(
+    traces: dict[int, list[Line]],
+) -> None:
+    """Scenario 17: TRIM 25, STATUS, TRIM -60, then 61, -61 and a two-byte payload (each
+    refused), TRIM 30, a straight move on it with a TRIM during the move (BUSY), TRIM 0 and
+    STATUS."""
+    lines = traces[17]
+    answered = [f for f in replies(lines) if f.type != MsgType.HELLO]
+    kinds = [(MsgType(f.type).name, f.seq) for f in answered]
+    assert kinds == [("TRIM", 2), ("STATUS", 3), ("TRIM", 4), ("ERROR", 5), ("ERROR", 6),
+                     ("ERROR", 7), ("TRIM", 8), ("BUSY", 10), ("MOVE", 9), ("TRIM", 11),
+                     ("STATUS", 12)], kinds  # fmt: skip
+    trims = [decode_trim(f.payload) for f in answered if f.type == MsgType.TRIM]
+    assert trims == [25, -60, 30, 0], f"each TRIM reply holds the trim set: {trims}"
+    errors = [f.payload[0] for f in answered if f.type == MsgType.ERROR]
+    assert errors == [ErrorCode.BAD_PAYLOAD] * 3, "past the limit either way, or two bytes"
+    statuses = [decode_status_reply(f.payload).trim_per_mille for f in answered
+                if f.type == MsgType.STATUS]  # fmt: skip
+    assert statuses == [25, 0], statuses
+    assert decode_move_reply(answered[8].payload).outcome is MoveOutcome.MOVED
+    stretch = next(line for line in lines if line.phase == 6)
+    assert (stretch.left, stretch.right) == (STOP_PULSE + 776, STOP_PULSE - 800), (
+        f"the move after TRIM 30 drives {stretch}: the left servo should be slowed by 3%"
     )

@@ -137,7 +137,7 @@ def test_real_serial_path_to_the_served_twin(served: str) -> None:
     try:
         client = RobotClient(link)
         hello = client.hello()
-        assert hello.firmware == "mazefw-c4-T", "the twin runs the C firmware core"
+        assert hello.firmware == "mazefw-c5-T", "the twin runs the C firmware core"
         assert client.sense().blocked() == (False, False, True, True)
         assert client.move(Direction.N).outcome is MoveOutcome.MOVED
         assert client.move(Direction.W).outcome is MoveOutcome.BLOCKED
@@ -150,12 +150,37 @@ def test_real_serial_path_to_the_served_twin(served: str) -> None:
 def test_robot_cli_against_the_served_twin(served: str, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["robot", "--port", served, "move", "N"]) == 0
     out = capsys.readouterr().out
-    assert "firmware mazefw-c4-T" in out
+    assert "firmware mazefw-c5-T" in out
     assert "move N: MOVED" in out
     assert "retries" in out
     assert main(["robot", "--port", served, "status"]) == 0
     out = capsys.readouterr().out
     assert "moves since boot 1, servo trim" in out, f"STATUS through the pty: {out}"
+
+
+@pytest.mark.slow
+def test_robot_cli_sets_reads_and_forgets_the_trim_of_the_served_twin(
+    served: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["robot", "--port", served, "trim", "24"]) == 0
+    assert "set: servo trim 2.4% (the left servo slowed)" in capsys.readouterr().out
+    assert main(["robot", "--port", served, "trim"]) == 0
+    assert "\nservo trim 2.4% (the left servo slowed)\n" in capsys.readouterr().out
+    assert main(["robot", "--port", served, "trim", "-60"]) == 0
+    assert "set: servo trim 6.0% (the right servo slowed)" in capsys.readouterr().out
+    assert main(["robot", "--port", served, "trim", "0"]) == 0
+    assert "set: servo trim 0\n" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("value", ["61", "-61", "two"])
+def test_robot_cli_refuses_a_trim_past_the_limit_before_the_port_opens(
+    value: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["robot", "--port", "/dev/ttyNOPE0", "trim", value]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1, err
+    assert "field 'trim'" in err, err
+    assert "(allowed: an integer from -60 to 60)" in err, err
 
 
 def test_robot_cli_without_an_answer_exits_2(capsys: pytest.CaptureFixture[str]) -> None:

@@ -270,3 +270,21 @@ def test_a_clean_reply_is_read_in_three_reads(robot: TwinRobot) -> None:
     # the first byte, the rest of the header, the rest of the frame
     assert counting.reads - before == 3, f"{counting.reads - before} reads for one SENSE"
     assert client.stats.crc_errors == 0
+
+
+def test_a_trim_set_over_the_link_drives_the_twin_and_outlives_a_reboot(
+    robot: TwinRobot, client: RobotClient
+) -> None:
+    """TRIM through the C core on the twin: the reply and STATUS hold it, the firmware's
+    straight drives use it, and a reboot keeps it as it keeps a learned one; TRIM 0 forgets
+    it."""
+    assert client.set_trim(-40) == -40
+    assert client.status().trim_per_mille == -40 == robot.firmware.trim_per_mille
+    assert client.move(Direction.N).outcome is MoveOutcome.MOVED, "a move on the set trim"
+    before = robot.firmware.trim_per_mille  # (the straight move's squaring may have moved it)
+    assert before != 0
+    robot.firmware.reboot()
+    client.hello()
+    assert client.status().trim_per_mille == before, "the reboot lost the trim set by hand"
+    assert client.set_trim(0) == 0
+    assert robot.firmware.trim_per_mille == 0

@@ -264,6 +264,9 @@ int plausible_request(int size)
     if (type == 3) {
         return n == 2 && work[6] <= 3;
     }
+    if (type == 6) {
+        return n == 1 && (work[6] <= 60 || work[6] >= 196);   /* a trim within +-60 */
+    }
     return (type == 2 || type == 4 || type == 5) && n == 0;
 }
 

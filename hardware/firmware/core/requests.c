@@ -1,5 +1,5 @@
 /* The firmware core's requests: frames in (core_rx, core_next_frame, core_gap), each
- * answered by core_handle (HELLO, SENSE, MOVE, STOP, STATUS; BUSY during a move, ERROR; a
+ * answered by core_handle (HELLO, SENSE, MOVE, STOP, STATUS, TRIM; BUSY during a move, ERROR; a
  * retried request from the reply cache), and core_start_move for a move without a frame.
  * Load after motion.c. The same Interactive C subset as robot_core.c.
  */
@@ -140,6 +140,23 @@ int execute()
         payload_out[3] = n & 0xFF;
         payload_out[4] = trim & 0xFF;   /* a signed byte: per mille, > 0 the left servo slowed */
         return reply(frame_seq, MSG_STATUS, payload_out, 5);
+    }
+    if (frame_type == MSG_TRIM) {
+        /* set the servo trim (a signed byte, per mille; 0 forgets what the squarings taught,
+           after the servos were trimmed by hand); the platform keeps it as it keeps a learned one */
+        if (frame_len != 1) {
+            return reply_byte(frame_seq, MSG_ERROR, ERR_BAD_PAYLOAD);
+        }
+        n = frame_payload[0];
+        if (n > 127) {
+            n = n - 256;
+        }
+        if (n > TRIM_LIMIT || n < -TRIM_LIMIT) {
+            return reply_byte(frame_seq, MSG_ERROR, ERR_BAD_PAYLOAD);
+        }
+        trim = n;
+        payload_out[0] = trim & 0xFF;
+        return reply(frame_seq, MSG_TRIM, payload_out, 1);
     }
     return reply_byte(frame_seq, MSG_ERROR, ERR_UNKNOWN_TYPE);
 }

@@ -34,7 +34,7 @@
  * in long; tests/hardware runs the core on a 16-bit-int AVR in simavr against the host build.
  */
 
-#define CORE_VERSION 4
+#define CORE_VERSION 5
 
 /* ---- calibration (the same constants as assets/robot/robot.yaml; a test checks) ---- */
 #define TICK_MS 10
@@ -67,6 +67,7 @@
 #define MSG_MOVE 3
 #define MSG_STOP 4
 #define MSG_STATUS 5
+#define MSG_TRIM 6
 #define MSG_BUSY 14
 #define MSG_ERROR 15
 #define ERR_UNKNOWN_TYPE 1

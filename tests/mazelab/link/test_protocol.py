@@ -29,9 +29,11 @@ from mazelab.link.messages import (
     decode_move_request,
     decode_readings,
     decode_status_reply,
+    decode_trim,
     encode_status_reply,
+    trim_payload,
 )
-from mazelab.link.parser import FrameParser, Role
+from mazelab.link.parser import FrameParser, Role, plausible
 from mazelab.link.repair import repair_single_erasure
 from mazelab.link.results import Readings
 from tests.conftest import REPO_ROOT
@@ -115,6 +117,28 @@ def test_a_status_reply_carries_the_signed_trim_and_an_older_one_none(trim: int 
     payload = encode_status_reply(reply)
     assert len(payload) == (4 if trim is None else 5), payload.hex()
     assert decode_status_reply(payload) == reply, payload.hex()
+
+
+def test_trim_vectors_decode_to_the_signed_trim() -> None:
+    frames = {n: f for n, _, f in vectors()}
+    assert decode_trim(frames["trim request -25"].payload) == -25
+    assert decode_trim(frames["trim reply -25"].payload) == -25
+    assert decode_status_reply(frames["status reply with trim"].payload).trim_per_mille == -25
+    assert all(plausible(frames[name], "reply") for name in ("trim reply -25",
+                                                             "status reply with trim")), (
+        "a repaired TRIM or STATUS reply of today's firmware must be vouched for"
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize("trim", [-60, -1, 0, 1, 60])
+def test_a_trim_payload_round_trips(trim: int) -> None:
+    assert decode_trim(trim_payload(trim)) == trim
+
+
+@pytest.mark.parametrize("trim", [-61, 61, 127, -128])
+def test_a_trim_past_the_firmwares_limit_is_refused_before_it_is_sent(trim: int) -> None:
+    with pytest.raises(ValueError, match=f"trim {trim} per mille \\(allowed: -60 to 60\\)"):
+        trim_payload(trim)
 
 
 @pytest.mark.parametrize("size", [0, 3, 6])
