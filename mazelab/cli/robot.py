@@ -8,11 +8,11 @@ from typing import Any
 
 from mazelab.cli.lists import add_baud_option, non_negative_int
 from mazelab.directions import Direction
-from mazelab.errors import ConfigError, ProtocolError
+from mazelab.errors import ConfigError
 from mazelab.interface.backends import serial_link
-from mazelab.interface.manual import format_readings, format_status
+from mazelab.interface.manual import format_readings, format_status, parse_trim, set_trim_text
 from mazelab.link.client import RetryPolicy, RobotClient
-from mazelab.link.messages import TRIM_LIMIT_PER_MILLE, describe_trim
+from mazelab.link.messages import TRIM_LIMIT_PER_MILLE
 
 
 def register(sub: Any) -> None:
@@ -52,14 +52,7 @@ def _trim(args: argparse.Namespace) -> int | None:
     """`trim`'s per mille to set (None: print the trim); ConfigError when out of range."""
     if args.command != "trim" or args.value is None:
         return None
-    allowed = f"an integer from -{TRIM_LIMIT_PER_MILLE} to {TRIM_LIMIT_PER_MILLE}"
-    try:
-        value = int(args.value)
-    except ValueError:
-        raise ConfigError("trim", repr(args.value), allowed=allowed) from None
-    if abs(value) > TRIM_LIMIT_PER_MILLE:
-        raise ConfigError("trim", str(value), allowed=allowed)
-    return value
+    return parse_trim(args.value)
 
 
 def _robot(args: argparse.Namespace) -> int:
@@ -87,24 +80,9 @@ def _robot(args: argparse.Namespace) -> int:
         elif args.command == "status":
             print(format_status(client.status()))
         elif args.command == "trim":
-            print(_trimmed(client, hello.firmware, trim))
+            print(set_trim_text(client, trim))
         stats = client.stats.as_dict()
         print("link:", ", ".join(f"{k} {v:g}" for k, v in stats.items()))
     finally:
         link.close()
     return 0
-
-
-def _trimmed(client: RobotClient, firmware: str, trim: int | None) -> str:
-    """The robot's servo trim, after setting it to `trim` if given."""
-    if trim is None:
-        return describe_trim(client.status().trim_per_mille)
-    try:
-        return f"set: {describe_trim(client.set_trim(trim))}"
-    except ProtocolError as exc:
-        if "UNKNOWN_TYPE" not in str(exc):
-            raise
-        raise ProtocolError(
-            f"{exc}: firmware {firmware} knows no TRIM (core version 5 and later do); load "
-            "the firmware again to forget its trim"
-        ) from None

@@ -6,10 +6,10 @@ from __future__ import annotations
 import logging
 
 from mazelab.directions import Direction
-from mazelab.errors import MazelabError
+from mazelab.errors import ConfigError, MazelabError, ProtocolError
 from mazelab.interface.backends import Backend
 from mazelab.link.client import RobotClient
-from mazelab.link.messages import StatusReply, describe_trim
+from mazelab.link.messages import TRIM_LIMIT_PER_MILLE, StatusReply, describe_trim
 from mazelab.link.results import Readings
 from mazelab.maze.model import Maze
 from mazelab.vision.calibrate import calibrate_for_maze
@@ -18,7 +18,8 @@ from mazelab.vision.track import TrackingDetector
 log = logging.getLogger(__name__)
 HELP = (
     "commands: n | e | s | w (move one cell), sense (all sensors), where (camera), "
-    "status (moves, servo trim), stop, link (statistics), help, quit"
+    "status (moves, servo trim), trim [PER_MILLE] (read or set the servo trim; 0 forgets "
+    "it), stop, link (statistics), help, quit"
 )
 
 
@@ -45,6 +46,34 @@ def format_status(s: StatusReply) -> str:
         + describe_trim(s.trim_per_mille)
         + (" (firmware before c3)" if s.trim_per_mille is None else "")
     )
+
+
+def set_trim_text(client: RobotClient, trim_per_mille: int | None) -> str:
+    """The robot's servo trim, after setting it to `trim_per_mille` if given; a firmware
+    without TRIM (before c5) is a ProtocolError that says what to do instead."""
+    if trim_per_mille is None:
+        return describe_trim(client.status().trim_per_mille)
+    try:
+        return f"set: {describe_trim(client.set_trim(trim_per_mille))}"
+    except ProtocolError as exc:
+        if "UNKNOWN_TYPE" not in str(exc):
+            raise
+        raise ProtocolError(
+            f"{exc}: firmware {client.firmware} knows no TRIM (core version 5 and later do); "
+            "load the firmware again to forget its trim"
+        ) from None
+
+
+def parse_trim(text: str) -> int:
+    """A trim as typed [per mille]; ConfigError (a ValueError) naming what is allowed."""
+    allowed = f"an integer from -{TRIM_LIMIT_PER_MILLE} to {TRIM_LIMIT_PER_MILLE}"
+    try:
+        value = int(text)
+    except ValueError:
+        raise ConfigError("trim", repr(text), allowed=allowed) from None
+    if abs(value) > TRIM_LIMIT_PER_MILLE:
+        raise ConfigError("trim", str(value), allowed=allowed)
+    return value
 
 
 class ManualSession:
@@ -94,6 +123,8 @@ class ManualSession:
         }
         if word in simple:
             return simple[word]()
+        if word.split()[0] == "trim":
+            return self._trim(word.split()[1:])
         try:
             direction = Direction.parse(word)
         except ValueError:
@@ -111,6 +142,15 @@ class ManualSession:
     def _on_reboot(self, turned: int) -> None:
         """A reboot turned the robot's own heading frame (it believes N where it stands)."""
         self.turned = (self.turned + turned) % 4
+
+    def _trim(self, given: list[str]) -> str:
+        if len(given) > 1:
+            return f"trim takes one number; {HELP}"
+        try:
+            value = parse_trim(given[0]) if given else None
+        except ValueError as exc:
+            return f"{exc}; the trim is unchanged"
+        return set_trim_text(self.client, value)
 
     def _stop(self) -> str:
         self.client.stop()

@@ -52,3 +52,22 @@ def test_after_a_reboot_manual_moves_keep_their_ways_on_the_floor() -> None:
         assert "blocked N/E/S/W no yes no no" in sensed, f"the cube east of [4, 1]: {sensed}"
     finally:
         session.close()
+
+
+def test_manual_trim_reads_sets_and_refuses_past_the_limit() -> None:
+    config = RunConfig(maze="lab-6x6-6", twin=TwinSettings(noise_scale=0.0))
+    maze = load_maze(config.maze)
+    session = ManualSession(open_backend(config, maze), maze)
+    try:
+        assert session.execute("trim") == "servo trim 0"
+        assert session.execute("trim 24") == "set: servo trim 2.4% (the left servo slowed)"
+        assert session.backend.twin.firmware.trim_per_mille == 24, "the C core holds it"
+        refused = session.execute("trim 99") or ""
+        assert refused == (
+            "field 'trim': 99 (allowed: an integer from -60 to 60); the trim is unchanged"
+        ), refused
+        assert (session.execute("trim 1 2") or "").startswith("trim takes one number")
+        assert session.execute("TRIM") == "servo trim 2.4% (the left servo slowed)"
+        assert session.execute("trim 0") == "set: servo trim 0"
+    finally:
+        session.close()
