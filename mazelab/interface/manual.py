@@ -9,7 +9,12 @@ from mazelab.directions import Direction
 from mazelab.errors import ConfigError, MazelabError, ProtocolError
 from mazelab.interface.backends import Backend
 from mazelab.link.client import RobotClient
-from mazelab.link.messages import TRIM_LIMIT_PER_MILLE, StatusReply, describe_trim
+from mazelab.link.messages import (
+    TRIM_LIMIT_PER_MILLE,
+    StatusReply,
+    describe_trim,
+    trim_payload,
+)
 from mazelab.link.results import Readings
 from mazelab.maze.model import Maze
 from mazelab.vision.calibrate import calibrate_for_maze
@@ -66,13 +71,12 @@ def set_trim_text(client: RobotClient, trim_per_mille: int | None) -> str:
 
 def parse_trim(text: str) -> int:
     """A trim as typed [per mille]; ConfigError (a ValueError) naming what is allowed."""
-    allowed = f"an integer from -{TRIM_LIMIT_PER_MILLE} to {TRIM_LIMIT_PER_MILLE}"
     try:
         value = int(text)
+        trim_payload(value)  # within the firmware's limit
     except ValueError:
-        raise ConfigError("trim", repr(text), allowed=allowed) from None
-    if abs(value) > TRIM_LIMIT_PER_MILLE:
-        raise ConfigError("trim", str(value), allowed=allowed)
+        allowed = f"an integer from -{TRIM_LIMIT_PER_MILLE} to {TRIM_LIMIT_PER_MILLE}"
+        raise ConfigError("trim", text, allowed=allowed) from None
     return value
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 
+from mazelab.link.messages import TRIM_LIMIT_PER_MILLE
 from tests.conftest import REPO_ROOT
 from twin.params import load_robot_params
 
@@ -40,3 +41,14 @@ def test_c_constants_equal_the_yaml_calibration() -> None:
     defines = _defines()
     wrong = {k: (defines.get(k), v) for k, v in expected.items() if defines.get(k) != v}
     assert not wrong, f"robot_core.c (got, expected from robot.yaml): {wrong}"
+
+
+def test_the_hosts_trim_limit_is_the_firmwares() -> None:
+    """The host refuses a TRIM past the limit before sending it, and its parser vets
+    repaired TRIM requests against it; the core's protocol.c, loaded before robot_core.c
+    defines TRIM_LIMIT, spells the same limit out."""
+    limit = _defines()["TRIM_LIMIT"]
+    assert limit == TRIM_LIMIT_PER_MILLE, f"mazelab.link.messages: {TRIM_LIMIT_PER_MILLE}"
+    protocol = (REPO_ROOT / "hardware" / "firmware" / "core" / "protocol.c").read_text()
+    spelled = f"work[6] <= {limit} || work[6] >= {256 - limit}"
+    assert spelled in protocol, f"protocol.c should vet a TRIM as `{spelled}`"
