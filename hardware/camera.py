@@ -40,7 +40,11 @@ class RetriedGrab:
             try:
                 return self.read()
             except retry_on as exc:
-                log.info("%s; trying again", exc)  # (the run's summary counts them)
+                if self.retries == 0:  # once: a run's summary counts them all
+                    log.warning("%s; trying again (the camera's further retries are logged "
+                                "with -v and counted in the run's summary)", exc)  # fmt: skip
+                else:
+                    log.info("%s; trying again", exc)
                 self.retries += 1
                 time.sleep(GRAB_PAUSE_S * attempt)
         try:

@@ -4,6 +4,7 @@ often it was tried; a URL where nothing answers is refused at once."""
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Iterator
 
 import cv2
@@ -43,13 +44,20 @@ def flaky() -> Iterator[_Flaky]:
     server.server.close()
 
 
-def test_a_dropped_snapshot_is_fetched_again(flaky: _Flaky) -> None:
+def test_a_dropped_snapshot_is_fetched_again(
+    flaky: _Flaky, caplog: pytest.LogCaptureFixture
+) -> None:
     camera = SnapshotCamera(flaky.url)  # request 1: the check at start-up
     flaky.failing = {2, 4, 5}
-    assert np.array_equal(camera.grab(), FRAME), "request 2 failed, request 3 gave the frame"
-    assert np.array_equal(camera.grab(), FRAME), "requests 4 and 5 failed, request 6 gave it"
+    with caplog.at_level(logging.INFO, logger="hardware.camera"):
+        assert np.array_equal(camera.grab(), FRAME), "request 2 failed, request 3 gave it"
+        assert np.array_equal(camera.grab(), FRAME), "requests 4 and 5 failed, 6 gave it"
     assert flaky.requests == 6
     assert camera.grab_retries == 3, "requests 2, 4 and 5 were tried again"
+    levels = [r.levelno for r in caplog.records if "trying again" in r.getMessage()]
+    assert levels == [logging.WARNING, logging.INFO, logging.INFO], (
+        "the first retry is a warning, the rest are counted quietly"
+    )
 
 
 def test_a_camera_that_stays_down_is_one_line_saying_how_often_it_was_tried(
