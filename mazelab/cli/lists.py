@@ -81,23 +81,16 @@ def add_twin_fault_options(parser: argparse.ArgumentParser, scope: str = "twin: 
     parser.add_argument(
         "--surface", choices=["smooth", "rough"], help=f"{scope}every obstacle this surface"
     )
-    parser.add_argument(
-        "--drift", type=finite_float, default=0.0,
-        help=f"{scope}servo gain difference (%(default)s)",
-    )  # fmt: skip
-    parser.add_argument(
-        "--line-miss", type=finite_float, default=0.0,
-        help=f"{scope}chance that a tape crossing goes unseen (the robot loses count; "
-        "%(default)s)",
-    )  # fmt: skip
-    parser.add_argument(
-        "--byte-loss", type=finite_float, default=0.0,
-        help=f"{scope}link byte loss (%(default)s)",
-    )  # fmt: skip
-    parser.add_argument(
-        "--reboots", type=finite_float, default=0.0,
-        help=f"{scope}chance that the robot reboots as a command reaches it (%(default)s)",
-    )  # fmt: skip
+    for flag, what in _FAULT_CHANCES:
+        parser.add_argument(flag, type=finite_float, default=0.0, help=f"{scope}{what}")
+
+
+_FAULT_CHANCES = (  # (option, its help): each a float, 0 without the fault
+    ("--drift", "servo gain difference (%(default)s)"),
+    ("--line-miss", "chance that a tape crossing goes unseen (the robot loses count; %(default)s)"),
+    ("--byte-loss", "link byte loss (%(default)s)"),
+    ("--reboots", "chance that the robot reboots as a command reaches it (%(default)s)"),
+)
 
 
 def list_items(values: str | Sequence[str]) -> tuple[str, ...]:
