@@ -22,6 +22,16 @@ from mazelab.vision.camera_profile import load_camera_profile
 log = logging.getLogger(__name__)
 
 
+@dataclass(frozen=True)
+class TwinFigures:
+    """What the twin's simulator has spent so far, and where its robot truly is."""
+
+    physics_wall_s: float  # wall time in stepSimulation
+    render_wall_s: float  # wall time rendering the camera's frames
+    physics_steps: int
+    true_cell: Cell | None  # None: the robot is off the grid
+
+
 @dataclass
 class Backend:
     """A link to a robot and a camera over its maze; `twin` is set for the twin (evaluation)."""
@@ -36,6 +46,8 @@ class Backend:
     place: Callable[[Cell], bool] | None = None
     # the lab camera's grabs tried again so far (a dropped frame); the twin's never fail
     grab_retries: Callable[[], int] | None = None
+    # the twin's own figures so far (`TwinFigures`); None on the real robot
+    twin_figures: Callable[[], TwinFigures] | None = None
 
     def close(self) -> None:
         """Release camera, link and simulator."""
@@ -100,6 +112,7 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
             snapshot=partial(snapshot, robot),
             restore=partial(restore, robot),
             place=partial(_lift, robot),
+            twin_figures=partial(_figures, robot),
         )
     else:
         from hardware.camera import open_camera
@@ -123,6 +136,12 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
 # -- the adapters' other parts, by name, for the CLI and the studies -------------------------
 # Each imports its adapter only when called, so the core never loads pybullet or pyserial
 # unless a command asks for the twin or the lab.
+
+
+def _figures(robot: Any) -> TwinFigures:
+    """The twin's figures so far, read from its world."""
+    world = robot.world
+    return TwinFigures(world.physics_wall_s, world.render_wall_s, world.steps, world.true_cell())
 
 
 def _lift(robot: Any, cell: Cell) -> bool:

@@ -257,7 +257,10 @@ class InterfaceLoop:
         return True
 
     def _move(self, cell: Cell, direction: Direction) -> MoveResult:
-        """MOVE, its time split into the link's airtime and the robot's motion."""
+        """MOVE, its time split into the link's airtime and the robot's motion: the robot's
+        seconds by the bytes' airtime, the wall seconds in the same shares (the real robot's
+        clock is the wall; the twin steps its physics through the airtime as through the
+        motion)."""
         sim0, wall0 = self.link.now_s(), time.perf_counter()
         sent, got = self.client.stats.bytes_sent, self.client.stats.bytes_received
         result = self.corrector.drive(cell, direction)
@@ -268,8 +271,9 @@ class InterfaceLoop:
             self.link.baud,
         )
         air = min(air, sim)
-        self.state.phases.add("link", air)
-        self.state.phases.add("motion", sim - air, wall)
+        wall_air = wall * air / sim if sim > 0 else 0.0
+        self.state.phases.add("link", air, wall_air)
+        self.state.phases.add("motion", sim - air, wall - wall_air)
         return result
 
     def return_to_start(self) -> None:

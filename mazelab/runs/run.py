@@ -9,6 +9,7 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from mazelab.errors import MazelabError
+from mazelab.interface.backends import TwinFigures
 from mazelab.interface.loop import InterfaceLoop
 from mazelab.interface.state import LoopState
 from mazelab.interface.timed import TimedDetector
@@ -184,7 +185,7 @@ class Run:
 
     def finish(self) -> RunSummary:
         """The learner's greedy path, the summary and the plots."""
-        st, twin = self.loop.state, self.backend.twin
+        st, figures = self.loop.state, self._twin_figures()
         path = final_path(self.learner, self.maze, st)
         link, timing = self.client.stats.as_dict(), self._timing()
         trim = self.servo_trim()  # after the run's link and timing figures: they leave it out
@@ -198,7 +199,7 @@ class Run:
             link,
             timing,
             camera_record(self.loop.corrector.sight.calibration, self.grab_retries()),
-            None if twin is None else list(twin.world.true_cell() or ()),
+            None if figures is None else list(figures.true_cell or ()),
             trim,
         )
         write_plots(self.folder, self.maze, summary, st, self.learner)
@@ -215,8 +216,13 @@ class Run:
             log.warning("servo trim not recorded: STATUS at the run's end failed (%s)", error)
             return None
 
+    def _twin_figures(self) -> TwinFigures | None:
+        """The twin's figures so far; None on the real robot."""
+        read = self.backend.twin_figures
+        return None if read is None else read()
+
     def _timing(self) -> RunTiming:
-        twin = self.backend.twin
+        twin = self._twin_figures()
         ms_per_step = 1e3 / max(self.session_steps, 1)
         return RunTiming(
             wall_s=time.perf_counter() - self.started_wall,
@@ -225,10 +231,10 @@ class Run:
             fsync_ms_per_step=ms_per_step * self._synced_s(),
             waited_robot_s=self.link.waited_s,
             waited_camera_s=self.camera.waited_s,
-            physics_wall_s=twin.world.physics_wall_s if twin is not None else 0.0,
-            render_wall_s=twin.world.render_wall_s if twin is not None else 0.0,
-            sim_s=self.backend.link.now_s() if twin is not None else None,
-            physics_steps=twin.world.steps if twin is not None else 0,
+            physics_wall_s=0.0 if twin is None else twin.physics_wall_s,
+            render_wall_s=0.0 if twin is None else twin.render_wall_s,
+            sim_s=None if twin is None else self.backend.link.now_s(),
+            physics_steps=0 if twin is None else twin.physics_steps,
         )
 
     def close(self) -> None:

@@ -153,6 +153,23 @@ def test_the_hosts_time_holds_its_vision_and_leaves_the_disks_waits_out(lab_run:
     )
 
 
+def test_a_moves_wall_time_is_split_between_link_and_motion_as_its_robot_time(
+    lab_run: LabRun,
+) -> None:
+    # the twin steps its physics through a command's airtime as through the motion, so the
+    # wall seconds of a move part as its robot seconds do (until 0.24.0 all went to motion)
+    sim = lab_run.summary["timing"]["sim_s_per_step"]
+    wall = lab_run.summary["timing"]["wall_s_per_step"]
+    assert sim["link"] > 0, f"no airtime counted in the robot's time: {sim}"
+    assert wall["link"] > 0, f"no airtime counted in the wall time: {wall}"
+    sim_share = sim["link"] / (sim["link"] + sim["motion"])
+    wall_share = wall["link"] / (wall["link"] + wall["motion"])
+    assert 0.5 < wall_share / sim_share < 2, (
+        f"the link's share of a move: {wall_share:.3f} of its wall time, {sim_share:.3f} of "
+        "its robot time"
+    )
+
+
 @pytest.mark.parametrize("plot", ["actions.png", "path.png", "timing.png"])
 def test_each_plot_is_an_image(lab_run: LabRun, plot: str) -> None:
     image = cv2.imread(str(lab_run.folder / plot))
