@@ -6,8 +6,10 @@ when it would have arrived over the radio, and its replies leave as fast as the 
 The robot's moves take their simulated time (scaled likewise). The radio can lose bytes
 either way, and the robot can reboot as a command reaches it, as on the twin's in-process
 link (`LinkFaults.drop_byte` and `reboot`, seeded from the twin's seed), and it can fall
-silent for good (`disconnect_at_s`, counted from the host's first byte). Frames for the
-served camera (`render_png`) can be dropped, each with its chance, as a USB camera drops one.
+silent for good (`disconnect_at_s`, counted from the host's first byte). The host's radio can
+hear itself (`echo`): each byte the host sends comes back to it as it goes out, as a receiver
+beside its own transmitter on one frequency hears it. Frames for the served camera
+(`render_png`) can be dropped, each with its chance, as a USB camera drops one.
 """
 
 from __future__ import annotations
@@ -51,8 +53,9 @@ class _FrameRequest:
 
 class PtyServer:
     """Serves one twin robot on a pty until `stop()`, with the radio's and the robot's
-    `faults` (lost bytes, reboots, falling silent) and its camera's dropped frames (each
-    `render_png` fails with chance `frame_drop`); `counters` says what it served and lost,
+    `faults` (lost bytes, reboots, falling silent), the host's own bytes sent back to it
+    (`echo`) and its camera's dropped frames (each `render_png` fails with chance
+    `frame_drop`); `counters` says what it served and lost, `echoed` the bytes it sent back,
     `frames_served` and `frames_dropped` what the camera did."""
 
     def __init__(
@@ -64,6 +67,7 @@ class PtyServer:
         baud: int = 300,
         faults: LinkFaults | None = None,
         frame_drop: float = 0.0,
+        echo: bool = False,
     ) -> None:
         if speed <= 0:
             raise ValueError(f"speed {speed} (allowed: > 0)")
@@ -83,12 +87,15 @@ class PtyServer:
         self.frame_drop = frame_drop
         self._frame_rng = make_rng(self.robot.world.config.seed, "twin/pty-camera")
         self.frames_served = self.frames_dropped = 0
+        self.echo = echo
+        self.echoed = 0
         self.master, slave = os.openpty()
         tty.setraw(slave)
         self.device = os.ttyname(slave)
         self._slave = slave
         self._stop = threading.Event()
         self._outgoing: deque[tuple[float, int]] = deque()
+        self._echoes: deque[tuple[float, int]] = deque()  # (back at the host [virtual s], byte)
         self._free_at = 0.0
         self._incoming: deque[tuple[float, int]] = deque()  # (arrival [virtual s], byte)
         self._rx_free_at = 0.0
@@ -175,6 +182,9 @@ class PtyServer:
             return
         for byte in data:
             t += byte_s
+            if self.echo:  # the host's receiver hears it as it leaves, whatever the robot does
+                self._echoes.append((t, byte))
+                self.echoed += 1
             if not self._lost():
                 self._incoming.append((t, byte))
         self._rx_free_at = t
@@ -196,10 +206,19 @@ class PtyServer:
         return bytes(out), last
 
     def _write_due(self, now_v: float) -> None:
-        """Write the reply bytes whose airtime has passed."""
+        """Write the reply bytes (and the host's echoed ones) whose airtime has passed, in
+        the order they came off the air."""
         out = bytearray()
-        while self._outgoing and self._outgoing[0][0] <= now_v:
-            out.append(self._outgoing.popleft()[1])
+        replies, echoes = self._outgoing, self._echoes
+        while True:
+            reply_due = bool(replies) and replies[0][0] <= now_v
+            echo_due = bool(echoes) and echoes[0][0] <= now_v
+            if reply_due and (not echo_due or replies[0][0] <= echoes[0][0]):
+                out.append(replies.popleft()[1])
+            elif echo_due:
+                out.append(echoes.popleft()[1])
+            else:
+                break
         if out:
             os.write(self.master, bytes(out))
 
@@ -215,7 +234,7 @@ class PtyServer:
     def _until_due(self, wait_v: float, now_v: float) -> float:
         """Wall seconds to wait: `wait_v` of virtual time, or less if a byte on the air
         arrives sooner."""
-        for pending in (self._outgoing, self._incoming):
+        for pending in (self._outgoing, self._incoming, self._echoes):
             if pending:
                 wait_v = min(wait_v, max(0.0, pending[0][0] - now_v))
         return wait_v / self.speed

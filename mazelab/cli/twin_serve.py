@@ -54,6 +54,11 @@ def register(sub: Any) -> None:
         "host's first byte (a flat battery, a radio out of range)",
     )  # fmt: skip
     serve.add_argument(
+        "--echo", action="store_true",
+        help="the host hears its own bytes back as they go out, as a radio whose receiver "
+        "sits beside its transmitter on one frequency does",
+    )  # fmt: skip
+    serve.add_argument(
         "--camera-drops", type=finite_float, default=0.0, metavar="CHANCE",
         help="the --camera-port camera: chance that a frame asked for is dropped (HTTP 503), "
         "as a USB camera drops one now and then (%(default)s)",
@@ -86,13 +91,14 @@ def _serve(args: argparse.Namespace) -> int:
     with options_named((), {"frame_drop": "--camera-drops"}):
         server = twin_pty_server(
             maze_of(args), args.seed, settings, args.speed, args.baud, args.silent_after,
-            args.camera_drops,
+            args.camera_drops, args.echo,
         )  # fmt: skip
     signal.signal(signal.SIGTERM, lambda *_: server.stop())
     print(
         f"twin robot on {server.device} (maze {args.maze}, {args.baud} baud, speed "
         f"x{args.speed:g}{_faults_text(settings)}"
         + ("" if args.silent_after is None else f", silent after {args.silent_after:g} s")
+        + (", echo" if args.echo else "")
         + ("" if not args.camera_drops else f", camera drops {args.camera_drops:g}")
         + ")"
     )
@@ -113,6 +119,7 @@ def _serve(args: argparse.Namespace) -> int:
     print(
         f"served {counted.bytes_to_robot} bytes to the robot and {counted.bytes_to_host} to the "
         f"host; {counted.dropped} lost on the air, {counted.reboots} reboots"
+        + (f"; {server.echoed} echoed back to the host" if args.echo else "")
         + ("; the robot had fallen silent" if server.silent else "")
         + ("" if camera is None else
            f"; camera frames {server.frames_served} served, {server.frames_dropped} dropped")

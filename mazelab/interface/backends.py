@@ -212,17 +212,19 @@ def twin_pty_server(
     baud: int,
     silent_after_s: float | None = None,
     frame_drop: float = 0.0,
+    echo: bool = False,
 ) -> Any:
     """A twin robot, built and faulted as `twin` says, behind a new pseudo-terminal
-    (`.device`, `.serve()`, `.stop()`, `.counters`, `.silent`, `.render_png()`); it stops
-    answering for good once `silent_after_s` of its time have passed, and its camera drops
-    each frame asked for with chance `frame_drop`."""
+    (`.device`, `.serve()`, `.stop()`, `.counters`, `.silent`, `.render_png()`, `.echoed`);
+    it stops answering for good once `silent_after_s` of its time have passed, the host
+    hears its own bytes back with `echo`, and its camera drops each frame asked for with
+    chance `frame_drop`."""
     from twin.pty_server import PtyServer
 
     faults = replace(_link_faults(twin), disconnect_at_s=silent_after_s)
     return PtyServer(
         maze, _twin_config(seed, twin), speed=speed, baud=baud, faults=faults,
-        frame_drop=frame_drop,
+        frame_drop=frame_drop, echo=echo,
     )  # fmt: skip
 
 

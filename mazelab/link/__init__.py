@@ -3,8 +3,9 @@
 Owns everything between "move north" and the bytes on the 300-baud radio: the `Link` port that
 every transport implements (`port`), CRC-16 (`crc16`), frames (`frames`), the incremental
 parser and what a repaired frame must look like (`parser`), single-erasure repair (`repair`),
-payload codecs (`messages`), what the robot reports (`results`) and `RobotClient` with its
-timeouts, retries and duplicate handling (`client`). Pure protocol code with no I/O of its own;
+payload codecs (`messages`), what the robot reports (`results`), waiting for one reply and
+counting what else came (`replies`) and `RobotClient` with its timeouts, retries and
+duplicate handling (`client`). Pure protocol code with no I/O of its own;
 imports `mazelab.directions`, `mazelab.errors` and `mazelab.state_keys` only. Transports live
 outside the core: the twin's simulated link in `twin/`, pyserial in `hardware/`.
 """

@@ -9,7 +9,6 @@ refuses further commands.
 
 from __future__ import annotations
 
-import functools
 import logging
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,7 +21,6 @@ from mazelab.link.frames import (
     OVERHEAD_BYTES,
     PROTOCOL_VERSION,
     REPLY_PAYLOAD_BYTES,
-    SOURCE_ROBOT,
     ErrorCode,
     Frame,
     MsgType,
@@ -45,15 +43,13 @@ from mazelab.link.messages import (
 )
 from mazelab.link.parser import FrameParser
 from mazelab.link.port import Link, LinkStats
+from mazelab.link.replies import NoReply, await_reply
 from mazelab.link.results import MoveResult, Readings
 
 log = logging.getLogger(__name__)
 DEFAULT_MOTION_LIMIT_S = 6.0
 PROCESSING_MARGIN_S = 0.25
-GAP_BYTES = 3  # a quiet line this many byte times long ends the answer
 REBOOTS_IN_A_ROW = 3  # re-HELLOs for one command before its ERROR stands
-_SILENT = object()
-_GARBLED = object()
 
 
 @dataclass(frozen=True)
@@ -188,6 +184,7 @@ class RobotClient:
         timeout = airtime_s(len(request), baud) + airtime_s(reply_bytes, baud) + PROCESSING_MARGIN_S
         timeout += motion_s
         silent = attempts = 0
+        echoes = self.stats.echoes
         while True:
             if attempts:
                 self.stats.retries += 1
@@ -195,11 +192,13 @@ class RobotClient:
                 self._send(encode(Frame(make_flags(retry=True), seq, int(kind), payload)))
             else:
                 self._send(request)
-            reply = self._await(seq, timeout)
+            reply = await_reply(
+                self.link, self._parser, self.stats, seq, timeout, self.policy.motion_limit_s
+            )
             if isinstance(reply, Frame):
                 return reply
             attempts += 1
-            if reply is _SILENT:
+            if reply is NoReply.SILENT:
                 silent += 1
                 self.stats.timeouts += 1
             else:
@@ -207,6 +206,11 @@ class RobotClient:
             if silent > self.policy.retries or attempts >= self.policy.max_attempts:
                 break
         self._down = f"no answer to {kind.name} after {attempts} tries ({silent} silent)"
+        if self.stats.echoes - echoes >= attempts:  # each try heard back, nothing else
+            self._down += (
+                "; every try came back as the host's own frame: the port echoes (a loopback "
+                "such as loop://, or a radio that hears itself) and no robot answers"
+            )
         raise LinkDown(f"robot does not answer: {self._down}")
 
     def _send(self, data: bytes) -> None:
@@ -214,63 +218,6 @@ class RobotClient:
         self.stats.frames_sent += 1
         self.stats.bytes_sent += len(data)
         self.stats.airtime_s += airtime_s(len(data), self.link.baud)
-
-    def _await(self, seq: int, timeout_s: float) -> Frame | object:
-        """The reply to `seq`; _GARBLED if an unreadable answer came; _SILENT on timeout.
-
-        Once an answer starts, the line is read a gap at a time: a gap of silence after bytes
-        that make no frame ends the answer (repair is tried, then a fast retry). An answer
-        still arriving at the deadline gets the time of one more frame.
-        """
-        baud = self.link.baud
-        gap = GAP_BYTES * airtime_s(1, baud)
-        deadline = self.link.now_s() + timeout_s
-        extended = False
-        while True:
-            remaining = deadline - self.link.now_s()
-            if remaining <= 0:
-                if self._parser.residue and not extended:
-                    deadline = self.link.now_s() + airtime_s(MAX_FRAME_BYTES, baud) + gap
-                    extended = True
-                    continue
-                return _GARBLED if self._parser.residue else _SILENT
-            # nothing held yet: wait for the first byte in one read (it returns on data);
-            # an answer under way is read a gap at a time, so that its end is noticed — the
-            # rest of a frame whose length is known in one read, its airtime and a gap long
-            want = self._parser.missing
-            if want > 1:
-                window = min(remaining, airtime_s(want, baud) + gap)
-            else:
-                window = min(remaining, gap) if self._parser.residue else remaining
-            data = self.link.read(window, max(1, want))
-            if data:
-                self.stats.bytes_received += len(data)
-                self.stats.airtime_s += airtime_s(len(data), baud)
-                frames = self._count_crc(functools.partial(self._parser.feed, data))
-            elif window >= gap and self._parser.residue:
-                frames = self._count_crc(self._parser.flush)
-                if not frames:
-                    return _GARBLED  # an answer came but could not be read: ask again now
-            else:
-                continue
-            for frame in frames:
-                self.stats.frames_received += 1
-                if not frame.is_reply or frame.source != SOURCE_ROBOT or frame.seq != seq:
-                    self.stats.stale_replies += 1
-                    continue
-                if frame.type == MsgType.BUSY:
-                    self.stats.busy_replies += 1
-                    # still executing: wait on, as long as a move may take
-                    deadline = max(deadline, self.link.now_s() + self.policy.motion_limit_s)
-                    continue
-                return frame
-
-    def _count_crc(self, parse: Callable[[], list[Frame]]) -> list[Frame]:
-        before = self._parser.stats.crc_errors, self._parser.stats.repaired
-        frames = parse()
-        self.stats.crc_errors += self._parser.stats.crc_errors - before[0]
-        self.stats.repaired += self._parser.stats.repaired - before[1]
-        return frames
 
     def state_dict(self) -> dict[str, Any]:
         """Sequence number, parser, statistics and what the robot told us (for checkpoints)."""

@@ -40,6 +40,7 @@ class LinkStats:
     crc_errors: int = 0
     repaired: int = 0
     stale_replies: int = 0
+    echoes: int = 0  # the host's own frames heard back (a radio that hears itself)
     busy_replies: int = 0
     reboots: int = 0
     airtime_s: float = 0.0

@@ -114,12 +114,15 @@ def test_no_permission_is_named() -> None:
         shutil.rmtree(folder)
 
 
-def test_silent_loopback_raises_link_down_quickly() -> None:
+def test_silent_loopback_raises_link_down_quickly_and_says_the_port_echoes() -> None:
     link = SerialLink("loop://", 300)
     try:
         client = RobotClient(link, RetryPolicy(retries=1))
-        with pytest.raises(LinkDown, match="robot does not answer"):
+        with pytest.raises(LinkDown, match="robot does not answer") as raised:
             client.hello()
+        assert "came back as the host's own frame: the port echoes" in str(raised.value)
+        assert client.stats.echoes == client.stats.frames_sent == 2, client.stats
+        assert client.stats.stale_replies == 0, "an echo is no reply to an earlier request"
     finally:
         link.close()
 

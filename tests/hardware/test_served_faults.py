@@ -5,6 +5,7 @@ resumed with its robot on another port."""
 from __future__ import annotations
 
 import json
+import os
 import re
 from pathlib import Path
 
@@ -15,7 +16,7 @@ from mazelab.cli.main import main
 from mazelab.directions import Direction
 from mazelab.errors import ConfigError
 from mazelab.link.client import RobotClient
-from mazelab.link.frames import airtime_s
+from mazelab.link.frames import Frame, MsgType, airtime_s, encode, make_flags
 from mazelab.link.results import MoveOutcome
 from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
@@ -70,6 +71,28 @@ def test_a_reboot_comes_only_to_an_idle_robot() -> None:
         server._maybe_reboot()
         assert server.counters.reboots == 1
         assert firmware.boot_id != boot_id, "a rebooted robot draws a new boot id"
+    finally:
+        server.close()
+
+
+def test_an_echo_sends_each_host_byte_back_as_it_leaves_lost_or_not() -> None:
+    server = PtyServer(load_maze("lab-6x6-6"), TwinConfig(seed=0), faults=LinkFaults(
+        drop_byte=1.0), echo=True)  # fmt: skip
+    try:
+        byte_s = airtime_s(1, 300)
+        server._arrive(b"abc", 1.0)
+        assert server._arrived(10.0)[0] == b"", "the radio lost every byte to the robot"
+        assert [t for t, _ in server._echoes] == pytest.approx(
+            [1.0 + byte_s, 1.0 + 2 * byte_s, 1.0 + 3 * byte_s]
+        ), "each byte is heard back as it leaves the host's transmitter"
+        assert server.echoed == 3
+        server._outgoing.append((1.0 + 1.5 * byte_s, ord("R")))  # a robot's byte between
+        server._write_due(1.0 + 2.5 * byte_s)
+        first = os.read(server._slave, 64)  # what the host's end of the pty reads
+        server._write_due(10.0)
+        assert (first, os.read(server._slave, 64)) == (b"aRb", b"c"), (
+            "the host hears the air in the order the bytes came off it"
+        )
     finally:
         server.close()
 
@@ -189,6 +212,40 @@ def test_a_lab_run_whose_camera_drops_frames_counts_them_and_learns_as_the_grid_
     )
     out = capsys.readouterr().out
     assert f"camera grabs tried again {dropped[2]}" in out, out
+    grid = SimulationConfig(maze="lab-6x6-6", learners=("env-dyna",), seeds=1, trials=3,
+                            preset="lab", first_seed=1)  # fmt: skip
+    assert summary["actions_per_trial"] == run_one(grid, "env-dyna", 1).steps_per_trial
+
+
+@pytest.mark.slow
+def test_a_lab_run_whose_radio_hears_itself_ignores_the_echoes_and_learns_as_the_grid_run(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`twin serve --echo`: the host hears each frame it sends; it counts each as an echo,
+    never as an answer, and the run takes the grid run's actions."""
+    from mazelab.simulation.simulate import SimulationConfig, run_one
+
+    folder = tmp_path / "run"
+    options = ("--maze", "lab-6x6-6", "--speed", "50", "--camera-port", "0", "--seed", "1",
+               "--echo")  # fmt: skip
+    with twin_served(*options) as twin:
+        assert "echo" in twin.banner, twin.banner
+        assert twin.camera_url is not None
+        assert main(["run", "--backend", "real", "--port", twin.device, "--camera",
+                     twin.camera_url, "--maze", "lab-6x6-6", "--learner", "env-dyna",
+                     "--trials", "3", "--seed", "1", "--out", str(folder)]) == 0  # fmt: skip
+    summary = json.loads((folder / "summary.json").read_text())
+    out = capsys.readouterr().out
+    heard = f"own frames heard back {summary['link']['echoes']} (the radio echoes)"
+    assert heard in out, out
+    echoed = re.search(r"(\d+) echoed back to the host", twin.closing)
+    assert echoed is not None, f"the server's last line: {twin.closing!r}"
+    link = summary["link"]
+    assert link["echoes"] == link["frames_sent"], f"each frame sent is heard back: {link}"
+    status = len(encode(Frame(make_flags(), 0, MsgType.STATUS, b"")))  # after the counts
+    assert int(echoed[1]) == link["bytes_sent"] + status, (
+        "the server echoed every byte the host sent, the STATUS at the run's end too"
+    )
     grid = SimulationConfig(maze="lab-6x6-6", learners=("env-dyna",), seeds=1, trials=3,
                             preset="lab", first_seed=1)  # fmt: skip
     assert summary["actions_per_trial"] == run_one(grid, "env-dyna", 1).steps_per_trial
