@@ -6,10 +6,11 @@ when it would have arrived over the radio, and its replies leave as fast as the 
 The robot's moves take their simulated time (scaled likewise). The radio can lose bytes
 either way, and the robot can reboot as a command reaches it, as on the twin's in-process
 link (`LinkFaults.drop_byte` and `reboot`, seeded from the twin's seed), and it can fall
-silent for good (`disconnect_at_s`, counted from the host's first byte). The host's radio can
-hear itself (`echo`): each byte the host sends comes back to it as it goes out, as a receiver
-beside its own transmitter on one frequency hears it. Frames for the served camera
-(`render_png`) can be dropped, each with its chance, as a USB camera drops one.
+silent for good (`disconnect_at_s`, counted from the host's first byte). The radios can hear
+themselves (`echo`): each byte the host or the robot sends comes back to its sender as it
+goes out, as a receiver beside its own transmitter on one frequency hears it. Frames for
+the served camera (`render_png`) can be dropped, each with its chance, as a USB camera
+drops one.
 """
 
 from __future__ import annotations
@@ -55,7 +56,8 @@ class PtyServer:
     """Serves one twin robot on a pty until `stop()`, with the radio's and the robot's
     `faults` (lost bytes, reboots, falling silent), the host's own bytes sent back to it
     (`echo`) and its camera's dropped frames (each `render_png` fails with chance
-    `frame_drop`); `counters` says what it served and lost, `echoed` the bytes it sent back,
+    `frame_drop`); `counters` says what it served and lost, `echoed_to_host` and
+    `echoed_to_robot` the bytes each heard of its own,
     `frames_served` and `frames_dropped` what the camera did."""
 
     def __init__(
@@ -88,7 +90,7 @@ class PtyServer:
         self._frame_rng = make_rng(self.robot.world.config.seed, "twin/pty-camera")
         self.frames_served = self.frames_dropped = 0
         self.echo = echo
-        self.echoed = 0
+        self.echoed_to_host = self.echoed_to_robot = 0
         self.master, slave = os.openpty()
         tty.setraw(slave)
         self.device = os.ttyname(slave)
@@ -96,6 +98,7 @@ class PtyServer:
         self._stop = threading.Event()
         self._outgoing: deque[tuple[float, int]] = deque()
         self._echoes: deque[tuple[float, int]] = deque()  # (back at the host [virtual s], byte)
+        self._robot_hears: deque[tuple[float, int]] = deque()  # the robot's own, heard back
         self._free_at = 0.0
         self._incoming: deque[tuple[float, int]] = deque()  # (arrival [virtual s], byte)
         self._rx_free_at = 0.0
@@ -167,6 +170,9 @@ class PtyServer:
         self.counters.bytes_to_host += len(data)
         for byte in data:
             t += byte_s  # a lost byte takes its airtime too
+            if self.echo:
+                self._robot_hears.append((t, byte))
+                self.echoed_to_robot += 1
             if not self._lost():
                 self._outgoing.append((t, byte))
         self._free_at = t
@@ -184,7 +190,7 @@ class PtyServer:
             t += byte_s
             if self.echo:  # the host's receiver hears it as it leaves, whatever the robot does
                 self._echoes.append((t, byte))
-                self.echoed += 1
+                self.echoed_to_host += 1
             if not self._lost():
                 self._incoming.append((t, byte))
         self._rx_free_at = t
@@ -196,14 +202,25 @@ class PtyServer:
             self.counters.reboots += 1
             self.robot.firmware.reboot()
 
-    def _arrived(self, now_v: float) -> tuple[bytes, float | None]:
-        """The host bytes that have reached the robot by `now_v`, and when the last one did."""
+    def _arrived(self, now_v: float) -> tuple[bytes, float | None, bool]:
+        """The bytes that have reached the robot's receiver by `now_v` in the order they
+        came (the host's, and with `echo` its own), when the last one did, and whether any
+        was the host's."""
         out = bytearray()
         last: float | None = None
-        while self._incoming and self._incoming[0][0] <= now_v:
-            last, byte = self._incoming.popleft()
+        from_host = False
+        hosts, own = self._incoming, self._robot_hears
+        while True:
+            host_due = bool(hosts) and hosts[0][0] <= now_v
+            own_due = bool(own) and own[0][0] <= now_v
+            if host_due and (not own_due or hosts[0][0] <= own[0][0]):
+                last, byte = hosts.popleft()
+                from_host = True
+            elif own_due:
+                last, byte = own.popleft()
+            else:
+                return bytes(out), last, from_host
             out.append(byte)
-        return bytes(out), last
 
     def _write_due(self, now_v: float) -> None:
         """Write the reply bytes (and the host's echoed ones) whose airtime has passed, in
@@ -234,7 +251,7 @@ class PtyServer:
     def _until_due(self, wait_v: float, now_v: float) -> float:
         """Wall seconds to wait: `wait_v` of virtual time, or less if a byte on the air
         arrives sooner."""
-        for pending in (self._outgoing, self._incoming, self._echoes):
+        for pending in (self._outgoing, self._incoming, self._echoes, self._robot_hears):
             if pending:
                 wait_v = min(wait_v, max(0.0, pending[0][0] - now_v))
         return wait_v / self.speed
@@ -271,9 +288,9 @@ class PtyServer:
                     self._serve_frames()
                 if self.master in ready:
                     self._read_host(self._virtual_now(start_wall))
-                arrived, at_v = self._arrived(self._virtual_now(start_wall))
+                arrived, at_v, from_host = self._arrived(self._virtual_now(start_wall))
                 if arrived and at_v is not None:
-                    if last_rx_v is None:  # the line was quiet: a new command begins
+                    if last_rx_v is None and from_host:  # the line was quiet: a command begins
                         self._maybe_reboot()
                     last_rx_v = at_v
                     self._queue(server.receive(arrived), max(clock.now_s, at_v))

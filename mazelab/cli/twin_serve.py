@@ -119,7 +119,8 @@ def _serve(args: argparse.Namespace) -> int:
     print(
         f"served {counted.bytes_to_robot} bytes to the robot and {counted.bytes_to_host} to the "
         f"host; {counted.dropped} lost on the air, {counted.reboots} reboots"
-        + (f"; {server.echoed} echoed back to the host" if args.echo else "")
+        + (f"; echoed back {server.echoed_to_host} to the host, {server.echoed_to_robot} to "
+           "the robot" if args.echo else "")
         + ("; the robot had fallen silent" if server.silent else "")
         + ("" if camera is None else
            f"; camera frames {server.frames_served} served, {server.frames_dropped} dropped")

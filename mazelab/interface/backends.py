@@ -215,9 +215,9 @@ def twin_pty_server(
     echo: bool = False,
 ) -> Any:
     """A twin robot, built and faulted as `twin` says, behind a new pseudo-terminal
-    (`.device`, `.serve()`, `.stop()`, `.counters`, `.silent`, `.render_png()`, `.echoed`);
-    it stops answering for good once `silent_after_s` of its time have passed, the host
-    hears its own bytes back with `echo`, and its camera drops each frame asked for with
+    (`.device`, `.serve()`, `.stop()`, `.counters`, `.silent`, `.render_png()`); it stops
+    answering for good once `silent_after_s` of its time have passed, host and robot hear
+    their own bytes back with `echo`, and its camera drops each frame asked for with
     chance `frame_drop`."""
     from twin.pty_server import PtyServer
 

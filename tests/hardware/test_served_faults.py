@@ -37,8 +37,8 @@ def test_a_lost_byte_never_arrives_but_takes_its_airtime() -> None:
     try:
         server._arrive(b"\x55\xa7\x04", 1.0)
         server._queue(b"\x55\x01", 1.0)
-        got, last = server._arrived(10.0)
-        assert (got, last) == (b"", None), "every byte lost, none reaches the robot"
+        got, last, from_host = server._arrived(10.0)
+        assert (got, last, from_host) == (b"", None, False), "every byte lost, none arrives"
         assert not server._outgoing, "nor the host"
         assert server._rx_free_at == pytest.approx(1.0 + 3 * airtime_s(1, 300)), (
             "the lost bytes still held the air for their airtime"
@@ -75,7 +75,7 @@ def test_a_reboot_comes_only_to_an_idle_robot() -> None:
         server.close()
 
 
-def test_an_echo_sends_each_host_byte_back_as_it_leaves_lost_or_not() -> None:
+def test_an_echo_sends_each_byte_back_to_its_sender_as_it_leaves_lost_or_not() -> None:
     server = PtyServer(load_maze("lab-6x6-6"), TwinConfig(seed=0), faults=LinkFaults(
         drop_byte=1.0), echo=True)  # fmt: skip
     try:
@@ -85,7 +85,6 @@ def test_an_echo_sends_each_host_byte_back_as_it_leaves_lost_or_not() -> None:
         assert [t for t, _ in server._echoes] == pytest.approx(
             [1.0 + byte_s, 1.0 + 2 * byte_s, 1.0 + 3 * byte_s]
         ), "each byte is heard back as it leaves the host's transmitter"
-        assert server.echoed == 3
         server._outgoing.append((1.0 + 1.5 * byte_s, ord("R")))  # a robot's byte between
         server._write_due(1.0 + 2.5 * byte_s)
         first = os.read(server._slave, 64)  # what the host's end of the pty reads
@@ -93,6 +92,15 @@ def test_an_echo_sends_each_host_byte_back_as_it_leaves_lost_or_not() -> None:
         assert (first, os.read(server._slave, 64)) == (b"aRb", b"c"), (
             "the host hears the air in the order the bytes came off it"
         )
+        server._queue(b"xy", 20.0)  # the robot's reply: lost to the host, heard by itself
+        assert not server._outgoing, "lost on the way to the host"
+        server._arrive(b"h", 20.0 + 0.5 * byte_s)  # the host's byte, between the two
+        server.faults = LinkFaults()
+        got, last, from_host = server._arrived(20.0 + 1.5 * byte_s)
+        assert (got, from_host) == (b"x", False), "the robot hears its own bytes; h was lost"
+        assert last == pytest.approx(20.0 + byte_s)
+        assert server._arrived(30.0)[0] == b"y"
+        assert (server.echoed_to_host, server.echoed_to_robot) == (4, 2), "every byte sent"
     finally:
         server.close()
 
@@ -238,7 +246,9 @@ def test_a_lab_run_whose_radio_hears_itself_ignores_the_echoes_and_learns_as_the
     out = capsys.readouterr().out
     heard = f"own frames heard back {summary['link']['echoes']} (the radio echoes)"
     assert heard in out, out
-    echoed = re.search(r"(\d+) echoed back to the host", twin.closing)
+    echoed = re.search(r"echoed back (\d+) to the host, (\d+) to the robot", twin.closing)
+    served = re.search(r"and (\d+) to the host;", twin.closing)
+    assert served is not None, f"the server's last line: {twin.closing!r}"
     assert echoed is not None, f"the server's last line: {twin.closing!r}"
     link = summary["link"]
     assert link["echoes"] == link["frames_sent"], f"each frame sent is heard back: {link}"
@@ -246,6 +256,7 @@ def test_a_lab_run_whose_radio_hears_itself_ignores_the_echoes_and_learns_as_the
     assert int(echoed[1]) == link["bytes_sent"] + status, (
         "the server echoed every byte the host sent, the STATUS at the run's end too"
     )
+    assert int(echoed[2]) == int(served[1]), "the robot heard every byte it sent"
     grid = SimulationConfig(maze="lab-6x6-6", learners=("env-dyna",), seeds=1, trials=3,
                             preset="lab", first_seed=1)  # fmt: skip
     assert summary["actions_per_trial"] == run_one(grid, "env-dyna", 1).steps_per_trial
