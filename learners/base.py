@@ -20,6 +20,11 @@ class TabularLearner(ABC):
     Ties in the argmax are broken at random (a first-index argmax makes an agent with Q = 0
     bump the same wall again and again). `mask[a]` truthy allows action a; the mask only
     shapes the behaviour policy, never the update targets.
+
+    Args:
+        n_states, n_actions: the table's size (states are cells, actions the four ways).
+        rng: the random stream of exploration and of ties.
+        alpha, gamma, q0: step size (0 < α ≤ 1), discount (0 ≤ γ ≤ 1), initial Q value.
     """
 
     name: ClassVar[str] = "tabular"

@@ -23,6 +23,11 @@ class Dyna(TabularLearner):
     state whose priority reaches δ (a queued pair keeps the higher priority).
     As in the paper, p is the error left after the direct update: with α = 1 it is zero, and
     only self-loops (bumps) start planning.
+
+    Args:
+        n_states, n_actions, rng, alpha, gamma, q0: as `TabularLearner`'s.
+        delta: δ, the priority a pair needs to be queued.
+        planning_steps: model updates after each real step, at most.
     """
 
     name = "dyna"

@@ -29,6 +29,14 @@ class EnvironmentalInformation:
     The env's `info` supplies `blocked` (which actions a sensor sees blocked, optional),
     `next_states` (the state each action leads to, required) and `bumped`.
     `max_steps_per_trial` caps an attempt (it then gives up too).
+
+    Args:
+        inner: the learner that chooses among the moves left and learns from each result.
+        bump_penalty: subtracted from a bump's reward (rule 1).
+        no_back_step: rule 2 on or off.
+        no_revisit: rule 3 on or off.
+        dead_end: at a dead end, "restart" (give the attempt up) or "backtrack".
+        max_steps_per_trial: steps after which an attempt gives up (None: no cap).
     """
 
     uses_environment_info = True

@@ -25,6 +25,12 @@ class PengQLambda(TabularLearner):
     trace grows by 1 (accumulating) or is set to 1 (replacing, which also clears the other
     actions of s). Pairs whose trace falls below `trace_threshold` leave the list. Its cost
     per step grows with the list's length.
+
+    Args:
+        n_states, n_actions, rng, alpha, gamma, q0: as `TabularLearner`'s.
+        lam: λ, the trace decay (0 to 1).
+        trace_threshold: a pair whose trace falls below it leaves the history list.
+        traces: "accumulating" or "replacing" eligibility traces.
     """
 
     name = "q-lambda"

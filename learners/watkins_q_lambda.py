@@ -27,6 +27,12 @@ class WatkinsQLambda(TabularLearner):
     maximum counts as greedy. Traces are stored divided by a shared scale, so a decay is one
     multiplication; pairs whose trace falls below `trace_threshold` are dropped when next
     visited by the update loop.
+
+    Args:
+        n_states, n_actions, rng, alpha, gamma, q0: as `TabularLearner`'s.
+        lam: λ, the trace decay (0 to 1).
+        trace_threshold: a pair whose trace falls below it is dropped.
+        traces: "accumulating" or "replacing" eligibility traces.
     """
 
     name = "watkins-q-lambda"

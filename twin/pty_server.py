@@ -54,11 +54,21 @@ class _FrameRequest:
 
 class PtyServer:
     """Serves one twin robot on a pty until `stop()`, with the radio's and the robot's
-    `faults` (lost bytes, reboots, falling silent), the host's own bytes sent back to it
-    (`echo`) and its camera's dropped frames (each `render_png` fails with chance
-    `frame_drop`); `counters` says what it served and lost, `echoed_to_host` and
-    `echoed_to_robot` the bytes each heard of its own,
-    `frames_served` and `frames_dropped` what the camera did."""
+    `faults` (lost bytes, reboots, falling silent), radios that hear themselves (`echo`)
+    and a camera that drops frames (each `render_png` fails with chance `frame_drop`).
+    `counters` says what it served and lost, `echoed_to_host` and `echoed_to_robot` the
+    bytes each side heard of its own, `frames_served` and `frames_dropped` what the camera
+    did.
+
+    Args:
+        maze: the maze the twin is built on.
+        config: the twin's settings (seed, noise, surfaces, camera).
+        speed: times faster than real time.
+        baud: the radio's rate [bits/s].
+        faults: lost bytes, reboots and falling silent (`LinkFaults`; no other kind).
+        frame_drop: the chance that the served camera drops a frame asked for.
+        echo: host and robot hear each byte they send as it goes out.
+    """
 
     def __init__(
         self,

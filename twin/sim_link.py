@@ -76,6 +76,13 @@ class SimulatedLink:
 
     Host reads run a small event loop: bytes arrive after their airtime, the robot's move
     advances one physics tick at a time, and replies go back the same way.
+
+    Args:
+        world: the twin's scene, whose virtual clock the link runs on.
+        server: the robot's firmware core, which hears the host's bytes and answers.
+        rng: the random stream of the faults.
+        baud: the line's rate [bits/s]; a byte takes 10 bits.
+        faults: what the radio and the robot do wrong (none by default).
     """
 
     def __init__(

@@ -22,7 +22,7 @@ from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.launch import start_run
 from mazelab.runs.settings import LabSettings
-from tests.hardware.serving import twin_served
+from tests.hardware.serving import ServedTwin, twin_served
 from twin.pty_server import PtyServer
 from twin.sim_link import LinkFaults
 from twin.world import TwinConfig
@@ -194,55 +194,57 @@ def test_a_lab_run_through_a_served_twin_that_reboots_and_misses_tape(tmp_path: 
     )
 
 
+def _served_lab_run(folder: Path, *faults: str) -> ServedTwin:
+    """`mazelab run --backend real` (lab-6x6-6, env-dyna, 3 trials, seed 1) into `folder`,
+    against `twin serve --speed 50 --camera-port 0 --seed 1 FAULTS`; the server, stopped."""
+    options = ("--maze", "lab-6x6-6", "--speed", "50", "--camera-port", "0", "--seed", "1")
+    with twin_served(*options, *faults) as twin:
+        assert twin.camera_url is not None
+        assert main(["run", "--backend", "real", "--port", twin.device, "--camera",
+                     twin.camera_url, "--maze", "lab-6x6-6", "--learner", "env-dyna",
+                     "--trials", "3", "--seed", "1", "--out", str(folder)]) == 0  # fmt: skip
+    return twin
+
+
+def _grid_actions() -> list[int]:
+    """The grid run's actions per trial in `_served_lab_run`'s setting."""
+    from mazelab.simulation.simulate import SimulationConfig, run_one
+
+    grid = SimulationConfig(maze="lab-6x6-6", learners=("env-dyna",), seeds=1, trials=3,
+                            preset="lab", first_seed=1)  # fmt: skip
+    return run_one(grid, "env-dyna", 1).steps_per_trial
+
+
 @pytest.mark.slow
 def test_a_lab_run_whose_camera_drops_frames_counts_them_and_learns_as_the_grid_run(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """`twin serve --camera-drops 0.1`: every dropped frame is fetched again, the summary
     counts each try made again, and the run takes the grid run's actions."""
-    from mazelab.simulation.simulate import SimulationConfig, run_one
-
-    folder = tmp_path / "run"
-    options = ("--maze", "lab-6x6-6", "--speed", "50", "--camera-port", "0", "--seed", "1",
-               "--camera-drops", "0.1")  # fmt: skip
-    with twin_served(*options) as twin:
-        assert "camera drops 0.1" in twin.banner, twin.banner
-        assert twin.camera_url is not None
-        assert main(["run", "--backend", "real", "--port", twin.device, "--camera",
-                     twin.camera_url, "--maze", "lab-6x6-6", "--learner", "env-dyna",
-                     "--trials", "3", "--seed", "1", "--out", str(folder)]) == 0  # fmt: skip
+    twin = _served_lab_run(tmp_path / "run", "--camera-drops", "0.1")
+    assert "camera drops 0.1" in twin.banner, twin.banner
     dropped = re.search(r"camera frames (\d+) served, (\d+) dropped", twin.closing)
     assert dropped is not None, f"the server's last line: {twin.closing!r}"
     assert int(dropped[2]) > 0, f"10% of the frames should drop: {twin.closing!r}"
-    summary = json.loads((folder / "summary.json").read_text())
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert summary["camera"]["grab_retries"] == int(dropped[2]), (
         "each frame the server dropped is a grab tried again"
     )
     out = capsys.readouterr().out
     assert f"camera grabs tried again {dropped[2]}" in out, out
-    grid = SimulationConfig(maze="lab-6x6-6", learners=("env-dyna",), seeds=1, trials=3,
-                            preset="lab", first_seed=1)  # fmt: skip
-    assert summary["actions_per_trial"] == run_one(grid, "env-dyna", 1).steps_per_trial
+    assert summary["actions_per_trial"] == _grid_actions()
 
 
 @pytest.mark.slow
-def test_a_lab_run_whose_radio_hears_itself_ignores_the_echoes_and_learns_as_the_grid_run(
+def test_a_lab_run_whose_radios_hear_themselves_ignores_the_echoes_and_learns_as_the_grid_run(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """`twin serve --echo`: the host hears each frame it sends; it counts each as an echo,
-    never as an answer, and the run takes the grid run's actions."""
-    from mazelab.simulation.simulate import SimulationConfig, run_one
-
-    folder = tmp_path / "run"
-    options = ("--maze", "lab-6x6-6", "--speed", "50", "--camera-port", "0", "--seed", "1",
-               "--echo")  # fmt: skip
-    with twin_served(*options) as twin:
-        assert "echo" in twin.banner, twin.banner
-        assert twin.camera_url is not None
-        assert main(["run", "--backend", "real", "--port", twin.device, "--camera",
-                     twin.camera_url, "--maze", "lab-6x6-6", "--learner", "env-dyna",
-                     "--trials", "3", "--seed", "1", "--out", str(folder)]) == 0  # fmt: skip
-    summary = json.loads((folder / "summary.json").read_text())
+    """`twin serve --echo`: host and robot hear each frame they send; the host counts each
+    as an echo, never as an answer, the firmware answers none of its own, and the run takes
+    the grid run's actions."""
+    twin = _served_lab_run(tmp_path / "run", "--echo")
+    assert "echo" in twin.banner, twin.banner
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     out = capsys.readouterr().out
     heard = f"own frames heard back {summary['link']['echoes']} (the radio echoes)"
     assert heard in out, out
@@ -257,9 +259,7 @@ def test_a_lab_run_whose_radio_hears_itself_ignores_the_echoes_and_learns_as_the
         "the server echoed every byte the host sent, the STATUS at the run's end too"
     )
     assert int(echoed[2]) == int(served[1]), "the robot heard every byte it sent"
-    grid = SimulationConfig(maze="lab-6x6-6", learners=("env-dyna",), seeds=1, trials=3,
-                            preset="lab", first_seed=1)  # fmt: skip
-    assert summary["actions_per_trial"] == run_one(grid, "env-dyna", 1).steps_per_trial
+    assert summary["actions_per_trial"] == _grid_actions()
 
 
 def test_a_silent_robot_hears_and_answers_nothing_after_its_time() -> None:
@@ -305,8 +305,6 @@ def test_a_lab_run_whose_robot_falls_silent_resumes_on_another_port(
     """The robot stops answering mid-run: the run stops in one line and keeps its folder.
     Resumed against a robot on another port and camera, it ends as the grid run does, and
     the first camera's dropped frames stay counted."""
-    from mazelab.simulation.simulate import SimulationConfig, run_one
-
     folder = tmp_path / "run"
     served = ("--maze", "lab-6x6-6", "--speed", "50", "--camera-port", "0")
     # The robot falls silent after 200 s of its time, 4 s of wall time at 50x: a checkpoint
@@ -327,9 +325,7 @@ def test_a_lab_run_whose_robot_falls_silent_resumes_on_another_port(
         assert main(["run", "--resume", str(folder), "--port", second.device,
                      "--camera", second.camera_url]) == 0  # fmt: skip
     summary = json.loads((folder / "summary.json").read_text())
-    grid = SimulationConfig(maze="lab-6x6-6", learners=("env-dyna",), seeds=1, trials=3,
-                            preset="lab", first_seed=1)  # fmt: skip
-    assert summary["actions_per_trial"] == run_one(grid, "env-dyna", 1).steps_per_trial
+    assert summary["actions_per_trial"] == _grid_actions()
     dropped = re.search(r"(\d+) dropped", first.closing)
     assert dropped is not None, first.closing
     assert 0 < summary["camera"]["grab_retries"] <= int(dropped[1]), (
