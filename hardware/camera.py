@@ -19,6 +19,9 @@ log = logging.getLogger(__name__)
 FRAME_SIZE = (512, 480)  # the paper's 512 × 480 frames
 GRAB_TRIES = 3  # a lab camera drops a frame now and then: tries before a grab gives up
 GRAB_PAUSE_S = 0.1  # before the second try; twice that before the third
+LIVE_PREFIXES = ("http://", "https://", "rtsp://", "rtmp://", "udp://", "tcp://")
+ASSUMED_FPS = 30.0  # a live source that does not say its frame rate
+DRAIN_LIMIT_S = 0.5  # a look skips a live source's buffered frames for at most this long
 
 
 class NoFrame(DeviceError):
@@ -53,8 +56,21 @@ class RetriedGrab:
             raise DeviceError(f"{exc} ({GRAB_TRIES} tries)") from None
 
 
+def is_live(source: int | str) -> bool:
+    """Whether `source` films now (a device index, a stream URL), not a recorded file."""
+    return isinstance(source, int) or source.lower().startswith(LIVE_PREFIXES)
+
+
 class OpenCVCamera:
-    """`cv2.VideoCapture` as a Camera; frames converted to gray and scaled to 512 × 480."""
+    """`cv2.VideoCapture` as a Camera; frames converted to gray and scaled to 512 × 480.
+
+    A live source (a device, a stream URL) keeps filming between looks, and the driver or
+    the stream holds the frames nobody read: the next `read()` would return one taken
+    seconds before, the robot still where it was before its move. So a look at a live
+    source skips the frames held (`stale_frames` counts them): it grabs until a grab has to
+    wait for its frame, half a frame interval or more, and that frame is the look's. A
+    video file's frames are read one after another.
+    """
 
     def __init__(self, source: int | str, size: tuple[int, int] = FRAME_SIZE) -> None:
         self.source = source
@@ -69,6 +85,10 @@ class OpenCVCamera:
                 "(allowed: a device index such as 0, a stream URL or a video file)"
             )
         self._grab = RetriedGrab(self._read)
+        self.live = is_live(source)
+        fps = float(self._capture.get(cv2.CAP_PROP_FPS) or 0.0)
+        self.fresh_wait_s = 0.5 / (fps if 0.0 < fps < 1000.0 else ASSUMED_FPS)
+        self.stale_frames = 0
 
     @property
     def grab_retries(self) -> int:
@@ -81,7 +101,11 @@ class OpenCVCamera:
         return self._grab()
 
     def _read(self) -> np.ndarray:
-        ok, frame = self._capture.read()
+        if self.live:
+            ok = self._grab_fresh()
+            ok, frame = self._capture.retrieve() if ok else (False, None)
+        else:
+            ok, frame = self._capture.read()
         if not ok or frame is None:
             raise DeviceError(f"field '--camera': no frame could be read from {self.source!r}")
         gray = frame if frame.ndim == 2 else cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY)
@@ -89,6 +113,23 @@ class OpenCVCamera:
             gray = cv2.resize(gray, self.size, interpolation=cv2.INTER_AREA)
         out: np.ndarray = gray.astype(np.uint8)
         return out
+
+    def _grab_fresh(self) -> bool:
+        """Grab past the frames the source holds until one has to be waited for (a frame
+        taken after the look began); False when a grab fails."""
+        deadline = time.perf_counter() + DRAIN_LIMIT_S
+        while True:
+            started = time.perf_counter()
+            if not self._capture.grab():
+                return False
+            waited = time.perf_counter() - started
+            if waited >= self.fresh_wait_s:
+                return True
+            if started > deadline:  # its grabs never wait: take the latest
+                log.warning("camera %r: no grab waited for a frame in %.1f s; the frame may "
+                            "be stale", self.source, DRAIN_LIMIT_S)  # fmt: skip
+                return True
+            self.stale_frames += 1
 
     def close(self) -> None:
         """Release the device."""

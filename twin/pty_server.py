@@ -9,7 +9,7 @@ link (`LinkFaults.drop_byte` and `reboot`, seeded from the twin's seed), and it 
 silent for good (`disconnect_at_s`, counted from the host's first byte). The radios can hear
 themselves (`echo`): each byte the host or the robot sends comes back to its sender as it
 goes out, as a receiver beside its own transmitter on one frequency hears it. Frames for
-the served camera (`render_png`) can be dropped, each with its chance, as a USB camera
+the served camera (`render`) can be dropped, each with its chance, as a USB camera
 drops one.
 """
 
@@ -47,15 +47,16 @@ class FrameDropped(RuntimeError):
 
 @dataclass
 class _FrameRequest:
+    ext: str  # the image format, by its file extension
     done: threading.Event = field(default_factory=threading.Event)
-    png: bytes | None = None
+    data: bytes | None = None
     dropped: bool = False
 
 
 class PtyServer:
     """Serves one twin robot on a pty until `stop()`, with the radio's and the robot's
     `faults` (lost bytes, reboots, falling silent), radios that hear themselves (`echo`)
-    and a camera that drops frames (each `render_png` fails with chance `frame_drop`).
+    and a camera that drops frames (each `render` fails with chance `frame_drop`).
     `counters` says what it served and lost, `echoed_to_host` and `echoed_to_robot` the
     bytes each side heard of its own, `frames_served` and `frames_dropped` what the camera
     did.
@@ -116,18 +117,18 @@ class PtyServer:
         self._frame_requests: queue.Queue[_FrameRequest] = queue.Queue()
         self._wake_r, self._wake_w = os.pipe()
 
-    def render_png(self, timeout_s: float = 10.0) -> bytes:
-        """A camera frame as PNG, rendered by the serving loop (call from any thread);
-        FrameDropped when the camera drops it."""
-        request = _FrameRequest()
+    def render(self, ext: str = ".png", timeout_s: float = 10.0) -> bytes:
+        """A camera frame encoded as `ext` says (".png", ".jpg"), rendered by the serving
+        loop (call from any thread); FrameDropped when the camera drops it."""
+        request = _FrameRequest(ext)
         self._frame_requests.put(request)
         os.write(self._wake_w, b"f")
         answered = request.done.wait(timeout_s)
         if request.dropped:
             raise FrameDropped("the served camera dropped the frame")
-        if not answered or request.png is None:
+        if not answered or request.data is None:
             raise TimeoutError("the twin did not render a frame")
-        return request.png
+        return request.data
 
     def _serve_frames(self) -> None:
         with contextlib.suppress(OSError):
@@ -141,8 +142,8 @@ class PtyServer:
                 self.frames_dropped += 1
                 request.dropped = True
             else:
-                ok, png = cv2.imencode(".png", self.robot.world.camera_frame())
-                request.png = png.tobytes() if ok else None
+                ok, data = cv2.imencode(request.ext, self.robot.world.camera_frame())
+                request.data = data.tobytes() if ok else None
                 self.frames_served += 1
             request.done.set()
 

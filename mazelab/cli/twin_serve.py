@@ -104,9 +104,9 @@ def _serve(args: argparse.Namespace) -> int:
     )
     camera = None
     if args.camera_port is not None:
-        camera = camera_http_server(server.render_png, args.camera_port)
+        camera = camera_http_server(server.render, args.camera_port)
         camera.start()
-        print(f"camera on snapshot:{camera.url}")
+        print(f"camera on snapshot:{camera.url} (and as a stream: {camera.stream_url})")
     print("connect with: mazelab robot --port", server.device, "hello    (Ctrl-C stops)")
     sys.stdout.flush()
     try:

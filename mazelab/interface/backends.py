@@ -215,7 +215,7 @@ def twin_pty_server(
     echo: bool = False,
 ) -> Any:
     """A twin robot, built and faulted as `twin` says, behind a new pseudo-terminal
-    (`.device`, `.serve()`, `.stop()`, `.counters`, `.silent`, `.render_png()`); it stops
+    (`.device`, `.serve()`, `.stop()`, `.counters`, `.silent`, `.render(ext)`); it stops
     answering for good once `silent_after_s` of its time have passed, host and robot hear
     their own bytes back with `echo`, and its camera drops each frame asked for with
     chance `frame_drop`."""
@@ -228,11 +228,12 @@ def twin_pty_server(
     )  # fmt: skip
 
 
-def camera_http_server(render_png: Callable[[], bytes], port: int) -> Any:
-    """Serve `render_png()` at http://127.0.0.1:PORT/frame.png (`.start()`, `.url`, `.close()`)."""
+def camera_http_server(render: Callable[[str], bytes], port: int) -> Any:
+    """Serve `render(".png")` at http://127.0.0.1:PORT/frame.png and an MJPEG stream of
+    `render(".jpg")` at /stream.mjpg (`.start()`, `.url`, `.stream_url`, `.close()`)."""
     from twin.camera_server import CameraHttpServer
 
-    return CameraHttpServer(render_png, port)
+    return CameraHttpServer(render, port)
 
 
 def ir_detection_curve(

@@ -11,12 +11,13 @@ from dataclasses import dataclass
 
 @dataclass
 class ServedTwin:
-    """What the server printed: its device, its camera's URL (with --camera-port) and, once
-    it has been stopped, its last line (what it served and lost)."""
+    """What the server printed: its device, its camera's snapshot and stream URLs (with
+    --camera-port) and, once it has been stopped, its last line (what it served and lost)."""
 
     banner: str
     device: str
     camera_url: str | None = None
+    stream_url: str | None = None
     closing: str = ""
 
 
@@ -36,6 +37,7 @@ def twin_served(*options: str) -> Iterator[ServedTwin]:
             camera = proc.stdout.readline()
             assert camera.startswith("camera on snapshot:http://"), camera
             served.camera_url = camera.split()[2]
+            served.stream_url = camera.split()[-1].rstrip(")")
         yield served
     finally:
         proc.terminate()

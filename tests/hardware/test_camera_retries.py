@@ -30,7 +30,7 @@ class _Flaky:
         self.url = self.server.url
         self.server.start()
 
-    def _render(self) -> bytes:
+    def _render(self, ext: str) -> bytes:
         self.requests += 1
         if self.requests in self.failing:
             raise RuntimeError("camera busy")

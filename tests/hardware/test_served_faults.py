@@ -194,14 +194,16 @@ def test_a_lab_run_through_a_served_twin_that_reboots_and_misses_tape(tmp_path: 
     )
 
 
-def _served_lab_run(folder: Path, *faults: str) -> ServedTwin:
+def _served_lab_run(folder: Path, *faults: str, stream: bool = False) -> ServedTwin:
     """`mazelab run --backend real` (lab-6x6-6, env-dyna, 3 trials, seed 1) into `folder`,
-    against `twin serve --speed 50 --camera-port 0 --seed 1 FAULTS`; the server, stopped."""
+    against `twin serve --speed 50 --camera-port 0 --seed 1 FAULTS`, its camera read by
+    snapshot or from its MJPEG `stream`; the server, stopped."""
     options = ("--maze", "lab-6x6-6", "--speed", "50", "--camera-port", "0", "--seed", "1")
     with twin_served(*options, *faults) as twin:
-        assert twin.camera_url is not None
+        camera = twin.stream_url if stream else twin.camera_url
+        assert camera is not None
         assert main(["run", "--backend", "real", "--port", twin.device, "--camera",
-                     twin.camera_url, "--maze", "lab-6x6-6", "--learner", "env-dyna",
+                     camera, "--maze", "lab-6x6-6", "--learner", "env-dyna",
                      "--trials", "3", "--seed", "1", "--out", str(folder)]) == 0  # fmt: skip
     return twin
 
@@ -232,6 +234,17 @@ def test_a_lab_run_whose_camera_drops_frames_counts_them_and_learns_as_the_grid_
     )
     out = capsys.readouterr().out
     assert f"camera grabs tried again {dropped[2]}" in out, out
+    assert summary["actions_per_trial"] == _grid_actions()
+
+
+@pytest.mark.slow
+def test_a_lab_run_through_a_live_mjpeg_stream_sees_the_robot_where_it_is(tmp_path: Path) -> None:
+    """The served camera's stream, read through OpenCV: each look skips the frames the
+    stream held while the robot moved (without that, 85 corrections of a robot that was
+    right), and the run takes the grid run's actions with no correction."""
+    _served_lab_run(tmp_path / "run", stream=True)
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["corrections"] == 0, "a stale frame shows the robot before its move"
     assert summary["actions_per_trial"] == _grid_actions()
 
 
