@@ -31,7 +31,7 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--camera",
         default="0",
-        help="real: device index, snapshot:URL, URL or file (%(default)s)",
+        help="real: device index, stream URL, snapshot:URL, video or image file (%(default)s)",
     )
     add_noise_scale_option(p)
     p.set_defaults(handler=_manual, default_of=p.get_default)

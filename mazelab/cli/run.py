@@ -61,7 +61,7 @@ def register(sub: Any) -> None:
     add_baud_option(p)
     p.add_argument(
         "--camera", default=None,  # None: not given (a resume keeps config.yaml's)
-        help="real: device index, URL or video file (0)",
+        help="real: device index, stream URL, snapshot:URL, video or image file (0)",
     )  # fmt: skip
     p.add_argument(
         "--detector", default="disc", choices=DETECTORS,

@@ -31,7 +31,7 @@ def register(sub: Any) -> None:
     add_maze_option(check, "lab-15x15")
     check.add_argument(
         "--camera", default="0",
-        help="real: device index, stream URL, video file or image file (%(default)s)",
+        help="real: device index, stream URL, snapshot:URL, video or image file (%(default)s)",
     )  # fmt: skip
     add_camera_profile_option(check)
     check.add_argument(
