@@ -24,7 +24,6 @@ import select
 import threading
 import time
 import tty
-from collections import deque
 from dataclasses import dataclass, field
 
 import cv2
@@ -34,6 +33,7 @@ from mazelab.link.frames import airtime_s
 from mazelab.maze.model import Maze
 from mazelab.seeding import make_rng
 from twin.link_factory import TwinRobot, twin_robot
+from twin.radio_air import RadioAir
 from twin.sim_link import GAP_BYTES, LinkCounters, LinkFaults
 from twin.world import TwinConfig
 
@@ -57,9 +57,8 @@ class PtyServer:
     """Serves one twin robot on a pty until `stop()`, with the radio's and the robot's
     `faults` (lost bytes, reboots, falling silent), radios that hear themselves (`echo`)
     and a camera that drops frames (each `render` fails with chance `frame_drop`).
-    `counters` says what it served and lost, `echoed_to_host` and `echoed_to_robot` the
-    bytes each side heard of its own, `frames_served` and `frames_dropped` what the camera
-    did.
+    `counters` says what it served and lost, `air` what the radios did (`RadioAir`),
+    `frames_served` and `frames_dropped` what the camera did.
 
     Args:
         maze: the maze the twin is built on.
@@ -69,6 +68,8 @@ class PtyServer:
         faults: lost bytes, reboots and falling silent (`LinkFaults`; no other kind).
         frame_drop: the chance that the served camera drops a frame asked for.
         echo: host and robot hear each byte they send as it goes out.
+        idle_noise: the chance that a receiver puts out a noise byte in a byte time its
+            sender is silent (a receiver without squelch).
     """
 
     def __init__(
@@ -81,11 +82,14 @@ class PtyServer:
         faults: LinkFaults | None = None,
         frame_drop: float = 0.0,
         echo: bool = False,
+        idle_noise: float = 0.0,
     ) -> None:
         if speed <= 0:
             raise ValueError(f"speed {speed} (allowed: > 0)")
         if not 0.0 <= frame_drop < 1.0:
             raise ConfigError("frame_drop", f"{frame_drop}", allowed="0 <= chance < 1")
+        if not 0.0 <= idle_noise <= 1.0:
+            raise ConfigError("idle_noise", f"{idle_noise}", allowed="a chance 0..1")
         self.faults = faults or LinkFaults()
         kinds = dataclasses.replace(self.faults, drop_byte=0.0, reboot=0.0, disconnect_at_s=None)
         if kinds != LinkFaults():
@@ -95,25 +99,20 @@ class PtyServer:
         self.speed = speed
         self.baud = baud
         self.robot: TwinRobot = twin_robot(maze, config, baud=baud)
-        self.counters = LinkCounters()
         self._fault_rng = make_rng(self.robot.world.config.seed, "twin/pty")
+        self.air = RadioAir(baud, self.faults, self._fault_rng, echo=echo, idle_noise=idle_noise)
+        self.counters: LinkCounters = self.air.counters
         self.frame_drop = frame_drop
         self._frame_rng = make_rng(self.robot.world.config.seed, "twin/pty-camera")
         self.frames_served = self.frames_dropped = 0
-        self.echo = echo
-        self.echoed_to_host = self.echoed_to_robot = 0
         self.master, slave = os.openpty()
         tty.setraw(slave)
         self.device = os.ttyname(slave)
         self._slave = slave
         self._stop = threading.Event()
-        self._outgoing: deque[tuple[float, int]] = deque()
-        self._echoes: deque[tuple[float, int]] = deque()  # (back at the host [virtual s], byte)
-        self._robot_hears: deque[tuple[float, int]] = deque()  # the robot's own, heard back
-        self._free_at = 0.0
-        self._incoming: deque[tuple[float, int]] = deque()  # (arrival [virtual s], byte)
-        self._rx_free_at = 0.0
         self._first_byte_v: float | None = None  # when the host's first byte came [virtual s]
+        self._last_rx_v: float | None = None  # the last byte the robot's receiver put out
+        self._last_host_v: float | None = None  # ... of the host's
         self._frame_requests: queue.Queue[_FrameRequest] = queue.Queue()
         self._wake_r, self._wake_w = os.pipe()
 
@@ -164,47 +163,19 @@ class PtyServer:
             return False
         return self.robot.world.clock.now_s - first >= after
 
-    def _lost(self) -> bool:
-        """Whether the radio loses the byte on the air (each byte's own chance)."""
-        chance = self.faults.drop_byte
-        if chance > 0 and self._fault_rng.random() < chance:
-            self.counters.dropped += 1
-            return True
-        return False
-
     def _queue(self, data: bytes, now_v: float) -> None:
-        """The robot's reply bytes put on the radio: each leaves after the one before it."""
-        if self.silent:
-            return
-        t = max(now_v, self._free_at)
-        byte_s = airtime_s(1, self.baud)
-        self.counters.bytes_to_host += len(data)
-        for byte in data:
-            t += byte_s  # a lost byte takes its airtime too
-            if self.echo:
-                self._robot_hears.append((t, byte))
-                self.echoed_to_robot += 1
-            if not self._lost():
-                self._outgoing.append((t, byte))
-        self._free_at = t
+        """The robot's reply bytes put on the radio (none from a robot fallen silent)."""
+        if not self.silent:
+            self.air.send_to_host(data, now_v)
 
     def _arrive(self, data: bytes, now_v: float) -> None:
-        """Host bytes put on the radio now: each reaches the robot after its airtime."""
-        t = max(now_v, self._rx_free_at)
-        byte_s = airtime_s(1, self.baud)
-        self.counters.bytes_to_robot += len(data)
+        """Host bytes put on the radio now (a robot fallen silent hears none)."""
         if self._first_byte_v is None:
             self._first_byte_v = now_v
         if self.silent:
-            return
-        for byte in data:
-            t += byte_s
-            if self.echo:  # the host's receiver hears it as it leaves, whatever the robot does
-                self._echoes.append((t, byte))
-                self.echoed_to_host += 1
-            if not self._lost():
-                self._incoming.append((t, byte))
-        self._rx_free_at = t
+            self.air.counters.bytes_to_robot += len(data)
+        else:
+            self.air.send_to_robot(data, now_v)
 
     def _maybe_reboot(self) -> None:
         """A power glitch, with the faults' chance, as a command begins to reach an idle robot."""
@@ -213,42 +184,12 @@ class PtyServer:
             self.counters.reboots += 1
             self.robot.firmware.reboot()
 
-    def _arrived(self, now_v: float) -> tuple[bytes, float | None, bool]:
-        """The bytes that have reached the robot's receiver by `now_v` in the order they
-        came (the host's, and with `echo` its own), when the last one did, and whether any
-        was the host's."""
-        out = bytearray()
-        last: float | None = None
-        from_host = False
-        hosts, own = self._incoming, self._robot_hears
-        while True:
-            host_due = bool(hosts) and hosts[0][0] <= now_v
-            own_due = bool(own) and own[0][0] <= now_v
-            if host_due and (not own_due or hosts[0][0] <= own[0][0]):
-                last, byte = hosts.popleft()
-                from_host = True
-            elif own_due:
-                last, byte = own.popleft()
-            else:
-                return bytes(out), last, from_host
-            out.append(byte)
-
     def _write_due(self, now_v: float) -> None:
-        """Write the reply bytes (and the host's echoed ones) whose airtime has passed, in
-        the order they came off the air."""
-        out = bytearray()
-        replies, echoes = self._outgoing, self._echoes
-        while True:
-            reply_due = bool(replies) and replies[0][0] <= now_v
-            echo_due = bool(echoes) and echoes[0][0] <= now_v
-            if reply_due and (not echo_due or replies[0][0] <= echoes[0][0]):
-                out.append(replies.popleft()[1])
-            elif echo_due:
-                out.append(echoes.popleft()[1])
-            else:
-                break
+        """Write to the host what its receiver has put out by `now_v`."""
+        self.air.draw_noise(now_v)
+        out = self.air.at_host(now_v)
         if out:
-            os.write(self.master, bytes(out))
+            os.write(self.master, out)
 
     def _read_host(self, now_v: float) -> None:
         """Take what the host wrote and put it on the (simulated) air."""
@@ -262,9 +203,11 @@ class PtyServer:
     def _until_due(self, wait_v: float, now_v: float) -> float:
         """Wall seconds to wait: `wait_v` of virtual time, or less if a byte on the air
         arrives sooner."""
-        for pending in (self._outgoing, self._incoming, self._echoes, self._robot_hears):
-            if pending:
-                wait_v = min(wait_v, max(0.0, pending[0][0] - now_v))
+        due_v = self.air.next_due_v()
+        if due_v is not None:
+            wait_v = min(wait_v, max(0.0, due_v - now_v))
+        if self.air.idle_noise > 0:  # the noise is drawn as the loop goes: a few bytes at a time
+            wait_v = min(wait_v, GAP_BYTES * self.air.byte_s)
         return wait_v / self.speed
 
     def serve(self) -> None:
@@ -274,7 +217,7 @@ class PtyServer:
         tick_s = world.params.time_step_s
         gap_v = GAP_BYTES * airtime_s(1, self.baud)
         start_wall = time.monotonic()
-        last_rx_v: float | None = None
+        self._last_rx_v = self._last_host_v = None
         try:
             while not self._stop.is_set():
                 now_v = self._virtual_now(start_wall)
@@ -282,13 +225,13 @@ class PtyServer:
                     self._queue(server.tick(), clock.now_s)
                 if not server.busy and clock.now_s < now_v:
                     clock.advance_s(now_v - clock.now_s)
-                if last_rx_v is not None and now_v - last_rx_v >= gap_v:
-                    last_rx_v = None
+                if self._last_rx_v is not None and now_v - self._last_rx_v >= gap_v:
+                    self._last_rx_v = None
                     self._queue(server.flush(), clock.now_s)
                 self._write_due(now_v)
                 if server.busy:
                     wait_v = tick_s
-                elif last_rx_v is not None:  # a burst may be ending: watch for its gap
+                elif self._last_rx_v is not None:  # a burst may be ending: watch for its gap
                     wait_v = gap_v / 3
                 else:  # idle: the host's bytes or a frame request wake the loop at once
                     wait_v = IDLE_WAIT_S * self.speed
@@ -299,14 +242,23 @@ class PtyServer:
                     self._serve_frames()
                 if self.master in ready:
                     self._read_host(self._virtual_now(start_wall))
-                arrived, at_v, from_host = self._arrived(self._virtual_now(start_wall))
-                if arrived and at_v is not None:
-                    if last_rx_v is None and from_host:  # the line was quiet: a command begins
-                        self._maybe_reboot()
-                    last_rx_v = at_v
-                    self._queue(server.receive(arrived), max(clock.now_s, at_v))
+                self._hear(self._virtual_now(start_wall), gap_v)
         finally:
             self.close()
+
+    def _hear(self, now_v: float, gap_v: float) -> None:
+        """Hand the robot what its receiver put out by `now_v`; a command from a host that
+        had been quiet for `gap_v` may meet a reboot."""
+        arrived, at_v, from_host = self.air.at_robot(now_v)
+        if not arrived or at_v is None:
+            return
+        if from_host:
+            if self._last_host_v is None or at_v - self._last_host_v >= gap_v:
+                self._maybe_reboot()
+            self._last_host_v = at_v
+        self._last_rx_v = at_v
+        clock = self.robot.world.clock
+        self._queue(self.robot.firmware.receive(arrived), max(clock.now_s, at_v))
 
     def close(self) -> None:
         """Release the pty and the twin."""

@@ -59,6 +59,11 @@ def register(sub: Any) -> None:
         "sits beside its transmitter on one frequency does",
     )  # fmt: skip
     serve.add_argument(
+        "--idle-noise", type=finite_float, default=0.0, metavar="CHANCE",
+        help="each byte time a sender is silent, its receiver puts out a noise byte with this "
+        "chance, as a radio receiver without squelch does (%(default)s)",
+    )  # fmt: skip
+    serve.add_argument(
         "--camera-drops", type=finite_float, default=0.0, metavar="CHANCE",
         help="the --camera-port camera: chance that a frame asked for is dropped (HTTP 503), "
         "as a USB camera drops one now and then (%(default)s)",
@@ -88,10 +93,10 @@ def _serve(args: argparse.Namespace) -> int:
         raise ConfigError("--silent-after", f"{args.silent_after}", allowed="> 0 seconds")
     with options_named(SETTINGS):
         settings = TwinSettings(**{name: getattr(args, name) for name in SETTINGS})
-    with options_named((), {"frame_drop": "--camera-drops"}):
+    with options_named((), {"frame_drop": "--camera-drops", "idle_noise": "--idle-noise"}):
         server = twin_pty_server(
             maze_of(args), args.seed, settings, args.speed, args.baud, args.silent_after,
-            args.camera_drops, args.echo,
+            args.camera_drops, args.echo, args.idle_noise,
         )  # fmt: skip
     signal.signal(signal.SIGTERM, lambda *_: server.stop())
     print(
@@ -99,6 +104,7 @@ def _serve(args: argparse.Namespace) -> int:
         f"x{args.speed:g}{_faults_text(settings)}"
         + ("" if args.silent_after is None else f", silent after {args.silent_after:g} s")
         + (", echo" if args.echo else "")
+        + ("" if not args.idle_noise else f", idle noise {args.idle_noise:g}")
         + ("" if not args.camera_drops else f", camera drops {args.camera_drops:g}")
         + ")"
     )
@@ -115,17 +121,29 @@ def _serve(args: argparse.Namespace) -> int:
     finally:
         if camera is not None:
             camera.close()
-    counted = server.counters
-    print(
-        f"served {counted.bytes_to_robot} bytes to the robot and {counted.bytes_to_host} to the "
-        f"host; {counted.dropped} lost on the air, {counted.reboots} reboots"
-        + (f"; echoed back {server.echoed_to_host} to the host, {server.echoed_to_robot} to "
-           "the robot" if args.echo else "")
-        + ("; the robot had fallen silent" if server.silent else "")
-        + ("" if camera is None else
-           f"; camera frames {server.frames_served} served, {server.frames_dropped} dropped")
-    )  # fmt: skip
+    print(_closing_line(server, args, camera is not None))
     return 0
+
+
+def _closing_line(server: Any, args: argparse.Namespace, camera: bool) -> str:
+    """What the stopped server served and what went wrong on the way."""
+    counted, air = server.counters, server.air
+    parts = [
+        f"served {counted.bytes_to_robot} bytes to the robot and {counted.bytes_to_host} to "
+        f"the host; {counted.dropped} lost on the air, {counted.reboots} reboots"
+    ]
+    if args.echo:
+        parts.append(f"echoed back {air.echoed_to_host} to the host, {air.echoed_to_robot} to "
+                     "the robot")  # fmt: skip
+    if args.idle_noise:
+        parts.append(f"noise bytes {air.noise_to_host} to the host, {air.noise_to_robot} to "
+                     "the robot")  # fmt: skip
+    if server.silent:
+        parts.append("the robot had fallen silent")
+    if camera:
+        parts.append(f"camera frames {server.frames_served} served, {server.frames_dropped} "
+                     "dropped")  # fmt: skip
+    return "; ".join(parts)
 
 
 def _faults_text(settings: TwinSettings) -> str:

@@ -213,18 +213,20 @@ def twin_pty_server(
     silent_after_s: float | None = None,
     frame_drop: float = 0.0,
     echo: bool = False,
+    idle_noise: float = 0.0,
 ) -> Any:
     """A twin robot, built and faulted as `twin` says, behind a new pseudo-terminal
     (`.device`, `.serve()`, `.stop()`, `.counters`, `.silent`, `.render(ext)`); it stops
     answering for good once `silent_after_s` of its time have passed, host and robot hear
-    their own bytes back with `echo`, and its camera drops each frame asked for with
+    their own bytes back with `echo`, a silent sender's receiver puts out a noise byte each
+    byte time with chance `idle_noise`, and its camera drops each frame asked for with
     chance `frame_drop`."""
     from twin.pty_server import PtyServer
 
     faults = replace(_link_faults(twin), disconnect_at_s=silent_after_s)
     return PtyServer(
         maze, _twin_config(seed, twin), speed=speed, baud=baud, faults=faults,
-        frame_drop=frame_drop, echo=echo,
+        frame_drop=frame_drop, echo=echo, idle_noise=idle_noise,
     )  # fmt: skip
 
 

@@ -212,10 +212,10 @@ def test_the_pty_server_charges_airtime_to_the_robot_too() -> None:
         byte_s = airtime_s(1, 300)
         server._arrive(b"\x55\xa7\x04", 1.0)
         server._arrive(b"\x00", 1.0)  # sent while the first three are still on the air
-        got, last, _ = server._arrived(1.0 + 2.5 * byte_s)
+        got, last, _ = server.air.at_robot(1.0 + 2.5 * byte_s)
         assert got == b"\x55\xa7", "only two bytes have arrived after 2.5 byte times"
         assert last == pytest.approx(1.0 + 2 * byte_s)
-        got, last, _ = server._arrived(1.0 + 10 * byte_s)
+        got, last, _ = server.air.at_robot(1.0 + 10 * byte_s)
         assert got == b"\x04\x00"
         assert last == pytest.approx(1.0 + 4 * byte_s), "the fourth byte waits for the third"
     finally:

@@ -37,10 +37,10 @@ def test_a_lost_byte_never_arrives_but_takes_its_airtime() -> None:
     try:
         server._arrive(b"\x55\xa7\x04", 1.0)
         server._queue(b"\x55\x01", 1.0)
-        got, last, from_host = server._arrived(10.0)
+        got, last, from_host = server.air.at_robot(10.0)
         assert (got, last, from_host) == (b"", None, False), "every byte lost, none arrives"
-        assert not server._outgoing, "nor the host"
-        assert server._rx_free_at == pytest.approx(1.0 + 3 * airtime_s(1, 300)), (
+        assert not server.air.to_host, "nor the host"
+        assert server.air.robot_free_at == pytest.approx(1.0 + 3 * airtime_s(1, 300)), (
             "the lost bytes still held the air for their airtime"
         )
         counted = server.counters
@@ -55,7 +55,7 @@ def test_the_same_seed_loses_the_same_bytes() -> None:
         server = _server(LinkFaults(drop_byte=0.5), seed)
         try:
             server._arrive(bytes(range(64)), 0.0)
-            lost.append(set(range(64)) - set(server._arrived(100.0)[0]))
+            lost.append(set(range(64)) - set(server.air.at_robot(100.0)[0]))
         finally:
             server.close()
     assert lost[0] == lost[1], "one seed, one pattern of losses"
@@ -81,11 +81,11 @@ def test_an_echo_sends_each_byte_back_to_its_sender_as_it_leaves_lost_or_not() -
     try:
         byte_s = airtime_s(1, 300)
         server._arrive(b"abc", 1.0)
-        assert server._arrived(10.0)[0] == b"", "the radio lost every byte to the robot"
-        assert [t for t, _ in server._echoes] == pytest.approx(
+        assert server.air.at_robot(10.0)[0] == b"", "the radio lost every byte to the robot"
+        assert [t for t, _ in server.air.echoes] == pytest.approx(
             [1.0 + byte_s, 1.0 + 2 * byte_s, 1.0 + 3 * byte_s]
         ), "each byte is heard back as it leaves the host's transmitter"
-        server._outgoing.append((1.0 + 1.5 * byte_s, ord("R")))  # a robot's byte between
+        server.air.to_host.append((1.0 + 1.5 * byte_s, ord("R")))  # a robot's byte between
         server._write_due(1.0 + 2.5 * byte_s)
         first = os.read(server._slave, 64)  # what the host's end of the pty reads
         server._write_due(10.0)
@@ -93,14 +93,14 @@ def test_an_echo_sends_each_byte_back_to_its_sender_as_it_leaves_lost_or_not() -
             "the host hears the air in the order the bytes came off it"
         )
         server._queue(b"xy", 20.0)  # the robot's reply: lost to the host, heard by itself
-        assert not server._outgoing, "lost on the way to the host"
+        assert not server.air.to_host, "lost on the way to the host"
         server._arrive(b"h", 20.0 + 0.5 * byte_s)  # the host's byte, between the two
-        server.faults = LinkFaults()
-        got, last, from_host = server._arrived(20.0 + 1.5 * byte_s)
+        server.air.faults = LinkFaults()
+        got, last, from_host = server.air.at_robot(20.0 + 1.5 * byte_s)
         assert (got, from_host) == (b"x", False), "the robot hears its own bytes; h was lost"
         assert last == pytest.approx(20.0 + byte_s)
-        assert server._arrived(30.0)[0] == b"y"
-        assert (server.echoed_to_host, server.echoed_to_robot) == (4, 2), "every byte sent"
+        assert server.air.at_robot(30.0)[0] == b"y"
+        assert (server.air.echoed_to_host, server.air.echoed_to_robot) == (4, 2), "every byte sent"
     finally:
         server.close()
 
@@ -117,6 +117,7 @@ def test_a_fault_the_pty_does_not_model_is_refused() -> None:
         (["--drift", "0.7"], "--drift"),
         (["--camera-profile", "webcam"], "--camera-profile"),
         (["--camera-drops", "0.1"], "--camera-drops"),
+        (["--idle-noise", "1.5"], "--idle-noise"),
         (["--camera-port", "0", "--camera-drops", "1"], "--camera-drops"),
     ],
 )
@@ -249,6 +250,23 @@ def test_a_lab_run_through_a_live_mjpeg_stream_sees_the_robot_where_it_is(tmp_pa
 
 
 @pytest.mark.slow
+def test_a_lab_run_through_receivers_that_put_out_noise_learns_as_the_grid_run(
+    tmp_path: Path,
+) -> None:
+    """`twin serve --idle-noise 1`: every byte time a sender is silent, its receiver puts
+    out a random byte (no squelch). Both parsers find the frames among the noise: no retry,
+    the grid run's actions."""
+    twin = _served_lab_run(tmp_path / "run", "--idle-noise", "1")
+    assert "idle noise 1" in twin.banner, twin.banner
+    noise = re.search(r"noise bytes (\d+) to the host, (\d+) to the robot", twin.closing)
+    assert noise is not None, f"the server's last line: {twin.closing!r}"
+    assert min(int(noise[1]), int(noise[2])) > 1000, f"too little noise: {twin.closing!r}"
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["link"]["retries"] == 0, f"a frame lost in the noise: {summary['link']}"
+    assert summary["actions_per_trial"] == _grid_actions()
+
+
+@pytest.mark.slow
 def test_a_lab_run_whose_radios_hear_themselves_ignores_the_echoes_and_learns_as_the_grid_run(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -284,8 +302,8 @@ def test_a_silent_robot_hears_and_answers_nothing_after_its_time() -> None:
         assert server.silent, "5 s of the robot's time after the first byte"
         server._arrive(b"\xa7\x04", 5.0)
         server._queue(b"\x55\x01", 5.0)
-        assert server._arrived(100.0)[0] == b"\x55", "nothing reaches a silent robot"
-        assert not server._outgoing, "and it answers nothing"
+        assert server.air.at_robot(100.0)[0] == b"\x55", "nothing reaches a silent robot"
+        assert not server.air.to_host, "and it answers nothing"
     finally:
         server.close()
 

@@ -288,3 +288,61 @@ def test_a_trim_set_over_the_link_drives_the_twin_and_outlives_a_reboot(
     assert client.status().trim_per_mille == before, "the reboot lost the trim set by hand"
     assert client.set_trim(0) == 0
     assert robot.firmware.trim_per_mille == 0
+
+
+class NoisyLink:
+    """The twin's link through a host receiver without squelch: each byte time the robot
+    is silent brings the host a noise byte (drawn from `rng`), so no gap of silence ever
+    ends a reply."""
+
+    def __init__(self, inner: TimedLink, rng: np.random.Generator) -> None:
+        self.inner = inner
+        self.baud = inner.baud
+        self.rng = rng
+        self.noise_bytes = 0
+
+    def write(self, data: bytes) -> None:
+        """Send."""
+        self.inner.write(data)
+
+    def read(self, timeout_s: float, size: int = 1) -> bytes:
+        """What arrives within `timeout_s`, noise filling each silent byte time."""
+        byte_s = airtime_s(1, self.baud)
+        deadline = self.now_s() + timeout_s
+        got = b""
+        while len(got) < size and self.now_s() < deadline:
+            chunk = self.inner.read(min(byte_s, deadline - self.now_s()), size - len(got))
+            if not chunk:
+                chunk = bytes([int(self.rng.integers(256))])
+                self.noise_bytes += 1
+            got += chunk
+        return got
+
+    def now_s(self) -> float:
+        """The twin's clock."""
+        return self.inner.now_s()
+
+    def close(self) -> None:
+        """Close the twin's link."""
+        self.inner.close()
+
+
+def test_a_garbled_reply_on_a_noisy_line_is_asked_for_again_at_the_deadline(
+    robot: TwinRobot,
+) -> None:
+    """Noise fills every gap, so no gap of silence ends a reply whose CRC failed (the
+    parser looks on for a frame among the noise): the host asks again at the deadline, and
+    gets its answer."""
+    link = NoisyLink(TimedLink(robot.link), np.random.default_rng(1))
+    client = RobotClient(link)
+    client.hello()
+    started = link.now_s()
+    client.sense()
+    clean_s = link.now_s() - started
+    robot.link.inject(OneShot(way="to_host", flip=(8, 3)))  # a payload bit of the reply
+    started = link.now_s()
+    assert client.sense().heading is not None, "the SENSE asked again was answered"
+    garbled_s = link.now_s() - started
+    assert (client.stats.crc_errors, client.stats.garbled, client.stats.retries) == (1, 1, 1)
+    assert link.noise_bytes > 0, "the line was noisy"
+    assert garbled_s > 2 * clean_s, "the retry waited for the deadline"
