@@ -89,6 +89,7 @@ class OpenCVCamera:
         fps = float(self._capture.get(cv2.CAP_PROP_FPS) or 0.0)
         self.fresh_wait_s = 0.5 / (fps if 0.0 < fps < 1000.0 else ASSUMED_FPS)
         self.stale_frames = 0
+        self._warned_never_waits = False  # the first such look is a warning, the rest info
 
     @property
     def grab_retries(self) -> int:
@@ -126,8 +127,10 @@ class OpenCVCamera:
             if waited >= self.fresh_wait_s:
                 return True
             if started > deadline:  # its grabs never wait: take the latest
-                log.warning("camera %r: no grab waited for a frame in %.1f s; the frame may "
-                            "be stale", self.source, DRAIN_LIMIT_S)  # fmt: skip
+                level = logging.INFO if self._warned_never_waits else logging.WARNING
+                log.log(level, "camera %r: no grab waited for a frame in %.1f s; the frame "
+                        "may be stale", self.source, DRAIN_LIMIT_S)  # fmt: skip
+                self._warned_never_waits = True
                 return True
             self.stale_frames += 1
 

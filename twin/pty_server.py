@@ -173,7 +173,7 @@ class PtyServer:
         if self._first_byte_v is None:
             self._first_byte_v = now_v
         if self.silent:
-            self.air.counters.bytes_to_robot += len(data)
+            self.counters.bytes_to_robot += len(data)
         else:
             self.air.send_to_robot(data, now_v)
 

@@ -135,3 +135,35 @@ def test_the_camera_server_names_its_two_paths(counting: _Counting) -> None:
         urllib.request.urlopen(base + "/video", timeout=5)
     refused.value.close()
     assert counting.server.stream_url == base + "/stream.mjpg"
+
+
+def test_a_live_source_whose_grabs_never_wait_gives_its_latest_frame_and_one_warning(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Some drivers hand out their newest frame at once, every time: the skipping stops
+    after DRAIN_LIMIT_S with the latest frame, and says so once (a video file read as a
+    live source stands in: its grabs never wait; the limit cut to 0.05 s, so that the
+    file lasts)."""
+    import logging
+
+    limit_s = 0.05
+    monkeypatch.setattr("hardware.camera.DRAIN_LIMIT_S", limit_s)
+    path = tmp_path / "long.avi"
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*"MJPG"), 30.0, (64, 48), False)
+    for n in range(20_000):
+        writer.write(np.full((48, 64), n % 256, np.uint8))
+    writer.release()
+    camera = OpenCVCamera(str(path))
+    camera.live = True
+    try:
+        with caplog.at_level(logging.INFO, logger="hardware.camera"):
+            began = time.monotonic()
+            camera.grab()
+            camera.grab()
+            took_s = time.monotonic() - began
+        levels = [r.levelno for r in caplog.records if "no grab waited" in r.getMessage()]
+        assert levels == [logging.WARNING, logging.INFO], "one warning, then quietly"
+        assert took_s < 1.0, f"two looks took {took_s:.2f} s"
+        assert camera.stale_frames > 10, "the frames before the latest were skipped"
+    finally:
+        camera.close()
