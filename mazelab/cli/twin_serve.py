@@ -55,8 +55,8 @@ def register(sub: Any) -> None:
     )  # fmt: skip
     serve.add_argument(
         "--echo", action="store_true",
-        help="the host hears its own bytes back as they go out, as a radio whose receiver "
-        "sits beside its transmitter on one frequency does",
+        help="host and robot each hear their own bytes as they go out, as radios whose "
+        "receiver sits beside their transmitter on one frequency do",
     )  # fmt: skip
     serve.add_argument(
         "--idle-noise", type=finite_float, default=0.0, metavar="CHANCE",
