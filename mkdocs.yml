@@ -22,6 +22,7 @@ nav:
   - How the vision works: vision-internals.md
   - Vision, measured: vision-measured.md
   - Lab runs: lab-runs.md
+  - Lab runs, measured: lab-runs-measured.md
   - Speed: speed.md
   - Speed, each version: speed-history.md
   - Watching a run: view.md
