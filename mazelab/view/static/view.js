@@ -155,6 +155,9 @@ function drawStats(state) {
     ["link frames sent / received", `${link.frames_sent ?? "–"} / ${link.frames_received ?? "–"}`],
     ["link retries", link.retries ?? "–"], ["CRC errors", link.crc_errors ?? "–"],
   ];
+  // what the summary line names only when it happened: a lossy radio's repairs, an echo
+  if (link.repaired) rows.push(["frames repaired (a byte lost)", link.repaired]);
+  if (link.echoes) rows.push(["own frames heard back (the radio echoes)", link.echoes]);
   const summary = page.snapshot.summary;
   if (summary && summary.servo_trim) rows.push(["the robot at the end", summary.servo_trim]);
   const body = document.querySelector("#stats tbody");

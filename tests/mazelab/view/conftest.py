@@ -18,9 +18,14 @@ from mazelab.simulation.presets import get_preset
 TRIALS = 3
 
 
-def write_folder(folder: Path, records: list[dict[str, object]], finished: bool) -> np.ndarray:
+def write_folder(
+    folder: Path,
+    records: list[dict[str, object]],
+    finished: bool,
+    link: dict[str, int] | None = None,
+) -> np.ndarray:
     """config.yaml, steps.jsonl, a checkpoint with a learner whose Q table is random (returned),
-    and summary.json when `finished`."""
+    and summary.json when `finished`; `link` adds to the link's statistics."""
     folder.mkdir(parents=True)
     config = RunConfig(maze="lab-6x6-6", learner="q", trials=2, seed=0)
     config.write(folder / CONFIG)
@@ -33,7 +38,8 @@ def write_folder(folder: Path, records: list[dict[str, object]], finished: bool)
     q = np.random.default_rng(5).normal(size=(maze.n_cells, 4))
     state = learner.state_dict()
     state["q"] = q.tolist()
-    client = {"stats": {"frames_sent": 7, "frames_received": 6, "retries": 1, "crc_errors": 2}}
+    stats = {"frames_sent": 7, "frames_received": 6, "retries": 1, "crc_errors": 2, **(link or {})}
+    client = {"stats": stats}
     (folder / CHECKPOINT).write_text(
         json.dumps({"records": len(records), "learner": state, "client": client}), "utf-8"
     )

@@ -23,7 +23,7 @@ from mazelab.runs.folder import CHECKPOINT, STEPS
 from mazelab.runs.launch import start_run
 from mazelab.view.server import ViewServer, ViewSource, bind
 from tests.conftest import REPO_ROOT
-from tests.mazelab.view.conftest import TRIALS, write_folder
+from tests.mazelab.view.conftest import RECORDS, TRIALS, write_folder
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 ARTIFACTS = REPO_ROOT / "test-artifacts"
@@ -195,6 +195,29 @@ def test_a_walk_back_that_times_out_in_the_start_leaves_the_markers_there(
         )
     finally:
         server.stop()
+
+
+@pytest.mark.slow
+def test_the_stats_name_repairs_and_echoes_only_when_there_were_any(
+    page: Any, tmp_path: Path
+) -> None:
+    write_folder(tmp_path / "quiet", RECORDS, finished=True)
+    write_folder(tmp_path / "echoing", RECORDS, finished=True, link={"repaired": 4, "echoes": 9})
+    texts = {}
+    for name in ("quiet", "echoing"):
+        server = ViewServer(ViewSource(tmp_path / name), bind("127.0.0.1", 0)).start()
+        try:
+            page.goto(server.url)
+            page.wait_for_selector("#replay:not([hidden])", timeout=30_000)
+            page.wait_for_function("document.querySelectorAll('#stats tbody tr').length > 0")
+            texts[name] = page.inner_text("#stats")
+        finally:
+            server.stop()
+    assert "frames repaired (a byte lost)\t4" in texts["echoing"], texts["echoing"]
+    assert "own frames heard back (the radio echoes)\t9" in texts["echoing"], texts["echoing"]
+    assert "repaired" not in texts["quiet"] and "heard back" not in texts["quiet"], (
+        f"a clean link's stats name repairs or echoes: {texts['quiet']!r}"
+    )
 
 
 @pytest.mark.slow
