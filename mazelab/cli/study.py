@@ -1,4 +1,5 @@
-"""`mazelab study surfaces`, `transfer` and `camera`: many twin runs compared with statistics."""
+"""`mazelab study surfaces`, `transfer`, `camera` and `faults`: many twin runs compared with
+statistics."""
 
 from __future__ import annotations
 
@@ -18,6 +19,7 @@ from mazelab.cli.lists import (
     seed_int,
 )
 from mazelab.cli.simulate import parse_learners
+from mazelab.cli.study_faults import register_faults
 from mazelab.errors import ConfigError
 from mazelab.progress import Progress
 from mazelab.simulation.presets import PRESETS
@@ -27,7 +29,7 @@ STUDY_OPTIONS = ("maze", "learners", "seeds", "first_seed", "trials", "preset", 
 
 
 def register(sub: Any) -> None:
-    """Add `study surfaces`, `study transfer` and `study camera`."""
+    """Add `study surfaces`, `study transfer`, `study camera` and `study faults`."""
     study = sub.add_parser("study", help="many twin runs compared with statistics")
     kinds = study.add_subparsers(dest="kind", required=True, parser_class=type(study))
     p = kinds.add_parser("surfaces", help="smooth, rough and mixed obstacles; roughness scale")
@@ -80,6 +82,7 @@ def register(sub: Any) -> None:
     )
     _add_execution_options(c, "pieces")
     c.set_defaults(handler=_camera)
+    register_faults(kinds, _add_execution_options)
 
 
 def _add_study_options(p: argparse.ArgumentParser, seeds: int, maze: str = "lab-6x6-6") -> None:
@@ -132,10 +135,11 @@ def _ints(values: list[str], option: str) -> tuple[int, ...]:
 def _executor(args: argparse.Namespace) -> Any:
     from mazelab.study.camera import execute_camera
     from mazelab.study.executors import LocalPool, RayExecutor
+    from mazelab.study.faults import execute_fault
     from mazelab.study.transfer import execute_transfer
 
     kinds: dict[str, Callable[[Any], dict[str, Any]]] = {
-        "transfer": execute_transfer, "camera": execute_camera,
+        "transfer": execute_transfer, "camera": execute_camera, "faults": execute_fault,
     }  # fmt: skip
     work = kinds.get(args.kind)
     if work is not None:
@@ -177,7 +181,7 @@ def _run_with_bar(
     return summary
 
 
-def _run_and_report(
+def run_and_report(
     run: Callable[..., dict[str, Any]],
     study: Any,
     args: argparse.Namespace,
@@ -204,7 +208,7 @@ def _transfer(args: argparse.Namespace) -> int:
             pretrain_trials=args.pretrain_trials, trials=args.trials, seeds=args.seeds,
             first_seed=args.first_seed, preset=args.preset, camera_profile=args.camera_profile,
         )  # fmt: skip
-    return _run_and_report(run_transfer, study, args, "runs", "summary.json, transfer.png")
+    return run_and_report(run_transfer, study, args, "runs", "summary.json, transfer.png")
 
 
 def _camera(args: argparse.Namespace) -> int:
@@ -216,7 +220,7 @@ def _camera(args: argparse.Namespace) -> int:
             first_seed=args.first_seed, learner=args.learner, trials=args.trials,
             walk=args.walk, preset=args.preset,
         )  # fmt: skip
-    return _run_and_report(run_camera, study, args, "pieces", "summary.json")
+    return run_and_report(run_camera, study, args, "pieces", "summary.json")
 
 
 def _surfaces(args: argparse.Namespace) -> int:

@@ -215,9 +215,8 @@ def test_the_stats_name_repairs_and_echoes_only_when_there_were_any(
             server.stop()
     assert "frames repaired (a byte lost)\t4" in texts["echoing"], texts["echoing"]
     assert "own frames heard back (the radio echoes)\t9" in texts["echoing"], texts["echoing"]
-    assert "repaired" not in texts["quiet"] and "heard back" not in texts["quiet"], (
-        f"a clean link's stats name repairs or echoes: {texts['quiet']!r}"
-    )
+    for word in ("repaired", "heard back"):
+        assert word not in texts["quiet"], f"a clean link's stats say {word!r}: {texts['quiet']!r}"
 
 
 @pytest.mark.slow

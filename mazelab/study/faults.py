@@ -1,0 +1,184 @@
+"""The fault study's work: a lab's faults by name, and one twin run with one of them — a
+run that finishes, or one that stops (a robot the loop could not bring back, a link that went
+down), which is an outcome to count, not a failure of the study."""
+
+from __future__ import annotations
+
+import json
+import logging
+import shutil
+import time
+from collections import Counter
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from mazelab.errors import ConfigError, MazelabError
+from mazelab.interface.records import RecordKind
+from mazelab.maze.graph import shortest_path_length
+from mazelab.maze.io import load_maze
+from mazelab.runs.config import RunConfig
+from mazelab.runs.folder import CHECKPOINT, STEPS, SUMMARY, write_json_atomic
+from mazelab.runs.settings import TwinSettings
+from mazelab.study.transfer import run_or_resume
+
+log = logging.getLogger(__name__)
+RESULT = "result.json"
+
+# name: (default value, what it means); a value after "=" replaces the default
+FAULTS: dict[str, tuple[str, str]] = {
+    "none": ("", "no fault beyond the twin's calibrated noise"),
+    "drift": ("0.03", "the servos' speed-gain difference (0.03 = 3%: the robot arcs)"),
+    "line-miss": ("0.05", "the chance a tape crossing goes unseen"),
+    "byte-loss": ("0.05", "the chance a byte on the radio is lost"),
+    "rough": ("2", "rough cubes, every noise source times this"),
+    "reboots": ("0.03", "the chance the robot power-cycles as a command reaches it idle"),
+    "camera": ("webcam", "the twin camera's profile: its mounting and flaws"),
+}
+FAULTS_ALLOWED = ", ".join(f"{n}[={v}]" if v else n for n, (v, _) in FAULTS.items())
+
+
+@dataclass(frozen=True)
+class Fault:
+    """One named fault at one size (`value`, as text: a number, or a camera profile)."""
+
+    name: str
+    value: str = ""
+
+    @property
+    def label(self) -> str:
+        """Its name and size: `drift-0.03`, `none`."""
+        return self.name if not self.value else f"{self.name}-{self.value}"
+
+    def twin(self) -> TwinSettings:
+        """The twin's settings with this fault (a ConfigError naming --faults if its size is
+        not allowed)."""
+        try:
+            if self.name == "camera":
+                return TwinSettings(camera_profile=self.value)
+            number = float(self.value) if self.value else 0.0
+            fields: dict[str, dict[str, Any]] = {
+                "none": {},
+                "drift": {"drift": number},
+                "line-miss": {"line_miss": number},
+                "byte-loss": {"byte_loss": number},
+                "rough": {"surface": "rough", "noise_scale": number},
+                "reboots": {"reboots": number},
+            }
+            return TwinSettings(**fields[self.name])
+        except ValueError as exc:  # float() of a word, or a size the twin refuses
+            allowed = exc.allowed if isinstance(exc, ConfigError) else None
+            raise ConfigError(
+                "--faults", f"{self.name}={self.value}",
+                allowed=f"{self.name}: {allowed or 'a number'}",
+            ) from None  # fmt: skip
+
+
+def parse_fault(text: str) -> Fault:
+    """`name` or `name=value` as a Fault (the default size when none is given)."""
+    name, _, value = text.partition("=")
+    name = name.strip()
+    if name not in FAULTS:
+        raise ConfigError("--faults", repr(text), allowed=FAULTS_ALLOWED)
+    if name == "none" and value:
+        raise ConfigError("--faults", repr(text), allowed="none without a size")
+    fault = Fault(name, value.strip() or FAULTS[name][0])
+    fault.twin()  # a size it does not take fails now, in one line
+    return fault
+
+
+@dataclass(frozen=True)
+class FaultSpec:
+    """One maze × learner × fault × seed of a fault study."""
+
+    study_dir: str
+    maze: str
+    learner: str
+    fault: Fault
+    seed: int
+    trials: int = 10
+    preset: str = "lab"
+    interventions: int = 3
+
+    @property
+    def key(self) -> str:
+        """Its name, also its folder's."""
+        maze = Path(self.maze).stem if self.maze.endswith((".yaml", ".yml")) else self.maze
+        return f"{maze}-{self.learner}-{self.fault.label}-seed{self.seed}"
+
+    @property
+    def folder(self) -> Path:
+        """Where its files go."""
+        return Path(self.study_dir) / "runs" / self.key
+
+    def config(self) -> RunConfig:
+        """The twin run's settings."""
+        return RunConfig(
+            maze=self.maze, learner=self.learner, trials=self.trials, seed=self.seed,
+            preset=self.preset, interventions=self.interventions, twin=self.fault.twin(),
+        )  # fmt: skip
+
+
+def execute_fault(spec: FaultSpec) -> dict[str, Any]:
+    """Do `spec` (or finish it); returns its record: the run's outcome whether it finished or
+    stopped, or the error of a piece that failed."""
+    started = time.perf_counter()
+    run = spec.folder / "run"
+    if run.exists() and not (run / SUMMARY).exists() and not (run / CHECKPOINT).exists():
+        shutil.rmtree(run)  # stopped before its first checkpoint: it starts over, as a resume would
+    spec.folder.mkdir(parents=True, exist_ok=True)
+    shortest = shortest_path_length(load_maze(spec.maze))
+    try:
+        try:
+            summary = run_or_resume(run, spec.config())
+            result: dict[str, Any] = {
+                "finished": True,
+                "stop": None,
+                "trials_done": summary["trials"],
+                "total_actions": summary["total_actions"],
+                "final_path": summary["final_path_length"],
+                "on_shortest": summary["final_path_length"] == shortest,
+                "corrections": summary["corrections"],
+                "interventions": summary["interventions"],
+                "timeouts": summary["timeouts"],
+                "link_retries": summary["link"]["retries"],
+            }
+        except MazelabError as exc:  # the run stopped: what it did up to there is counted
+            log.info("%s stopped: %s", spec.key, exc)
+            result = {"finished": False, "stop": f"{type(exc).__name__}: {exc}",
+                      **step_log_counts(run)}  # fmt: skip
+        record: dict[str, Any] = {"key": spec.key, "status": "ok", "result": result}
+    except Exception as exc:  # a piece that broke is reported with its error, not lost
+        log.warning("%s failed: %s", spec.key, exc)
+        record = {"key": spec.key, "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
+    record.update(
+        maze=spec.maze, learner=spec.learner, fault=spec.fault.label, seed=spec.seed,
+        shortest_path=shortest, seconds=round(time.perf_counter() - started, 2),
+    )  # fmt: skip
+    write_json_atomic(spec.folder / RESULT, record)
+    return record
+
+
+def step_log_counts(run: Path) -> dict[str, Any]:
+    """What a stopped run's step log holds: trials ended at the goal, learning steps,
+    corrections, interventions, time-outs of learning steps (none when it never began)."""
+    kinds: Counter[str] = Counter()
+    goals = timeouts = 0
+    path = run / STEPS
+    lines = path.read_text(encoding="utf-8").splitlines() if path.exists() else []
+    for line in lines:
+        record = json.loads(line)
+        kinds[record["kind"]] += 1
+        if record["kind"] == RecordKind.RESULT:
+            goals += record.get("reward", 0) > 0
+            timeouts += record.get("outcome") == "TIMEOUT"
+    return {
+        "trials_done": goals,
+        "total_actions": kinds[RecordKind.RESULT],
+        "final_path": None,
+        "on_shortest": False,
+        "corrections": kinds[RecordKind.CORRECTION],
+        "interventions": kinds[RecordKind.INTERVENTION],
+        "timeouts": timeouts,
+        "link_retries": None,
+    }
