@@ -211,9 +211,11 @@ def markdown(study: FaultStudy, summary: dict[str, Any], records: Sequence[Recor
     stopped = [r for r in records if r["status"] == "ok" and not r["result"]["finished"]]
     if stopped:
         lines += ["", "Stopped:", ""]
-        lines += [f"- {r['key']} (after {r['result']['total_actions']} actions, "
-                  f"{r['result']['trials_done']} trials): {r['result']['stop']}"
-                  for r in stopped]  # fmt: skip
+        for r in stopped:
+            res = r["result"]
+            after = f"{count_text(res['total_actions'], 'action')}, "
+            after += f"{count_text(res['trials_done'], 'trial')} at the goal"
+            lines.append(f"- {r['key']} (after {after}): {res['stop']}")
     failures = [r for r in records if r["status"] != "ok"]
     if failures:
         lines += ["", "Failed:", ""]

@@ -118,7 +118,10 @@ def test_a_small_fault_study_counts_what_each_run_folder_holds(tmp_path: Path) -
     report = (tmp_path / "report.md").read_text(encoding="utf-8")
     assert "| byte-loss-1 | 1 | 0 of 1 (0–79%) |" in report, report
     assert "| all | 3 | 2 of 3 (21–94%) |" in report, report
-    assert "- lab-6x6-6-env-dyna-byte-loss-1-seed0 (after 0 actions, 0 trials): LinkDown" in report
+    assert (
+        "- lab-6x6-6-env-dyna-byte-loss-1-seed0 (after 0 actions, 0 trials at the goal): LinkDown"
+        in report
+    )
     stamp = (dead / "result.json").stat().st_mtime_ns
     again = run_faults(study, tmp_path, LocalPool(1, execute_fault), retry_failed=True)
     assert again["by_fault"] == summary["by_fault"]
