@@ -20,6 +20,7 @@ from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import write_json_atomic
 from mazelab.runs.settings import TwinSettings
 from mazelab.seeding import make_rng
+from mazelab.study.piece_log import piece_log
 from mazelab.study.transfer import run_or_resume, settled_trial
 from mazelab.vision.locator import RobotLocator
 
@@ -81,6 +82,11 @@ def walk_counts(spec: CameraSpec) -> dict[str, Any]:
 
 def execute_camera(spec: CameraSpec) -> dict[str, Any]:
     """Do `spec` (or finish it); returns its record, with the error if it failed."""
+    with piece_log(spec.folder):  # the run's warnings go to its folder, not the terminal
+        return _execute_camera_piece(spec)
+
+
+def _execute_camera_piece(spec: CameraSpec) -> dict[str, Any]:
     started = time.perf_counter()
     spec.folder.mkdir(parents=True, exist_ok=True)
     walk: dict[str, Any] | None = None

@@ -20,6 +20,7 @@ from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import CHECKPOINT, STEPS, SUMMARY, write_json_atomic
 from mazelab.runs.settings import TwinSettings
+from mazelab.study.piece_log import piece_log
 from mazelab.study.transfer import run_or_resume
 
 log = logging.getLogger(__name__)
@@ -122,6 +123,11 @@ class FaultSpec:
 def execute_fault(spec: FaultSpec) -> dict[str, Any]:
     """Do `spec` (or finish it); returns its record: the run's outcome whether it finished or
     stopped, or the error of a piece that failed."""
+    with piece_log(spec.folder):  # the run's warnings go to its folder, not the terminal
+        return _execute_fault_piece(spec)
+
+
+def _execute_fault_piece(spec: FaultSpec) -> dict[str, Any]:
     started = time.perf_counter()
     run = spec.folder / "run"
     if run.exists() and not (run / SUMMARY).exists() and not (run / CHECKPOINT).exists():

@@ -22,6 +22,7 @@ from mazelab.runs.settings import TwinSettings
 from mazelab.runs.summary import RunSummary, read_summary
 from mazelab.seeding import make_rng
 from mazelab.simulation.simulate import SimulationConfig, run_one
+from mazelab.study.piece_log import piece_log
 
 log = logging.getLogger(__name__)
 RESULT = "result.json"
@@ -81,6 +82,11 @@ def moved_maze(spec: TransferSpec) -> Path:
 
 def execute_transfer(spec: TransferSpec) -> dict[str, Any]:
     """Do `spec` (or finish it); returns its record, with the error if it failed."""
+    with piece_log(spec.folder):  # the run's warnings go to its folder, not the terminal
+        return _execute_transfer_piece(spec)
+
+
+def _execute_transfer_piece(spec: TransferSpec) -> dict[str, Any]:
     started = time.perf_counter()
     spec.folder.mkdir(parents=True, exist_ok=True)
     try:

@@ -18,6 +18,7 @@ from mazelab.runs.folder import CHECKPOINT, SUMMARY, StepLog, write_json_atomic
 from mazelab.runs.launch import resume_run, start_run
 from mazelab.runs.settings import TwinSettings
 from mazelab.runs.summary import RunSummary, read_summary
+from mazelab.study.piece_log import piece_log
 from mazelab.study.plan import RunSpec
 
 log = logging.getLogger(__name__)
@@ -27,6 +28,11 @@ RESULT = "result.json"
 def execute(spec: RunSpec) -> dict[str, Any]:
     """Run `spec` (or pick up where it stopped) and return its result record; failures are
     a record with the error, never an exception."""
+    with piece_log(spec.folder):  # the run's warnings go to its folder, not the terminal
+        return _execute_piece(spec)
+
+
+def _execute_piece(spec: RunSpec) -> dict[str, Any]:
     started = time.perf_counter()
     try:
         summary = _learning_run(spec)

@@ -97,6 +97,7 @@ def test_a_small_fault_study_counts_what_each_run_folder_holds(tmp_path: Path) -
         result = json.loads((piece / "result.json").read_text())["result"]
         run = json.loads((piece / "run" / "summary.json").read_text())
         assert result["finished"] and result["stop"] is None, result  # noqa: PT018
+        assert (piece / "log.txt").exists(), f"{label}: the piece has no log of its own"
         for key in ("corrections", "interventions", "total_actions", "timeouts"):
             assert result[key] == run[key], f"{label}: {key} {result[key]} != the run's {run[key]}"
         assert result["on_shortest"] == (run["final_path_length"] == shortest), (label, run)
