@@ -24,7 +24,7 @@ from mazelab.stats import count_text, mean_ci95, mean_ci_text, share_text, wilso
 from mazelab.study.aggregate import Record
 from mazelab.study.camera import RESULT, CameraSpec
 from mazelab.study.executors import Executor
-from mazelab.study.run_study import Progress, claim_folder, run_pieces
+from mazelab.study.run_study import Progress, run_planned
 from mazelab.vision.camera_profile import load_camera_profile
 
 
@@ -78,11 +78,9 @@ def run_camera(
     retry_failed: bool = False,
 ) -> dict[str, Any]:
     """Every piece of `study` into `folder`; the report at the end."""
-    claim_folder(folder, study.as_dict())
     specs = study.plan(folder)
-    records: dict[str, Record] = {}
-    run_pieces(specs, RESULT, executor, records, len(specs), progress, retry_failed)
-    ordered = [records[s.key] for s in specs]
+    wanted = study.as_dict()
+    ordered = run_planned(folder, wanted, specs, RESULT, executor, progress, retry_failed)
     groups = group_by_profile(ordered, study.profiles)
     summary = {
         "study": {**study.as_dict(), "executor": executor.name},

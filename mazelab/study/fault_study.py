@@ -26,7 +26,7 @@ from mazelab.stats import count_text, mean_ci95, mean_ci_text, share_text, wilso
 from mazelab.study.aggregate import Record
 from mazelab.study.executors import Executor
 from mazelab.study.faults import RESULT, Fault, FaultSpec
-from mazelab.study.run_study import Progress, claim_folder, run_pieces
+from mazelab.study.run_study import Progress, run_planned
 
 FAULT_SWEEP = ("none", "drift", "line-miss", "byte-loss", "rough")  # the sweep the docs report
 
@@ -82,11 +82,9 @@ def run_faults(
     retry_failed: bool = False,
 ) -> dict[str, Any]:
     """Every piece of `study` into `folder`; the report at the end."""
-    claim_folder(folder, study.as_dict())
     specs = study.plan(folder)
-    records: dict[str, Record] = {}
-    run_pieces(specs, RESULT, executor, records, len(specs), progress, retry_failed)
-    ordered = [records[s.key] for s in specs]
+    wanted = study.as_dict()
+    ordered = run_planned(folder, wanted, specs, RESULT, executor, progress, retry_failed)
     labels = [fault.label for fault in study.faults]
     summary = {
         "study": {**study.as_dict(), "executor": executor.name},

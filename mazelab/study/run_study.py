@@ -107,6 +107,23 @@ def run_pieces(
             progress(len(records), executor.running, failed, total)
 
 
+def run_planned(
+    folder: Path,
+    wanted: dict[str, Any],
+    specs: list[Any],
+    result_name: str,
+    executor: Executor,
+    progress: Progress | None = None,
+    retry_failed: bool = False,
+) -> list[Record]:
+    """Claim `folder` for the study `wanted` describes, run its `specs` (those without a
+    `result_name` record yet) and return every spec's record, in the plan's order."""
+    claim_folder(folder, wanted)
+    records: dict[str, Record] = {}
+    run_pieces(specs, result_name, executor, records, len(specs), progress, retry_failed)
+    return [records[spec.key] for spec in specs]
+
+
 def finished_record(path: Path, retry_failed: bool) -> Record | None:
     """A run's result record if it finished (a failed one only without `retry_failed`)."""
     if not path.exists():
