@@ -20,7 +20,8 @@ from mazelab.simulation.presets import PRESETS
 FAULTS_HELP = (
     "faults, each NAME or NAME=SIZE: none; drift=0.03 (servo gain difference); "
     "line-miss=0.05 (a tape crossing unseen); byte-loss=0.05 (the radio); rough=2 (rough "
-    "cubes, noise times 2); reboots=0.03 (power cycles); camera=webcam (a camera profile)"
+    "cubes, noise times 2); reboots=0.03 (power cycles); camera=webcam (a camera profile); "
+    "several at once joined by + (camera=webcam+drift=0.02)"
 )
 
 

@@ -37,7 +37,7 @@ class FaultStudy:
 
     mazes: tuple[str, ...] = ("lab-6x6-6", "lab-6x6-12")
     learners: tuple[str, ...] = ("q", "dyna", "fast-q-lambda", "env-q")
-    faults: tuple[Fault, ...] = tuple(Fault(name) for name in FAULT_SWEEP)
+    faults: tuple[Fault, ...] = tuple(Fault.named(name) for name in FAULT_SWEEP)
     seeds: int = 2
     first_seed: int = 0
     trials: int = 10

@@ -36,54 +36,79 @@ FAULTS: dict[str, tuple[str, str]] = {
     "reboots": ("0.03", "the chance the robot power-cycles as a command reaches it idle"),
     "camera": ("webcam", "the twin camera's profile: its mounting and flaws"),
 }
-FAULTS_ALLOWED = ", ".join(f"{n}[={v}]" if v else n for n, (v, _) in FAULTS.items())
+FAULTS_ALLOWED = (
+    ", ".join(f"{n}[={v}]" if v else n for n, (v, _) in FAULTS.items()) + "; several joined by +"
+)
 
 
 @dataclass(frozen=True)
 class Fault:
-    """One named fault at one size (`value`, as text: a number, or a camera profile)."""
+    """A lab's fault at one size, or several at once: (name, size) parts, each size as text
+    (a number, or a camera profile)."""
 
-    name: str
-    value: str = ""
+    parts: tuple[tuple[str, str], ...] = (("none", ""),)
+
+    @classmethod
+    def named(cls, name: str) -> Fault:
+        """The fault `name` at its default size."""
+        return cls(((name, FAULTS[name][0]),))
 
     @property
     def label(self) -> str:
-        """Its name and size: `drift-0.03`, `none`."""
-        return self.name if not self.value else f"{self.name}-{self.value}"
+        """Its names and sizes: `none`, `drift-0.03`, `camera-webcam+drift-0.02`."""
+        return "+".join(name if not size else f"{name}-{size}" for name, size in self.parts)
 
     def twin(self) -> TwinSettings:
-        """The twin's settings with this fault (a ConfigError naming --faults if its size is
+        """The twin's settings with every part (a ConfigError naming --faults if a size is
         not allowed)."""
+        fields: dict[str, Any] = {}
+        for name, size in self.parts:
+            fields |= _fields(name, size)
         try:
-            if self.name == "camera":
-                return TwinSettings(camera_profile=self.value)
-            number = float(self.value) if self.value else 0.0
-            fields: dict[str, dict[str, Any]] = {
-                "none": {},
-                "drift": {"drift": number},
-                "line-miss": {"line_miss": number},
-                "byte-loss": {"byte_loss": number},
-                "rough": {"surface": "rough", "noise_scale": number},
-                "reboots": {"reboots": number},
-            }
-            return TwinSettings(**fields[self.name])
-        except ValueError as exc:  # float() of a word, or a size the twin refuses
-            allowed = exc.allowed if isinstance(exc, ConfigError) else None
+            return TwinSettings(**fields)
+        except ConfigError as exc:  # the part whose size the twin refuses
+            name = next(n for n, _ in self.parts if exc.field in _fields(n, "0"))
+            size = dict(self.parts)[name]
             raise ConfigError(
-                "--faults", f"{self.name}={self.value}",
-                allowed=f"{self.name}: {allowed or 'a number'}",
-            ) from None  # fmt: skip
+                "--faults", f"{name}={size}", allowed=f"{name}: {exc.allowed}"
+            ) from None
+
+
+def _fields(name: str, size: str) -> dict[str, Any]:
+    """The twin settings the fault `name` of `size` sets."""
+    if name == "camera":
+        return {"camera_profile": size}
+    if name == "none":
+        return {}
+    try:
+        number = float(size)
+    except ValueError:
+        raise ConfigError("--faults", f"{name}={size}", allowed=f"{name}: a number") from None
+    by_name: dict[str, dict[str, Any]] = {
+        "drift": {"drift": number},
+        "line-miss": {"line_miss": number},
+        "byte-loss": {"byte_loss": number},
+        "rough": {"surface": "rough", "noise_scale": number},
+        "reboots": {"reboots": number},
+    }
+    return by_name[name]
 
 
 def parse_fault(text: str) -> Fault:
-    """`name` or `name=value` as a Fault (the default size when none is given)."""
-    name, _, value = text.partition("=")
-    name = name.strip()
-    if name not in FAULTS:
-        raise ConfigError("--faults", repr(text), allowed=FAULTS_ALLOWED)
-    if name == "none" and value:
-        raise ConfigError("--faults", repr(text), allowed="none without a size")
-    fault = Fault(name, value.strip() or FAULTS[name][0])
+    """`name`, `name=size`, or several joined by `+` (`camera=webcam+drift=0.02`) as a
+    Fault; a part without a size has its default one."""
+    parts: list[tuple[str, str]] = []
+    for part in text.split("+"):
+        name, _, size = part.partition("=")
+        name = name.strip()
+        if name not in FAULTS:
+            raise ConfigError("--faults", repr(text), allowed=FAULTS_ALLOWED)
+        if name == "none" and (size or "+" in text):
+            raise ConfigError("--faults", repr(text), allowed="none alone, without a size")
+        if name in dict(parts):
+            raise ConfigError("--faults", repr(text), allowed="each fault once in a combination")
+        parts.append((name, size.strip() or FAULTS[name][0]))
+    fault = Fault(tuple(parts))
     fault.twin()  # a size it does not take fails now, in one line
     return fault
 

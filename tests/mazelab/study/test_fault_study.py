@@ -19,14 +19,22 @@ from mazelab.study.faults import Fault, execute_fault, parse_fault, step_log_cou
 
 
 def test_a_fault_takes_its_default_size_or_the_one_given() -> None:
-    assert parse_fault("drift") == Fault("drift", "0.03")
-    assert parse_fault("line-miss=0.1") == Fault("line-miss", "0.1")
+    assert parse_fault("drift") == Fault((("drift", "0.03"),)) == Fault.named("drift")
+    assert parse_fault("line-miss=0.1") == Fault((("line-miss", "0.1"),))
     assert parse_fault("none").label == "none"
     assert parse_fault("rough=3").label == "rough-3"
     twin = parse_fault("rough=3").twin()
     assert (twin.surface, twin.noise_scale) == ("rough", 3.0), twin
     assert parse_fault("camera").twin().camera_profile == "webcam"
     assert parse_fault("byte-loss").twin().byte_loss == 0.05
+
+
+def test_faults_joined_by_a_plus_come_together() -> None:
+    both = parse_fault("camera=webcam+drift=0.02")
+    assert both.label == "camera-webcam+drift-0.02"
+    twin = both.twin()
+    assert (twin.camera_profile, twin.drift) == ("webcam", 0.02), twin
+    assert parse_fault("line-miss+rough").twin().line_miss == 0.05
 
 
 @pytest.mark.parametrize(
@@ -37,7 +45,10 @@ def test_a_fault_takes_its_default_size_or_the_one_given() -> None:
         ("drift=fast", "drift=fast (allowed: drift: a number)"),
         ("byte-loss=2", "allowed: byte-loss: a probability 0..1"),
         ("camera=pinhole-deluxe", "camera=pinhole-deluxe"),
-        ("none=1", "none without a size"),
+        ("none=1", "none alone, without a size"),
+        ("none+drift", "none alone, without a size"),
+        ("drift+drift=0.01", "each fault once in a combination"),
+        ("camera+drift=0.9", "drift=0.9 (allowed: drift: -0.5 < drift < 0.5"),
     ],
 )
 def test_an_unknown_fault_or_a_size_it_does_not_take_is_one_line(text: str, says: str) -> None:
@@ -50,7 +61,7 @@ def test_an_unknown_fault_or_a_size_it_does_not_take_is_one_line(text: str, says
 
 def test_a_fault_given_twice_or_an_unknown_learner_is_refused() -> None:
     with pytest.raises(ConfigError, match="each fault and size once"):
-        FaultStudy(faults=(Fault("drift", "0.03"), parse_fault("drift")))
+        FaultStudy(faults=(Fault.named("drift"), parse_fault("drift")))
     with pytest.raises(ConfigError, match="--learners"):
         FaultStudy(learners=("sarsa-9000",))
 
@@ -86,7 +97,7 @@ def _bfs_length(maze_name: str) -> int:
 def test_a_small_fault_study_counts_what_each_run_folder_holds(tmp_path: Path) -> None:
     study = FaultStudy(
         mazes=("lab-6x6-6",), learners=("env-dyna",),
-        faults=(Fault("none"), parse_fault("drift"), parse_fault("byte-loss=1")),
+        faults=(Fault(), parse_fault("drift"), parse_fault("byte-loss=1")),
         seeds=1, trials=3,
     )  # fmt: skip
     summary = run_faults(study, tmp_path, LocalPool(1, execute_fault))
