@@ -66,4 +66,4 @@ def _faults(args: argparse.Namespace) -> int:
             seeds=args.seeds, first_seed=args.first_seed, trials=args.trials,
             preset=args.preset, interventions=args.interventions,
         )  # fmt: skip
-    return run_and_report(run_faults, study, args, "runs", "summary.json")
+    return run_and_report(run_faults, study, args, "runs", "summary.json, faults.png")

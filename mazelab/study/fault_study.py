@@ -3,8 +3,8 @@
 Per maze × learner × fault × seed: a twin run with that fault; per fault (and per maze and
 fault): the runs that finished and those on a shortest path (counts with Wilson 95%
 intervals), the corrections and the lab assistant's hands (totals, and mean ± 95% CI over
-the runs), and why the others stopped; into runs.csv, summary.json and report.md. Finished
-pieces are kept: an interrupted study resumes.
+the runs), and why the others stopped; into runs.csv, summary.json, faults.png and
+report.md. Finished pieces are kept: an interrupted study resumes.
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ from mazelab.runs.folder import write_json_atomic
 from mazelab.stats import count_text, mean_ci95, mean_ci_text, share_text, wilson_ci95
 from mazelab.study.aggregate import Record
 from mazelab.study.executors import Executor
+from mazelab.study.fault_plot import plot_faults
 from mazelab.study.faults import RESULT, Fault, FaultSpec
 from mazelab.study.run_study import Progress, run_planned
 
@@ -86,13 +87,12 @@ def run_faults(
     wanted = study.as_dict()
     ordered = run_planned(folder, wanted, specs, RESULT, executor, progress, retry_failed)
     labels = [fault.label for fault in study.faults]
-    summary = {
+    by_fault = {label: outcome([r for r in ordered if r["fault"] == label]) for label in labels}
+    summary: dict[str, Any] = {
         "study": {**study.as_dict(), "executor": executor.name},
         "runs": len(specs),
         "failed": sum(r["status"] != "ok" for r in ordered),
-        "by_fault": {
-            label: outcome([r for r in ordered if r["fault"] == label]) for label in labels
-        },
+        "by_fault": by_fault,
         "by_maze_and_fault": {
             f"{maze} {label}": outcome(
                 [r for r in ordered if r["maze"] == maze and r["fault"] == label]
@@ -104,6 +104,7 @@ def run_faults(
     }
     write_runs_csv(ordered, folder / "runs.csv")
     write_json_atomic(folder / "summary.json", summary, indent=2)
+    plot_faults(by_fault, folder / "faults.png", f"Fault study: {', '.join(study.mazes)}")
     (folder / "report.md").write_text(markdown(study, summary, ordered), encoding="utf-8")
     return summary
 

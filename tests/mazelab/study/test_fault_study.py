@@ -127,6 +127,7 @@ def test_a_small_fault_study_counts_what_each_run_folder_holds(tmp_path: Path) -
     assert by_fault["byte-loss-1"]["stops"] == {"LinkDown": 1}, by_fault["byte-loss-1"]
     assert by_fault["none"]["finished"]["count"] == 1, by_fault["none"]
     assert summary["all"]["finished"] == {"count": 2, "n": 3, "ci95": [0.2077, 0.9385]}
+    assert (tmp_path / "faults.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", "no faults.png"
     report = (tmp_path / "report.md").read_text(encoding="utf-8")
     assert "| byte-loss-1 | 1 | 0 of 1 (0–79%) |" in report, report
     assert "| all | 3 | 2 of 3 (21–94%) |" in report, report
