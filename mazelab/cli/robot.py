@@ -1,18 +1,21 @@
-"""`mazelab robot --port PORT hello|sense|move DIR|stop|status|trim [PER_MILLE]`: the lab's
-link check, and the servo trim read or set."""
+"""`mazelab robot --port PORT hello|sense|move DIR|stop|status|trim [PER_MILLE]|ping [N]`:
+the lab's link check, and the servo trim read or set."""
 
 from __future__ import annotations
 
 import argparse
 from typing import Any
 
-from mazelab.cli.lists import add_baud_option, non_negative_int
+from mazelab.cli.lists import add_baud_option, non_negative_int, positive_int
 from mazelab.directions import Direction
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import serial_link
 from mazelab.interface.manual import format_readings, format_status, parse_trim, set_trim_text
 from mazelab.link.client import RetryPolicy, RobotClient
 from mazelab.link.messages import TRIM_LIMIT_PER_MILLE
+from mazelab.link.ping import ping, ping_lines
+
+PING_COUNT = 10  # a SENSE exchange is 0.83 s of airtime at 300 baud
 
 
 def register(sub: Any) -> None:
@@ -26,12 +29,13 @@ def register(sub: Any) -> None:
         default=3,
         help="retries after a silent timeout before giving up (%(default)s)",
     )
-    p.add_argument("command", choices=["hello", "sense", "move", "stop", "status", "trim"])
+    p.add_argument("command", choices=["hello", "sense", "move", "stop", "status", "trim", "ping"])
     p.add_argument(
-        "value", nargs="?", metavar="DIRECTION|PER_MILLE",
+        "value", nargs="?", metavar="DIRECTION|PER_MILLE|N",
         help="move: N, E, S or W; trim: the servo trim to set, per mille of speed "
         f"(-{TRIM_LIMIT_PER_MILLE} to {TRIM_LIMIT_PER_MILLE}; > 0 slows the left servo; 0 "
-        "forgets the one learned, after trimming the servos by hand); trim alone prints it",
+        "forgets the one learned, after trimming the servos by hand); trim alone prints it; "
+        f"ping: SENSE exchanges to time and count ({PING_COUNT})",
     )  # fmt: skip
     p.set_defaults(handler=_robot)
 
@@ -55,8 +59,19 @@ def _trim(args: argparse.Namespace) -> int | None:
     return parse_trim(args.value)
 
 
+def _pings(args: argparse.Namespace) -> int:
+    """`ping`'s count of exchanges; ConfigError when it is not a whole number >= 1."""
+    if args.value is None:
+        return PING_COUNT
+    try:
+        return positive_int(args.value)
+    except argparse.ArgumentTypeError as exc:
+        raise ConfigError("ping", str(exc), allowed="a whole number >= 1") from None
+
+
 def _robot(args: argparse.Namespace) -> int:
     direction, trim = _direction(args), _trim(args)
+    pings = _pings(args) if args.command == "ping" else 0
     link = serial_link(args.port, args.baud)
     try:
         client = RobotClient(link, RetryPolicy(retries=args.retries))
@@ -81,6 +96,8 @@ def _robot(args: argparse.Namespace) -> int:
             print(format_status(client.status()))
         elif args.command == "trim":
             print(set_trim_text(client, trim))
+        elif args.command == "ping":
+            print("\n".join(ping_lines(ping(client, pings))))
         stats = client.stats.as_dict()
         print("link:", ", ".join(f"{k} {v:g}" for k, v in stats.items()))
     finally:

@@ -259,3 +259,20 @@ def test_a_robot_speaking_another_protocol_is_refused_in_one_line() -> None:
     expected = f"robot speaks protocol {PROTOCOL_VERSION + 1}, this host {PROTOCOL_VERSION}"
     assert text == f"{expected} (firmware future)", text
     assert [f.type for f in requests] == [MsgType.HELLO], f"sent {requests}"
+
+
+@pytest.mark.slow
+def test_robot_ping_counts_a_lossy_radio_as_the_server_loses_it(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    options = ("--maze", "lab-6x6-6", "--speed", "20", "--byte-loss", "0.06", "--seed", "4")
+    with twin_served(*options) as twin:
+        assert main(["robot", "--port", twin.device, "--retries", "8", "ping", "15"]) == 0
+    out = capsys.readouterr().out
+    assert "ping: 15 of 15 SENSE exchanges answered" in out, out
+    lost = int(twin.closing.split(";")[1].split()[0])  # "...; 27 lost on the air, ..."
+    assert lost > 0, f"the server lost nothing: {twin.closing}"
+    counted = out.split("counted: ")[1].splitlines()[0]
+    repaired = int(counted.split("repaired ")[1].split(",")[0])
+    retries = int(counted.split("retries ")[1].split(",")[0])
+    assert repaired + retries > 0, f"{lost} bytes lost, none repaired or retried: {counted}"
