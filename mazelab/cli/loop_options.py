@@ -12,8 +12,9 @@ from mazelab.runs.config import RunConfig
 # option, its type, its default, its metavar (None: argparse's), its help
 LOOP_OPTIONS = (
     ("--interventions", non_negative_int, RunConfig.interventions, None,
-     "twin: times a lab assistant may lift the robot back when corrections run out, or set "
-     "it square when it refuses every way (%(default)s)"),
+     "times a lab assistant may lift the robot back when corrections run out, or set it "
+     "square when it refuses every way: on the twin a simulated hand; on the real robot the "
+     "person at the terminal, with --ask-for-help (%(default)s)"),
     ("--max-corrections", non_negative_int, RunConfig.max_corrections, "N",
      "commands that try to bring the robot to its cell before a hand is lent, or the run "
      "stops, kept (%(default)s)"),

@@ -58,6 +58,11 @@ def register(sub: Any) -> None:
     p.add_argument("--realtime", action="store_true", help="twin: pace to wall time")
     p.add_argument("--gui", action="store_true", help="twin: PyBullet's window (needs a display)")
     p.add_argument("--port", help="real: serial port or pyserial URL")
+    p.add_argument(
+        "--ask-for-help", action="store_true",
+        help="real: when the robot cannot be set right, ask the person at this terminal to "
+        "(up to --interventions times) instead of stopping",
+    )  # fmt: skip
     add_baud_option(p)
     p.add_argument(
         "--camera", default=None,  # None: not given (a resume keeps config.yaml's)
@@ -213,14 +218,20 @@ def _check_alone_with_resume(args: argparse.Namespace) -> None:
 # the options one backend uses and the other does not ("twin:" and "real:" in --help)
 TWIN_ONLY = (
     *("realtime", "gui", "camera_profile", "noise_scale", "roughness_scale", "surface"),
-    *("drift", "line_miss", "byte_loss", "reboots", "interventions"),
+    *("drift", "line_miss", "byte_loss", "reboots"),
 )
-REAL_ONLY = ("port", "camera")
+REAL_ONLY = ("port", "camera", "ask_for_help")
 
 
 def _config_from_args(args: argparse.Namespace) -> RunConfig:
     """The options that are RunConfig fields, by name, plus learner overrides and fsync."""
     check_backend_options(args, args.default_of, TWIN_ONLY, REAL_ONLY)
+    given = args.interventions != args.default_of("interventions")
+    if args.backend == "real" and given and not args.ask_for_help:
+        raise ConfigError(
+            "--interventions", "given for the real robot without --ask-for-help",
+            allowed="--ask-for-help too (the person at the terminal is the hand), or neither",
+        )  # fmt: skip
     values = {k: v for k, v in vars(args).items() if k in RUN_OPTIONS - set(OVERRIDES)}
     if values.get("camera") is None:
         values.pop("camera", None)  # the lab's default camera, device 0

@@ -11,7 +11,8 @@ from functools import partial
 from pathlib import Path
 from typing import Any
 
-from mazelab.directions import Cell
+from mazelab.directions import Cell, Direction
+from mazelab.interface.lab_hand import Place
 from mazelab.link.port import Link
 from mazelab.maze.model import Maze
 from mazelab.runs.config import RunConfig
@@ -42,8 +43,9 @@ class Backend:
     twin: Any = None
     snapshot: Callable[[Path], dict[str, Any]] | None = None  # the twin's exact state
     restore: Callable[[dict[str, Any], Path], None] | None = None
-    # lift the robot onto a cell (the twin's hand); False where it cannot stand (a cube)
-    place: Callable[[Cell], bool] | None = None
+    # lift the robot onto a cell (the twin's hand, or the person at the terminal); False where
+    # it cannot stand (a cube) or no one lifted it (`mazelab.interface.lab_hand.Place`)
+    place: Place | None = None
     # the lab camera's grabs tried again so far (a dropped frame); the twin's never fail
     grab_retries: Callable[[], int] | None = None
     # the twin's own figures so far (`TwinFigures`); None on the real robot
@@ -125,8 +127,14 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
         except Exception:
             serial_link.close()
             raise
+        from mazelab.interface.person import PersonAtHand
+
         backend = Backend(
-            "real", serial_link, lab_camera, grab_retries=lambda: lab_camera.grab_retries
+            "real",
+            serial_link,
+            lab_camera,
+            place=PersonAtHand() if config.lab.ask_for_help else None,
+            grab_retries=lambda: lab_camera.grab_retries,
         )
     if config.record:
         backend.camera = RecordingCamera(backend.camera, config.record)
@@ -144,9 +152,10 @@ def _figures(robot: Any) -> TwinFigures:
     return TwinFigures(world.physics_wall_s, world.render_wall_s, world.steps, world.true_cell())
 
 
-def _lift(robot: Any, cell: Cell) -> bool:
-    """The lab hand: the robot lifted onto `cell`, facing the way its firmware believes;
-    False, and the robot left where it is, when the cell is a cube's (no one puts it there)."""
+def _lift(robot: Any, cell: Cell, facing: Direction | None, why: str) -> bool:
+    """The twin's lab hand: the robot lifted onto `cell`, facing the way its firmware believes
+    (its own, whatever the host last heard: `facing` and `why` are for a person); False, and
+    the robot left where it is, when the cell is a cube's (no one puts it there)."""
     if not robot.world.maze.is_free(cell):
         return False
     robot.world.place_robot(cell, robot.firmware.heading)

@@ -18,7 +18,7 @@ from typing import Any
 from mazelab.directions import Cell, Direction
 from mazelab.errors import MazelabError
 from mazelab.interface.heading import HeadingBelief
-from mazelab.interface.lab_hand import LabHand
+from mazelab.interface.lab_hand import LabHand, Place
 from mazelab.interface.records import RecordKind
 from mazelab.interface.routes import first_step, off_border
 from mazelab.interface.sight import Sight
@@ -68,7 +68,7 @@ class Corrector:
         *,
         max_corrections: int = 12,
         record: Callable[[dict[str, Any]], None] | None = None,
-        place: Callable[[Cell], bool] | None = None,
+        place: Place | None = None,
         max_interventions: int = 0,
         in_bounds: Callable[[Cell], bool] | None = None,
     ) -> None:
@@ -104,7 +104,7 @@ class Corrector:
     def _lend_a_hand(self, target: Cell, seen: Cell | None, why: str) -> bool:
         """The lab hand lifts the robot onto `target` (`LabHand.lift`, logged); False if
         it did not."""
-        lifted = self.hand.lift(self.state, target, seen, why)
+        lifted = self.hand.lift(self.state, target, seen, why, self.client.heading)
         self._record_if(lifted)
         return lifted is not None
 

@@ -11,6 +11,7 @@ from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import CONFIG, SUMMARY, fresh_folder
 from mazelab.runs.opening import open_run
 from mazelab.runs.run import Progress
+from mazelab.runs.settings import LabSettings
 from mazelab.runs.summary import RunSummary
 from mazelab.view.live import LiveFeed
 
@@ -66,7 +67,9 @@ def relocated(config: RunConfig, *, port: str | None, camera: str | None) -> Run
     """`config` with the lab robot's serial port and the lab's camera where they are now (a
     USB adapter plugged in again comes back as another device); those given only. Where the
     robot and camera are found is no setting of the run's: its results do not depend on it."""
-    given = {name: value for name, value in (("port", port), ("camera", camera)) if value}
+    given: dict[str, str] = {
+        name: value for name, value in (("port", port), ("camera", camera)) if value
+    }
     if not given:
         return config
     if config.backend != "real":
@@ -75,4 +78,9 @@ def relocated(config: RunConfig, *, port: str | None, camera: str | None) -> Run
             f"given with --resume of a --backend {config.backend} run",
             allowed="--port and --camera for a run of --backend real",
         )
-    return dataclasses.replace(config, lab=dataclasses.replace(config.lab, **given))
+    lab = LabSettings(
+        port=given.get("port", config.lab.port),
+        camera=given.get("camera", config.lab.camera),
+        ask_for_help=config.lab.ask_for_help,
+    )
+    return dataclasses.replace(config, lab=lab)

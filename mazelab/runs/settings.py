@@ -75,7 +75,10 @@ class LabSettings:
     Args:
         port: the robot's serial port: a device (/dev/ttyUSB0) or a pyserial URL.
         camera: the overhead camera: a device index, a URL, `snapshot:URL` or a video file.
+        ask_for_help: when the loop cannot set the robot right, ask the person at the
+            terminal to (up to `RunConfig.interventions` times a run) instead of stopping.
     """
 
     port: str | None = None
     camera: str = "0"
+    ask_for_help: bool = False
