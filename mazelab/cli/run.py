@@ -191,15 +191,18 @@ def _resume_hint(folder: Path) -> str | None:
 WITH_RESUME = frozenset(
     {"resume", "view", "view_port", "view_host", "handler", "default_of", "command", "debug"}
     | {"verbose", "port", "camera"}  # a lab run's robot and camera where they are now
+    | {"ask_for_help"}  # and the person at the terminal as its hand from now on
 )
 
 
-def _relocation(args: argparse.Namespace) -> dict[str, str | None]:
-    """`--port` and `--camera` given with --resume (None: as config.yaml has them)."""
-    return {
+def _relocation(args: argparse.Namespace) -> dict[str, Any]:
+    """`--port` and `--camera` given with --resume (None: as config.yaml has them), and
+    `--ask-for-help`."""
+    given: dict[str, Any] = {
         name: getattr(args, name) if getattr(args, name) != args.default_of(name) else None
         for name in ("port", "camera")
     }
+    return {**given, "ask_for_help": args.ask_for_help}
 
 
 def _check_alone_with_resume(args: argparse.Namespace) -> None:
@@ -211,7 +214,7 @@ def _check_alone_with_resume(args: argparse.Namespace) -> None:
                 "--" + dest.replace("_", "-"),
                 "given with --resume, where the run keeps the settings of its config.yaml",
                 allowed="--resume FOLDER alone, or with --view, --view-port, --view-host, and "
-                "for a lab run --port and --camera",
+                "for a lab run --port, --camera and --ask-for-help",
             )
 
 

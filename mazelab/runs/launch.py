@@ -48,14 +48,18 @@ def resume_run(
     *,
     port: str | None = None,
     camera: str | None = None,
+    ask_for_help: bool = False,
 ) -> RunSummary:
     """Continue a run from its checkpoint (from the start if it has none); a lab run's robot
-    on another `port`, or its camera as another `camera`, if given (config.yaml then says so)."""
+    on another `port`, or its camera as another `camera`, if given, and the person at the
+    terminal asked for a hand from now on with `ask_for_help` (config.yaml then says so)."""
     if not (folder / CONFIG).exists():
         raise ConfigError("--resume", f"{folder} has no {CONFIG}", allowed="a run folder")
     if (folder / SUMMARY).exists():
         raise ConfigError("--resume", f"{folder} is already complete ({SUMMARY} exists)")
-    config = relocated(RunConfig.read(folder / CONFIG), port=port, camera=camera)
+    config = relocated(
+        RunConfig.read(folder / CONFIG), port=port, camera=camera, ask_for_help=ask_for_help
+    )
     run = open_run(config, folder, resume=True, feed=feed)
     try:
         return run.run(progress)
@@ -63,24 +67,30 @@ def resume_run(
         run.close()
 
 
-def relocated(config: RunConfig, *, port: str | None, camera: str | None) -> RunConfig:
+def relocated(
+    config: RunConfig, *, port: str | None, camera: str | None, ask_for_help: bool = False
+) -> RunConfig:
     """`config` with the lab robot's serial port and the lab's camera where they are now (a
-    USB adapter plugged in again comes back as another device); those given only. Where the
-    robot and camera are found is no setting of the run's: its results do not depend on it."""
+    USB adapter plugged in again comes back as another device), those given only, and with
+    the person at the terminal as its hand if `ask_for_help`. Where the robot and camera are
+    found is no setting of the run's: its results do not depend on it; who sets a stuck
+    robot right decides only whether a run goes on where it would have stopped."""
     given: dict[str, str] = {
         name: value for name, value in (("port", port), ("camera", camera)) if value
     }
+    if ask_for_help:
+        given["ask-for-help"] = "yes"
     if not given:
         return config
     if config.backend != "real":
         raise ConfigError(
             "--" + next(iter(given)),
             f"given with --resume of a --backend {config.backend} run",
-            allowed="--port and --camera for a run of --backend real",
+            allowed="--port, --camera and --ask-for-help for a run of --backend real",
         )
     lab = LabSettings(
         port=given.get("port", config.lab.port),
         camera=given.get("camera", config.lab.camera),
-        ask_for_help=config.lab.ask_for_help,
+        ask_for_help=ask_for_help or config.lab.ask_for_help,
     )
     return dataclasses.replace(config, lab=lab)

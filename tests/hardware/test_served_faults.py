@@ -329,6 +329,25 @@ def test_resume_takes_a_lab_runs_new_port_and_camera_and_refuses_them_for_the_tw
     assert "field '--camera': given with --resume" in capsys.readouterr().err
 
 
+def test_resume_can_ask_the_person_for_help_from_now_on_on_the_real_robot_only(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from mazelab.runs.launch import relocated
+
+    lab = RunConfig(maze="lab-6x6-6", backend="real", lab=LabSettings(port="/dev/ttyUSB0"))
+    helped = relocated(lab, port=None, camera=None, ask_for_help=True)
+    assert helped.lab == LabSettings(port="/dev/ttyUSB0", ask_for_help=True), helped.lab
+    kept = relocated(helped, port="/dev/ttyUSB1", camera=None)
+    assert kept.lab.ask_for_help, "a new port forgot that the person is asked"
+    folder = tmp_path / "twin-run"
+    folder.mkdir()
+    RunConfig(maze="lab-6x6-6").write(folder / "config.yaml")
+    assert main(["run", "--resume", str(folder), "--ask-for-help"]) == 2
+    err = capsys.readouterr().err
+    assert "field '--ask-for-help': given with --resume of a --backend twin run" in err, err
+    assert err.count("\n") == 1, err
+
+
 @pytest.mark.slow
 def test_a_lab_run_whose_robot_falls_silent_resumes_on_another_port(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
