@@ -133,7 +133,7 @@ def open_backend(config: RunConfig, maze: Maze) -> Backend:
             "real",
             serial_link,
             lab_camera,
-            place=PersonAtHand() if config.lab.ask_for_help else None,
+            place=PersonAtHand(can_stand=maze.is_free) if config.lab.ask_for_help else None,
             grab_retries=lambda: lab_camera.grab_retries,
         )
     if config.record:

@@ -31,16 +31,28 @@ class PersonAtHand:
         ask: shows a prompt and returns the person's answer (raises EOFError when no one
             can answer, such as a run whose input is not a terminal).
         out: where the prompt goes (standard error: the progress bar's stream).
+        can_stand: whether the robot can stand on a cell (the maze file's free cells): no
+            one is asked to set it on a cube, as the twin's hand never lifts it onto one.
     """
 
-    def __init__(self, ask: Callable[[str, TextIO], str] = _ask, out: TextIO | None = None) -> None:
+    def __init__(
+        self,
+        ask: Callable[[str, TextIO], str] = _ask,
+        out: TextIO | None = None,
+        can_stand: Callable[[Cell], bool] | None = None,
+    ) -> None:
         self.ask = ask
         self.out = out
+        self.can_stand = can_stand
         self.asked = 0
 
     def __call__(self, cell: Cell, facing: Direction | None, why: str) -> bool:
         """Ask for the robot on `cell`, facing `facing`; True once the person says it is
-        there, False when no one answers (the run then stops, kept, as without a hand)."""
+        there, False when no one answers or the cell is a cube's (the run then stops, kept,
+        as without a hand)."""
+        if self.can_stand is not None and not self.can_stand(cell):
+            log.warning("%s, and no one is asked to set the robot on %s, a cube", why, list(cell))
+            return False
         way = "" if facing is None else f", facing {facing.name} (the way its firmware believes)"
         prompt = (
             f"\nthe robot needs a hand ({why}): set it square on cell {list(cell)}{way}, "

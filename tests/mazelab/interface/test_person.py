@@ -43,6 +43,21 @@ def test_the_person_is_told_the_cell_the_way_and_why() -> None:
     assert person.asked == 2
 
 
+def test_no_one_is_asked_to_set_the_robot_on_a_cube(caplog: pytest.LogCaptureFixture) -> None:
+    maze = load_maze("lab-6x6-6")
+    cube = next(c for c in np.ndindex(maze.rows, maze.cols) if not maze.is_free(c))
+    asked: list[str] = []
+
+    def answer(prompt: str, out: TextIO) -> str:
+        asked.append(prompt)
+        return "\n"
+
+    person = PersonAtHand(answer, io.StringIO(), can_stand=maze.is_free)
+    assert not person(cube, Direction.N, "corrections ran out"), "asked for a cube's cell"
+    assert asked == [] and "a cube" in caplog.text, (asked, caplog.text)  # noqa: PT018
+    assert person(maze.start, Direction.N, "corrections ran out") and len(asked) == 1  # noqa: PT018
+
+
 def test_no_answer_is_no_hand(caplog: pytest.LogCaptureFixture) -> None:
     def nobody(prompt: str, out: TextIO) -> str:
         raise EOFError
@@ -80,7 +95,7 @@ def _run(config: RunConfig, folder: Path, person: bool) -> tuple[RunSummary, lis
         return "\n"
 
     if person:
-        run.loop.corrector.hand.place = PersonAtHand(do_as_asked)
+        run.loop.corrector.hand.place = PersonAtHand(do_as_asked, can_stand=world.maze.is_free)
     try:
         return run.run(), prompts
     finally:
