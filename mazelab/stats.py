@@ -6,6 +6,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -71,6 +72,24 @@ def share_text(successes: int, n: int) -> str:
     """'2 of 3 (21–94%)': a count of `n` and its Wilson 95% interval."""
     low, high = wilson_ci95(successes, n)
     return f"{successes} of {n} ({100 * low:.0f}–{100 * high:.0f}%)"
+
+
+def mean_ci_record(values: Sequence[float], digits: int = 4) -> dict[str, Any]:
+    """{"mean", "ci95", "n"} of `values` (the mean and its 95% half-width, rounded to
+    `digits`), JSON-ready; None for both with no values."""
+    if not values:
+        return {"mean": None, "ci95": None, "n": 0}
+    mean, half = mean_ci95(values)
+    return {"mean": round(mean, digits), "ci95": round(half, digits), "n": len(values)}
+
+
+def share_record(outcomes: Sequence[bool]) -> dict[str, Any]:
+    """{"count", "n", "ci95"}: how many of `outcomes` are true, with the Wilson 95% interval
+    of the share (None with no outcomes), JSON-ready."""
+    if not outcomes:
+        return {"count": 0, "n": 0, "ci95": None}
+    low, high = wilson_ci95(sum(outcomes), len(outcomes))
+    return {"count": sum(outcomes), "n": len(outcomes), "ci95": [round(low, 4), round(high, 4)]}
 
 
 def count_text(n: int, noun: str) -> str:

@@ -8,11 +8,11 @@ from pathlib import Path
 
 from mazelab.errors import ConfigError
 from mazelab.runs.config import RunConfig
-from mazelab.runs.folder import CONFIG, SUMMARY, fresh_folder
+from mazelab.runs.folder import CHECKPOINT, CONFIG, SUMMARY, fresh_folder
 from mazelab.runs.opening import open_run
 from mazelab.runs.run import Progress
 from mazelab.runs.settings import LabSettings
-from mazelab.runs.summary import RunSummary
+from mazelab.runs.summary import RunSummary, read_summary
 from mazelab.view.live import LiveFeed
 
 
@@ -94,3 +94,17 @@ def relocated(
         ask_for_help=ask_for_help or config.lab.ask_for_help,
     )
     return dataclasses.replace(config, lab=lab)
+
+
+def run_or_resume(folder: Path, config: RunConfig) -> RunSummary:
+    """A finished run's summary, or the run of `config` in `folder` carried to its end:
+    resumed from its checkpoint, or started (again, when it was cut short before its first
+    checkpoint: the same seed takes the same steps)."""
+    if (folder / SUMMARY).exists():
+        return read_summary(folder / SUMMARY)
+    if (folder / CHECKPOINT).exists() and (folder / CONFIG).exists():
+        return resume_run(folder)
+    if folder.exists():
+        shutil.rmtree(folder)
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    return start_run(config, folder)[1]

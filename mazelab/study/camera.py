@@ -18,10 +18,11 @@ from mazelab.maze.io import load_maze
 from mazelab.maze.model import INCH_M
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import write_json_atomic
+from mazelab.runs.launch import run_or_resume
 from mazelab.runs.settings import TwinSettings
 from mazelab.seeding import make_rng
 from mazelab.study.piece_log import piece_log
-from mazelab.study.transfer import run_or_resume, settled_trial
+from mazelab.study.transfer import settled_trial
 from mazelab.vision.locator import RobotLocator
 
 log = logging.getLogger(__name__)

@@ -20,7 +20,13 @@ from learners.registry import learner_names
 from mazelab.errors import ConfigError
 from mazelab.maze.io import load_maze
 from mazelab.runs.folder import write_json_atomic
-from mazelab.stats import count_text, mean_ci95, mean_ci_text, share_text, wilson_ci95
+from mazelab.stats import (
+    count_text,
+    mean_ci_record,
+    mean_ci_text,
+    share_record,
+    share_text,
+)
 from mazelab.study.aggregate import Record
 from mazelab.study.camera import RESULT, CameraSpec
 from mazelab.study.executors import Executor
@@ -78,35 +84,16 @@ def run_camera(
     retry_failed: bool = False,
 ) -> dict[str, Any]:
     """Every piece of `study` into `folder`; the report at the end."""
-    specs = study.plan(folder)
-    wanted = study.as_dict()
-    ordered = run_planned(folder, wanted, specs, RESULT, executor, progress, retry_failed)
+    head, ordered = run_planned(study, folder, RESULT, executor, progress, retry_failed)
     groups = group_by_profile(ordered, study.profiles)
     summary = {
-        "study": {**study.as_dict(), "executor": executor.name},
-        "runs": len(specs),
-        "failed": sum(r["status"] != "ok" for r in ordered),
+        **head,
         "groups": groups,
     }
     write_runs_csv(ordered, folder / "runs.csv")
     write_json_atomic(folder / "summary.json", summary, indent=2)
     (folder / "report.md").write_text(markdown(study, groups, ordered), encoding="utf-8")
     return summary
-
-
-def _stat(values: Sequence[float]) -> dict[str, Any]:
-    if not values:
-        return {"mean": None, "ci95": None, "n": 0}
-    mean, half = mean_ci95(values)
-    return {"mean": round(mean, 4), "ci95": round(half, 4), "n": len(values)}
-
-
-def _share(outcomes: Sequence[bool]) -> dict[str, Any]:
-    """How many of the runs did it, with the Wilson 95% interval of the share."""
-    if not outcomes:
-        return {"count": 0, "n": 0, "ci95": None}
-    low, high = wilson_ci95(sum(outcomes), len(outcomes))
-    return {"count": sum(outcomes), "n": len(outcomes), "ci95": [round(low, 4), round(high, 4)]}
 
 
 def group_by_profile(records: Sequence[Record], profiles: Sequence[str]) -> dict[str, Any]:
@@ -122,14 +109,16 @@ def group_by_profile(records: Sequence[Record], profiles: Sequence[str]) -> dict
             "runs": len(ok),
             "failed": sum(r["profile"] == profile and r["status"] != "ok" for r in records),
             **{
-                f"walk_{kind}": _stat([w[kind] / n for w, n in zip(walks, moves, strict=True)])
+                f"walk_{kind}": mean_ci_record(
+                    [w[kind] / n for w, n in zip(walks, moves, strict=True)]
+                )
                 for kind in ("right", "wrong", "not_found")
             },
             "walk_wrong_total": sum(w["wrong"] for w in walks),
-            "corrections": _stat([r["corrections"] for r in ok]),
-            "not_seen": _stat([r["not_seen"] for r in ok]),
-            "total_actions": _stat([r["total_actions"] for r in ok]),
-            "on_shortest": _share([bool(r["on_shortest"]) for r in ok]),
+            "corrections": mean_ci_record([r["corrections"] for r in ok]),
+            "not_seen": mean_ci_record([r["not_seen"] for r in ok]),
+            "total_actions": mean_ci_record([r["total_actions"] for r in ok]),
+            "on_shortest": share_record([bool(r["on_shortest"]) for r in ok]),
         }
     return groups
 

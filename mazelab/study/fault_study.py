@@ -22,7 +22,13 @@ from learners.registry import learner_names
 from mazelab.errors import ConfigError
 from mazelab.maze.io import load_maze
 from mazelab.runs.folder import write_json_atomic
-from mazelab.stats import count_text, mean_ci95, mean_ci_text, share_text, wilson_ci95
+from mazelab.stats import (
+    count_text,
+    mean_ci_record,
+    mean_ci_text,
+    share_record,
+    share_text,
+)
 from mazelab.study.aggregate import Record
 from mazelab.study.executors import Executor
 from mazelab.study.fault_plot import plot_faults
@@ -83,15 +89,11 @@ def run_faults(
     retry_failed: bool = False,
 ) -> dict[str, Any]:
     """Every piece of `study` into `folder`; the report at the end."""
-    specs = study.plan(folder)
-    wanted = study.as_dict()
-    ordered = run_planned(folder, wanted, specs, RESULT, executor, progress, retry_failed)
+    head, ordered = run_planned(study, folder, RESULT, executor, progress, retry_failed)
     labels = [fault.label for fault in study.faults]
     by_fault = {label: outcome([r for r in ordered if r["fault"] == label]) for label in labels}
     summary: dict[str, Any] = {
-        "study": {**study.as_dict(), "executor": executor.name},
-        "runs": len(specs),
-        "failed": sum(r["status"] != "ok" for r in ordered),
+        **head,
         "by_fault": by_fault,
         "by_maze_and_fault": {
             f"{maze} {label}": outcome(
@@ -117,28 +119,14 @@ def outcome(records: Sequence[Record]) -> dict[str, Any]:
     return {
         "runs": len(done),
         "failed": len(records) - len(done),
-        "finished": _share([bool(r["finished"]) for r in done]),
-        "on_shortest": _share([bool(r["on_shortest"]) for r in done]),
-        "corrections": _stat([r["corrections"] for r in done]),
-        "interventions": _stat([r["interventions"] for r in done]),
+        "finished": share_record([bool(r["finished"]) for r in done]),
+        "on_shortest": share_record([bool(r["on_shortest"]) for r in done]),
+        "corrections": mean_ci_record([r["corrections"] for r in done]),
+        "interventions": mean_ci_record([r["interventions"] for r in done]),
         "corrections_total": sum(r["corrections"] for r in done),
         "interventions_total": sum(r["interventions"] for r in done),
         "stops": dict(sorted(stops.items())),
     }
-
-
-def _share(outcomes: Sequence[bool]) -> dict[str, Any]:
-    if not outcomes:
-        return {"count": 0, "n": 0, "ci95": None}
-    low, high = wilson_ci95(sum(outcomes), len(outcomes))
-    return {"count": sum(outcomes), "n": len(outcomes), "ci95": [round(low, 4), round(high, 4)]}
-
-
-def _stat(values: Sequence[float]) -> dict[str, Any]:
-    if not values:
-        return {"mean": None, "ci95": None, "n": 0}
-    mean, half = mean_ci95(values)
-    return {"mean": round(mean, 4), "ci95": round(half, 4), "n": len(values)}
 
 
 CSV_FIELDS = ("finished", "on_shortest", "trials_done", "total_actions", "final_path",

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import json
 import logging
-import shutil
 import time
 from collections import Counter
 from dataclasses import dataclass
@@ -18,10 +17,10 @@ from mazelab.interface.records import RecordKind
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
-from mazelab.runs.folder import CHECKPOINT, STEPS, SUMMARY, write_json_atomic
+from mazelab.runs.folder import STEPS, write_json_atomic
+from mazelab.runs.launch import run_or_resume
 from mazelab.runs.settings import TwinSettings
 from mazelab.study.piece_log import piece_log
-from mazelab.study.transfer import run_or_resume
 
 log = logging.getLogger(__name__)
 RESULT = "result.json"
@@ -155,9 +154,6 @@ def execute_fault(spec: FaultSpec) -> dict[str, Any]:
 def _execute_fault_piece(spec: FaultSpec) -> dict[str, Any]:
     started = time.perf_counter()
     run = spec.folder / "run"
-    if run.exists() and not (run / SUMMARY).exists() and not (run / CHECKPOINT).exists():
-        shutil.rmtree(run)  # stopped before its first checkpoint: it starts over, as a resume would
-    spec.folder.mkdir(parents=True, exist_ok=True)
     shortest = shortest_path_length(load_maze(spec.maze))
     try:
         try:

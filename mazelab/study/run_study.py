@@ -108,20 +108,27 @@ def run_pieces(
 
 
 def run_planned(
+    study: Any,
     folder: Path,
-    wanted: dict[str, Any],
-    specs: list[Any],
     result_name: str,
     executor: Executor,
     progress: Progress | None = None,
     retry_failed: bool = False,
-) -> list[Record]:
-    """Claim `folder` for the study `wanted` describes, run its `specs` (those without a
-    `result_name` record yet) and return every spec's record, in the plan's order."""
-    claim_folder(folder, wanted)
+) -> tuple[dict[str, Any], list[Record]]:
+    """Claim `folder` for `study` (with `as_dict()` and `plan(folder)`), run the pieces of its
+    plan without a `result_name` record yet; the summary's head (the study, its executor,
+    the pieces and how many failed) and every piece's record, in the plan's order."""
+    claim_folder(folder, study.as_dict())
+    specs = study.plan(folder)
     records: dict[str, Record] = {}
     run_pieces(specs, result_name, executor, records, len(specs), progress, retry_failed)
-    return [records[spec.key] for spec in specs]
+    ordered = [records[spec.key] for spec in specs]
+    head = {
+        "study": {**study.as_dict(), "executor": executor.name},
+        "runs": len(specs),
+        "failed": sum(r["status"] != "ok" for r in ordered),
+    }
+    return head, ordered
 
 
 def finished_record(path: Path, retry_failed: bool) -> Record | None:

@@ -16,10 +16,9 @@ from mazelab.maze.generate import move_obstacles
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze, save_maze
 from mazelab.runs.config import RunConfig
-from mazelab.runs.folder import CHECKPOINT, CONFIG, SUMMARY, write_json_atomic
-from mazelab.runs.launch import resume_run, start_run
+from mazelab.runs.folder import write_json_atomic
+from mazelab.runs.launch import run_or_resume
 from mazelab.runs.settings import TwinSettings
-from mazelab.runs.summary import RunSummary, read_summary
 from mazelab.seeding import make_rng
 from mazelab.simulation.simulate import SimulationConfig, run_one
 from mazelab.study.piece_log import piece_log
@@ -144,15 +143,6 @@ def _twin_run(spec: TransferSpec) -> dict[str, Any]:
         "collisions": summary["touches"],
         "same_layout": (summary.get("warm_start") or {}).get("same_layout"),
     }
-
-
-def run_or_resume(folder: Path, config: RunConfig) -> RunSummary:
-    """A finished run's summary, or the run (resumed if a checkpoint is there)."""
-    if (folder / SUMMARY).exists():
-        return read_summary(folder / SUMMARY)
-    if (folder / CHECKPOINT).exists() and (folder / CONFIG).exists():
-        return resume_run(folder)
-    return start_run(config, folder)[1]
 
 
 def settled_trial(actions_per_trial: list[int], shortest: int) -> int | None:

@@ -24,7 +24,7 @@ from learners.registry import learner_names
 from mazelab.errors import ConfigError
 from mazelab.maze.io import load_maze
 from mazelab.runs.folder import write_json_atomic
-from mazelab.stats import count_text, mean_ci95, mean_ci_text
+from mazelab.stats import count_text, mean_ci_record, mean_ci_text
 from mazelab.study.aggregate import Record
 from mazelab.study.executors import Executor
 from mazelab.study.plan import without_ideal_camera
@@ -129,13 +129,6 @@ def write_runs_csv(records: Sequence[Record], path: Path) -> None:
             writer.writerow([*row, *(result.get(k) for k in CSV_RESULT), r["seconds"]])
 
 
-def _stat(values: Sequence[float]) -> dict[str, Any]:
-    if not values:
-        return {"mean": None, "ci95": None, "n": 0}
-    mean, half = mean_ci95(values)
-    return {"mean": round(mean, 3), "ci95": round(half, 3), "n": len(values)}
-
-
 def group_transfer(records: Sequence[Record]) -> dict[str, Any]:
     """Per learner and k: each metric warm and cold (mean ± 95% CI), and the share of actions
     saved, per seed (1 − warm / cold, paired by seed) with its CI."""
@@ -151,14 +144,14 @@ def group_transfer(records: Sequence[Record]) -> dict[str, Any]:
                 group[mode] = {}
                 for metric in METRICS:
                     values = [v[metric] for v in results.values() if v[metric] is not None]
-                    group[mode][metric] = _stat(values)
+                    group[mode][metric] = mean_ci_record(values, 3)
                 settled = [v["settled_trial"] is not None for v in results.values()]
                 group[mode]["settled_share"] = sum(settled) / max(len(settled), 1)
             seeds = sorted(set(by_mode["warm"]) & set(by_mode["cold"]))
-            group["saved"] = _stat([
+            group["saved"] = mean_ci_record([
                 1 - by_mode["warm"][s]["total_actions"] / by_mode["cold"][s]["total_actions"]
                 for s in seeds
-            ])  # fmt: skip
+            ], 3)  # fmt: skip
             groups[f"{learner} k={k}"] = {"learner": learner, "moved": k, **group}
     return groups
 

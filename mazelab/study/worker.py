@@ -4,7 +4,6 @@ the IR characterisation of its surfaces, and a result record written beside it."
 from __future__ import annotations
 
 import logging
-import shutil
 import time
 from typing import Any
 
@@ -14,10 +13,10 @@ from mazelab.interface.records import RecordKind
 from mazelab.maze.io import load_maze
 from mazelab.maze.model import Maze
 from mazelab.runs.config import RunConfig
-from mazelab.runs.folder import CHECKPOINT, SUMMARY, StepLog, write_json_atomic
-from mazelab.runs.launch import resume_run, start_run
+from mazelab.runs.folder import StepLog, write_json_atomic
+from mazelab.runs.launch import run_or_resume
 from mazelab.runs.settings import TwinSettings
-from mazelab.runs.summary import RunSummary, read_summary
+from mazelab.runs.summary import RunSummary
 from mazelab.study.piece_log import piece_log
 from mazelab.study.plan import RunSpec
 
@@ -54,14 +53,6 @@ def _execute_piece(spec: RunSpec) -> dict[str, Any]:
 
 
 def _learning_run(spec: RunSpec) -> RunSummary:
-    folder = spec.folder / "run"
-    if (folder / SUMMARY).exists():
-        return read_summary(folder / SUMMARY)
-    if (folder / CHECKPOINT).exists():
-        return resume_run(folder)
-    if folder.exists():  # cut short before its first checkpoint: start it again
-        shutil.rmtree(folder)
-    folder.parent.mkdir(parents=True, exist_ok=True)
     config = RunConfig(
         maze=spec.maze, learner=spec.learner, trials=spec.trials, seed=spec.seed,
         preset=spec.preset, fsync=False,
@@ -70,7 +61,7 @@ def _learning_run(spec: RunSpec) -> RunSummary:
             camera_profile=spec.camera_profile,
         ),
     )  # fmt: skip
-    return start_run(config, folder)[1]
+    return run_or_resume(spec.folder / "run", config)
 
 
 def _curves(spec: RunSpec) -> dict[str, list[float]]:
