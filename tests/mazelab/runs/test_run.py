@@ -375,3 +375,17 @@ def test_a_resume_removes_physics_files_the_checkpoint_does_not_name(
     assert not stray.exists(), "the stray physics file is still there"
     final = json.loads((folder / "checkpoint.json").read_text())["twin_bullet"]
     assert sorted(f.name for f in folder.glob("twin-*.bullet")) == [final]
+
+
+@pytest.mark.slow
+def test_a_study_run_cut_short_before_its_first_checkpoint_starts_over(tmp_path: Path) -> None:
+    from mazelab.runs.launch import run_or_resume
+
+    config = RunConfig(maze="lab-6x6-6", learner="env-dyna", trials=2, seed=0)
+    whole = run_or_resume(tmp_path / "whole", config)
+    cut = tmp_path / "cut"
+    cut.mkdir()
+    (cut / "steps.jsonl").write_text('{"kind": "hello"}\n', encoding="utf-8")  # killed early
+    again = run_or_resume(cut, config)
+    assert again["actions_per_trial"] == whole["actions_per_trial"], "the same seed, other steps"
+    assert run_or_resume(cut, config) == again, "a finished run is read back, not run again"
