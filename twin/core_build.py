@@ -23,7 +23,8 @@ from mazelab.errors import DeviceError
 
 log = logging.getLogger(__name__)
 SOURCES = (
-    "protocol.c", "robot_core.c", "motion.c", "requests.c", "state_io.c", "host_build.c"
+    "protocol.c", "robot_core.c", "motion.c", "align.c", "tick.c", "requests.c", "state_io.c",
+    "host_build.c",
 )  # fmt: skip
 FLAGS = ("-shared", "-fPIC", "-O2", "-fwrapv", "-std=c99")
 

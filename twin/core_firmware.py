@@ -23,8 +23,9 @@ from typing import Any
 import numpy as np
 
 from mazelab.directions import Direction
+from mazelab.link.frames import MsgType
 from mazelab.link.messages import decode_readings
-from mazelab.link.results import MoveOutcome, MoveResult, Readings
+from mazelab.link.results import AlignOutcome, AlignResult, MoveOutcome, MoveResult, Readings
 from twin.core_library import CoreLibrary, core_library
 from twin.core_parser_view import CoreParserView
 from twin.world import TwinWorld
@@ -207,7 +208,8 @@ class CoreFirmware:
                 self.world.step()
                 break
             if core.phase.value == 0:
-                self.move_log.append(int(core.last_command_id.value))
+                if core.job_type.value == MsgType.MOVE:  # an ALIGN is no move
+                    self.move_log.append(int(core.last_command_id.value))
                 break
         return self._take_tx(core)
 
@@ -241,6 +243,20 @@ class CoreFirmware:
             core.lib.sense_payload()  # the readings the reply was made from
             readings = decode_readings(bytes(core.payload[:9]))
         return MoveResult(outcome, readings, self.world.clock.now_s - started)
+
+    def align(self) -> AlignResult:
+        """Run one ALIGN to its end without the link; its readings are read right after it."""
+        started = self.world.clock.now_s
+        self._direct_id = (self._direct_id + 1) & 0xFF
+        with self.active() as core:
+            core.lib.core_start_align(self._direct_id, -1)
+            while core.phase.value != 0:
+                self._tick(core)
+            core.tx_len.value = 0
+            outcome = AlignOutcome(core.outcome.value)
+            core.lib.sense_payload()
+            readings = decode_readings(bytes(core.payload[:9]))
+        return AlignResult(outcome, readings, self.world.clock.now_s - started)
 
     # -- sensors in, servos out ---------------------------------------------------------------
     def _read(self, core: CoreLibrary, needs: int) -> None:

@@ -30,6 +30,7 @@ class CoreLibrary:
         self.trim = ctypes.c_int.in_dll(lib, "trim")
         self.boot_id = ctypes.c_int.in_dll(lib, "boot_id")
         self.last_command_id = ctypes.c_int.in_dll(lib, "last_command_id")
+        self.job_type = ctypes.c_int.in_dll(lib, "job_type")
         self.payload = (ctypes.c_int * 16).in_dll(lib, "payload_out")
         self.stats = {
             name: ctypes.c_int.in_dll(lib, f"stat_{name}")

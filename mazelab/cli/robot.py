@@ -1,5 +1,5 @@
-"""`mazelab robot --port PORT hello|sense|move DIR|stop|status|trim [PER_MILLE]|ping [N]`:
-the lab's link check, and the servo trim read or set."""
+"""`mazelab robot --port PORT hello|sense|move DIR|align|stop|status|trim [PER_MILLE]|ping [N]`:
+the lab's link check, a robot squared on the grid, and the servo trim read or set."""
 
 from __future__ import annotations
 
@@ -10,7 +10,13 @@ from mazelab.cli.lists import add_baud_option, non_negative_int, positive_int
 from mazelab.directions import Direction
 from mazelab.errors import ConfigError
 from mazelab.interface.backends import serial_link
-from mazelab.interface.manual import format_readings, format_status, parse_trim, set_trim_text
+from mazelab.interface.manual import (
+    align_text,
+    format_readings,
+    format_status,
+    parse_trim,
+    set_trim_text,
+)
 from mazelab.link.client import RetryPolicy, RobotClient
 from mazelab.link.messages import TRIM_LIMIT_PER_MILLE
 from mazelab.link.ping import ping, ping_lines
@@ -29,7 +35,9 @@ def register(sub: Any) -> None:
         default=3,
         help="retries after a silent timeout before giving up (%(default)s)",
     )
-    p.add_argument("command", choices=["hello", "sense", "move", "stop", "status", "trim", "ping"])
+    p.add_argument(
+        "command", choices=["hello", "sense", "move", "align", "stop", "status", "trim", "ping"]
+    )
     p.add_argument(
         "value", nargs="?", metavar="DIRECTION|PER_MILLE|N",
         help="move: N, E, S or W; trim: the servo trim to set, per mille of speed "
@@ -89,6 +97,8 @@ def _robot(args: argparse.Namespace) -> int:
                 f"move {direction.name}: {result.outcome.name} in {result.duration_s:.2f} s; "
                 f"heading {result.readings.heading.name}"
             )
+        elif args.command == "align":
+            print(align_text(client))
         elif args.command == "stop":
             client.stop()
             print("stopped")

@@ -24,6 +24,12 @@ def _reboots(summary: RunSummary) -> str:
     return f", robot reboots {seen} (each greeted again)" if seen else ""
 
 
+def _aligns(summary: RunSummary) -> str:
+    """The robot's ALIGNs (it squared itself), when there were any."""
+    made = summary.get("aligns", 0)
+    return f" (the robot squared itself {made} times, ALIGN)" if made else ""
+
+
 def _echoes(summary: RunSummary) -> str:
     """The host's own frames heard back, when there were any (none counted before 0.24.0)."""
     heard = summary["link"].get("echoes", 0)
@@ -52,7 +58,9 @@ def summary_text(summary: RunSummary) -> str:
             if path is None
             else f"{path} (shortest {summary['shortest_path']})"
         ),
-        f"corrections {summary['corrections']}, interventions {summary['interventions']}, "
+        f"corrections {summary['corrections']}, interventions {summary['interventions']}"
+        + _aligns(summary)
+        + ", "
         f"refused moves {summary['blocked']} (the IR saw an obstacle), "
         f"collisions {summary['touches']} (the bumper), timeouts {_timeouts(summary)}, "
         f"link retries {summary['link']['retries']}, CRC errors {summary['link']['crc_errors']}"

@@ -2,10 +2,9 @@
 the moves that bring it to the cell the learner believes it is in.
 
 A correction routes over cells the camera has seen the robot in, around moves refused twice;
-a robot standing past a line's reach backs out the far side first; one standing off its cell
-centre drives out and back across the tape on that axis. When corrections run out, a lab
-assistant's hand (the twin only) may lift the robot where it belongs.
-"""
+a robot past a line's reach backs out the far side first; one off its cell centre drives out
+and back across the tape on that axis; one that refuses every way squares itself. When that
+fails, a lab hand (the twin's, or a person asked) may lift the robot where it belongs."""
 
 from __future__ import annotations
 
@@ -22,6 +21,7 @@ from mazelab.interface.lab_hand import LabHand, Place
 from mazelab.interface.records import RecordKind
 from mazelab.interface.routes import first_step, off_border
 from mazelab.interface.sight import Sight
+from mazelab.interface.squaring import SelfSquaring
 from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
 from mazelab.link.port import Link
@@ -30,8 +30,7 @@ from mazelab.link.results import REFUSALS, MoveOutcome, MoveResult, Readings
 log = logging.getLogger(__name__)
 RECENTRE_CELLS = 0.07  # 0.42 in of a 6-in cell: beyond this the robot drives out and back
 SKIP_LINE_CELLS = 0.15  # this far toward a side, the line sensors are at its tape already
-# refusals in a row toward cells the robot has stood in: it stands askew or is wedged
-REFUSALS_BEFORE_A_HAND = 8
+REFUSALS_BEFORE_A_HAND = 8  # refusals in a row toward cells stood in: askew, or wedged
 
 
 class CorrectionError(MazelabError):
@@ -53,11 +52,10 @@ class Corrector:
             counters and phase times this changes.
         max_corrections: commands to try before a hand is lent, or the run stops.
         record: the step log's hook (every command is logged before and after).
-        place: a lab assistant's hand that lifts the robot onto a cell (the twin only);
-            False where the robot cannot stand (a cube's cell), and it is not lifted.
+        place: a lab hand that lifts the robot onto a cell (`lab_hand.Place`).
         max_interventions: how often that hand may be lent in a run.
-        in_bounds: whether a cell is on the maze (its border is what the IR must see); without
-            it a refusal's readings are not matched against the map.
+        in_bounds: whether a cell is on the maze (the IR must see its border); without it a
+            refusal's readings are not matched against the map.
     """
 
     def __init__(
@@ -81,6 +79,7 @@ class Corrector:
         self.hand = LabHand(place, max_interventions, sight)
         self.in_bounds = in_bounds
         self.heading = HeadingBelief(in_bounds)
+        self.squaring = SelfSquaring(client, self._record_if, partial(self.timed, "correction"))
         client.on_reboot = self._robot_rebooted
 
     def _robot_rebooted(self, turned: int) -> None:
@@ -273,7 +272,7 @@ class Corrector:
         offset = None if start is None else (round(start[0], 4), round(start[1], 4))
         st.pending_move = (cell, int(physical), offset) if moved and offset is not None else None
         if moved:
-            st.refusals_in_a_row = 0
+            st.refusals_in_a_row = st.aligns_since_moved = 0
         elif result.outcome in REFUSALS and physical.step(cell) in st.known_free:
             self._refused_toward_free(cell, result.readings)
         return result
@@ -281,8 +280,8 @@ class Corrector:
     def _refused_toward_free(self, cell: Cell, readings: Readings) -> None:
         """A move from `cell` toward a cell the robot has stood in was refused: no obstacle,
         so the heading belief may be off (`HeadingBelief.after_refusal`). After
-        REFUSALS_BEFORE_A_HAND in a row, a hand sets the robot square on `cell`; with none
-        left, CorrectionError."""
+        REFUSALS_BEFORE_A_HAND in a row, the robot squares itself (`SelfSquaring`) or, if it
+        did since it last moved, a hand sets it square on `cell`; with none, CorrectionError."""
         st = self.state
         st.refusals_in_a_row += 1
         log.info("a move from %s refused toward a cell stood in (%d in a row)", cell,
@@ -291,6 +290,8 @@ class Corrector:
         if st.refusals_in_a_row < REFUSALS_BEFORE_A_HAND:
             return
         st.refusals_in_a_row = 0
+        if self.squaring.square(st, cell, self.heading):
+            return
         if not self._lend_a_hand(cell, cell, f"{REFUSALS_BEFORE_A_HAND} refusals in a row"):
             raise CorrectionError(
                 f"the robot on {list(cell)} refused {REFUSALS_BEFORE_A_HAND} moves in a row "

@@ -8,6 +8,7 @@ import logging
 from mazelab.directions import Direction
 from mazelab.errors import ConfigError, MazelabError, ProtocolError
 from mazelab.interface.backends import Backend
+from mazelab.interface.squaring import knows_align
 from mazelab.link.client import RobotClient
 from mazelab.link.messages import (
     TRIM_LIMIT_PER_MILLE,
@@ -24,7 +25,8 @@ log = logging.getLogger(__name__)
 HELP = (
     "commands: n | e | s | w (move one cell), sense (all sensors), where (camera), "
     "status (moves, servo trim), trim [PER_MILLE] (read or set the servo trim; 0 forgets "
-    "it), stop, link (statistics), help, quit"
+    "it), align (a full turn on the spot, then square on the grid), stop, link (statistics), "
+    "help, quit"
 )
 
 
@@ -67,6 +69,22 @@ def set_trim_text(client: RobotClient, trim_per_mille: int | None) -> str:
             f"{exc}: firmware {client.firmware} knows no TRIM (core version 5 and later do); "
             "load the firmware again to forget its trim"
         ) from None
+
+
+def align_text(client: RobotClient, turned: int = 0) -> str:
+    """ALIGN the robot and say how it ended, for a robot whose own heading frame a reboot
+    `turned`; firmware without ALIGN (before c6) is a ProtocolError that says so."""
+    if not knows_align(client.firmware):
+        raise ProtocolError(
+            f"firmware {client.firmware} knows no ALIGN (core version 6 and later do): load "
+            "the firmware again"
+        )
+    result = client.align()
+    return (
+        f"align: {result.outcome.name} in {result.duration_s:.2f} s, heading "
+        f"{result.readings.heading.turned(turned).name}, IR detected "
+        f"{list(result.readings.ir_detected)}"
+    )
 
 
 def parse_trim(text: str) -> int:
@@ -122,6 +140,7 @@ class ManualSession:
             "sense": lambda: format_readings(self.client.sense(), self.turned),
             "where": self.where,
             "status": lambda: format_status(self.client.status()),
+            "align": lambda: align_text(self.client, self.turned) + "\n" + self.where(),
             "stop": self._stop,
             "link": self._link,
         }

@@ -30,6 +30,8 @@ class RecordKind(StrEnum):
     RECENTRE_NEEDED = "recentre_needed"
     INTERVENTION = "intervention"  # the lab assistant lifted the robot
     HEADING = "heading"  # the robot's heading belief found off
+    ALIGN = "align"  # before an ALIGN: the robot squares itself on the grid
+    ALIGN_RESULT = "align_result"
 
     @property
     def result(self) -> RecordKind:
@@ -45,6 +47,7 @@ _RESULTS = {
     RecordKind.CORRECTION: RecordKind.CORRECTION_RESULT,
     RecordKind.RECENTRE: RecordKind.RECENTRE_RESULT,
     RecordKind.RETURN: RecordKind.RETURN_RESULT,
+    RecordKind.ALIGN: RecordKind.ALIGN_RESULT,
 }
 COMMAND_INTENTS = frozenset(_RESULTS)
 """Record kinds written just before a command goes to the robot."""

@@ -21,7 +21,7 @@ COUNTERS = (
     "recentres",
     "interventions",
 )  # 0.10.0's checkpoints list these, in this order
-ADDED_COUNTERS = ("timeouts_arrived",)  # since 0.21.0; 0 in an older checkpoint
+ADDED_COUNTERS = ("timeouts_arrived", "aligns", "aligns_since_moved")  # since 0.21.0, 0.26.0
 
 
 @dataclass
@@ -45,6 +45,8 @@ class LoopState:
     gave_up: int = 0
     recentres: int = 0
     interventions: int = 0
+    aligns: int = 0  # ALIGNs: the robot squared itself on the grid
+    aligns_since_moved: int = 0
     heading_offset: int = 0  # quarter turns the robot's real heading is ahead of its belief
     heading_fixes: int = 0
     # the last MOVED: from cell, physical direction, its start's offset (cells E, S) there

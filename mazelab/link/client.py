@@ -32,6 +32,8 @@ from mazelab.link.messages import (
     HelloReply,
     MoveReply,
     StatusReply,
+    align_payload,
+    decode_align_reply,
     decode_hello_reply,
     decode_move_reply,
     decode_readings,
@@ -44,7 +46,7 @@ from mazelab.link.messages import (
 from mazelab.link.parser import FrameParser
 from mazelab.link.port import Link, LinkStats
 from mazelab.link.replies import NoReply, await_reply
-from mazelab.link.results import MoveResult, Readings
+from mazelab.link.results import AlignResult, MoveResult, Readings
 
 log = logging.getLogger(__name__)
 DEFAULT_MOTION_LIMIT_S = 6.0
@@ -65,6 +67,7 @@ class RetryPolicy:
     motion_limit_s: float = DEFAULT_MOTION_LIMIT_S
     drive_expected_s: float = 2.2
     quarter_turn_expected_s: float = 0.6
+    align_expected_s: float = 3.5
 
 
 class RobotClient:
@@ -132,6 +135,18 @@ class RobotClient:
         reply: MoveReply = decode_move_reply(frame.payload)
         self.heading = reply.heading
         return MoveResult(reply.outcome, reply.readings(), self.link.now_s() - started)
+
+    def align(self) -> AlignResult:
+        """Have the robot turn a full turn on the spot and square itself on the grid's nearest
+        way (firmware c6 on; older firmware: ProtocolError). The reply's heading is the
+        firmware's belief after the quarter turns it made."""
+        started = self.link.now_s()
+        frame = self._command(
+            MsgType.ALIGN, align_payload(self._seq), motion_s=self.policy.align_expected_s
+        )
+        outcome, reply = decode_align_reply(frame.payload)
+        self.heading = reply.heading
+        return AlignResult(outcome, reply.readings(), self.link.now_s() - started)
 
     def stop(self) -> None:
         """Motors off, abandoning any motion."""

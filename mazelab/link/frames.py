@@ -48,6 +48,7 @@ class MsgType(WireCode):
     STOP = 0x04
     STATUS = 0x05
     TRIM = 0x06  # since core version 5
+    ALIGN = 0x07  # since core version 6
     BUSY = 0x0E
     ERROR = 0x0F
 
@@ -68,7 +69,7 @@ REQUEST_PAYLOAD_BYTES = {
 }  # fmt: skip
 REPLY_PAYLOAD_BYTES = {
     MsgType.SENSE: 9, MsgType.MOVE: 3, MsgType.STOP: 0, MsgType.STATUS: 5, MsgType.TRIM: 1,
-    MsgType.BUSY: 1, MsgType.ERROR: 1,
+    MsgType.ALIGN: 3, MsgType.BUSY: 1, MsgType.ERROR: 1,
 }  # fmt: skip
 OLDER_REPLY_PAYLOAD_BYTES = {MsgType.STATUS: 4}  # firmware before c3: no trim
 

@@ -1,5 +1,5 @@
-"""The protocol's message payloads: HELLO, MOVE, readings, move outcome, STATUS and TRIM,
-each with its encoder and decoder. Pure, no I/O; the frames around them are in `protocol`."""
+"""The protocol's message payloads: HELLO, MOVE, readings, move outcome, STATUS, TRIM and
+ALIGN, each with its encoder and decoder. Pure, no I/O; the frames around them are in `protocol`."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from mazelab.directions import Direction
 from mazelab.link.frames import MAX_PAYLOAD, PROTOCOL_VERSION
-from mazelab.link.results import MoveOutcome, Readings
+from mazelab.link.results import AlignOutcome, MoveOutcome, Readings
 
 
 @dataclass(frozen=True)
@@ -131,17 +131,35 @@ def encode_move_reply(reply: MoveReply) -> bytes:
 def decode_move_reply(payload: bytes) -> MoveReply:
     """Inverse of `encode_move_reply`."""
     _need(payload, 3, "MOVE reply", exact=True)
-    det = _unbits(payload[2], 8)
     if not MoveOutcome.known(payload[1] & 0x0F):
         raise ValueError(f"MOVE reply with unknown outcome {payload[1] & 0x0F}")
+    return _motion_reply(payload, MoveOutcome(payload[1] & 0x0F))
+
+
+def _motion_reply(payload: bytes, outcome: MoveOutcome) -> MoveReply:
+    det = _unbits(payload[2], 8)
     return MoveReply(
         payload[0],
-        MoveOutcome(payload[1] & 0x0F),
+        outcome,
         Direction(payload[1] >> 4 & 0x03),
         (det[0], det[1], det[2], det[3]),
         (det[4], det[5], det[6]),
         det[7],
     )
+
+
+def align_payload(command_id: int) -> bytes:
+    """ALIGN request payload (1 byte): the command id its reply echoes."""
+    return bytes([command_id & 0xFF])
+
+
+def decode_align_reply(payload: bytes) -> tuple[AlignOutcome, MoveReply]:
+    """An ALIGN reply: a MOVE reply's 3 bytes, with an ALIGN's outcome (the MoveReply's
+    outcome field holds the same code as a MoveOutcome)."""
+    _need(payload, 3, "ALIGN reply", exact=True)
+    if not AlignOutcome.known(payload[1] & 0x0F):
+        raise ValueError(f"ALIGN reply with unknown outcome {payload[1] & 0x0F}")
+    return AlignOutcome(payload[1] & 0x0F), _motion_reply(payload, MoveOutcome(payload[1] & 0x0F))
 
 
 @dataclass(frozen=True)

@@ -20,6 +20,14 @@ class MoveOutcome(WireCode):
     TIMEOUT = 3  # the command ran past its time limit (e.g. no line found); motors stopped
 
 
+class AlignOutcome(WireCode):
+    """How an ALIGN ended (firmware c6 on)."""
+
+    SQUARED = 0  # turned a full turn and onto the grid's nearest way
+    NO_EDGE = 1  # the front IR saw nothing change all round: left where it began
+    TIMEOUT = 3  # the watchdog stopped it
+
+
 REFUSALS = frozenset({MoveOutcome.BLOCKED, MoveOutcome.BUMPED})  # the robot did not go
 
 READINGS_FIELDS = ("ir_counts", "ir_detected", "line_counts", "line_detected", "touch", "heading")
@@ -75,5 +83,14 @@ class MoveResult:
     """The outcome of one MOVE and the readings taken after it."""
 
     outcome: MoveOutcome
+    readings: Readings
+    duration_s: float
+
+
+@dataclass(frozen=True)
+class AlignResult:
+    """The outcome of one ALIGN and the detections after it (its heading the new belief)."""
+
+    outcome: AlignOutcome
     readings: Readings
     duration_s: float

@@ -63,6 +63,7 @@ class RunSummary(RobotNotes):
     corrections: int
     recentres: int
     interventions: int
+    aligns: int  # the robot squared itself (ALIGN; since 0.26.0)
     heading_fixes: int
     bumps: int
     blocked: int
@@ -151,6 +152,7 @@ def run_summary(
         "corrections": st.corrections,
         "recentres": st.recentres,
         "interventions": st.interventions,
+        "aligns": st.aligns,
         "heading_fixes": st.heading_fixes,
         "bumps": st.bumps,
         "blocked": st.blocked,

@@ -113,7 +113,8 @@ def run_faults(
 
 def outcome(records: Sequence[Record]) -> dict[str, Any]:
     """What runs of one group came to: finished and on a shortest path (counts, Wilson 95%
-    intervals), corrections and hands (totals; mean ± 95% CI per run), why the rest stopped."""
+    intervals), corrections and hands (totals; mean ± 95% CI per run), ALIGNs (totals), and
+    why the rest stopped."""
     done = [r["result"] for r in records if r["status"] == "ok"]
     stops = Counter(str(r["stop"]).partition(":")[0] for r in done if not r["finished"])
     return {
@@ -125,12 +126,14 @@ def outcome(records: Sequence[Record]) -> dict[str, Any]:
         "interventions": mean_ci_record([r["interventions"] for r in done]),
         "corrections_total": sum(r["corrections"] for r in done),
         "interventions_total": sum(r["interventions"] for r in done),
+        "aligns_total": sum(r.get("aligns", 0) for r in done),
         "stops": dict(sorted(stops.items())),
     }
 
 
 CSV_FIELDS = ("finished", "on_shortest", "trials_done", "total_actions", "final_path",
-              "corrections", "interventions", "timeouts", "link_retries", "stop")  # fmt: skip
+              "corrections", "interventions", "aligns", "timeouts", "link_retries",
+              "stop")  # fmt: skip
 
 
 def write_runs_csv(records: Sequence[Record], path: Path) -> None:
@@ -163,14 +166,15 @@ def _row(name: str, g: dict[str, Any]) -> str:
     return (
         f"| {name} | {runs} | {share(g['finished'])} | {share(g['on_shortest'])} | "
         f"{per_run(g['corrections'], g['corrections_total'])} | "
-        f"{per_run(g['interventions'], g['interventions_total'])} | {stops} |"
+        f"{per_run(g['interventions'], g['interventions_total'])} | {g['aligns_total']} | "
+        f"{stops} |"
     )
 
 
 HEADER = [
     "| {what} | runs | finished | on a shortest path | corrections: total (a run) "
-    "| hands: total (a run) | stopped by |",
-    "|---|---|---|---|---|---|---|",
+    "| hands: total (a run) | squared itself | stopped by |",
+    "|---|---|---|---|---|---|---|---|",
 ]
 
 

@@ -167,6 +167,7 @@ def _execute_fault_piece(spec: FaultSpec) -> dict[str, Any]:
                 "on_shortest": summary["final_path_length"] == shortest,
                 "corrections": summary["corrections"],
                 "interventions": summary["interventions"],
+                "aligns": summary["aligns"],
                 "timeouts": summary["timeouts"],
                 "link_retries": summary["link"]["retries"],
             }
@@ -206,6 +207,7 @@ def step_log_counts(run: Path) -> dict[str, Any]:
         "on_shortest": False,
         "corrections": kinds[RecordKind.CORRECTION],
         "interventions": kinds[RecordKind.INTERVENTION],
+        "aligns": kinds[RecordKind.ALIGN],
         "timeouts": timeouts,
         "link_retries": None,
     }

@@ -10,6 +10,8 @@
 #include "protocol.c"
 #include "robot_core.c"
 #include "motion.c"
+#include "align.c"
+#include "tick.c"
 #include "requests.c"
 #include "state_io.c"
 
@@ -71,6 +73,8 @@ static long line_to;
 static int line_left_only; /* only the left sensor ever sees the tape */
 static int line_lag;      /* > 0: the right sensor sees it this many periods late; < 0 the left */
 static long touch_at;     /* the bumper closes at t >= touch_at (-1: never) */
+static long arc_shift;    /* >= 0: the front IR alternates free and blocked every quarter turn
+                             of an ALIGN's sweep, shifted by this [1/100 period]; -1: ir_front */
 static int last_phase = -1;
 static int last_left = -1;
 static int last_right = -1;
@@ -85,6 +89,9 @@ static void sensors(void)
 {
     int on = tape_at(0);
     in_ir[0] = ir_front;
+    if (arc_shift >= 0) {
+        in_ir[0] = ((t * 100L + arc_shift) / (long)TURN_QUARTER_CENTITICKS) % 2L ? 200 : 10;
+    }
     in_ir[1] = 20;
     in_ir[2] = 8;
     in_ir[3] = 200;
@@ -182,6 +189,7 @@ static void begin(int n)
     line_left_only = 0;
     line_lag = 0;
     touch_at = -1;
+    arc_shift = -1;
     last_phase = -1;
     core_boot(0x1234, 'T');
     request(0, 1, MSG_HELLO, 1, 0, 1);
@@ -375,6 +383,21 @@ int main(void)
     run_move(2000, 20, MSG_TRIM, 10);
     request(0, 11, MSG_TRIM, 0, 0, 1);
     request(0, 12, MSG_STATUS, 0, 0, 0);
+    /* 18, 19: ALIGN with the front IR's verdict changing every quarter turn, its first edge
+       20 and 50 periods into the sweep; a SENSE during it, a retried ALIGN after it */
+    for (i = 0; i < 2; i++) {
+        begin(18 + i);
+        arc_shift = (long)TURN_QUARTER_CENTITICKS - 2000L - 3000L * (long)i;
+        request(0, 2, MSG_ALIGN, 92 + i, 0, 1);
+        run_move(2000, 100, MSG_SENSE, 3);
+        request(2, 2, MSG_ALIGN, 92 + i, 0, 1);
+        request(0, 4, MSG_STATUS, 0, 0, 0);
+    }
+    /* 20: ALIGN with nothing in reach all round, then with a two-byte payload */
+    begin(20);
+    request(0, 2, MSG_ALIGN, 94, 0, 1);
+    run_move(2000, -1, 0, 0);
+    request(0, 3, MSG_ALIGN, 95, 0, 2);
     out_text("end\n");
 #ifdef __AVR__
     cli();

@@ -140,7 +140,7 @@ def test_real_serial_path_to_the_served_twin(served: str) -> None:
     try:
         client = RobotClient(link)
         hello = client.hello()
-        assert hello.firmware == "mazefw-c5-T", "the twin runs the C firmware core"
+        assert hello.firmware == "mazefw-c6-T", "the twin runs the C firmware core"
         assert client.sense().blocked() == (False, False, True, True)
         assert client.move(Direction.N).outcome is MoveOutcome.MOVED
         assert client.move(Direction.W).outcome is MoveOutcome.BLOCKED
@@ -153,7 +153,7 @@ def test_real_serial_path_to_the_served_twin(served: str) -> None:
 def test_robot_cli_against_the_served_twin(served: str, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["robot", "--port", served, "move", "N"]) == 0
     out = capsys.readouterr().out
-    assert "firmware mazefw-c5-T" in out
+    assert "firmware mazefw-c6-T" in out
     assert "move N: MOVED" in out
     assert "retries" in out
     assert main(["robot", "--port", served, "status"]) == 0
@@ -276,3 +276,17 @@ def test_robot_ping_counts_a_lossy_radio_as_the_server_loses_it(
     repaired = int(counted.split("repaired ")[1].split(",")[0])
     retries = int(counted.split("retries ")[1].split(",")[0])
     assert repaired + retries > 0, f"{lost} bytes lost, none repaired or retried: {counted}"
+
+
+@pytest.mark.slow
+def test_robot_cli_aligns_the_served_twin_through_the_pty(
+    served: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """ALIGN over the real serial path: on the start cell, square already, the robot turns a
+    full turn and stops square, facing the way it believed; an ALIGN is no move."""
+    assert main(["robot", "--port", served, "align"]) == 0
+    out = capsys.readouterr().out
+    assert "align: SQUARED in " in out, out
+    assert ", heading N, IR detected " in out, f"it should face N again: {out}"
+    assert main(["robot", "--port", served, "status"]) == 0
+    assert "moves since boot 0," in capsys.readouterr().out, "an ALIGN is counted as no move"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import math
 
 import pytest
 
@@ -20,7 +21,7 @@ def test_manual_session_drives_senses_and_sees(
     monkeypatch.setattr("sys.stdin", io.StringIO("sense\nn\nwhere\nw\nstatus\nfly\nquit\n"))
     assert main(["manual", "--maze", "lab-6x6-6", "--noise-scale", "0"]) == 0
     out = capsys.readouterr().out
-    assert "firmware mazefw-c5-T" in out
+    assert "firmware mazefw-c6-T" in out
     assert "camera: cell [5, 0]" in out, "the robot starts on the start cell"
     assert "blocked N/E/S/W no no yes yes" in out, "south and west of the start are borders"
     assert "move N: MOVED" in out
@@ -69,5 +70,24 @@ def test_manual_trim_reads_sets_and_refuses_past_the_limit() -> None:
         assert (session.execute("trim 1 2") or "").startswith("trim takes one number")
         assert session.execute("TRIM") == "servo trim 2.4% (the left servo slowed)"
         assert session.execute("trim 0") == "set: servo trim 0"
+    finally:
+        session.close()
+
+
+def test_manual_align_squares_an_askew_robot_and_says_where_it_is() -> None:
+    """`align` in the manual mode: a robot set 30° askew on the start cell turns a full
+    turn and stops square, facing N as it believed; the camera then places it."""
+    config = RunConfig(maze="lab-6x6-6", twin=TwinSettings(noise_scale=0.0))
+    maze = load_maze(config.maze)
+    session = ManualSession(open_backend(config, maze), maze)
+    try:
+        world = session.backend.twin.world
+        world.place_robot(maze.start, yaw_error_rad=math.radians(30.0))
+        out = session.execute("align") or ""
+        assert out.startswith("align: SQUARED in "), out
+        assert ", heading N, " in out, out
+        assert "camera: cell [5, 0]" in out, out
+        off = (math.degrees(world.true_pose()[2]) + 45.0) % 90.0 - 45.0
+        assert abs(off) < 8.0, f"left {off:.1f}° off a way"
     finally:
         session.close()

@@ -6,5 +6,7 @@
 #include "protocol.c"
 #include "robot_core.c"
 #include "motion.c"
+#include "align.c"
+#include "tick.c"
 #include "requests.c"
 #include "state_io.c"

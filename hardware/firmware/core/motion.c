@@ -4,7 +4,7 @@
  * creep), squaring up on it (and the servo trim learned from that), the last stretch to the
  * cell centre, a settle, the reply; a touch backs off, the watchdog and the to-line limit
  * stop it. Load after robot_core.c (its constants, state and outputs) and before
- * requests.c. The same Interactive C subset as robot_core.c.
+ * align.c; tick.c steps these phases. The same Interactive C subset as robot_core.c.
  */
 
 /* ---- the move state machine ---- */
@@ -28,9 +28,11 @@ void finish_move()
     payload_out[0] = last_command_id & 0xFF;
     payload_out[1] = outcome | (heading << 4);
     payload_out[2] = detection_bits();
-    len = reply(job_seq, MSG_MOVE, payload_out, 3);
-    cache_reply_of(job_seq, MSG_MOVE, job_payload, 2, len);
-    move_count++;
+    len = reply(job_seq, job_type, payload_out, 3);
+    cache_reply_of(job_seq, job_type, job_payload, job_len, len);
+    if (job_type == MSG_MOVE) {
+        move_count++;
+    }
     phase = PH_IDLE;
 }
 
@@ -209,80 +211,4 @@ void drive_step()
     if (drive_ticks == APPROACH_FAST_TICKS) {
         set_wheels(CREEP, CREEP);
     }
-}
-
-/* What the call after a control period reads, given the phase it will run in. */
-void plan_needs()
-{
-    core_needs = 0;
-    if (move_ticks > MOVE_LIMIT_TICKS) {
-        core_needs = NEED_ALL;   /* the watchdog fires next: the reply carries every sensor */
-    } else if (phase == PH_SETTLE && phase_ticks + 1 >= phase_length) {
-        core_needs = NEED_ALL;
-        if (after_settle == PH_CHECK) {
-            core_needs = NEED_IR;
-        }
-    } else if (phase == PH_DRIVE) {
-        core_needs = NEED_TOUCH | NEED_LINE;
-        if (drive_ticks + 1 > TO_LINE_LIMIT_TICKS) {
-            core_needs = NEED_ALL;
-        }
-    } else if (phase == PH_CENTRE) {
-        core_needs = NEED_TOUCH;
-    }
-}
-
-int core_tick()
-{
-    int have;
-    have = core_needs;
-    out_motion = 0;
-    if (phase == PH_IDLE) {
-        core_needs = 0;
-        return 0;
-    }
-    if (phase != PH_REPORT && move_ticks > MOVE_LIMIT_TICKS) {
-        report(OUT_TIMEOUT);
-    }
-    if (phase == PH_START) {
-        turned = start_turn();
-        if (!turned) {
-            check_front();
-        }
-    } else if (phase == PH_TURN) {
-        phase_ticks++;
-        if (phase_ticks >= phase_length) {
-            heading = target;
-            settle_then(PH_CHECK);
-        }
-    } else if (phase == PH_SETTLE) {
-        phase_ticks++;
-        if (phase_ticks >= phase_length) {
-            if (after_settle == PH_CHECK) {
-                check_front();
-            } else {
-                begin_phase(PH_REPORT, 0);
-            }
-        }
-    } else if (phase == PH_BACK) {
-        phase_ticks++;
-        if (phase_ticks >= phase_length) {
-            settle_then(PH_REPORT);
-        }
-    } else if (phase == PH_DRIVE || phase == PH_CENTRE) {
-        drive_step();
-    }
-    if (phase == PH_REPORT) {
-        /* the reply carries every sensor: now if this call read them all, else at once */
-        if (have == NEED_ALL) {
-            finish_move();
-            core_needs = 0;
-        } else {
-            core_needs = NEED_ALL;
-        }
-        return 0;
-    }
-    move_ticks++;
-    plan_needs();
-    return 1;
 }

@@ -1,7 +1,7 @@
 /* The firmware core's requests: frames in (core_rx, core_next_frame, core_gap), each
- * answered by core_handle (HELLO, SENSE, MOVE, STOP, STATUS, TRIM; BUSY during a move, ERROR; a
+ * answered by core_handle (HELLO, SENSE, MOVE, ALIGN, STOP, STATUS, TRIM; BUSY during a move, ERROR; a
  * retried request from the reply cache), and core_start_move for a move without a frame.
- * Load after motion.c. The same Interactive C subset as robot_core.c.
+ * Load after tick.c. The same Interactive C subset as robot_core.c.
  */
 
 /* ---- requests ---- */
@@ -63,6 +63,8 @@ void core_start_move(int direction, int command_id, int seq)
     target = direction;
     last_command_id = command_id & 0xFF;
     job_seq = seq;
+    job_type = MSG_MOVE;
+    job_len = 2;
     job_payload[0] = direction;
     job_payload[1] = command_id & 0xFF;
     move_ticks = 0;
@@ -126,6 +128,13 @@ int execute()
             return reply_byte(frame_seq, MSG_ERROR, ERR_BAD_PAYLOAD);
         }
         core_start_move(frame_payload[0], frame_payload[1], frame_seq);
+        return 0;
+    }
+    if (frame_type == MSG_ALIGN) {
+        if (frame_len != 1) {
+            return reply_byte(frame_seq, MSG_ERROR, ERR_BAD_PAYLOAD);
+        }
+        core_start_align(frame_payload[0], frame_seq);
         return 0;
     }
     if (frame_type == MSG_STOP) {

@@ -1,8 +1,8 @@
 /* The maze robot's firmware core: its constants, state, outputs and boot. The move state
- * machine is motion.c, the requests requests.c.
+ * machine is motion.c, the squaring on the grid align.c, the requests requests.c.
  *
  * One program for the Handy Board and the twin. Load protocol.c, this file, motion.c,
- * requests.c and state_io.c, in that order (handyboard.lis). The core does no I/O:
+ * align.c, requests.c and state_io.c, in that order (handyboard.lis). The core does no I/O:
  * a platform layer (handyboard.c on the robot, twin/core_firmware.py on the twin) feeds it
  * the bytes it receives, the sensor readings it asks for and the passing of control ticks,
  * and carries out what it outputs: two servo pulses and the reply bytes.
@@ -16,6 +16,7 @@
  *   core_gap()              the line went quiet: repair a burst one byte short; as above
  *   core_handle()           answer the frame found by core_next_frame() or core_gap()
  *   core_start_move(d,id,s) begin a move without a frame (the twin's Gymnasium env)
+ *   core_start_align(id,s)  begin an ALIGN without a frame
  *   core_tick()             one control decision of the running move; returns 1 when a
  *                           control period must pass before the next call, 0 when the next
  *                           call takes no time (a check or the reply right after a step)
@@ -34,7 +35,7 @@
  * in long; tests/hardware runs the core on a 16-bit-int AVR in simavr against the host build.
  */
 
-#define CORE_VERSION 5
+#define CORE_VERSION 6
 
 /* ---- calibration (the same constants as assets/robot/robot.yaml; a test checks) ---- */
 #define TICK_MS 10
@@ -68,6 +69,7 @@
 #define MSG_STOP 4
 #define MSG_STATUS 5
 #define MSG_TRIM 6
+#define MSG_ALIGN 7
 #define MSG_BUSY 14
 #define MSG_ERROR 15
 #define ERR_UNKNOWN_TYPE 1
@@ -97,6 +99,8 @@
 #define PH_CENTRE 6
 #define PH_BACK 7
 #define PH_REPORT 8
+#define PH_SWEEP 9       /* ALIGN (align.c) */
+#define PH_ALIGN_TURN 10
 
 /* ---- inputs and outputs ---- */
 int in_ir[4];
@@ -123,7 +127,9 @@ int cache_len;
 int cache_payload[MAX_PAYLOAD];
 int cache_reply[MAX_FRAME];
 int cache_reply_len;
-int job_seq;            /* the running MOVE's own copy of its request */
+int job_seq;            /* the running MOVE's (or ALIGN's) own copy of its request */
+int job_type;
+int job_len;
 int job_payload[2];
 int phase;
 int phase_ticks;        /* control periods spent in the phase */

@@ -151,6 +151,27 @@ int core_state_io(int buf[], int save)
     n++;
     if (save) { buf[n] = trim; } else { trim = buf[n]; }
     n++;
+    if (save) { buf[n] = job_type; } else { job_type = buf[n]; }
+    n++;
+    if (save) { buf[n] = job_len; } else { job_len = buf[n]; }
+    n++;
+    if (save) { buf[n] = sweep_free; } else { sweep_free = buf[n]; }
+    n++;
+    if (save) { buf[n] = sweep_streak; } else { sweep_streak = buf[n]; }
+    n++;
+    if (save) { buf[n] = edge_count; } else { edge_count = buf[n]; }
+    n++;
+    if (save) { buf[n] = edge_first; } else { edge_first = buf[n]; }
+    n++;
+    if (save) {
+        buf[n] = (int)((edge_offsets >> 16) & 0xFFFFL);
+        buf[n + 1] = (int)(edge_offsets & 0xFFFFL);
+    } else {
+        edge_offsets = ((long)buf[n] << 16) | ((long)buf[n + 1] & 0xFFFFL);
+    }
+    n = n + 2;
+    if (save) { buf[n] = align_quarters; } else { align_quarters = buf[n]; }
+    n++;
     return n;
 }
 

@@ -209,9 +209,10 @@ def test_a_robot_that_refuses_every_way_it_has_been_gets_a_hand_then_stops(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """A robot askew or wedged refuses every move, toward cells it has stood in too. After 8
-    such refusals in a row a hand sets it square on its cell; when no hand is left the run
-    stops in one line. Before, the walk back went on refusing for its 144 moves, or a trial
-    for its 20,000 steps."""
+    such refusals in a row it squares itself (ALIGN, once until it moves again), then a hand
+    sets it square on its cell after each 8 more; when no hand is left the run stops in one
+    line. Before, the walk back went on refusing for its 144 moves, or a trial for its
+    20,000 steps."""
     run = _open(tmp_path, max_corrections=12)
     try:
         loop = run.loop
@@ -227,8 +228,15 @@ def test_a_robot_that_refuses_every_way_it_has_been_gets_a_hand_then_stops(
         assert [(h["cell"], h["reason"]) for h in hands] == [([4, 0], "8 refusals in a row")] * 3, (
             f"three hands on (4, 0), each saying why: {hands}"
         )
+        aligns = [r for r in records if r["kind"] == "align_result"]
+        assert [a["outcome"] for a in aligns] == ["SQUARED"], f"one ALIGN first: {aligns}"
+        kinds = [r["kind"] for r in records if r["kind"] in ("align", "intervention")]
+        assert kinds == ["align", "intervention", "intervention", "intervention"], kinds
+        assert loop.state.aligns == 1, "the ALIGN is counted"
         refused = [r for r in records if r.get("outcome") == "BLOCKED"]
-        assert len(refused) == 4 * 8, f"8 refusals before each hand and the stop: {len(refused)}"
+        assert len(refused) == 5 * 8, (
+            f"8 refusals before the ALIGN, each hand and the stop: {len(refused)}"
+        )
     finally:
         run.close()
 
