@@ -1,5 +1,6 @@
 """The fault study's picture: per fault, the share of runs that finished and that ended on a
-shortest path (Wilson 95% intervals), and a run's corrections and hands (mean, 95% CI)."""
+shortest path (Wilson 95% intervals), and a run's corrections, ALIGNs and hands (mean, 95%
+CI)."""
 
 from __future__ import annotations
 
@@ -34,7 +35,7 @@ def _means(groups: dict[str, Any], key: str) -> tuple[np.ndarray, np.ndarray]:
 
 def plot_faults(by_fault: dict[str, Any], path: Path, title: str) -> Path:
     """Two panels over the faults of `by_fault` (the study summary's): runs finished and on
-    a shortest path [share]; corrections and hands a run."""
+    a shortest path [share]; corrections, ALIGNs and hands a run."""
     names = list(by_fault)
     x = np.arange(len(names))
     width = 0.38
@@ -46,13 +47,14 @@ def plot_faults(by_fault: dict[str, Any], path: Path, title: str) -> Path:
     left.set_ylabel("share of the runs (Wilson 95%)")
     left.set_ylim(0, 1.3)  # room for the legend above the bars
     left.set_title("runs", fontsize=10)
-    counts = (("corrections", "corrections"), ("interventions", "hands (the lab assistant)"))
-    for offset, (key, label) in zip((-width / 2, width / 2), counts, strict=True):
+    counts = (("corrections", "corrections"), ("aligns", "squared itself (ALIGN)"),
+              ("interventions", "hands (the lab assistant)"))  # fmt: skip
+    for offset, (key, label) in zip((-width / 1.5, 0.0, width / 1.5), counts, strict=True):
         mean, half = _means(by_fault, key)
         below = np.minimum(half, np.nan_to_num(mean))  # a count's interval stops at 0
-        right.bar(x + offset, mean, width, yerr=(below, half), capsize=3, label=label)
+        right.bar(x + offset, mean, width / 1.5, yerr=(below, half), capsize=3, label=label)
     right.set_ylabel("a run (mean, 95% CI)")
-    right.set_title("corrections and hands", fontsize=10)
+    right.set_title("corrections, ALIGNs and hands", fontsize=10)
     right.set_ylim(0, max(right.get_ylim()[1], 1.0) * 1.25)
     for ax in (left, right):
         ax.set_xticks(x, names, rotation=25, ha="right", fontsize=8)

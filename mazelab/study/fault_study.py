@@ -126,6 +126,7 @@ def outcome(records: Sequence[Record]) -> dict[str, Any]:
         "interventions": mean_ci_record([r["interventions"] for r in done]),
         "corrections_total": sum(r["corrections"] for r in done),
         "interventions_total": sum(r["interventions"] for r in done),
+        "aligns": mean_ci_record([r.get("aligns", 0) for r in done]),
         "aligns_total": sum(r.get("aligns", 0) for r in done),
         "stops": dict(sorted(stops.items())),
     }
