@@ -12,6 +12,17 @@ from mazelab.link.results import Readings
 from mazelab.maze.model import Maze
 
 
+def blocked_ways(cell: Cell, readings: Readings, state: LoopState) -> tuple[bool, ...]:
+    """N, E, S, W from `cell`: blocked by the IR's `readings` (turned by the loop's heading
+    offset), or found blocked by a learning step of the run so far (a rough cube the IR
+    missed)."""
+    blocked: tuple[bool, ...] = readings.blocked(state.heading_offset)
+    known = state.known_blocked.get(cell)
+    if known:
+        blocked = tuple(b or d in known for d, b in enumerate(blocked))
+    return blocked
+
+
 class Surroundings:
     """The learner's view of a cell, from the IR's readings (turned by the loop's heading
     offset) and the ways the run has found blocked."""
@@ -32,8 +43,8 @@ class Surroundings:
                 self.maze.state(d.step(cell)) if self.maze.in_bounds(d.step(cell)) else here
                 for d in Direction
             )
-        blocked: tuple[bool, ...] = readings.blocked(state.heading_offset)
-        known = state.known_blocked.get(cell)
-        if known:
-            blocked = tuple(b or d in known for d, b in enumerate(blocked))
-        return {"blocked": blocked, "next_states": next_states, "bumped": bumped}
+        return {
+            "blocked": blocked_ways(cell, readings, state),
+            "next_states": next_states,
+            "bumped": bumped,
+        }

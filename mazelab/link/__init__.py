@@ -16,9 +16,11 @@ from mazelab.link.client import RetryPolicy, RobotClient
 from mazelab.link.frames import Frame, MsgType, encode
 from mazelab.link.parser import FrameParser
 from mazelab.link.port import Link, LinkStats
-from mazelab.link.results import MoveOutcome, MoveResult, Readings
+from mazelab.link.results import AlignOutcome, AlignResult, MoveOutcome, MoveResult, Readings
 
 __all__ = [
+    "AlignOutcome",
+    "AlignResult",
     "Frame",
     "FrameParser",
     "Link",

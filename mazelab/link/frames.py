@@ -65,7 +65,7 @@ class ErrorCode(WireCode):
 # payload bytes of each type's requests and replies (a HELLO reply's length varies)
 REQUEST_PAYLOAD_BYTES = {
     MsgType.SENSE: 0, MsgType.MOVE: 2, MsgType.STOP: 0, MsgType.STATUS: 0, MsgType.HELLO: 1,
-    MsgType.TRIM: 1,
+    MsgType.TRIM: 1, MsgType.ALIGN: 1,
 }  # fmt: skip
 REPLY_PAYLOAD_BYTES = {
     MsgType.SENSE: 9, MsgType.MOVE: 3, MsgType.STOP: 0, MsgType.STATUS: 5, MsgType.TRIM: 1,

@@ -235,6 +235,7 @@ def _plausible_reply(frame: Frame) -> bool:
     checks = {
         MsgType.SENSE: lambda: payload[8] <= 3,
         MsgType.MOVE: lambda: payload[1] & 0x0F <= 3 and payload[1] >> 6 == 0,
+        MsgType.ALIGN: lambda: payload[1] & 0x0F in (0, 1, 3) and payload[1] >> 6 == 0,
         MsgType.STATUS: lambda: payload[0] <= 1,
         MsgType.ERROR: lambda: ErrorCode.known(payload[0]),
     }

@@ -267,6 +267,9 @@ int plausible_request(int size)
     if (type == 6) {
         return n == 1 && (work[6] <= 60 || work[6] >= 196);   /* a trim within +-60 */
     }
+    if (type == 7) {
+        return n == 1;   /* ALIGN: a command id */
+    }
     return (type == 2 || type == 4 || type == 5) && n == 0;
 }
 

@@ -11,6 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mazelab.directions import Direction
+from mazelab.interface.squaring import knows_align
 from mazelab.link.client import RetryPolicy
 from mazelab.link.crc16 import crc16
 from mazelab.link.frames import (
@@ -25,6 +26,8 @@ from mazelab.link.frames import (
 )
 from mazelab.link.messages import (
     StatusReply,
+    align_payload,
+    decode_align_reply,
     decode_move_reply,
     decode_move_request,
     decode_readings,
@@ -35,7 +38,7 @@ from mazelab.link.messages import (
 )
 from mazelab.link.parser import FrameParser, Role, plausible
 from mazelab.link.repair import repair_single_erasure
-from mazelab.link.results import Readings
+from mazelab.link.results import AlignOutcome, Readings
 from tests.conftest import REPO_ROOT
 
 
@@ -109,6 +112,27 @@ def test_move_vectors_decode() -> None:
     frames = {n: f for n, _, f in vectors()}
     assert decode_move_request(frames["move request W"].payload) == (Direction.W, 0xFF)
     assert decode_move_reply(frames["move reply bumped"].payload).outcome.name == "BUMPED"
+
+
+def test_align_vectors_decode() -> None:
+    frames = {n: f for n, _, f in vectors()}
+    assert frames["align request"].payload == align_payload(9)
+    outcome, reply = decode_align_reply(frames["align reply squared"].payload)
+    assert (outcome, reply.command_id, reply.heading) == (AlignOutcome.SQUARED, 9, Direction.E)
+    assert reply.ir_detected == (True, False, True, False), "front and back: a corridor E-W"
+    outcome, reply = decode_align_reply(frames["align reply no edge"].payload)
+    assert (outcome, reply.heading) == (AlignOutcome.NO_EDGE, Direction.N)
+    with pytest.raises(ValueError, match="ALIGN reply with unknown outcome 2"):
+        decode_align_reply(bytes([9, 0x02, 0]))
+
+
+@pytest.mark.parametrize(
+    ("firmware", "aligns"),
+    [("mazefw-c6-T", True), ("mazefw-c12-H", True), ("mazefw-c5-H", False), (None, False),
+     ("mazelab-twin", False)],
+)  # fmt: skip
+def test_align_is_known_from_core_version_6(firmware: str | None, aligns: bool) -> None:
+    assert knows_align(firmware) is aligns, firmware
 
 
 @pytest.mark.parametrize("trim", [0, 1, 60, -1, -60, -128, 127, None])

@@ -295,6 +295,31 @@ def test_a_robot_off_centre_recentres_through_a_way_its_ir_sees_free(
 
 
 @pytest.mark.slow
+def test_a_recentre_never_drives_a_way_a_learning_step_found_blocked(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """As above, but a learning step from (4, 0) east was refused (a rough cube the IR did
+    not see, say): the IR seeing east free no longer sends the robot there, and with the
+    border west the robot stays off centre. Before, the recentre drove into the cube."""
+    run = _open(tmp_path)
+    try:
+        corrector, twin = run.loop.corrector, run.backend.twin
+        corrector.bring_to(ABOVE)
+        corrector.state.known_blocked[ABOVE] = {int(Direction.E)}
+        twin.world.place_robot(ABOVE, twin.firmware.heading, offset_m=(0.02, 0.0))
+        corrector.sight.moved()
+        assert corrector.look() == ABOVE
+        records = _records(run, monkeypatch)
+        corrector.recentre(ABOVE)
+        drives = [(r["cell"], r["move"]) for r in records if r["kind"] == "recentre"]
+        assert drives == [], f"east was found blocked, west is the border: {drives}"
+        needed = [r for r in records if r["kind"] == "recentre_needed"]
+        assert [r["ir_way"] for r in needed] == [None], needed
+    finally:
+        run.close()
+
+
+@pytest.mark.slow
 def test_a_recentre_reads_each_axis_from_the_latest_look(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
