@@ -19,7 +19,7 @@ from mazelab.link.frames import (
     encode,
     make_flags,
 )
-from mazelab.link.messages import hello_payload, move_payload, trim_payload
+from mazelab.link.messages import align_payload, hello_payload, move_payload, trim_payload
 from mazelab.link.parser import FrameParser
 from mazelab.maze.io import load_maze
 from twin.link_factory import TwinRobot, twin_robot
@@ -70,7 +70,8 @@ def test_every_reply_is_the_size_the_hosts_table_gives_it(robot: TwinRobot) -> N
         MsgType.TRIM: trim_payload(0),
         MsgType.STOP: b"",
     }
-    assert set(requests) | {MsgType.MOVE} == set(REQUEST_PAYLOAD_BYTES), "a request left out"
+    motions = {MsgType.MOVE, MsgType.ALIGN}
+    assert set(requests) | motions == set(REQUEST_PAYLOAD_BYTES), "a request left out"
     seq = 0
     for kind, payload in requests.items():
         assert len(payload) == REQUEST_PAYLOAD_BYTES[kind], f"{kind.name}'s request payload"
@@ -90,5 +91,12 @@ def test_every_reply_is_the_size_the_hosts_table_gives_it(robot: TwinRobot) -> N
     _send(robot, seq + 2, MsgType.SENSE)
     _check(_reply(robot), MsgType.BUSY)
     _check(_reply(robot, wait_s=30.0), MsgType.MOVE)
-    _send(robot, seq + 3, UNKNOWN_TYPE)
+    # an ALIGN likewise (a full turn on the spot: 3.4 s)
+    align = align_payload(8)
+    assert len(align) == REQUEST_PAYLOAD_BYTES[MsgType.ALIGN], "ALIGN's request payload"
+    _send(robot, seq + 3, MsgType.ALIGN, align)
+    _send(robot, seq + 4, MsgType.SENSE)
+    _check(_reply(robot), MsgType.BUSY)
+    _check(_reply(robot, wait_s=30.0), MsgType.ALIGN)
+    _send(robot, seq + 5, UNKNOWN_TYPE)
     _check(_reply(robot), MsgType.ERROR)
