@@ -80,7 +80,8 @@ class Corrector:
         self.hand = LabHand(place, max_interventions, sight)
         self.in_bounds = in_bounds
         self.heading = HeadingBelief(in_bounds)
-        self.squaring = SelfSquaring(client, self._record_if, partial(self.timed, "correction"))
+        timed_correction = partial(self.timed, "correction")
+        self.squaring = SelfSquaring(client, sight, self._record_if, timed_correction)
         client.on_reboot = self._robot_rebooted
 
     def _robot_rebooted(self, turned: int) -> None:
@@ -102,8 +103,7 @@ class Corrector:
         return cell
 
     def _lend_a_hand(self, target: Cell, seen: Cell | None, why: str) -> bool:
-        """The lab hand lifts the robot onto `target` (`LabHand.lift`, logged); False if
-        it did not."""
+        """The lab hand lifts the robot onto `target` (`LabHand.lift`, logged); False if not."""
         lifted = self.hand.lift(self.state, target, seen, why, self.client.heading)
         self._record_if(lifted)
         return lifted is not None
@@ -280,8 +280,8 @@ class Corrector:
     def _refused_toward_free(self, cell: Cell, readings: Readings) -> None:
         """A move from `cell` toward a cell the robot has stood in was refused: no obstacle,
         so the heading belief may be off (`HeadingBelief.after_refusal`). After
-        REFUSALS_BEFORE_A_HAND in a row, the robot squares itself (`SelfSquaring`) or, if it
-        did since it last moved, a hand sets it square on `cell`; with none, CorrectionError."""
+        REFUSALS_BEFORE_A_HAND in a row the robot squares itself (`SelfSquaring`), or if it
+        did since it last moved a hand sets it square on `cell`; with none, CorrectionError."""
         st = self.state
         st.refusals_in_a_row += 1
         log.info("a move from %s refused toward a cell stood in (%d in a row)", cell,

@@ -18,6 +18,7 @@ from mazelab.directions import Cell
 from mazelab.errors import ProtocolError
 from mazelab.interface.heading import HeadingBelief
 from mazelab.interface.records import RecordKind
+from mazelab.interface.sight import Sight
 from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
 from mazelab.link.results import AlignOutcome, AlignResult
@@ -34,16 +35,19 @@ def knows_align(firmware: str | None) -> bool:
 
 
 class SelfSquaring:
-    """ALIGNs the robot over `client` when it refuses every way, each logged with `record`
-    before and after, its time counted by `timed` (a phase's timer: `timed(action)`)."""
+    """ALIGNs the robot over `client` when it refuses every way (`sight` told it moved), each
+    logged with `record` before and after, its time counted by `timed` (a phase's timer:
+    `timed(action)`)."""
 
     def __init__(
         self,
         client: RobotClient,
+        sight: Sight,
         record: Callable[[dict[str, Any]], None],
         timed: Callable[[Callable[[], AlignResult]], AlignResult],
     ) -> None:
         self.client = client
+        self.sight = sight
         self.record = record
         self.timed = timed
 
@@ -54,6 +58,7 @@ class SelfSquaring:
         if st.aligns_since_moved >= ALIGNS_BEFORE_A_HAND or not knows_align(self.client.firmware):
             return False
         self.record({"kind": RecordKind.ALIGN, "cell": list(cell)})
+        self.sight.moved()
         try:
             result = self.timed(self.client.align)
         except ProtocolError as exc:  # a firmware that claims c6 but answers ERROR
