@@ -9,7 +9,6 @@ fails, a lab hand (the twin's, or a person asked) may lift the robot where it be
 from __future__ import annotations
 
 import logging
-import math
 from collections.abc import Callable
 from functools import partial
 from typing import Any
@@ -116,13 +115,11 @@ class Corrector:
     def recentre(self, cell: Cell) -> None:
         """Out to a neighbour and back across the tape, for each axis on which the robot
         stands off its cell centre by more than RECENTRE_CELLS (each a `recentre_needed`
-        record): crossing the tape is what resets the firmware's position along the axis it
-        drives. It leaves on the side away from the offset where it can (toward it, the line
-        sensors may already be past the tape and the drive overshoots a cell, which the
-        correction then undoes). With no known-free way on an axis, a way the IR sees free
-        will do (the record's `ir_way`, None if there is none). Each axis's offset is read
-        from the latest look: a drive out and back on one axis can leave the robot off on
-        the other."""
+        record): crossing the tape resets the firmware's position along the axis it drives.
+        It leaves on the side away from the offset where it can (toward it, the line sensors
+        may be past the tape already: the drive overshoots a cell). With no known-free way
+        on an axis, a way the IR sees free will do (the record's `ir_way`, None if none).
+        Each axis's offset is read from the latest look."""
         for axis, (east_or_south, west_or_north) in enumerate(
             ((Direction.E, Direction.W), (Direction.S, Direction.N))
         ):
@@ -157,18 +154,24 @@ class Corrector:
 
     def _out_and_back(self, cell: Cell, out: Direction) -> bool:
         """Drive from `cell` to its neighbour `out` and back (recentres); not back if the
-        robot did not go (False; a time-out in the neighbour, `timed_out_in`, went)."""
+        robot did not go (False; a time-out in the neighbour, `timed_out_in`, went), nor if
+        the camera sees it went elsewhere (a heading belief off: the look tells)."""
         result = self.timed("correction", partial(self.drive, cell, out, RecordKind.RECENTRE))
         went = result.outcome is MoveOutcome.MOVED or self.timed_out_in(result, out.step(cell))
-        if went:
+        if went and self._looked_in() == out.step(cell):
             back = partial(self.drive, out.step(cell), out.opposite, RecordKind.RECENTRE)
             self.timed("correction", back)
         return went
 
+    def _looked_in(self) -> Cell | None:
+        """A look, and what it shows of the heading belief (`HeadingBelief.after_look`)."""
+        seen: Cell | None = self.timed("vision", self.look)
+        self._record_if(self.heading.after_look(self.state, seen, self.sight))
+        return seen
+
     def timed_out_in(self, result: MoveResult, cell: Cell) -> bool:
-        """Whether `result` is a time-out after which the camera sees the robot in `cell`, the
-        one the MOVE was sent to: a drive whose line sensors missed the tape (or stood past
-        it) creeps on to the to-line limit, past it, short of the cell's centre: it went."""
+        """Whether `result` is a time-out after which the camera sees the robot in `cell`, where
+        the MOVE was sent: its line sensors missed the tape, it crept on short of the centre."""
         if result.outcome is not MoveOutcome.TIMEOUT:
             return False
         return bool(self.timed("vision", self.look) == cell)
@@ -180,8 +183,7 @@ class Corrector:
         made = 0
         refused: dict[tuple[Cell, Direction], int] = {}
         while True:
-            seen = self.timed("vision", self.look)
-            self._record_if(self.heading.after_look(self.state, seen, self.sight))
+            seen = self._looked_in()
             if seen == target:
                 if recentre:
                     self.recentre(target)
@@ -240,13 +242,11 @@ class Corrector:
     def _off_border(self, target: Cell) -> None:
         """A disc the camera saw on a cell border but would not place (a robot stopped on
         the tape): drive it off the tape into a cell, where it can be placed (a correction)."""
-        det = self.sight.refused
-        if det is not None and not math.isnan(det.u):  # a disc was seen, but not trusted
-            floor = self.sight.calibration.disc_floor_point(det.u, det.v)
-            edge = off_border(floor, target, self.state.known_free)
-            if edge is not None:
-                self.timed("correction", partial(self.drive, *edge, RecordKind.CORRECTION, target))
-                self.state.corrections += 1
+        floor = self.sight.refused_floor_point()  # a disc seen, but not trusted
+        edge = None if floor is None else off_border(floor, target, self.state.known_free)
+        if edge is not None:
+            self.timed("correction", partial(self.drive, *edge, RecordKind.CORRECTION, target))
+            self.state.corrections += 1
 
     # -- heading --------------------------------------------------------------------------
     def drive(

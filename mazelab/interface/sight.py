@@ -4,6 +4,7 @@ the robot since."""
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from mazelab.directions import Cell, Direction
@@ -59,6 +60,14 @@ class Sight:
             return 0.0, 0.0
         x, y = self.calibration.disc_floor_point(det.u, det.v)
         return x - (det.cell[1] + 0.5), y - (det.cell[0] + 0.5)
+
+    def refused_floor_point(self) -> tuple[float, float] | None:
+        """Where on the floor (cells east and south of the maze's north-west corner) the last
+        look saw a disc it would not place in a cell; None if it saw no disc."""
+        det = self.refused
+        if det is None or math.isnan(det.u):
+            return None
+        return self.calibration.disc_floor_point(det.u, det.v)
 
     def offset_toward(self, direction: Direction) -> float:
         """How far (cells) the last seen disc stands from its cell centre toward `direction`."""
