@@ -154,11 +154,10 @@ class Corrector:
 
     def _out_and_back(self, cell: Cell, out: Direction) -> bool:
         """Drive from `cell` to its neighbour `out` and back (recentres); not back if the
-        robot did not go (False; a time-out in the neighbour, `timed_out_in`, went), nor if
-        the camera sees it went elsewhere (a heading belief off: the look tells)."""
+        robot did not go (False; a time-out in the neighbour, `timed_out_in`, went)."""
         result = self.timed("correction", partial(self.drive, cell, out, RecordKind.RECENTRE))
         went = result.outcome is MoveOutcome.MOVED or self.timed_out_in(result, out.step(cell))
-        if went and self._looked_in() == out.step(cell):
+        if went:
             back = partial(self.drive, out.step(cell), out.opposite, RecordKind.RECENTRE)
             self.timed("correction", back)
         return went

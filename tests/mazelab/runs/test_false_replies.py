@@ -412,35 +412,3 @@ def test_a_back_out_refused_twice_gives_way_to_the_move_itself(
         assert twin.world.true_cell() == (3, 0)
     finally:
         run.close()
-
-
-@pytest.mark.slow
-def test_a_recentre_that_goes_astray_shows_the_heading_and_does_not_drive_back_blind(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """The robot stands 0.13 cells east of (1, 1)'s centre and faces a quarter turn
-    clockwise of what its firmware believes. The recentre's drive out west goes north, to
-    (0, 1): the camera sees it there before the drive back, the heading belief takes the
-    quarter turn from that, and the robot is brought back to (1, 1). Before, the drive back
-    east went south, to (1, 1) again, as if both had gone as asked; the robot stayed off
-    centre with the heading unseen, and a run recentred it so until its corrections ran out."""
-    run = _open(tmp_path, max_corrections=12)
-    try:
-        corrector, twin = run.loop.corrector, run.backend.twin
-        corrector.bring_to((1, 2))  # (1, 0) and (1, 2), west and east of (1, 1), seen free
-        corrector.bring_to((1, 0))
-        corrector.bring_to((1, 1))
-        believed = twin.firmware.heading
-        twin.world.place_robot((1, 1), believed.turned(1), offset_m=(0.02, 0.0))
-        corrector.sight.moved()
-        assert corrector.look() == (1, 1)
-        records = _records(run, monkeypatch)
-        corrector.recentre((1, 1))
-        drives = [(r["cell"], r["move"]) for r in records if r["kind"] == "recentre"]
-        assert drives == [([1, 1], "W")], f"out west, and no drive back after it: {drives}"
-        fixes = [r for r in records if r["kind"] == "heading"]
-        assert [f["reason"] for f in fixes] == ["moved astray"], fixes
-        assert corrector.state.heading_offset == 1, "the quarter turn clockwise, seen"
-        assert twin.world.true_cell() == (1, 1), "brought back to the cell"
-    finally:
-        run.close()
