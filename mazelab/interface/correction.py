@@ -22,7 +22,6 @@ from mazelab.interface.routes import first_step, off_border
 from mazelab.interface.sight import Sight
 from mazelab.interface.squaring import SelfSquaring
 from mazelab.interface.state import LoopState
-from mazelab.interface.surroundings import blocked_ways
 from mazelab.link.client import RobotClient
 from mazelab.link.port import Link
 from mazelab.link.results import REFUSALS, MoveOutcome, MoveResult, Readings
@@ -147,8 +146,9 @@ class Corrector:
             self.bring_to(cell, recentre=False)
 
     def _ir_free(self, cell: Cell) -> set[Direction]:
-        """The ways out of `cell` onto the maze the IR sees free (a SENSE), not known blocked."""
-        blocked = blocked_ways(cell, self.timed("sense", self.client.sense), self.state)
+        """The ways out of `cell` onto the maze that the IR, asked now, sees free (a SENSE)."""
+        readings: Readings = self.timed("sense", self.client.sense)
+        blocked = readings.blocked(self.state.heading_offset)
         on_maze = self.in_bounds or (lambda _: True)
         return {d for d in Direction if not blocked[d] and on_maze(d.step(cell))}
 

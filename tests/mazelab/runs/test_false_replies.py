@@ -266,16 +266,12 @@ def test_a_recentre_refused_on_its_way_out_does_not_drive_back(
         run.close()
 
 
-def _recentre_east_of_above(
-    run: Run, patch: pytest.MonkeyPatch, found_blocked: set[int]
-) -> list[dict[str, Any]]:
-    """Bring the robot to (4, 0), the ways `found_blocked` from it as a learning step found
-    them, set it 0.13 cells east of the centre and recentre it: the records of that."""
+def _recentre_east_of_above(run: Run, patch: pytest.MonkeyPatch) -> list[dict[str, Any]]:
+    """Bring the robot to (4, 0), set it 0.13 cells east of the centre and recentre it: the
+    records of that."""
     corrector, twin = run.loop.corrector, run.backend.twin
     corrector.bring_to(ABOVE)
     assert (4, 1) not in corrector.state.known_free, "east of (4, 0) is not seen yet"
-    if found_blocked:
-        corrector.state.known_blocked[ABOVE] = found_blocked
     twin.world.place_robot(ABOVE, twin.firmware.heading, offset_m=(0.02, 0.0))
     corrector.sight.moved()
     assert corrector.look() == ABOVE
@@ -296,30 +292,12 @@ def test_a_robot_off_centre_recentres_through_a_way_its_ir_sees_free(
     run = _open(tmp_path)
     try:
         twin = run.backend.twin
-        records = _recentre_east_of_above(run, monkeypatch, found_blocked=set())
+        records = _recentre_east_of_above(run, monkeypatch)
         drives = [(r["cell"], r["move"]) for r in records if r["kind"] == "recentre"]
         assert drives == [([4, 0], "E"), ([4, 1], "W")], f"out east and back: {drives}"
         x_m, _, _ = twin.world.true_pose()
         centre_x_m, _ = run.maze.cell_centre_m(ABOVE)
         assert abs(x_m - centre_x_m) < 0.007, f"{1e3 * (x_m - centre_x_m):.1f} mm off centre"
-    finally:
-        run.close()
-
-
-@pytest.mark.slow
-def test_a_recentre_never_drives_a_way_a_learning_step_found_blocked(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """As above, but a learning step from (4, 0) east was refused (a rough cube the IR did
-    not see, say): the IR seeing east free no longer sends the robot there, and with the
-    border west the robot stays off centre. Before, the recentre drove into the cube."""
-    run = _open(tmp_path)
-    try:
-        records = _recentre_east_of_above(run, monkeypatch, found_blocked={int(Direction.E)})
-        drives = [(r["cell"], r["move"]) for r in records if r["kind"] == "recentre"]
-        assert drives == [], f"east was found blocked, west is the border: {drives}"
-        needed = [r for r in records if r["kind"] == "recentre_needed"]
-        assert [r["ir_way"] for r in needed] == [None], needed
     finally:
         run.close()
 
