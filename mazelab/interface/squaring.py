@@ -10,7 +10,6 @@ near 45° off may believe the way beside the one it faces).
 from __future__ import annotations
 
 import logging
-import re
 from collections.abc import Callable
 from typing import Any
 
@@ -21,6 +20,7 @@ from mazelab.interface.records import RecordKind
 from mazelab.interface.sight import Sight
 from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
+from mazelab.link.messages import core_version
 from mazelab.link.results import AlignOutcome, AlignResult
 
 log = logging.getLogger(__name__)
@@ -30,8 +30,8 @@ ALIGNS_BEFORE_A_HAND = 1  # ALIGNs since the robot last moved, before a hand is 
 
 def knows_align(firmware: str | None) -> bool:
     """Whether the firmware named in a HELLO reply (`mazefw-c6-T`, say) has ALIGN."""
-    found = re.fullmatch(r"mazefw-c(\d+)-\w", firmware or "")
-    return found is not None and int(found.group(1)) >= ALIGN_SINCE_CORE_VERSION
+    version = core_version(firmware)
+    return version is not None and version >= ALIGN_SINCE_CORE_VERSION
 
 
 class SelfSquaring:

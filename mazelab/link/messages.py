@@ -3,6 +3,7 @@ ALIGN, each with its encoder and decoder. Pure, no I/O; the frames around them a
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 from mazelab.directions import Direction
@@ -17,6 +18,13 @@ class HelloReply:
     version: int
     boot_id: int
     firmware: str
+
+
+def core_version(firmware: str | None) -> int | None:
+    """The C core's version in a HELLO reply's firmware name (`mazefw-c6-T`: 6); None for a
+    name of another firmware."""
+    found = re.fullmatch(r"mazefw-c(\d+)-\w", firmware or "")
+    return None if found is None else int(found.group(1))
 
 
 def hello_payload(version: int = PROTOCOL_VERSION) -> bytes:

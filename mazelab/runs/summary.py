@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NotRequired, TypedDict, cast
@@ -14,6 +13,7 @@ from mazelab.directions import Cell
 from mazelab.interface.state import LoopState
 from mazelab.link.client import RobotClient
 from mazelab.link.frames import PROTOCOL_VERSION
+from mazelab.link.messages import core_version
 from mazelab.runs.config import RunConfig
 from mazelab.vision.types import Calibration
 
@@ -95,7 +95,7 @@ def robot_record(client: RobotClient) -> RobotNotes:
     Handy Board), its name as it gave it (core version and platform) and the protocol."""
     name = client.firmware or ""
     return {
-        "firmware": "c" if re.fullmatch(r"mazefw-c\d+-\w", name) else "other",
+        "firmware": "c" if core_version(name) is not None else "other",
         "firmware_name": name,
         "protocol": PROTOCOL_VERSION,
     }
