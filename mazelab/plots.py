@@ -49,9 +49,11 @@ def plot_learning_curves(
 ) -> Path:
     """One panel per learner: mean steps per trial with a 95% band (like the paper's Fig. 5).
 
-    `curves[name]` is a (runs, trials) array.
+    `curves[name]` is a (runs, trials) array; with none (no run finished) the figure says so.
     """
     names = list(curves)
+    if not names:
+        return _nothing_to_plot(path, title, "no run finished: no learning curve to draw")
     cols = min(4, len(names))
     rows = (len(names) + cols - 1) // cols
     fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 2.8 * rows), squeeze=False)
@@ -77,6 +79,17 @@ def plot_learning_curves(
     # wrap the title to the figure's width: one learner's figure is a single narrow panel
     fig.suptitle(textwrap.fill(title, width=int(11 * 3.6 * cols)), fontsize=10)
     fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _nothing_to_plot(path: Path, title: str, why: str) -> Path:
+    """A small figure with the title and why it has nothing to show."""
+    fig, ax = plt.subplots(figsize=(4.8, 1.6))
+    ax.axis("off")
+    ax.text(0.5, 0.5, why, ha="center", va="center", fontsize=9)
+    fig.suptitle(textwrap.fill(title, width=52), fontsize=10)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path

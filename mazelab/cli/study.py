@@ -192,7 +192,8 @@ def run_and_report(
     summary = _run_with_bar(run, study, args, _executor(args))
     print((args.out / "report.md").read_text(encoding="utf-8"))
     print(
-        f"{summary['runs']} {unit} ({summary['failed']} failed); wrote {args.out}/runs.csv, "
+        f"{summary['runs']} {unit} ({summary['stopped']} stopped, {summary['failed']} failed); "
+        f"wrote {args.out}/runs.csv, "
         f"{files}, report.md"
     )
     return 0
@@ -236,9 +237,9 @@ def _surfaces(args: argparse.Namespace) -> int:
     summary = _run_with_bar(run_study, spec, args, executor)
     print((args.out / "report.md").read_text(encoding="utf-8"))
     print(
-        f"{summary['runs']} runs ({summary['failed']} failed, {summary['resumed_finished']} "
-        f"finished before); wrote {args.out}/runs.csv, summary.json, detection.png, "
-        "learning.png, report.md"
+        f"{summary['runs']} runs ({summary['stopped']} stopped, {summary['failed']} failed, "
+        f"{summary['resumed_finished']} done before); wrote {args.out}/runs.csv, "
+        "summary.json, detection.png, learning.png, report.md"
     )
     return 0
 

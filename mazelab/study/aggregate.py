@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from mazelab.stats import band_ci95, mean_ci95, t975
+from mazelab.study.stopped import FAILED, OK, STOPPED, count_statuses
 
 Record = dict[str, Any]
 METRICS = (
@@ -20,17 +21,23 @@ METRICS = (
 )  # fmt: skip
 """A run's figures, a CSV column each; one a record from an older version lacks is blank."""
 CSV_FIELDS = ("key", "status", "setting", "learner", "seed", *METRICS, "final_path_length",
-              "error")  # fmt: skip
+              "error", "stop")  # fmt: skip
+SO_FAR = ("total_actions", "corrections", "interventions", "timeouts")
+"""What a stopped run's row gives: its step log's counts up to the stop."""
 
 
 def flat(record: Record) -> dict[str, Any]:
-    """One CSV row: the spec's identity and the scalar metrics (blank when failed)."""
+    """One CSV row: the spec's identity and the scalar metrics (a stopped run's counts up to
+    its stop; blank when failed)."""
     spec = record["spec"]
     row: dict[str, Any] = {
         "key": record["key"], "status": record["status"], "setting": spec["setting"],
         "learner": spec["learner"], "seed": spec["seed"], "error": record.get("error", ""),
+        "stop": record.get("stop", ""),
     }  # fmt: skip
-    if record["status"] == "ok":
+    if record["status"] == STOPPED:
+        row.update({name: record["so_far"][name] for name in SO_FAR})
+    if record["status"] == OK:
         result = record["result"]
         for name in METRICS:
             if name.startswith("ir_"):
@@ -60,22 +67,24 @@ def _stat(values: Sequence[float]) -> dict[str, float | int | None]:
 
 
 def group_stats(records: Sequence[Record]) -> dict[str, Any]:
-    """Per setting and learner: every metric's mean ± 95% CI, the learning curve, and the
-    detection curve per surface (mean ± 95% CI over seeds)."""
+    """Per setting and learner: the runs that stopped and failed (with their reasons), and
+    over the finished ones every metric's mean ± 95% CI, the learning curve and the detection
+    curve per surface (mean ± 95% CI over seeds)."""
     groups: dict[tuple[str, str], list[Record]] = {}
     for record in records:
         spec = record["spec"]
         groups.setdefault((spec["setting"], spec["learner"]), []).append(record)
     out: dict[str, Any] = {}
     for (setting, learner), members in groups.items():
-        ok = [r for r in members if r["status"] == "ok"]
+        ok = [r for r in members if r["status"] == OK]
         rows = [flat(r) for r in ok]
         entry: dict[str, Any] = {
             "setting": setting,
             "learner": learner,
             "runs": len(members),
-            "failed": len(members) - len(ok),
-            "errors": [r["error"] for r in members if r["status"] != "ok"],
+            **count_statuses(members),
+            "stops": [r["stop"] for r in members if r["status"] == STOPPED],
+            "errors": [r["error"] for r in members if r["status"] == FAILED],
             "settled": sum(r["result"]["settle_trial"] is not None for r in ok),
         }
         for name in METRICS:

@@ -18,10 +18,10 @@ from mazelab.maze.io import load_maze
 from mazelab.maze.model import INCH_M
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import write_json_atomic
-from mazelab.runs.launch import run_or_resume
 from mazelab.runs.settings import TwinSettings
 from mazelab.seeding import make_rng
 from mazelab.study.piece_log import piece_log
+from mazelab.study.stopped import FAILED, OK, RunStopped, run_or_stop, stopped_fields
 from mazelab.study.transfer import settled_trial
 from mazelab.vision.locator import RobotLocator
 
@@ -82,7 +82,8 @@ def walk_counts(spec: CameraSpec) -> dict[str, Any]:
 
 
 def execute_camera(spec: CameraSpec) -> dict[str, Any]:
-    """Do `spec` (or finish it); returns its record, with the error if it failed."""
+    """Do `spec` (or finish it); returns its record: the walk and the run, the walk and the
+    run's stop, or the error of a piece that broke."""
     with piece_log(spec.folder):  # the run's warnings go to its folder, not the terminal
         return _execute_camera_piece(spec)
 
@@ -93,33 +94,40 @@ def _execute_camera_piece(spec: CameraSpec) -> dict[str, Any]:
     walk: dict[str, Any] | None = None
     try:
         walk = walk_counts(spec)
-        config = RunConfig(
-            maze=spec.maze, learner=spec.learner, trials=spec.trials, seed=spec.seed,
-            preset=spec.preset, twin=TwinSettings(camera_profile=spec.profile),
-        )  # fmt: skip
-        summary = run_or_resume(spec.folder / "run", config)
-        shortest = shortest_path_length(load_maze(spec.maze))
-        actions = summary["actions_per_trial"]
-        result = {
-            "walk": walk,
-            "total_actions": summary["total_actions"],
-            "final_path": summary["final_path_length"],
-            "shortest_path": shortest,
-            "on_shortest": summary["final_path_length"] == shortest,
-            "settled_trial": settled_trial(actions, shortest),
-            "corrections": summary["corrections"],
-            "not_seen": _not_seen(spec.folder / "run"),
-        }
-        record: dict[str, Any] = {"key": spec.key, "status": "ok", "result": result}
-    except Exception as exc:  # a refused calibration or a failed run is reported, not lost
+        record: dict[str, Any] = {"key": spec.key, "status": OK, "result": _run(spec, walk)}
+    except RunStopped as stop:  # the profile's outcome: counted, not run again
+        log.info("%s stopped: %s", spec.key, stop.reason)
+        record = {"key": spec.key, **stopped_fields(stop)}
+    except Exception as exc:  # a refused calibration or a broken piece is reported, not lost
         log.warning("%s failed: %s", spec.key, exc)
-        record = {"key": spec.key, "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
-        if walk is not None:  # the walk's tally stands even when the run could not finish
-            record["walk"] = walk
+        record = {"key": spec.key, "status": FAILED, "error": f"{type(exc).__name__}: {exc}"}
+    if walk is not None and record["status"] != OK:  # the walk's tally stands on its own
+        record["walk"] = walk
     record.update(profile=spec.profile, seed=spec.seed,
                   seconds=round(time.perf_counter() - started, 2))  # fmt: skip
     write_json_atomic(spec.folder / RESULT, record)
     return record
+
+
+def _run(spec: CameraSpec, walk: dict[str, Any]) -> dict[str, Any]:
+    """The twin run through the profile's camera, and what the study compares of it."""
+    config = RunConfig(
+        maze=spec.maze, learner=spec.learner, trials=spec.trials, seed=spec.seed,
+        preset=spec.preset, twin=TwinSettings(camera_profile=spec.profile),
+    )  # fmt: skip
+    summary = run_or_stop(spec.folder / "run", config)
+    shortest = shortest_path_length(load_maze(spec.maze))
+    actions = summary["actions_per_trial"]
+    return {
+        "walk": walk,
+        "total_actions": summary["total_actions"],
+        "final_path": summary["final_path_length"],
+        "shortest_path": shortest,
+        "on_shortest": summary["final_path_length"] == shortest,
+        "settled_trial": settled_trial(actions, shortest),
+        "corrections": summary["corrections"],
+        "not_seen": _not_seen(spec.folder / "run"),
+    }
 
 
 def _not_seen(folder: Path) -> int:

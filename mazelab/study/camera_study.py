@@ -31,6 +31,7 @@ from mazelab.study.aggregate import Record
 from mazelab.study.camera import RESULT, CameraSpec
 from mazelab.study.executors import Executor
 from mazelab.study.run_study import Progress, run_planned
+from mazelab.study.stopped import FAILED, OK, after_text, count_statuses, is_stopped
 from mazelab.vision.camera_profile import load_camera_profile
 
 
@@ -97,17 +98,20 @@ def run_camera(
 
 
 def group_by_profile(records: Sequence[Record], profiles: Sequence[str]) -> dict[str, Any]:
-    """Per profile: the walk's right / wrong / not-found shares, corrections, actions, the
-    runs ending on a shortest path (a count, with its Wilson 95% interval; the rest mean ±
-    95% CI over seeds)."""
+    """Per profile: the walk's right / wrong / not-found shares; the runs that finished,
+    stopped and failed; corrections and actions of the finished runs; the runs ending on a
+    shortest path, of those that finished or stopped (a count, with its Wilson 95% interval;
+    the rest mean ± 95% CI over seeds)."""
     groups: dict[str, Any] = {}
     for profile in profiles:
-        ok = [r["result"] for r in records if r["profile"] == profile and r["status"] == "ok"]
-        walks = [_walk(r) for r in records if r["profile"] == profile and _walk(r)]
+        mine = [r for r in records if r["profile"] == profile]
+        ok = [r["result"] for r in mine if r["status"] == OK]
+        walks = [_walk(r) for r in mine if _walk(r)]
         moves = [max(1, w["right"] + w["wrong"] + w["not_found"]) for w in walks]
+        ended = [bool(r["on_shortest"]) for r in ok] + [False for r in mine if is_stopped(r)]
         groups[profile] = {
             "runs": len(ok),
-            "failed": sum(r["profile"] == profile and r["status"] != "ok" for r in records),
+            **count_statuses(mine),
             **{
                 f"walk_{kind}": mean_ci_record(
                     [w[kind] / n for w, n in zip(walks, moves, strict=True)]
@@ -118,13 +122,14 @@ def group_by_profile(records: Sequence[Record], profiles: Sequence[str]) -> dict
             "corrections": mean_ci_record([r["corrections"] for r in ok]),
             "not_seen": mean_ci_record([r["not_seen"] for r in ok]),
             "total_actions": mean_ci_record([r["total_actions"] for r in ok]),
-            "on_shortest": share_record([bool(r["on_shortest"]) for r in ok]),
+            "on_shortest": share_record(ended),
         }
     return groups
 
 
 def _walk(record: Record) -> dict[str, Any]:
-    """A piece's walk tally (kept when its run failed too; empty when there is none)."""
+    """A piece's walk tally (kept when its run stopped or failed too; empty when there is
+    none)."""
     walk: dict[str, Any] = record.get("result", {}).get("walk") or record.get("walk") or {}
     return walk
 
@@ -133,19 +138,19 @@ CSV_COLUMNS = ("right", "wrong", "not_found")
 
 
 def write_runs_csv(records: Sequence[Record], path: Path) -> None:
-    """One row per profile and seed."""
+    """One row per profile and seed (a stopped run's counts up to its stop, and why)."""
     with path.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
         writer.writerow(["profile", "seed", "status", "walk_right", "walk_wrong",
                          "walk_not_found", "corrections", "not_seen", "total_actions",
-                         "final_path", "shortest_path", "seconds"])  # fmt: skip
+                         "final_path", "shortest_path", "seconds", "stop"])  # fmt: skip
         for r in records:
-            res = r.get("result", {})
+            res = r.get("result") or r.get("so_far") or {}
             walk = _walk(r)
             writer.writerow([
                 r["profile"], r["seed"], r["status"], *(walk.get(k) for k in CSV_COLUMNS),
                 res.get("corrections"), res.get("not_seen"), res.get("total_actions"),
-                res.get("final_path"), res.get("shortest_path"), r["seconds"],
+                res.get("final_path"), res.get("shortest_path"), r["seconds"], r.get("stop"),
             ])  # fmt: skip
 
 
@@ -174,21 +179,27 @@ def markdown(study: CameraStudy, groups: dict[str, Any], records: Sequence[Recor
         "seen through "
         f"the profile's camera (each move ending up to 1.5 in from a cell centre, any heading), "
         f"then a {study.trials}-trial `{study.learner}` twin run through it; mean ± 95% CI "
-        "over seeds (runs on a shortest path: how many, with the share's Wilson 95% interval). "
+        "over the seeds' finished runs (runs on a shortest path: how many of those that "
+        "finished or stopped, with the share's Wilson 95% interval). "
         "Not found: below the confidence the loop trusts.",
         "",
-        "| profile | runs | walk right | walk wrong | walk not found | corrections "
-        "| steps unseen | actions | on a shortest path |",
+        "| profile | runs (stopped, failed) | walk right | walk wrong | walk not found "
+        "| corrections | steps unseen | actions | on a shortest path |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for profile, g in groups.items():
         lines.append(
-            f"| {profile} | {g['runs']} ({g['failed']} failed) | {_pct(g['walk_right'])} | "
+            f"| {profile} | {g['runs']} ({g['stopped']}, {g['failed']}) | "
+            f"{_pct(g['walk_right'])} | "
             f"{_pct(g['walk_wrong'])} ({g['walk_wrong_total']} cells) | "
             f"{_pct(g['walk_not_found'])} | {_num(g['corrections'])} | {_num(g['not_seen'])} "
             f"| {_num(g['total_actions'])} | {_runs_text(g['on_shortest'])} |"
         )
-    failures = [r for r in records if r["status"] != "ok"]
+    stopped = [r for r in records if is_stopped(r)]
+    if stopped:
+        lines += ["", "Stopped:", ""]
+        lines += [f"- {r['key']} (after {after_text(r['so_far'])}): {r['stop']}" for r in stopped]
+    failures = [r for r in records if r["status"] == FAILED]
     if failures:
         lines += ["", "Failed:", ""]
         lines += [f"- {r['key']}: {r['error']}" for r in failures]

@@ -34,6 +34,7 @@ from mazelab.study.executors import Executor
 from mazelab.study.fault_plot import plot_faults
 from mazelab.study.faults import RESULT, Fault, FaultSpec
 from mazelab.study.run_study import Progress, run_planned
+from mazelab.study.stopped import after_text
 
 FAULT_SWEEP = ("none", "drift", "line-miss", "byte-loss", "rough")  # the sweep the docs report
 
@@ -205,9 +206,7 @@ def markdown(study: FaultStudy, summary: dict[str, Any], records: Sequence[Recor
         lines += ["", "Stopped:", ""]
         for r in stopped:
             res = r["result"]
-            after = f"{count_text(res['total_actions'], 'action')}, "
-            after += f"{count_text(res['trials_done'], 'trial')} at the goal"
-            lines.append(f"- {r['key']} (after {after}): {res['stop']}")
+            lines.append(f"- {r['key']} (after {after_text(res)}): {res['stop']}")
     failures = [r for r in records if r["status"] != "ok"]
     if failures:
         lines += ["", "Failed:", ""]

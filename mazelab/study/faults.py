@@ -4,23 +4,20 @@ down), which is an outcome to count, not a failure of the study."""
 
 from __future__ import annotations
 
-import json
 import logging
 import time
-from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from mazelab.errors import ConfigError, MazelabError
-from mazelab.interface.records import RecordKind
+from mazelab.errors import ConfigError
 from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
-from mazelab.runs.folder import STEPS, write_json_atomic
-from mazelab.runs.launch import run_or_resume
+from mazelab.runs.folder import write_json_atomic
 from mazelab.runs.settings import TwinSettings
 from mazelab.study.piece_log import piece_log
+from mazelab.study.stopped import RunStopped, run_or_stop
 
 log = logging.getLogger(__name__)
 RESULT = "result.json"
@@ -157,7 +154,7 @@ def _execute_fault_piece(spec: FaultSpec) -> dict[str, Any]:
     shortest = shortest_path_length(load_maze(spec.maze))
     try:
         try:
-            summary = run_or_resume(run, spec.config())
+            summary = run_or_stop(run, spec.config())
             result: dict[str, Any] = {
                 "finished": True,
                 "stop": None,
@@ -171,10 +168,9 @@ def _execute_fault_piece(spec: FaultSpec) -> dict[str, Any]:
                 "timeouts": summary["timeouts"],
                 "link_retries": summary["link"]["retries"],
             }
-        except MazelabError as exc:  # the run stopped: what it did up to there is counted
-            log.info("%s stopped: %s", spec.key, exc)
-            result = {"finished": False, "stop": f"{type(exc).__name__}: {exc}",
-                      **step_log_counts(run)}  # fmt: skip
+        except RunStopped as stop:  # what the run did up to there is counted
+            log.info("%s stopped: %s", spec.key, stop.reason)
+            result = {"finished": False, "stop": stop.reason, **stop.so_far}
         record: dict[str, Any] = {"key": spec.key, "status": "ok", "result": result}
     except Exception as exc:  # a piece that broke is reported with its error, not lost
         log.warning("%s failed: %s", spec.key, exc)
@@ -185,29 +181,3 @@ def _execute_fault_piece(spec: FaultSpec) -> dict[str, Any]:
     )  # fmt: skip
     write_json_atomic(spec.folder / RESULT, record)
     return record
-
-
-def step_log_counts(run: Path) -> dict[str, Any]:
-    """What a stopped run's step log holds: trials ended at the goal, learning steps,
-    corrections, interventions, time-outs of learning steps (none when it never began)."""
-    kinds: Counter[str] = Counter()
-    goals = timeouts = 0
-    path = run / STEPS
-    lines = path.read_text(encoding="utf-8").splitlines() if path.exists() else []
-    for line in lines:
-        record = json.loads(line)
-        kinds[record["kind"]] += 1
-        if record["kind"] == RecordKind.RESULT:
-            goals += record.get("reward", 0) > 0
-            timeouts += record.get("outcome") == "TIMEOUT"
-    return {
-        "trials_done": goals,
-        "total_actions": kinds[RecordKind.RESULT],
-        "final_path": None,
-        "on_shortest": False,
-        "corrections": kinds[RecordKind.CORRECTION],
-        "interventions": kinds[RecordKind.INTERVENTION],
-        "aligns": kinds[RecordKind.ALIGN],
-        "timeouts": timeouts,
-        "link_retries": None,
-    }

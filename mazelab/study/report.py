@@ -16,6 +16,7 @@ import numpy as np
 from mazelab.plots import plot_learning_curves
 from mazelab.stats import count_text, mean_ci_text
 from mazelab.study.aggregate import Record, difference_ci95, flat
+from mazelab.study.stopped import FAILED, OK, STOPPED, after_text
 
 COMPARED = (
     ("total_actions", "total actions", "{:,.0f}"),
@@ -60,7 +61,7 @@ def plot_learning(records: Sequence[Record], path: Path, title: str) -> Path:
     """Actions per trial, a panel per setting and learner, mean with a 95% band."""
     curves: dict[str, list[list[int]]] = {}
     for record in records:
-        if record["status"] == "ok":
+        if record["status"] == OK:
             spec = record["spec"]
             name = f"{spec['setting']} / {spec['learner']}"
             curves.setdefault(name, []).append(record["result"]["actions_per_trial"])
@@ -84,20 +85,29 @@ def markdown(study: dict[str, Any], groups: dict[str, Any], records: Sequence[Re
         f"{', '.join(sorted({e['setting'] for e in groups.values()}))}; "
         f"{count_text(study['trials'], 'trial')} a run, preset `{study['preset']}`, camera "
         f"`{study.get('camera_profile', 'ideal')}`, executor: {study['executor']}. "
-        "Intervals are 95% (Student t over seeds).",
+        "Figures are over the runs that finished, with 95% intervals (Student t over seeds); "
+        "a run that stopped (the loop could not bring the robot back, its hands spent) is "
+        "counted apart.",
         "",
-        "| setting / learner | runs ok (failed) | " + " | ".join(c[1] for c in COMPARED) + " |",
+        "| setting / learner | runs finished (stopped, failed) | "
+        + " | ".join(c[1] for c in COMPARED)
+        + " |",
         "|---|---|" + "---|" * len(COMPARED),
     ]
     for name, entry in groups.items():
         cells = [_fmt(entry[m], f) for m, _, f in COMPARED]
-        ok = entry["runs"] - entry["failed"]
-        lines.append(f"| {name} | {ok} ({entry['failed']}) | " + " | ".join(cells) + " |")
+        stopped, failed = entry["stopped"], entry["failed"]
+        finished = entry["runs"] - stopped - failed
+        lines.append(f"| {name} | {finished} ({stopped}, {failed}) | " + " | ".join(cells) + " |")
     lines += ["", "Front-IR detection probability (probe runs, 95% interval over seeds):", ""]
     lines += _detection_table(groups)
     lines += ["", "## What differs from smooth cubes", ""]
     lines += _differences(records)
-    failed = [r for r in records if r["status"] != "ok"]
+    stopped = [r for r in records if r["status"] == STOPPED]
+    if stopped:
+        lines += ["", "## Stopped runs", ""]
+        lines += [f"- `{r['key']}` (after {after_text(r['so_far'])}): {r['stop']}" for r in stopped]
+    failed = [r for r in records if r["status"] == FAILED]
     if failed:
         lines += ["", "## Failed runs", ""]
         lines += [f"- `{r['key']}`: {r['error']}" for r in failed]
@@ -130,7 +140,7 @@ def _detection_table(groups: dict[str, Any]) -> list[str]:
 def _differences(records: Sequence[Record]) -> list[str]:
     by: dict[tuple[str, str], list[dict[str, Any]]] = {}
     for record in records:
-        if record["status"] == "ok":
+        if record["status"] == OK:
             row = flat(record)
             by.setdefault((row["setting"], row["learner"]), []).append(row)
     out = []
@@ -164,7 +174,7 @@ def _detection_differences(records: Sequence[Record], at_in: float = 2.5) -> lis
     """Per-seed detection rate at `at_in` inches, each setting's rough cubes against smooth."""
     rates: dict[str, list[float]] = {}
     for record in records:
-        if record["status"] != "ok":
+        if record["status"] != OK:
             continue
         detection = record["result"]["detection"]
         for surface in ("smooth", "rough"):

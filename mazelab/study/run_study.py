@@ -14,6 +14,7 @@ from mazelab.study.aggregate import Record, group_stats, write_csv
 from mazelab.study.executors import Executor
 from mazelab.study.plan import RunSpec, StudySpec, plan_runs
 from mazelab.study.report import markdown, plot_detection, plot_learning
+from mazelab.study.stopped import FAILED, count_statuses
 from mazelab.study.worker import RESULT
 
 log = logging.getLogger(__name__)
@@ -41,12 +42,12 @@ def run_study(
         else:
             records[run.key] = previous
     log.info("%d runs, %d finished before, %d to run", len(specs), len(records), len(todo))
-    failed = sum(r["status"] != "ok" for r in records.values())
+    failed = sum(r["status"] == FAILED for r in records.values())
     if progress is not None:
         progress(len(records), 0, failed, len(specs))
     for record in executor.run(todo):
         records[record["key"]] = record
-        failed += record["status"] != "ok"
+        failed += record["status"] == FAILED
         if progress is not None:
             progress(len(records), executor.running, failed, len(specs))
     ordered = [records[run.key] for run in specs]
@@ -103,7 +104,7 @@ def run_pieces(
     for record in executor.run(todo):
         records[record["key"]] = record
         if progress is not None:
-            failed = sum(r["status"] != "ok" for r in records.values())
+            failed = sum(r["status"] == FAILED for r in records.values())
             progress(len(records), executor.running, failed, total)
 
 
@@ -117,7 +118,8 @@ def run_planned(
 ) -> tuple[dict[str, Any], list[Record]]:
     """Claim `folder` for `study` (with `as_dict()` and `plan(folder)`), run the pieces of its
     plan without a `result_name` record yet; the summary's head (the study, its executor,
-    the pieces and how many failed) and every piece's record, in the plan's order."""
+    the pieces, how many stopped and how many failed) and every piece's record, in the
+    plan's order."""
     claim_folder(folder, study.as_dict())
     specs = study.plan(folder)
     records: dict[str, Record] = {}
@@ -126,17 +128,18 @@ def run_planned(
     head = {
         "study": {**study.as_dict(), "executor": executor.name},
         "runs": len(specs),
-        "failed": sum(r["status"] != "ok" for r in ordered),
+        **count_statuses(ordered),
     }
     return head, ordered
 
 
 def finished_record(path: Path, retry_failed: bool) -> Record | None:
-    """A run's result record if it finished (a failed one only without `retry_failed`)."""
+    """A piece's result record if it is done: finished or stopped, or failed and not
+    `retry_failed`."""
     if not path.exists():
         return None
     record: Record = json.loads(path.read_text(encoding="utf-8"))
-    if record["status"] != "ok" and retry_failed:
+    if record["status"] == FAILED and retry_failed:
         return None
     return record
 
@@ -149,7 +152,7 @@ def _report(
     summary = {
         "study": study,
         "runs": len(records),
-        "failed": sum(r["status"] != "ok" for r in records),
+        **count_statuses(records),
         "resumed_finished": skipped,
         "groups": groups,
     }

@@ -5,6 +5,7 @@ pretrained learner) and cold (from scratch) — the twin standing in for the rob
 from __future__ import annotations
 
 import dataclasses
+import json
 import logging
 import os
 import time
@@ -17,11 +18,19 @@ from mazelab.maze.graph import shortest_path_length
 from mazelab.maze.io import load_maze, save_maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import write_json_atomic
-from mazelab.runs.launch import run_or_resume
 from mazelab.runs.settings import TwinSettings
 from mazelab.seeding import make_rng
 from mazelab.simulation.simulate import SimulationConfig, run_one
 from mazelab.study.piece_log import piece_log
+from mazelab.study.stopped import (
+    FAILED,
+    OK,
+    STOPPED,
+    RunStopped,
+    run_or_stop,
+    step_log_counts,
+    stopped_fields,
+)
 
 log = logging.getLogger(__name__)
 RESULT = "result.json"
@@ -59,10 +68,14 @@ class TransferSpec:
 
     def source(self) -> Path:
         """The pretrained learner a warm run starts from."""
-        pre = dataclasses.replace(self, mode="pretrain", moved=0)
+        pre = self.pretraining()
         if self.pretrain == "grid":
             return pre.folder / f"{self.learner}-seed{self.seed}.json"
         return pre.folder / "run"
+
+    def pretraining(self) -> TransferSpec:
+        """The pretraining piece of this learner and seed."""
+        return dataclasses.replace(self, mode="pretrain", moved=0)
 
 
 def moved_maze(spec: TransferSpec) -> Path:
@@ -80,7 +93,8 @@ def moved_maze(spec: TransferSpec) -> Path:
 
 
 def execute_transfer(spec: TransferSpec) -> dict[str, Any]:
-    """Do `spec` (or finish it); returns its record, with the error if it failed."""
+    """Do `spec` (or finish it); returns its record: the result, a twin run's stop, or the
+    error of a piece that broke."""
     with piece_log(spec.folder):  # the run's warnings go to its folder, not the terminal
         return _execute_transfer_piece(spec)
 
@@ -90,10 +104,13 @@ def _execute_transfer_piece(spec: TransferSpec) -> dict[str, Any]:
     spec.folder.mkdir(parents=True, exist_ok=True)
     try:
         result = _pretrain(spec) if spec.mode == "pretrain" else _twin_run(spec)
-        record: dict[str, Any] = {"key": spec.key, "status": "ok", "result": result}
+        record: dict[str, Any] = {"key": spec.key, "status": OK, "result": result}
+    except RunStopped as stop:  # an outcome: counted, not run again
+        log.info("%s stopped: %s", spec.key, stop.reason)
+        record = {"key": spec.key, **stopped_fields(stop)}
     except Exception as exc:  # a failed run is reported with its error, not lost
         log.warning("%s failed: %s", spec.key, exc)
-        record = {"key": spec.key, "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
+        record = {"key": spec.key, "status": FAILED, "error": f"{type(exc).__name__}: {exc}"}
     record.update(
         learner=spec.learner, seed=spec.seed, mode=spec.mode, moved=spec.moved,
         seconds=round(time.perf_counter() - started, 2),
@@ -110,7 +127,7 @@ def _pretrain(spec: TransferSpec) -> dict[str, Any]:
         )  # fmt: skip
         grid = run_one(config, spec.learner, spec.seed)
         return {"total_actions": grid.total_steps, "final_path": grid.final_path}
-    summary = run_or_resume(spec.source(), RunConfig(
+    summary = run_or_stop(spec.source(), RunConfig(
         maze=spec.maze, learner=spec.learner, trials=spec.pretrain_trials, seed=spec.seed,
         preset=spec.preset, twin=TwinSettings(camera_profile=spec.camera_profile),
     ))  # fmt: skip
@@ -128,8 +145,10 @@ def twin_run_config(spec: TransferSpec) -> RunConfig:
 
 
 def _twin_run(spec: TransferSpec) -> dict[str, Any]:
+    if spec.mode == "warm":
+        _check_pretrained(spec.pretraining())
     config = twin_run_config(spec)
-    summary = run_or_resume(spec.folder / "run", config)
+    summary = run_or_stop(spec.folder / "run", config)
     shortest = shortest_path_length(load_maze(config.maze))
     actions = summary["actions_per_trial"]
     return {
@@ -143,6 +162,15 @@ def _twin_run(spec: TransferSpec) -> dict[str, Any]:
         "collisions": summary["touches"],
         "same_layout": (summary.get("warm_start") or {}).get("same_layout"),
     }
+
+
+def _check_pretrained(pre: TransferSpec) -> None:
+    """A warm run starts only from a pretraining that finished: one stopped on the twin would
+    hand it a half-trained learner (its last checkpoint's), so the warm run stops too."""
+    path = pre.folder / RESULT
+    record = json.loads(path.read_text(encoding="utf-8")) if path.exists() else {}
+    if record.get("status") == STOPPED:
+        raise RunStopped(f"its pretraining stopped ({record['stop']})", step_log_counts(None))
 
 
 def settled_trial(actions_per_trial: list[int], shortest: int) -> int | None:

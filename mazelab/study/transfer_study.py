@@ -29,6 +29,7 @@ from mazelab.study.aggregate import Record
 from mazelab.study.executors import Executor
 from mazelab.study.plan import without_ideal_camera
 from mazelab.study.run_study import Progress, claim_folder, run_pieces
+from mazelab.study.stopped import FAILED, OK, STOPPED, after_text, count_statuses
 from mazelab.study.transfer import PRETRAIN_PLACES, RESULT, TransferSpec
 from mazelab.vision.camera_profile import load_camera_profile
 
@@ -104,13 +105,14 @@ def run_transfer(
     summary = {
         "study": {**study.as_dict(), "executor": executor.name},
         "runs": total,
-        "failed": sum(r["status"] != "ok" for r in records.values()),
+        **count_statuses(records.values()),
         "groups": groups,
     }
     write_runs_csv(ordered, folder / "runs.csv")
     write_json_atomic(folder / "summary.json", summary, indent=2)
     plot_transfer(groups, study, folder / "transfer.png")
-    (folder / "report.md").write_text(markdown(study, groups), encoding="utf-8")
+    pieces = [records[s.key] for s in (*pre, *runs)]
+    (folder / "report.md").write_text(markdown(study, groups, pieces), encoding="utf-8")
     return summary
 
 
@@ -119,20 +121,23 @@ CSV_RESULT = ("total_actions", "settled_trial", "final_path", "shortest_path", "
 
 
 def write_runs_csv(records: Sequence[Record], path: Path) -> None:
-    """One row per twin run: what it was and what it did."""
+    """One row per twin run: what it was and what it did (a stopped run's counts up to its
+    stop, and why)."""
     with path.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
-        writer.writerow(["learner", "moved", "seed", "mode", "status", *CSV_RESULT, "seconds"])
+        head = ["learner", "moved", "seed", "mode", "status", *CSV_RESULT, "seconds", "stop"]
+        writer.writerow(head)
         for r in records:
-            result = r.get("result", {})
+            result = r.get("result") or r.get("so_far") or {}
             row = [r["learner"], r["moved"], r["seed"], r["mode"], r["status"]]
-            writer.writerow([*row, *(result.get(k) for k in CSV_RESULT), r["seconds"]])
+            row += [result.get(k) for k in CSV_RESULT]
+            writer.writerow([*row, r["seconds"], r.get("stop")])
 
 
 def group_transfer(records: Sequence[Record]) -> dict[str, Any]:
     """Per learner and k: each metric warm and cold (mean ± 95% CI), and the share of actions
     saved, per seed (1 − warm / cold, paired by seed) with its CI."""
-    ok = [r for r in records if r["status"] == "ok"]
+    ok = [r for r in records if r["status"] == OK]
     groups: dict[str, Any] = {}
     for learner in dict.fromkeys(r["learner"] for r in ok):
         for k in sorted({r["moved"] for r in ok if r["learner"] == learner}):
@@ -176,8 +181,9 @@ def plot_transfer(groups: dict[str, Any], study: TransferStudy, path: Path) -> P
     return path
 
 
-def markdown(study: TransferStudy, groups: dict[str, Any]) -> str:
-    """The report: one row per learner and k, and what pretraining buys."""
+def markdown(study: TransferStudy, groups: dict[str, Any], pieces: Sequence[Record]) -> str:
+    """The report: one row per learner and k, what pretraining buys, and the pieces that
+    stopped or failed."""
     lines = [
         f"# Transfer study: {study.maze}",
         "",
@@ -201,6 +207,14 @@ def markdown(study: TransferStudy, groups: dict[str, Any]) -> str:
             f"{_ci(w['corrections'])} / {_ci(c['corrections'])} | "
             f"{_ci(w['refused_moves'])} / {_ci(c['refused_moves'])} |"
         )
+    stopped = [r for r in pieces if r["status"] == STOPPED]
+    if stopped:
+        lines += ["", "Stopped (left out of the figures above):", ""]
+        lines += [f"- {r['key']} (after {after_text(r['so_far'])}): {r['stop']}" for r in stopped]
+    failures = [r for r in pieces if r["status"] == FAILED]
+    if failures:
+        lines += ["", "Failed:", ""]
+        lines += [f"- {r['key']}: {r['error']}" for r in failures]
     return "\n".join(lines) + "\n"
 
 

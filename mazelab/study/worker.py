@@ -1,5 +1,6 @@
 """One study run, as a worker executes it: the learning run (resumed if it was cut short),
-the IR characterisation of its surfaces, and a result record written beside it."""
+the IR characterisation of its surfaces, and a result record written beside it — or the
+stop of a run that stopped, or the error of a piece that broke."""
 
 from __future__ import annotations
 
@@ -14,19 +15,19 @@ from mazelab.maze.io import load_maze
 from mazelab.maze.model import Maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.folder import StepLog, write_json_atomic
-from mazelab.runs.launch import run_or_resume
 from mazelab.runs.settings import TwinSettings
 from mazelab.runs.summary import RunSummary
 from mazelab.study.piece_log import piece_log
 from mazelab.study.plan import RunSpec
+from mazelab.study.stopped import FAILED, OK, RunStopped, run_or_stop, stopped_fields
 
 log = logging.getLogger(__name__)
 RESULT = "result.json"
 
 
 def execute(spec: RunSpec) -> dict[str, Any]:
-    """Run `spec` (or pick up where it stopped) and return its result record; failures are
-    a record with the error, never an exception."""
+    """Run `spec` (or pick up where it was cut short) and return its result record; a run
+    that stops, or a piece that breaks, is a record with the reason, never an exception."""
     with piece_log(spec.folder):  # the run's warnings go to its folder, not the terminal
         return _execute_piece(spec)
 
@@ -39,13 +40,16 @@ def _execute_piece(spec: RunSpec) -> dict[str, Any]:
         ir = ir_errors(StepLog.read(spec.folder / "run" / "steps.jsonl"), load_maze(spec.maze))
         record: dict[str, Any] = {
             "key": spec.key,
-            "status": "ok",
+            "status": OK,
             "result": _result(summary, curves, ir),
             "run_wall_seconds": summary["wall_seconds"],
         }
+    except RunStopped as stop:  # an outcome of the setting: counted, not run again
+        log.info("run %s stopped: %s", spec.key, stop.reason)
+        record = {"key": spec.key, **stopped_fields(stop)}
     except Exception as exc:  # a failed run is reported with its error, not lost
         log.warning("run %s failed: %s", spec.key, exc)
-        record = {"key": spec.key, "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
+        record = {"key": spec.key, "status": FAILED, "error": f"{type(exc).__name__}: {exc}"}
     record["spec"] = vars(spec).copy()
     record["wall_seconds"] = time.perf_counter() - started
     write_json_atomic(spec.folder / RESULT, record)
@@ -61,7 +65,7 @@ def _learning_run(spec: RunSpec) -> RunSummary:
             camera_profile=spec.camera_profile,
         ),
     )  # fmt: skip
-    return run_or_resume(spec.folder / "run", config)
+    return run_or_stop(spec.folder / "run", config)
 
 
 def _curves(spec: RunSpec) -> dict[str, list[float]]:

@@ -15,7 +15,8 @@ from mazelab.errors import ConfigError
 from mazelab.maze.io import load_maze
 from mazelab.study.executors import LocalPool
 from mazelab.study.fault_study import FaultStudy, run_faults
-from mazelab.study.faults import Fault, execute_fault, parse_fault, step_log_counts
+from mazelab.study.faults import Fault, execute_fault, parse_fault
+from mazelab.study.stopped import step_log_counts
 
 
 def test_a_fault_takes_its_default_size_or_the_one_given() -> None:
