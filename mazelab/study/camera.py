@@ -21,8 +21,16 @@ from mazelab.runs.folder import write_json_atomic
 from mazelab.runs.settings import TwinSettings
 from mazelab.seeding import make_rng
 from mazelab.study.piece_log import piece_log
-from mazelab.study.stopped import FAILED, OK, RunStopped, run_or_stop, stopped_fields
+from mazelab.study.stopped import (
+    FAILED,
+    OK,
+    RunStopped,
+    run_or_stop,
+    step_log_counts,
+    stopped_fields,
+)
 from mazelab.study.transfer import settled_trial
+from mazelab.vision.grid_view import CalibrationError
 from mazelab.vision.locator import RobotLocator
 
 log = logging.getLogger(__name__)
@@ -83,7 +91,8 @@ def walk_counts(spec: CameraSpec) -> dict[str, Any]:
 
 def execute_camera(spec: CameraSpec) -> dict[str, Any]:
     """Do `spec` (or finish it); returns its record: the walk and the run, the walk and the
-    run's stop, or the error of a piece that broke."""
+    run's stop, a stop where the profile's camera cannot see the grid (refused calibration:
+    no walk, no run), or the error of a piece that broke."""
     with piece_log(spec.folder):  # the run's warnings go to its folder, not the terminal
         return _execute_camera_piece(spec)
 
@@ -95,10 +104,14 @@ def _execute_camera_piece(spec: CameraSpec) -> dict[str, Any]:
     try:
         walk = walk_counts(spec)
         record: dict[str, Any] = {"key": spec.key, "status": OK, "result": _run(spec, walk)}
+    except CalibrationError as exc:  # the walk's camera cannot see the grid: no run either
+        stop = RunStopped(f"CalibrationError: {exc}", step_log_counts(None))
+        log.info("%s stopped: %s", spec.key, stop.reason)
+        record = {"key": spec.key, **stopped_fields(stop)}
     except RunStopped as stop:  # the profile's outcome: counted, not run again
         log.info("%s stopped: %s", spec.key, stop.reason)
         record = {"key": spec.key, **stopped_fields(stop)}
-    except Exception as exc:  # a refused calibration or a broken piece is reported, not lost
+    except Exception as exc:  # a broken piece is reported, not lost
         log.warning("%s failed: %s", spec.key, exc)
         record = {"key": spec.key, "status": FAILED, "error": f"{type(exc).__name__}: {exc}"}
     if walk is not None and record["status"] != OK:  # the walk's tally stands on its own

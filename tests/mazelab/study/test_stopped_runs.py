@@ -14,8 +14,8 @@ import pytest
 from mazelab.errors import ConfigError
 from mazelab.runs.config import RunConfig
 from mazelab.runs.settings import TwinSettings
-from mazelab.study.camera import CameraSpec
-from mazelab.study.camera_study import CameraStudy, group_by_profile
+from mazelab.study.camera import CameraSpec, execute_camera
+from mazelab.study.camera_study import CameraStudy, group_by_profile, run_camera
 from mazelab.study.camera_study import markdown as camera_markdown
 from mazelab.study.executors import LocalPool
 from mazelab.study.plan import StudySpec
@@ -125,3 +125,20 @@ def test_the_camera_study_counts_a_stopped_run_apart_and_keeps_its_walk(tmp_path
     assert "- webcam-seed1 (after 40 actions, 1 trial at the goal): CorrectionError" in text, text
     assert "- webcam-seed2: RuntimeError: broke" in text, text
     assert CameraSpec(str(tmp_path), "lab-6x6-6", "webcam", 1).key == "webcam-seed1"
+
+
+def test_a_camera_profile_that_cannot_see_the_grid_is_a_stop_not_a_failure(
+    tmp_path: Path,
+) -> None:
+    """`poor` on a 6x6 maze: too few pixels a cell to place the grid, so calibration refuses
+    before the walk. The piece stops with that reason (no walk, no run) and is not run again
+    with `--retry-failed`."""
+    study = CameraStudy(maze="lab-6x6-6", profiles=("poor",), seeds=1, trials=1, walk=5)
+    summary = run_camera(study, tmp_path, LocalPool(1, execute_camera))
+    assert (summary["stopped"], summary["failed"]) == (1, 0), summary
+    record = json.loads((tmp_path / "runs" / "poor-seed0" / "result.json").read_text())
+    assert record["status"] == STOPPED and record["stop"].startswith("CalibrationError: "), record  # noqa: PT018
+    assert "walk" not in record and not (tmp_path / "runs" / "poor-seed0" / "run").exists()  # noqa: PT018
+    stamp = (tmp_path / "runs" / "poor-seed0" / "result.json").stat().st_mtime_ns
+    run_camera(study, tmp_path, LocalPool(1, execute_camera), retry_failed=True)
+    assert (tmp_path / "runs" / "poor-seed0" / "result.json").stat().st_mtime_ns == stamp
