@@ -121,7 +121,7 @@ def _detection_table(groups: dict[str, Any]) -> list[str]:
             label = surface if surface == "smooth" else f"{surface} ({entry['setting']})"
             seen.setdefault(label, curve)
     if not seen:
-        return ["(no successful runs)"]
+        return ["(no run finished)"]
     distances = next(iter(seen.values()))["distances_in"]
     rows = [
         "| surface | " + " | ".join(f"{d:g} in" for d in distances) + " | FN next cell | FP |",
@@ -161,7 +161,7 @@ def _differences(records: Sequence[Record]) -> list[str]:
                 f"(± {pattern.format(half)}) — {verdict}"
             )
     out += _detection_differences(records)
-    return out or ["(needs at least two successful runs per setting)"]
+    return out or ["(needs at least two finished runs per setting)"]
 
 
 def _verdict(diff: float, half: float) -> str:
