@@ -31,7 +31,7 @@ from mazelab.study.aggregate import Record
 from mazelab.study.camera import RESULT, CameraSpec
 from mazelab.study.executors import Executor
 from mazelab.study.run_study import Progress, run_planned
-from mazelab.study.stopped import FAILED, OK, after_text, count_statuses, is_stopped
+from mazelab.study.stopped import OK, count_statuses, is_stopped, stops_and_failures
 from mazelab.vision.camera_profile import load_camera_profile
 
 
@@ -195,12 +195,5 @@ def markdown(study: CameraStudy, groups: dict[str, Any], records: Sequence[Recor
             f"{_pct(g['walk_not_found'])} | {_num(g['corrections'])} | {_num(g['not_seen'])} "
             f"| {_num(g['total_actions'])} | {_runs_text(g['on_shortest'])} |"
         )
-    stopped = [r for r in records if is_stopped(r)]
-    if stopped:
-        lines += ["", "Stopped:", ""]
-        lines += [f"- {r['key']} (after {after_text(r['so_far'])}): {r['stop']}" for r in stopped]
-    failures = [r for r in records if r["status"] == FAILED]
-    if failures:
-        lines += ["", "Failed:", ""]
-        lines += [f"- {r['key']}: {r['error']}" for r in failures]
+    lines += stops_and_failures(records, "Stopped:", "Failed:")
     return "\n".join(lines) + "\n"

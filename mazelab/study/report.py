@@ -16,7 +16,7 @@ import numpy as np
 from mazelab.plots import plot_learning_curves
 from mazelab.stats import count_text, mean_ci_text
 from mazelab.study.aggregate import Record, difference_ci95, flat
-from mazelab.study.stopped import FAILED, OK, STOPPED, after_text
+from mazelab.study.stopped import OK, stops_and_failures
 
 COMPARED = (
     ("total_actions", "total actions", "{:,.0f}"),
@@ -103,14 +103,7 @@ def markdown(study: dict[str, Any], groups: dict[str, Any], records: Sequence[Re
     lines += _detection_table(groups)
     lines += ["", "## What differs from smooth cubes", ""]
     lines += _differences(records)
-    stopped = [r for r in records if r["status"] == STOPPED]
-    if stopped:
-        lines += ["", "## Stopped runs", ""]
-        lines += [f"- `{r['key']}` (after {after_text(r['so_far'])}): {r['stop']}" for r in stopped]
-    failed = [r for r in records if r["status"] == FAILED]
-    if failed:
-        lines += ["", "## Failed runs", ""]
-        lines += [f"- `{r['key']}`: {r['error']}" for r in failed]
+    lines += stops_and_failures(records, "## Stopped runs", "## Failed runs", quote="`")
     return "\n".join(lines) + "\n"
 
 

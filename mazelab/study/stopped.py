@@ -68,6 +68,26 @@ def count_statuses(records: Iterable[dict[str, Any]]) -> dict[str, int]:
     }
 
 
+def stops_and_failures(
+    records: Iterable[dict[str, Any]], stopped_title: str, failed_title: str, quote: str = ""
+) -> list[str]:
+    """A report's lines for the pieces that stopped (how far each came, and why) and those
+    that failed (their errors), each list under its title; none for an empty list. Keys are
+    wrapped in `quote` (a backtick, say)."""
+    records = list(records)
+    lines: list[str] = []
+    stopped = [r for r in records if r["status"] == STOPPED]
+    if stopped:
+        lines += ["", stopped_title, ""]
+        lines += [f"- {quote}{r['key']}{quote} (after {after_text(r['so_far'])}): {r['stop']}"
+                  for r in stopped]  # fmt: skip
+    failed = [r for r in records if r["status"] == FAILED]
+    if failed:
+        lines += ["", failed_title, ""]
+        lines += [f"- {quote}{r['key']}{quote}: {r['error']}" for r in failed]
+    return lines
+
+
 def after_text(so_far: dict[str, Any]) -> str:
     """How far a stopped run came: "812 actions, 3 trials at the goal"."""
     return (

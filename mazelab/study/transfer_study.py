@@ -29,7 +29,7 @@ from mazelab.study.aggregate import Record
 from mazelab.study.executors import Executor
 from mazelab.study.plan import without_ideal_camera
 from mazelab.study.run_study import Progress, claim_folder, run_pieces
-from mazelab.study.stopped import FAILED, OK, STOPPED, after_text, count_statuses
+from mazelab.study.stopped import OK, count_statuses, stops_and_failures
 from mazelab.study.transfer import PRETRAIN_PLACES, RESULT, TransferSpec
 from mazelab.vision.camera_profile import load_camera_profile
 
@@ -207,14 +207,7 @@ def markdown(study: TransferStudy, groups: dict[str, Any], pieces: Sequence[Reco
             f"{_ci(w['corrections'])} / {_ci(c['corrections'])} | "
             f"{_ci(w['refused_moves'])} / {_ci(c['refused_moves'])} |"
         )
-    stopped = [r for r in pieces if r["status"] == STOPPED]
-    if stopped:
-        lines += ["", "Stopped (left out of the figures above):", ""]
-        lines += [f"- {r['key']} (after {after_text(r['so_far'])}): {r['stop']}" for r in stopped]
-    failures = [r for r in pieces if r["status"] == FAILED]
-    if failures:
-        lines += ["", "Failed:", ""]
-        lines += [f"- {r['key']}: {r['error']}" for r in failures]
+    lines += stops_and_failures(pieces, "Stopped (left out of the figures above):", "Failed:")
     return "\n".join(lines) + "\n"
 
 
