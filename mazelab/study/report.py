@@ -31,7 +31,8 @@ COMPARED = (
 
 
 def plot_detection(groups: dict[str, Any], path: Path) -> Path:
-    """Detection probability against distance, one line (with its 95% band) per surface."""
+    """Detection probability against distance, one line (with its 95% band) per surface
+    (with none, the figure says no run finished)."""
     fig, ax = plt.subplots(figsize=(6.4, 3.8))
     drawn: set[str] = set()
     for entry in groups.values():
@@ -44,6 +45,10 @@ def plot_detection(groups: dict[str, Any], path: Path) -> Path:
             mean, half = np.asarray(curve["mean"]), np.asarray(curve["ci95"])
             ax.fill_between(x, np.clip(mean - half, 0, 1), np.clip(mean + half, 0, 1), alpha=0.2)
             ax.plot(x, mean, marker="o", markersize=3, label=label)
+    if not drawn:  # every run stopped or failed before its probe
+        ax.text(0.35, 0.5, "no run finished: no detection curve to draw", ha="center",
+                va="center", transform=ax.transAxes, fontsize=9)  # fmt: skip
+        ax.set_xlim(0.5, 4.0)
     ax.axvline(3.0, color="grey", linestyle="--", linewidth=1, label="rated range (3 in)")
     ax.set_xlabel("distance from the front IR to the cube face [in]")
     ax.set_ylabel("detection probability")

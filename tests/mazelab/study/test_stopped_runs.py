@@ -73,6 +73,8 @@ def test_a_surfaces_study_counts_a_stopped_run_apart_and_does_not_run_it_again(
     assert "## Stopped runs" in report and "## Failed runs" not in report, report  # noqa: PT018
     assert "(after 0 actions, 0 trials at the goal): CalibrationError" in report, report
     assert "(no run finished)" in report and "two finished runs" in report, report  # noqa: PT018
+    for picture in ("learning.png", "detection.png"):  # drawn, saying no run finished
+        assert (tmp_path / picture).read_bytes()[:4] == b"\x89PNG", f"no {picture}"
     results = sorted((tmp_path / "runs").glob("*/result.json"))
     stamps = [p.stat().st_mtime_ns for p in results]
     again = run_study(spec, tmp_path, LocalPool(1), retry_failed=True)
