@@ -136,6 +136,14 @@ def _refuse_edges_out_of_frame(
     """Refuse a grid whose edges run past the frame: the maze is partly out of view, or (no
     tape runs off the frame there) the fit is bad."""
     height, width = shape
+    north_start, north_end = edges["north"]
+    ends_px = model.to_image(np.stack([north_start, north_end]))
+    cell_px = float(np.linalg.norm(ends_px[1] - ends_px[0])) / float(north_end[0])
+    if not 1.0 <= cell_px <= math.hypot(width, height) / max(rows, cols):
+        raise CalibrationError(  # no grid of this shape fits the frame: not the maze's grid
+            f"the grid fitted is not the maze's ({cell_px:.0f} px a cell in the {width}x"
+            f"{height} frame); {_runs_off(mask, rows, cols)}"
+        )
     out_share = {}
     for name, (start, end) in edges.items():
         along = np.linspace(0, 1, 41)[:, None]
@@ -152,9 +160,6 @@ def _refuse_edges_out_of_frame(
     # tape cut by the frame fades within a few pixels of its side (the top-hat's reach, the
     # blur): tape that far from a side runs off it. A quarter cell, since the fade grows
     # with the tape's width in pixels (about 6 px of a 1280x720 frame, 43 px a cell)
-    north_start, north_end = edges["north"]
-    ends_px = model.to_image(np.stack([north_start, north_end]))
-    cell_px = float(np.linalg.norm(ends_px[1] - ends_px[0])) / float(north_end[0])
     touching = _sides_touched(mask, margin_px=max(2, math.ceil(cell_px / 4)))
     if not any(SIDES[name] in touching for name in cut):  # the maze is in view: a bad fit
         raise CalibrationError(
@@ -177,21 +182,26 @@ def _refuse_edges_on_floor(
     for name, (start, end) in edges.items():
         share = _edge_share(frame, model, start, end)
         if share < MIN_EDGE_SHARE:
-            touching = _sides_touched(mask)
-            cut = [f"{side} edge" for side, image_side in SIDES.items() if image_side in touching]
-            runs_off = ", ".join(sorted(touching))
-            seen = f"tape runs off the {runs_off} of the frame" if touching else (
-                "no tape runs off the frame"
-            )  # fmt: skip
-            guess = f" (is the {' and '.join(cut)} out of view?)" if cut else (
-                f" (is it a {rows}x{cols} maze, or does glare or a lit edge beside it pass for "
-                "tape?)"
-            )  # fmt: skip
             raise CalibrationError(
                 f"the fitted grid's {name} edge lies on flat floor along "
                 f"{100 * (1 - share):.0f}% of its length, so the grid found is not the whole "
-                f"maze; {seen}{guess}"
+                f"maze; {_runs_off(mask, rows, cols)}"
             )
+
+
+def _runs_off(mask: np.ndarray, rows: int, cols: int) -> str:
+    """What the tape shows of a maze the grid found is not: the frame's sides it runs off,
+    and the maze's edges that are then out of view, or else what else might pass for it."""
+    touching = _sides_touched(mask)
+    cut = [f"{side} edge" for side, image_side in SIDES.items() if image_side in touching]
+    seen = (
+        f"tape runs off the {', '.join(sorted(touching))} of the frame" if touching
+        else "no tape runs off the frame"
+    )  # fmt: skip
+    guess = f" (is the {' and '.join(cut)} out of view?)" if cut else (
+        f" (is it a {rows}x{cols} maze, or does glare or a lit edge beside it pass for tape?)"
+    )  # fmt: skip
+    return seen + guess
 
 
 def _tape_extent(mask: np.ndarray) -> str:

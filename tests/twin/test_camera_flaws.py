@@ -186,6 +186,16 @@ def test_a_maze_partly_out_of_view_is_refused_in_one_line(
     assert f"{edge} edge" in message and "not in view" in message, message  # noqa: PT018
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_a_frame_showing_a_fifth_of_the_maze_names_the_edge_out_of_view(seed: int) -> None:
+    """lab-6x6-6 seen by a camera 1.5 m south: one row and a half of the maze at the top of
+    the frame. Whatever grid is fitted to that, the refusal names the north edge: until
+    0.27.0 one seed in four fitted a grid of 1,394 px a cell, every side of the frame then
+    counted as reached by tape, and the message blamed the east edge."""
+    message = _refusal(load_maze("lab-6x6-6"), CameraProfile(offset_north_m=-1.5), seed)
+    assert "north edge" in message and "east" not in message, message  # noqa: PT018
+
+
 def test_something_bright_beyond_the_maze_does_not_stretch_the_grid() -> None:
     # tilted east and not re-aimed, the camera sees the plywood's lit east edge: a long bright
     # bar beyond the maze that the tape's outline took in (refused until 0.12.0: "the fitted
