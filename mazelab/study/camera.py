@@ -27,7 +27,7 @@ from mazelab.study.stopped import (
     RunStopped,
     run_or_stop,
     step_log_counts,
-    stopped_fields,
+    stopped_record,
 )
 from mazelab.study.transfer import settled_trial
 from mazelab.vision.grid_view import CalibrationError
@@ -106,11 +106,9 @@ def _execute_camera_piece(spec: CameraSpec) -> dict[str, Any]:
         record: dict[str, Any] = {"key": spec.key, "status": OK, "result": _run(spec, walk)}
     except CalibrationError as exc:  # the walk's camera cannot see the grid: no run either
         stop = RunStopped(f"CalibrationError: {exc}", step_log_counts(None))
-        log.info("%s stopped: %s", spec.key, stop.reason)
-        record = {"key": spec.key, **stopped_fields(stop)}
+        record = stopped_record(spec.key, stop)
     except RunStopped as stop:  # the profile's outcome: counted, not run again
-        log.info("%s stopped: %s", spec.key, stop.reason)
-        record = {"key": spec.key, **stopped_fields(stop)}
+        record = stopped_record(spec.key, stop)
     except Exception as exc:  # a broken piece is reported, not lost
         log.warning("%s failed: %s", spec.key, exc)
         record = {"key": spec.key, "status": FAILED, "error": f"{type(exc).__name__}: {exc}"}

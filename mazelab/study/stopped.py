@@ -6,6 +6,7 @@ stopped run's step log holds up to the stop."""
 from __future__ import annotations
 
 import json
+import logging
 from collections import Counter
 from collections.abc import Iterable
 from pathlib import Path
@@ -19,6 +20,7 @@ from mazelab.runs.launch import run_or_resume
 from mazelab.runs.summary import RunSummary
 from mazelab.stats import count_text
 
+log = logging.getLogger(__name__)
 OK = "ok"
 STOPPED = "stopped"  # the run stopped: its reason and what it did are kept; not run again
 FAILED = "failed"  # the piece broke: its error is kept; `--retry-failed` runs it again
@@ -49,6 +51,12 @@ def stopped_fields(stop: RunStopped) -> dict[str, Any]:
     """What a stopped piece's record holds beside its key: the status, the reason and what
     the run did up to there."""
     return {"status": STOPPED, "stop": stop.reason, "so_far": stop.so_far}
+
+
+def stopped_record(key: str, stop: RunStopped) -> dict[str, Any]:
+    """The record of the piece `key` whose run stopped (and a log line saying so)."""
+    log.info("%s stopped: %s", key, stop.reason)
+    return {"key": key, **stopped_fields(stop)}
 
 
 def is_stopped(record: dict[str, Any]) -> bool:

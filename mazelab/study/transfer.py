@@ -29,7 +29,7 @@ from mazelab.study.stopped import (
     RunStopped,
     run_or_stop,
     step_log_counts,
-    stopped_fields,
+    stopped_record,
 )
 
 log = logging.getLogger(__name__)
@@ -106,8 +106,7 @@ def _execute_transfer_piece(spec: TransferSpec) -> dict[str, Any]:
         result = _pretrain(spec) if spec.mode == "pretrain" else _twin_run(spec)
         record: dict[str, Any] = {"key": spec.key, "status": OK, "result": result}
     except RunStopped as stop:  # an outcome: counted, not run again
-        log.info("%s stopped: %s", spec.key, stop.reason)
-        record = {"key": spec.key, **stopped_fields(stop)}
+        record = stopped_record(spec.key, stop)
     except Exception as exc:  # a failed run is reported with its error, not lost
         log.warning("%s failed: %s", spec.key, exc)
         record = {"key": spec.key, "status": FAILED, "error": f"{type(exc).__name__}: {exc}"}

@@ -19,7 +19,7 @@ from mazelab.runs.settings import TwinSettings
 from mazelab.runs.summary import RunSummary
 from mazelab.study.piece_log import piece_log
 from mazelab.study.plan import RunSpec
-from mazelab.study.stopped import FAILED, OK, RunStopped, run_or_stop, stopped_fields
+from mazelab.study.stopped import FAILED, OK, RunStopped, run_or_stop, stopped_record
 
 log = logging.getLogger(__name__)
 RESULT = "result.json"
@@ -45,8 +45,7 @@ def _execute_piece(spec: RunSpec) -> dict[str, Any]:
             "run_wall_seconds": summary["wall_seconds"],
         }
     except RunStopped as stop:  # an outcome of the setting: counted, not run again
-        log.info("run %s stopped: %s", spec.key, stop.reason)
-        record = {"key": spec.key, **stopped_fields(stop)}
+        record = stopped_record(spec.key, stop)
     except Exception as exc:  # a failed run is reported with its error, not lost
         log.warning("run %s failed: %s", spec.key, exc)
         record = {"key": spec.key, "status": FAILED, "error": f"{type(exc).__name__}: {exc}"}
