@@ -15,6 +15,7 @@ from typing import Any
 
 from mazelab.directions import Cell, Direction
 from mazelab.errors import MazelabError
+from mazelab.interface.attempts import TRIES_PER_EDGE, Attempts
 from mazelab.interface.heading import HeadingBelief
 from mazelab.interface.lab_hand import LabHand, Place
 from mazelab.interface.records import RecordKind
@@ -180,7 +181,7 @@ class Corrector:
         corrections made. A move the robot refuses twice is routed around (or, with no way
         round, the robot steps aside to a known-free cell and tries again)."""
         made = 0
-        refused: dict[tuple[Cell, Direction], int] = {}
+        attempts = Attempts()
         while True:
             seen = self._looked_in()
             if seen == target:
@@ -205,22 +206,21 @@ class Corrector:
             if seen is None:
                 self._off_border(target)
             else:
-                self._step_toward(seen, target, refused)
+                self._step_toward(seen, target, attempts)
 
-    def _step_toward(
-        self, seen: Cell, target: Cell, refused: dict[tuple[Cell, Direction], int]
-    ) -> None:
+    def _step_toward(self, seen: Cell, target: Cell, attempts: Attempts) -> None:
         """One correction from `seen` toward `target`, over known-free cells and around moves
-        refused twice (counted in `refused`); a robot already past the line toward that side
-        backs out the far side first, unless that way was refused twice."""
-        avoid = {edge for edge, n in refused.items() if n >= 2}
-        direction = first_step(seen, target, self.state.known_free, avoid)
+        refused twice (counted in `attempts`); a robot already past the line toward that side
+        backs out the far side first, unless that back-out was refused twice, or twice left
+        it as far past (`Attempts.worth_backing_out`)."""
+        direction = first_step(seen, target, self.state.known_free, attempts.avoid())
         back = direction.opposite
-        past = self.sight.offset_toward(direction) > SKIP_LINE_CELLS
-        if past and (seen, back) not in avoid and back.step(seen) in self.state.known_free:
+        past_cells = self.sight.offset_toward(direction)
+        worth = attempts.worth_backing_out((seen, back), past_cells)
+        if past_cells > SKIP_LINE_CELLS and worth and back.step(seen) in self.state.known_free:
             self.state.recentres += 1  # out the far side and in again
-            if not self._out_and_back(seen, back):
-                refused[(seen, back)] = refused.get((seen, back), 0) + 1
+            went = self._out_and_back(seen, back)
+            attempts.backed_out_along((seen, back), went, past_cells)
             return
         result = self.timed(
             "correction", partial(self.drive, seen, direction, RecordKind.CORRECTION, target)
@@ -228,11 +228,11 @@ class Corrector:
         self.state.corrections += 1
         if result.outcome is MoveOutcome.MOVED:
             return
-        refused[(seen, direction)] = refused.get((seen, direction), 0) + 1
+        refusals = attempts.refuse((seen, direction))
         if (
             target not in self.state.known_free
             and direction.step(seen) == target
-            and refused[(seen, direction)] >= 2
+            and refusals >= TRIES_PER_EDGE
         ):
             raise UnconfirmedCellError(
                 f"cell {list(target)} refuses the robot and the camera has never seen it there"

@@ -104,9 +104,10 @@ def _run(config: RunConfig, folder: Path, person: bool) -> tuple[RunSummary, lis
 
 @pytest.mark.slow
 def test_a_person_who_does_as_asked_gives_the_run_of_the_twins_hand(tmp_path: Path) -> None:
-    # 5% of tape crossings unseen: this run needs the hand once (corrections run out)
+    # 5% of tape crossings unseen: this run needs the hand (corrections run out; seed 0's,
+    # until 0.28.0, the back-outs' change, rescued)
     config = RunConfig(
-        maze="lab-6x6-6", learner="q", trials=10, seed=0, twin=TwinSettings(line_miss=0.05)
+        maze="lab-6x6-6", learner="q", trials=10, seed=1, twin=TwinSettings(line_miss=0.05)
     )
     twin, _ = _run(config, tmp_path / "twin", person=False)
     person, prompts = _run(config, tmp_path / "person", person=True)

@@ -3,7 +3,8 @@ learner as the bump it was; a refusal toward a cell the camera has seen the robo
 fault of the robot's, not an obstacle, is not remembered as one, and its IR readings show a
 heading belief a quarter turn off; a robot that refuses every such move gets a hand, and
 then stops the run; a walk back whose every move times out stops; a robot off its cell's
-centre recentres through a way its IR sees free, never at a cube."""
+centre recentres through a way its IR sees free, never at a cube; a back-out refused, or
+leaving the robot as far past, twice gives way to the move itself."""
 
 from __future__ import annotations
 
@@ -187,6 +188,36 @@ def test_a_walk_back_that_never_gets_there_stops_in_one_line(
         with pytest.raises(CorrectionError, match=r"not brought back from \[4, 0\] .* 144 moves"):
             loop.return_to_start()
         assert loop.state.return_moves == 144, "one move a try, four a cell of the 6x6 maze"
+    finally:
+        run.close()
+
+
+@pytest.mark.slow
+def test_a_back_out_that_leaves_the_robot_as_far_past_gives_way_to_the_move_itself(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The robot stands 0.2 cells east of (4, 4)'s centre, facing a quarter turn clockwise of
+    what its firmware believes, to be brought east to (4, 5). Past the tape's reach, it backs
+    out west and in again, but the two drives go north and south: it comes back as far east
+    as it was, and no look shows a move astray. After two such back-outs the correction
+    drives east itself, and gets there. Before, it backed out west again and again, until its
+    corrections ran out (the fault sweep's `lab-6x6-6`, `q`, missed lines, seed 0)."""
+    run = _open(tmp_path, max_corrections=12)
+    try:
+        corrector, twin = run.loop.corrector, run.backend.twin
+        corrector.state.known_free.update({(3, 4), (4, 3), (4, 4), (4, 5), (5, 4)})
+        twin.world.place_robot((4, 4), twin.firmware.heading.turned(1), offset_m=(0.03, 0.0))
+        for _ in range(30):
+            twin.world.step()
+        corrector.sight.moved()
+        assert corrector.look() == (4, 4)
+        assert corrector.sight.offset_toward(Direction.E) > 0.15, "past the tape's reach"
+        records = _records(run, monkeypatch)
+        corrector.bring_to((4, 5), recentre=False)
+        drives = [r["move"] for r in records if r["kind"] == "recentre"]
+        assert drives == ["W", "E", "W", "E"], f"two back-outs west, then no more: {drives}"
+        assert not [r for r in records if r["kind"] == "intervention"], "no hand needed"
+        assert twin.world.true_cell() == (4, 5)
     finally:
         run.close()
 
