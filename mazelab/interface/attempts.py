@@ -4,7 +4,8 @@ back-outs that left it as far past its cell's tape as before.
 A robot whose heading belief is a quarter turn off drives a back-out and its way back across
 the other axis: it comes back where it was, as far off its centre, and the camera, seeing it
 in the cell it left, finds nothing astray. Backing out again does the same; two such tries
-give way to the move itself, which the camera sees go astray."""
+give way to the move itself, which shows the heading: the camera sees it go astray, or the
+robot refuses it and its IR is matched against the map."""
 
 from __future__ import annotations
 
@@ -43,16 +44,19 @@ class Attempts:
         else:
             self.refuse(edge)
 
-    def worth_backing_out(self, edge: Edge, past_cells: float) -> bool:
-        """Whether a back-out along `edge` may still help the robot, now `past_cells` past
-        the tape on the other side: not after TRIES_PER_EDGE refusals of it, nor after as
-        many back-outs along it that left the robot as far past (the last one is judged
-        now, by `past_cells`)."""
+    def judge_back_out(self, edge: Edge, past_cells: float) -> None:
+        """Judge the last back-out by the look after it, the robot now `past_cells` past the
+        tape on the far side of `edge`: along the same edge and less than
+        FUTILE_GAIN_CELLS nearer its centre, it was futile."""
         if self.backed_out is not None:
             last, before = self.backed_out
             self.backed_out = None
             if last == edge and past_cells > before - FUTILE_GAIN_CELLS:
                 self.futile[edge] = self.futile.get(edge, 0) + 1
+
+    def worth_backing_out(self, edge: Edge) -> bool:
+        """Whether a back-out along `edge` may still help: not after TRIES_PER_EDGE
+        refusals of it, nor after as many futile ones."""
         return (
             self.refused.get(edge, 0) < TRIES_PER_EDGE and self.futile.get(edge, 0) < TRIES_PER_EDGE
         )

@@ -212,11 +212,12 @@ class Corrector:
         """One correction from `seen` toward `target`, over known-free cells and around moves
         refused twice (counted in `attempts`); a robot already past the line toward that side
         backs out the far side first, unless that back-out was refused twice, or twice left
-        it as far past (`Attempts.worth_backing_out`)."""
+        it as far past (`Attempts.judge_back_out`)."""
         direction = first_step(seen, target, self.state.known_free, attempts.avoid())
         back = direction.opposite
         past_cells = self.sight.offset_toward(direction)
-        worth = attempts.worth_backing_out((seen, back), past_cells)
+        attempts.judge_back_out((seen, back), past_cells)  # the last one, by this look
+        worth = attempts.worth_backing_out((seen, back))
         if past_cells > SKIP_LINE_CELLS and worth and back.step(seen) in self.state.known_free:
             self.state.recentres += 1  # out the far side and in again
             went = self._out_and_back(seen, back)

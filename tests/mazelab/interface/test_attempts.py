@@ -6,9 +6,16 @@ from __future__ import annotations
 
 from mazelab.directions import Direction
 from mazelab.interface.attempts import Attempts
+from mazelab.interface.routes import Edge
 
 EDGE = ((4, 4), Direction.W)
 OTHER = ((4, 4), Direction.N)
+
+
+def _looked(attempts: Attempts, edge: Edge, past_cells: float) -> bool:
+    """The look after a drive: the last back-out judged, then whether to back out again."""
+    attempts.judge_back_out(edge, past_cells)
+    return attempts.worth_backing_out(edge)
 
 
 def test_an_edge_refused_twice_is_avoided() -> None:
@@ -21,11 +28,11 @@ def test_an_edge_refused_twice_is_avoided() -> None:
 
 def test_a_back_out_leaving_the_robot_as_far_past_twice_is_given_up() -> None:
     attempts = Attempts()
-    assert attempts.worth_backing_out(EDGE, 0.22)
+    assert _looked(attempts, EDGE, 0.22)
     attempts.backed_out_along(EDGE, True, 0.22)
-    assert attempts.worth_backing_out(EDGE, 0.21), "one futile back-out may be bad luck"
+    assert _looked(attempts, EDGE, 0.21), "one futile back-out may be bad luck"
     attempts.backed_out_along(EDGE, True, 0.21)
-    assert not attempts.worth_backing_out(EDGE, 0.23), "two futile back-outs: give it up"
+    assert not _looked(attempts, EDGE, 0.23), "two futile back-outs: give it up"
     assert attempts.avoid() == set(), "a futile back-out is no refusal: routes may use it"
 
 
@@ -33,16 +40,18 @@ def test_a_back_out_that_brought_the_robot_nearer_is_not_futile() -> None:
     attempts = Attempts()
     for past in (0.3, 0.2):  # each 0.1 cells nearer its centre than the last
         attempts.backed_out_along(EDGE, True, past + 0.1)
-        assert attempts.worth_backing_out(EDGE, past), f"nearer by 0.1 cells at {past}"
+        assert _looked(attempts, EDGE, past), f"nearer by 0.1 cells at {past}"
     assert attempts.futile == {}
 
 
 def test_a_back_out_is_judged_only_by_the_look_right_after_it() -> None:
     attempts = Attempts()
     attempts.backed_out_along(EDGE, True, 0.22)
-    assert attempts.worth_backing_out(OTHER, 0.22), "another edge: nothing to judge"
+    assert _looked(attempts, OTHER, 0.22), "another edge: nothing to judge"
+    attempts.judge_back_out(EDGE, 0.22)
+    assert attempts.futile == {}, "already judged, by the look after it"
     attempts.backed_out_along(EDGE, True, 0.22)
-    assert attempts.worth_backing_out(EDGE, 0.22)
+    assert _looked(attempts, EDGE, 0.22)
     assert attempts.futile == {EDGE: 1}, "only the back-out judged right after it counts"
 
 
@@ -50,5 +59,5 @@ def test_a_back_out_refused_twice_is_given_up() -> None:
     attempts = Attempts()
     attempts.backed_out_along(EDGE, False, 0.22)
     attempts.backed_out_along(EDGE, False, 0.22)
-    assert not attempts.worth_backing_out(EDGE, 0.22)
+    assert not attempts.worth_backing_out(EDGE)
     assert attempts.avoid() == {EDGE}
