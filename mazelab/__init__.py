@@ -19,6 +19,6 @@ __all__ = [
     "Obstacle",
     "load_maze",
 ]
-__version__ = "0.29.0"
+__version__ = "0.30.0"
 
 register_envs()

@@ -29,7 +29,7 @@ ALIGNS_BEFORE_A_HAND = 1  # ALIGNs since the robot last moved, before a hand is 
 
 
 def knows_align(firmware: str | None) -> bool:
-    """Whether the firmware named in a HELLO reply (`mazefw-c7-T`, say) has ALIGN."""
+    """Whether the firmware named in a HELLO reply (`mazefw-c8-T`, say) has ALIGN."""
     version = core_version(firmware)
     return version is not None and version >= ALIGN_SINCE_CORE_VERSION
 

@@ -415,6 +415,26 @@ int main(void)
     arc_noise = 1;
     request(0, 2, MSG_ALIGN, 96, 0, 1);
     run_move(2000, -1, 0, 0);
+    /* 22: scenario 21's ALIGN, saved in the settle while the sector fit runs and restored
+       into a core whose fit holds another robot's sums */
+    begin(22);
+    arc_shift = (long)TURN_QUARTER_CENTITICKS - 2000L;
+    arc_noise = 1;
+    request(0, 2, MSG_ALIGN, 96, 0, 1);
+    run_move(295, -1, 0, 0);
+    n = core_save(saved);
+    core_boot(0x7777, 'T');
+    for (i = 0; i < 4; i++) {
+        fit_sum[i] = 999L * (i + 1);
+        fit_count[i] = 50 + i;
+    }
+    fit_next = 3;
+    core_load(saved);
+    out_int(22);
+    out_text(" restored ");
+    out_int(fit_next);
+    out_char('\n');
+    run_move(2000, -1, 0, 0);
     out_text("end\n");
 #ifdef __AVR__
     cli();

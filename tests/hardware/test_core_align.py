@@ -10,18 +10,23 @@ a third of the readings flipped (rough cubes' scatter), the sector fit must stil
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from mazelab.directions import Direction
 from mazelab.link.frames import ErrorCode, MsgType
 from mazelab.link.messages import decode_align_reply, decode_status_reply
 from mazelab.link.results import AlignOutcome
+from tests.conftest import REPO_ROOT
 from tests.hardware.test_core_scenarios import (  # noqa: F401 (fixtures)
     QUARTER_TICKS,
     STOP_PULSE,
     Line,
+    build_host,
     host_trace,
     replies,
+    run_on_avr,
     traces,
     wheel,
 )
@@ -108,3 +113,38 @@ def test_align_finds_the_ways_through_readings_a_third_of_them_flipped(
     outcome, reply = decode_align_reply(answered[0].payload)
     assert outcome is AlignOutcome.SQUARED, outcome
     assert reply.heading is Direction.N, "back on the way it started nearest: heading kept"
+
+
+FIT_CHECK = REPO_ROOT / "tests" / "hardware" / "fit_check.c"
+FIT_SWEEPS, FIT_CANDIDATES = 60, 37
+
+
+def fit_counts(printed: list[str]) -> dict[str, int]:
+    assert printed[-1:] == ["end"], f"fit_check did not finish: {printed[-3:]}"
+    words = printed[-2].split()
+    return {words[k]: int(words[k + 1]) for k in range(0, len(words), 2)}
+
+
+def test_the_sector_fit_scores_every_candidate_as_a_full_count_does(tmp_path: Path) -> None:
+    counts = fit_counts(build_host(tmp_path, FIT_CHECK).splitlines())
+    want = {"sweeps": FIT_SWEEPS, "candidates": FIT_SWEEPS * FIT_CANDIDATES}
+    assert counts | want == counts, f"fit_check ran {counts}, expected {want}"
+    assert counts["mismatches"] == 0, f"scores unlike a full count of the readings: {counts}"
+    assert counts["best_differs"] == 0, f"the fit chose another way than a full count: {counts}"
+
+
+def test_the_sector_fit_is_the_same_under_16_bit_int(tmp_path: Path) -> None:
+    host = build_host(tmp_path, FIT_CHECK).splitlines()
+    assert run_on_avr(FIT_CHECK, tmp_path) == host, "the 16-bit AVR's fit differs from the host's"
+
+
+def test_an_align_saved_while_the_fit_runs_restores_the_same(
+    traces: dict[int, list[Line]],  # noqa: F811
+    host_trace: str,  # noqa: F811
+) -> None:
+    restored = [(ln.t, ln.phase, ln.left, ln.right, ln.needs, ln.tx) for ln in traces[22]]
+    straight = [(ln.t, ln.phase, ln.left, ln.right, ln.needs, ln.tx) for ln in traces[21]]
+    assert restored == straight, "the ALIGN restored mid-fit went another way than without"
+    saved_at = next(ln for ln in host_trace.splitlines() if ln.startswith("22 restored "))
+    fitted = int(saved_at.split()[2])
+    assert 0 < fitted < FIT_CANDIDATES, f"saved with {fitted} candidates scored: not mid-fit"

@@ -69,12 +69,13 @@ def parse(text: str) -> dict[int, list[Line]]:
     return out
 
 
-def build_host(tmp: Path) -> str:
+def build_host(tmp: Path, source: Path = SCENARIOS) -> str:
+    """What `source` (a program over the core) prints, built with the host's C compiler."""
     if CC is None:
         pytest.skip("no C compiler on this machine")
-    binary = tmp / "scenarios"
+    binary = tmp / source.stem
     subprocess.run(
-        [CC, "-std=c99", "-O2", "-fwrapv", f"-I{CORE}", "-o", str(binary), str(SCENARIOS)],
+        [CC, "-std=c99", "-O2", "-fwrapv", f"-I{CORE}", "-o", str(binary), str(source)],
         check=True,
     )
     return subprocess.run([str(binary)], capture_output=True, text=True, check=True).stdout
@@ -226,7 +227,7 @@ def test_nothing_but_hello_before_hello_and_after_a_reboot(
     assert errors == [ErrorCode.NEED_HELLO, ErrorCode.VERSION_MISMATCH, ErrorCode.NEED_HELLO]
     hellos = [decode_hello_reply(f.payload) for f in frames if f.type == MsgType.HELLO]
     assert [h.boot_id for h in hellos] == [0x0101, 0x0202], "a reboot draws a new boot id"
-    assert hellos[0].firmware == "mazefw-c7-T"
+    assert hellos[0].firmware == "mazefw-c8-T"
 
 
 def test_garbage_and_half_frames_between_commands_are_dropped(host_trace: str) -> None:
@@ -312,7 +313,10 @@ def test_a_snapshot_mid_move_restores_the_same_run(traces: dict[int, list[Line]]
     assert restored == straight
 
 
-def test_the_trace_is_identical_under_16_bit_int(host_trace: str, tmp_path: Path) -> None:
+def run_on_avr(source: Path, tmp: Path) -> list[str]:
+    """The lines `source` (a program over the core) prints, built with avr-gcc for an
+    ATmega1284P (16-bit int) and run in simavr; skipped (failed under MAZELAB_REQUIRE_AVR)
+    without them."""
     avr_gcc, simavr = shutil.which("avr-gcc"), shutil.which("simavr")
     if avr_gcc is None or simavr is None:
         if os.environ.get("MAZELAB_REQUIRE_AVR"):
@@ -320,10 +324,10 @@ def test_the_trace_is_identical_under_16_bit_int(host_trace: str, tmp_path: Path
         pytest.skip(
             "avr-gcc and simavr are not installed (apt-get install gcc-avr avr-libc simavr)"
         )
-    elf = tmp_path / "scenarios.elf"
+    elf = tmp / f"{source.stem}.elf"
     subprocess.run(
         [avr_gcc, "-mmcu=atmega1284p", "-Os", "-fwrapv", "-std=gnu99", f"-I{CORE}",
-         "-o", str(elf), str(SCENARIOS)],
+         "-o", str(elf), str(source)],
         check=True,
     )  # fmt: skip
     done = subprocess.run(
@@ -335,6 +339,11 @@ def test_the_trace_is_identical_under_16_bit_int(host_trace: str, tmp_path: Path
         text = re.sub(r"\x1b\[[0-9;]*m", "", raw).rstrip(".")
         if text and not text.startswith("Loaded"):
             printed.append(text)
+    return printed
+
+
+def test_the_trace_is_identical_under_16_bit_int(host_trace: str, tmp_path: Path) -> None:
+    printed = run_on_avr(SCENARIOS, tmp_path)
     expected = host_trace.splitlines()
     assert printed[-1:] == ["end"], f"the AVR run did not finish: {printed[-3:]}"
     for k, (avr, host) in enumerate(zip(printed, expected, strict=True)):

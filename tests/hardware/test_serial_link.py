@@ -140,7 +140,7 @@ def test_real_serial_path_to_the_served_twin(served: str) -> None:
     try:
         client = RobotClient(link)
         hello = client.hello()
-        assert hello.firmware == "mazefw-c7-T", "the twin runs the C firmware core"
+        assert hello.firmware == "mazefw-c8-T", "the twin runs the C firmware core"
         assert client.sense().blocked() == (False, False, True, True)
         assert client.move(Direction.N).outcome is MoveOutcome.MOVED
         assert client.move(Direction.W).outcome is MoveOutcome.BLOCKED
@@ -153,7 +153,7 @@ def test_real_serial_path_to_the_served_twin(served: str) -> None:
 def test_robot_cli_against_the_served_twin(served: str, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["robot", "--port", served, "move", "N"]) == 0
     out = capsys.readouterr().out
-    assert "firmware mazefw-c7-T" in out
+    assert "firmware mazefw-c8-T" in out
     assert "move N: MOVED" in out
     assert "retries" in out
     assert main(["robot", "--port", served, "status"]) == 0

@@ -21,7 +21,7 @@ def test_manual_session_drives_senses_and_sees(
     monkeypatch.setattr("sys.stdin", io.StringIO("sense\nn\nwhere\nw\nstatus\nfly\nquit\n"))
     assert main(["manual", "--maze", "lab-6x6-6", "--noise-scale", "0"]) == 0
     out = capsys.readouterr().out
-    assert "firmware mazefw-c7-T" in out
+    assert "firmware mazefw-c8-T" in out
     assert "camera: cell [5, 0]" in out, "the robot starts on the start cell"
     assert "blocked N/E/S/W no no yes yes" in out, "south and west of the start are borders"
     assert "move N: MOVED" in out

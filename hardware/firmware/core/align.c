@@ -46,8 +46,8 @@ int sweep_levels[LEVEL_WORDS]; /* front IR reading k of the sweep, >> 4: word k 
 int fit_next;           /* the next candidate way to score */
 int fit_best;           /* the best scored so far */
 long fit_score;         /* its score (-1: none yet) */
-long fit_sum[4];        /* one candidate's sectors: their readings' sum, */
-int fit_count[4];       /* and their count */
+long fit_sum[4];        /* candidate fit_next's sectors: their readings' sum, */
+int fit_count[4];       /* and their count (the sweep counts them in for the first) */
 
 /* Begin an ALIGN; its reply answers `seq` (-1: none). */
 void core_start_align(int command_id, int seq)
@@ -68,6 +68,10 @@ void core_start_align(int command_id, int seq)
     align_quarters = 0;
     for (i = 0; i < LEVEL_WORDS; i++) {
         sweep_levels[i] = 0;
+    }
+    for (i = 0; i < 4; i++) {
+        fit_sum[i] = 0L;
+        fit_count[i] = 0;
     }
     fit_next = 0;
     fit_best = 0;
@@ -99,6 +103,47 @@ void add_edge(int at)
     edge_count++;
 }
 
+/* The sweep's reading `t` (from 1) as a 4-bit level. */
+int level_at(int t)
+{
+    int word;
+    word = (t - 1) / 3;
+    return (sweep_levels[word] >> (4 * (t - 1 - 3 * word))) & 15;
+}
+
+/* The first reading of the first candidate way's `j`-th sector from the sweep's start on
+   (mod 4 its index; the way lies at the start, half a quarter into sector 0): ceil((j
+   quarters - half a quarter) / 100), walked in whole periods and hundredths (no division). */
+int sector_start(int j)
+{
+    int start;
+    int part;
+    int i;
+    start = -(QUARTER_HALF_CENTITICKS / 100);
+    part = 99 - QUARTER_HALF_CENTITICKS % 100;
+    for (i = 0; i < j; i++) {
+        start = start + TURN_QUARTER_CENTITICKS / 100;
+        part = part + TURN_QUARTER_CENTITICKS % 100;
+        if (part >= 100) {
+            start++;
+            part = part - 100;
+        }
+    }
+    return start;
+}
+
+/* Reading `t`, `level` of it, counted into its sector for the first candidate way. */
+void fit_count_in(int t, int level)
+{
+    int j;
+    j = 0;
+    while (sector_start(j + 1) <= t) {
+        j++;
+    }
+    fit_sum[j & 3] = fit_sum[j & 3] + (long)level;
+    fit_count[j & 3]++;
+}
+
 /* Keep the sweep's reading at `phase_ticks` (from 1), as a 4-bit level. */
 void keep_level()
 {
@@ -112,8 +157,9 @@ void keep_level()
     if (level < 0) {
         level = 0;
     }
-    if (k >= 0 && k < 3 * LEVEL_WORDS) {
+    if (k >= 0 && k < SWEEP_TICKS) {
         sweep_levels[k / 3] = sweep_levels[k / 3] | ((level >> 4) << (4 * (k % 3)));
+        fit_count_in(k + 1, level >> 4);
     }
 }
 
@@ -152,45 +198,15 @@ long way_near_start()
            % (long)TURN_QUARTER_CENTITICKS - (long)QUARTER_HALF_CENTITICKS;
 }
 
-/* The sector fit's score of the way `c` * FIT_STEP_TICKS periods into the sweep: how much
-   the four quarter-turn sectors around it differ in their mean reading (between-sector
-   spread, x 291 / 64 to stay in a long). */
-long sector_score(int c)
+/* The sector fit's score of the candidate way whose sectors fit_sum and fit_count hold: how
+   much the four quarter-turn sectors differ in their mean reading (between-sector spread,
+   x 291 / 64 to stay in a long). */
+long fit_sums_score()
 {
-    long boundary;
     long total;
     long d;
     long score;
-    int t;
     int k;
-    int word;
-    int slot;
-    int sector;
-    for (k = 0; k < 4; k++) {
-        fit_sum[k] = 0L;
-        fit_count[k] = 0;
-    }
-    /* the reading at period t lies in sector floor((t - way + half) / quarter) mod 4; the
-       first boundary past period 1 is where that changes */
-    boundary = (long)(1 - c * FIT_STEP_TICKS) * 100L + (long)QUARTER_HALF_CENTITICKS
-               + 8L * (long)TURN_QUARTER_CENTITICKS;
-    sector = (int)((boundary / (long)TURN_QUARTER_CENTITICKS) % 4L);
-    boundary = 100L + (long)TURN_QUARTER_CENTITICKS - boundary % (long)TURN_QUARTER_CENTITICKS;
-    word = 0;
-    slot = 0;
-    for (t = 1; t <= SWEEP_TICKS; t++) {
-        if ((long)t * 100L >= boundary) {
-            sector = (sector + 1) % 4;
-            boundary = boundary + (long)TURN_QUARTER_CENTITICKS;
-        }
-        fit_sum[sector] = fit_sum[sector] + (long)((sweep_levels[word] >> (4 * slot)) & 15);
-        fit_count[sector]++;
-        slot++;
-        if (slot == 3) {
-            slot = 0;
-            word++;
-        }
-    }
     total = fit_sum[0] + fit_sum[1] + fit_sum[2] + fit_sum[3];
     score = 0L;
     for (k = 0; k < 4; k++) {
@@ -200,15 +216,50 @@ long sector_score(int c)
     return score;
 }
 
+/* Reading `t` of the sweep, if it was read, moved from sector `from` to sector `to`. */
+void move_reading(int t, int from, int to)
+{
+    int level;
+    if (t >= 1 && t <= SWEEP_TICKS) {
+        level = level_at(t);
+        fit_sum[from] = fit_sum[from] - (long)level;
+        fit_sum[to] = fit_sum[to] + (long)level;
+        fit_count[from]--;
+        fit_count[to]++;
+    }
+}
+
+/* Move the sectors from the candidate way fit_next to the next, FIT_STEP_TICKS periods on.
+   Candidate c's sectors are the first's moved c * FIT_STEP_TICKS periods on, so only the
+   first FIT_STEP_TICKS readings of each of its sectors change: back one sector. */
+void fit_shift()
+{
+    int j;
+    int k;
+    int start;
+    j = 0;
+    start = sector_start(0) + fit_next * FIT_STEP_TICKS;
+    while (start <= SWEEP_TICKS) {
+        for (k = 0; k < FIT_STEP_TICKS; k++) {
+            move_reading(start + k, j & 3, (j + 3) & 3);
+        }
+        j++;
+        start = sector_start(j) + fit_next * FIT_STEP_TICKS;
+    }
+}
+
 /* Score up to `n` more candidate ways of the sector fit, keeping the best. */
 void fit_some(int n)
 {
     long score;
     while (n > 0 && fit_next < FIT_CANDIDATES) {
-        score = sector_score(fit_next);
+        score = fit_sums_score();
         if (score > fit_score) {
             fit_score = score;
             fit_best = fit_next;
+        }
+        if (fit_next + 1 < FIT_CANDIDATES) {
+            fit_shift();
         }
         fit_next++;
         n--;

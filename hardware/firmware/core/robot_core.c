@@ -35,7 +35,7 @@
  * in long; tests/hardware runs the core on a 16-bit-int AVR in simavr against the host build.
  */
 
-#define CORE_VERSION 7
+#define CORE_VERSION 8
 
 /* ---- calibration (the same constants as assets/robot/robot.yaml; a test checks) ---- */
 #define TICK_MS 10

@@ -7,15 +7,21 @@
 #define CORE_STATE_INTS 352
 
 /* A long at buf[n], buf[n + 1] as two 16-bit halves: `value` saved there (and returned), or
-   the long loaded from there. */
+   the long loaded from there. A host whose int is wider keeps the halves as 0 to 65535:
+   the high one is taken back signed (a negative long comes back negative). */
 long long_io(int buf[], int n, long value, int save)
 {
+    long high;
     if (save) {
         buf[n] = (int)((value >> 16) & 0xFFFFL);
         buf[n + 1] = (int)(value & 0xFFFFL);
         return value;
     }
-    return ((long)buf[n] << 16) | ((long)buf[n + 1] & 0xFFFFL);
+    high = (long)buf[n];
+    if (high > 32767L) {
+        high = high - 65536L;
+    }
+    return high * 65536L + ((long)buf[n + 1] & 0xFFFFL);
 }
 
 int core_state_io(int buf[], int save)
@@ -181,6 +187,12 @@ int core_state_io(int buf[], int save)
     n++;
     fit_score = long_io(buf, n, fit_score, save);
     n = n + 2;
+    for (i = 0; i < 4; i++) {
+        fit_sum[i] = long_io(buf, n, fit_sum[i], save);
+        n = n + 2;
+        if (save) { buf[n] = fit_count[i]; } else { fit_count[i] = buf[n]; }
+        n++;
+    }
     return n;
 }
 

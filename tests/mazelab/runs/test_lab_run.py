@@ -87,7 +87,7 @@ def test_its_config_reads_back_and_names_the_c_firmware_that_answered(lab_run: L
     assert RunConfig.read(lab_run.folder / "config.yaml") == CONFIG
     recorded = yaml.safe_load((lab_run.folder / "config.yaml").read_text())
     assert (recorded["firmware"], lab_run.summary["firmware"]) == ("c", "c"), "the C core runs"
-    assert lab_run.summary["firmware_name"] == recorded["firmware_name"] == "mazefw-c7-T"
+    assert lab_run.summary["firmware_name"] == recorded["firmware_name"] == "mazefw-c8-T"
 
 
 def test_the_step_log_opens_before_hello_and_logs_each_step_twice(lab_run: LabRun) -> None:
