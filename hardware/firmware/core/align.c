@@ -111,37 +111,15 @@ int level_at(int t)
     return (sweep_levels[word] >> (4 * (t - 1 - 3 * word))) & 15;
 }
 
-/* The first reading of the first candidate way's `j`-th sector from the sweep's start on
-   (mod 4 its index; the way lies at the start, half a quarter into sector 0): ceil((j
-   quarters - half a quarter) / 100), walked in whole periods and hundredths (no division). */
-int sector_start(int j)
-{
-    int start;
-    int part;
-    int i;
-    start = -(QUARTER_HALF_CENTITICKS / 100);
-    part = 99 - QUARTER_HALF_CENTITICKS % 100;
-    for (i = 0; i < j; i++) {
-        start = start + TURN_QUARTER_CENTITICKS / 100;
-        part = part + TURN_QUARTER_CENTITICKS % 100;
-        if (part >= 100) {
-            start++;
-            part = part - 100;
-        }
-    }
-    return start;
-}
-
 /* Reading `t`, `level` of it, counted into its sector for the first candidate way. */
 void fit_count_in(int t, int level)
 {
-    int j;
-    j = 0;
-    while (sector_start(j + 1) <= t) {
-        j++;
-    }
-    fit_sum[j & 3] = fit_sum[j & 3] + (long)level;
-    fit_count[j & 3]++;
+    int sector;
+    /* its place, half a quarter past the way at the sweep's start, over a quarter turn */
+    sector = (int)((((long)t * 100L + (long)QUARTER_HALF_CENTITICKS)
+                    / (long)TURN_QUARTER_CENTITICKS) % 4L);
+    fit_sum[sector] = fit_sum[sector] + (long)level;
+    fit_count[sector]++;
 }
 
 /* Keep the sweep's reading at `phase_ticks` (from 1), as a 4-bit level. */
@@ -231,20 +209,29 @@ void move_reading(int t, int from, int to)
 
 /* Move the sectors from the candidate way fit_next to the next, FIT_STEP_TICKS periods on.
    Candidate c's sectors are the first's moved c * FIT_STEP_TICKS periods on, so only the
-   first FIT_STEP_TICKS readings of each of its sectors change: back one sector. */
+   first FIT_STEP_TICKS readings of each of its sectors change: back one sector. The first
+   candidate's sector j (mod 4 its index) starts at reading ceil((j quarters - half a
+   quarter) / 100): walked here in whole periods and hundredths. */
 void fit_shift()
 {
     int j;
     int k;
     int start;
+    int part;
     j = 0;
-    start = sector_start(0) + fit_next * FIT_STEP_TICKS;
+    start = fit_next * FIT_STEP_TICKS - QUARTER_HALF_CENTITICKS / 100;
+    part = 99 - QUARTER_HALF_CENTITICKS % 100;
     while (start <= SWEEP_TICKS) {
         for (k = 0; k < FIT_STEP_TICKS; k++) {
             move_reading(start + k, j & 3, (j + 3) & 3);
         }
         j++;
-        start = sector_start(j) + fit_next * FIT_STEP_TICKS;
+        start = start + TURN_QUARTER_CENTITICKS / 100;
+        part = part + TURN_QUARTER_CENTITICKS % 100;
+        if (part >= 100) {
+            start++;
+            part = part - 100;
+        }
     }
 }
 
