@@ -15,47 +15,7 @@
 #include "requests.c"
 #include "state_io.c"
 
-#ifdef __AVR__
-#include <avr/io.h>
-#include <avr/interrupt.h>
-#include <avr/sleep.h>
-static void out_char(char c)
-{
-    while (!(UCSR0A & (1 << UDRE0))) {
-    }
-    UDR0 = c;
-}
-#else
-#include <stdio.h>
-static void out_char(char c)
-{
-    putchar(c);
-}
-#endif
-
-static void out_text(const char *s)
-{
-    while (*s) {
-        out_char(*s++);
-    }
-}
-
-static void out_int(long v)
-{
-    char digits[12];
-    int n = 0;
-    if (v < 0) {
-        out_char('-');
-        v = -v;
-    }
-    do {
-        digits[n++] = (char)('0' + (int)(v % 10));
-        v /= 10;
-    } while (v > 0);
-    while (n > 0) {
-        out_char(digits[--n]);
-    }
-}
+#include "harness_out.h"
 
 static void out_hex(int b)
 {
@@ -436,9 +396,6 @@ int main(void)
     out_char('\n');
     run_move(2000, -1, 0, 0);
     out_text("end\n");
-#ifdef __AVR__
-    cli();
-    sleep_cpu();
-#endif
+    out_stop();
     return 0;
 }

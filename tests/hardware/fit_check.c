@@ -15,48 +15,12 @@
 #include "requests.c"
 #include "state_io.c"
 
-#ifdef __AVR__
-#include <avr/interrupt.h>
-#include <avr/io.h>
-#include <avr/sleep.h>
-static void out_char(char c)
-{
-    while (!(UCSR0A & (1 << UDRE0))) {
-    }
-    UDR0 = c;
-}
-#else
-#include <stdio.h>
-static void out_char(char c)
-{
-    putchar(c);
-}
-#endif
+#include "harness_out.h"
 
 #define SWEEPS 60
 
 static long noise = 7L;
 static int levels[SWEEP_TICKS + 1];
-
-static void out_text(const char *s)
-{
-    while (*s) {
-        out_char(*s++);
-    }
-}
-
-static void out_long(long v)
-{
-    char digits[12];
-    int n = 0;
-    do {
-        digits[n++] = (char)('0' + (int)(v % 10));
-        v /= 10;
-    } while (v > 0);
-    while (n > 0) {
-        out_char(digits[--n]);
-    }
-}
 
 static int draw(int below)
 {
@@ -133,17 +97,14 @@ int main(void)
         }
     }
     out_text("sweeps ");
-    out_long(SWEEPS);
+    out_int(SWEEPS);
     out_text(" candidates ");
-    out_long(candidates);
+    out_int(candidates);
     out_text(" mismatches ");
-    out_long(mismatches);
+    out_int(mismatches);
     out_text(" best_differs ");
-    out_long(best_differs);
+    out_int(best_differs);
     out_text("\nend\n");
-#ifdef __AVR__
-    cli();
-    sleep_cpu();
-#endif
+    out_stop();
     return 0;
 }
