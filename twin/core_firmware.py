@@ -33,7 +33,7 @@ from twin.world import TwinWorld
 log = logging.getLogger(__name__)
 PLATFORM = ord("T")
 NEED_IR, NEED_LINE, NEED_TOUCH = 1, 2, 4
-STATE_INTS = 352
+STATE_INTS = 360
 
 
 class _Owner:

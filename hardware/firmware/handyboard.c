@@ -28,6 +28,7 @@
 
 long last_rx_ms;
 int rx_pending;
+long last_period_ms;    /* when the last control period began */
 
 /* The servo trim and its check word where a power cycle or a reset keeps them (IC's
  * persistent globals; a new download leaves them arbitrary, and the check word then makes
@@ -123,6 +124,22 @@ void control_period()
     }
 }
 
+/* Tell the core how long ago the last control period began (STATUS reports the periods'
+   lengths: timed turns count periods), then run this one. */
+void timed_period()
+{
+    long now;
+    long gap;
+    now = mseconds();
+    gap = now - last_period_ms;
+    if (gap > 32767L) {
+        gap = 32767L;
+    }
+    last_period_ms = now;
+    core_period_began((int)gap);
+    control_period();
+}
+
 void main()
 {
     long next_tick;
@@ -135,6 +152,7 @@ void main()
     drive_servos();
     rx_pending = 0;
     next_tick = mseconds();
+    last_period_ms = next_tick;
     while (1) {
         receive();
         answer(core_next_frame());
@@ -144,7 +162,7 @@ void main()
         }
         if (mseconds() >= next_tick) {
             next_tick = mseconds() + (long)TICK_MS;
-            control_period();
+            timed_period();
             keep_trim();
         }
     }

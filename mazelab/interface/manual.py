@@ -13,6 +13,7 @@ from mazelab.link.client import RobotClient
 from mazelab.link.messages import (
     TRIM_LIMIT_PER_MILLE,
     StatusReply,
+    describe_periods,
     describe_trim,
     trim_payload,
 )
@@ -47,11 +48,12 @@ def format_readings(r: Readings, turned: int = 0) -> str:
 
 def format_status(s: StatusReply) -> str:
     """A STATUS reply as the lab reads it, one line: busy, the last command, the moves since
-    boot and the servo trim the firmware has learned."""
+    boot, the servo trim the firmware has learned and its control periods."""
     return (
         f"busy {s.busy}, last command {s.last_command_id}, moves since boot {s.moves}, "
         + describe_trim(s.trim_per_mille)
         + (" (firmware before c3)" if s.trim_per_mille is None else "")
+        + f", {describe_periods(s)}"
     )
 
 

@@ -68,10 +68,11 @@ REQUEST_PAYLOAD_BYTES = {
     MsgType.TRIM: 1, MsgType.ALIGN: 1,
 }  # fmt: skip
 REPLY_PAYLOAD_BYTES = {
-    MsgType.SENSE: 9, MsgType.MOVE: 3, MsgType.STOP: 0, MsgType.STATUS: 5, MsgType.TRIM: 1,
+    MsgType.SENSE: 9, MsgType.MOVE: 3, MsgType.STOP: 0, MsgType.STATUS: 8, MsgType.TRIM: 1,
     MsgType.ALIGN: 3, MsgType.BUSY: 1, MsgType.ERROR: 1,
 }  # fmt: skip
-OLDER_REPLY_PAYLOAD_BYTES = {MsgType.STATUS: 4}  # firmware before c3: no trim
+# c3-c7: no control periods; before c3: no trim either
+OLDER_REPLY_PAYLOAD_BYTES = {MsgType.STATUS: (5, 4)}
 
 
 @dataclass(frozen=True)

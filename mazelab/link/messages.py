@@ -172,23 +172,46 @@ def decode_align_reply(payload: bytes) -> tuple[AlignOutcome, MoveReply]:
 
 @dataclass(frozen=True)
 class StatusReply:
-    """STATUS: busy, the last command id seen, moves since boot, and the servo trim the
-    firmware has learned [per mille of speed: > 0 slows the left servo, < 0 the right; None
-    from firmware before c3, whose reply has no trim]."""
+    """STATUS: busy, the last command id seen, moves since boot, the servo trim the firmware
+    has learned [per mille of speed: > 0 slows the left servo, < 0 the right; None from
+    firmware before c3, whose reply has no trim], and the control periods of its jobs since
+    boot as its platform timed them: their mean and the longest [ms; None from firmware
+    before c8, or a platform that does not time them, as the twin's, whose physics steps
+    once a period]."""
 
     busy: bool
     last_command_id: int
     moves: int
     trim_per_mille: int | None = None
+    period_mean_ms: float | None = None
+    period_longest_ms: int | None = None
 
 
 def encode_status_reply(reply: StatusReply) -> bytes:
-    """STATUS reply payload (5 bytes; 4 without a trim)."""
+    """STATUS reply payload (8 bytes; 5 without the control periods, 4 without a trim)."""
     fields = [int(reply.busy), reply.last_command_id & 0xFF, reply.moves >> 8 & 0xFF,
               reply.moves & 0xFF]  # fmt: skip
     if reply.trim_per_mille is not None:
         fields.append(reply.trim_per_mille & 0xFF)
+        if reply.period_mean_ms is not None and reply.period_longest_ms is not None:
+            tenths = round(reply.period_mean_ms * 10)
+            fields += [min(reply.period_longest_ms, 255), tenths >> 8 & 0xFF, tenths & 0xFF]
     return bytes(fields)
+
+
+CONTROL_PERIOD_MS = 10  # the firmware's TICK_MS: its timed turns and sweeps count periods
+
+
+def describe_periods(reply: StatusReply) -> str:
+    """The control periods as the lab reads them, e.g. "control period 10.4 ms on average,
+    at most 23 ms (the firmware counts on 10)"."""
+    if reply.period_mean_ms is None or reply.period_longest_ms is None:
+        return "control period not timed"
+    longest = f"{reply.period_longest_ms}{'+' if reply.period_longest_ms >= 255 else ''}"
+    return (
+        f"control period {reply.period_mean_ms:.1f} ms on average, at most {longest} ms "
+        f"(the firmware counts on {CONTROL_PERIOD_MS})"
+    )
 
 
 def describe_trim(trim_per_mille: int | None) -> str:
@@ -202,11 +225,16 @@ def describe_trim(trim_per_mille: int | None) -> str:
 
 
 def decode_status_reply(payload: bytes) -> StatusReply:
-    """Inverse of `encode_status_reply` (a 4-byte reply, from firmware before c3: no trim)."""
-    if len(payload) not in (4, 5):
-        raise ValueError(f"STATUS reply payload has {len(payload)} bytes, expected 4 or 5")
-    trim = None if len(payload) == 4 else decode_trim(payload[4:])
-    return StatusReply(bool(payload[0]), payload[1], payload[2] << 8 | payload[3], trim)
+    """Inverse of `encode_status_reply` (from firmware before c8 a 5-byte reply, without the
+    control periods; before c3 a 4-byte one, without a trim either). A mean of 0: not timed."""
+    if len(payload) not in (4, 5, 8):
+        raise ValueError(f"STATUS reply payload has {len(payload)} bytes, expected 4, 5 or 8")
+    trim = None if len(payload) == 4 else decode_trim(payload[4:5])
+    tenths = payload[6] << 8 | payload[7] if len(payload) == 8 else 0
+    mean, longest = (tenths / 10, payload[5]) if tenths else (None, None)
+    return StatusReply(
+        bool(payload[0]), payload[1], payload[2] << 8 | payload[3], trim, mean, longest
+    )
 
 
 TRIM_LIMIT_PER_MILLE = 60  # the firmware's TRIM_LIMIT: a trim set or learned stays within it

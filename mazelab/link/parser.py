@@ -230,7 +230,8 @@ def _plausible_reply(frame: Frame) -> bool:
     if frame.flags != make_flags(ack=True, source=SOURCE_ROBOT):
         return False
     kind: Any = frame.type  # a byte off the wire: the tables' keys are MsgType
-    if len(payload) not in (REPLY_PAYLOAD_BYTES.get(kind), OLDER_REPLY_PAYLOAD_BYTES.get(kind)):
+    older = OLDER_REPLY_PAYLOAD_BYTES.get(kind, ())
+    if len(payload) != REPLY_PAYLOAD_BYTES.get(kind) and len(payload) not in older:
         return False
     checks = {
         MsgType.SENSE: lambda: payload[8] <= 3,

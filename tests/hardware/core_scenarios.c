@@ -38,6 +38,9 @@ static long arc_shift;    /* >= 0: the front IR alternates free and blocked ever
 static int arc_noise;     /* 1: a third of those readings, drawn from noise_state, the other
                              verdict's (rough cubes' scatter) */
 static long noise_state;
+static int timed;         /* 1: the platform tells the core each period's start (10 ms; the
+                             one at t = 37, 25 ms) */
+static long timed_calls;  /* how many times it did */
 static int last_phase = -1;
 static int last_left = -1;
 static int last_right = -1;
@@ -131,9 +134,15 @@ static void request(int flags, int seq, int type, int b0, int b1, int n)
  * `interrupt_at` a request (type) during the move. */
 static void run_move(long limit, long interrupt_at, int type, int seq)
 {
+    int began = 1; /* a control period begins with the next call */
     while (phase != PH_IDLE && t < limit) {
         sensors();
-        if (core_tick()) {
+        if (timed && began) {
+            core_period_began(t == 37 ? 25 : 10);
+            timed_calls++;
+        }
+        began = core_tick();
+        if (began) {
             t++;
         }
         trace();
@@ -161,6 +170,8 @@ static void begin(int n)
     arc_shift = -1;
     arc_noise = 0;
     noise_state = 1L;
+    timed = 0;
+    timed_calls = 0L;
     last_phase = -1;
     core_boot(0x1234, 'T');
     request(0, 1, MSG_HELLO, 1, 0, 1);
@@ -395,6 +406,16 @@ int main(void)
     out_int(fit_next);
     out_char('\n');
     run_move(2000, -1, 0, 0);
+    /* 23: a platform that times its control periods, through a move; then STATUS */
+    begin(23);
+    timed = 1;
+    move(2, 1, 61);
+    run_move(1000, -1, 0, 0);
+    out_int(23);
+    out_text(" timed ");
+    out_int(timed_calls);
+    out_char('\n');
+    request(0, 3, MSG_STATUS, 0, 0, 0);
     out_text("end\n");
     out_stop();
     return 0;

@@ -396,3 +396,27 @@ def test_trim_sets_the_trim_within_its_limit_and_a_move_drives_with_it(
     assert (stretch.left, stretch.right) == (STOP_PULSE + 776, STOP_PULSE - 800), (
         f"the move after TRIM 30 drives {stretch}: the left servo should be slowed by 3%"
     )
+
+
+def test_status_reports_the_control_periods_its_platform_timed(
+    traces: dict[int, list[Line]], host_trace: str
+) -> None:
+    """Scenario 23's platform tells the core each period's start, 10 ms apart but once 25:
+    STATUS gives their mean (in tenths, rounded down) and the longest; a platform that
+    tells it nothing (every other scenario, and the twin) gets "not timed"."""
+    told = next(ln for ln in host_trace.splitlines() if ln.startswith("23 timed "))
+    counted = int(told.split()[2]) - 1  # the first began before any period of the move
+    total_ms = 10 * (counted - 1) + 25
+    frames = [f for f in replies(traces[23]) if f.type == MsgType.STATUS]
+    status = decode_status_reply(frames[-1].payload)
+    assert status.period_longest_ms == 25, f"the longest period: {status}"
+    assert status.period_mean_ms == total_ms * 10 // counted / 10, (
+        f"{counted} periods, {total_ms} ms in all: {status}"
+    )
+    untimed = [
+        decode_status_reply(f.payload)
+        for scenario, lines in traces.items() if scenario != 23
+        for f in replies(lines) if f.type == MsgType.STATUS
+    ]  # fmt: skip
+    assert untimed, "other scenarios ask for STATUS too"
+    assert all(s.period_mean_ms is None and s.period_longest_ms is None for s in untimed), untimed

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 
-from mazelab.link.messages import TRIM_LIMIT_PER_MILLE
+from mazelab.link.messages import CONTROL_PERIOD_MS, TRIM_LIMIT_PER_MILLE
 from tests.conftest import REPO_ROOT
 from twin.params import load_robot_params
 
@@ -52,3 +52,8 @@ def test_the_hosts_trim_limit_is_the_firmwares() -> None:
     protocol = (REPO_ROOT / "hardware" / "firmware" / "core" / "protocol.c").read_text()
     spelled = f"work[6] <= {limit} || work[6] >= {256 - limit}"
     assert spelled in protocol, f"protocol.c should vet a TRIM as `{spelled}`"
+
+
+def test_the_hosts_control_period_is_the_firmwares() -> None:
+    """STATUS's control periods are read against the period the firmware counts on."""
+    assert _defines()["TICK_MS"] == CONTROL_PERIOD_MS, f"mazelab.link.messages: {CONTROL_PERIOD_MS}"

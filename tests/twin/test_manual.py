@@ -28,6 +28,7 @@ def test_manual_session_drives_senses_and_sees(
     assert "camera: cell [4, 0]" in out, "after N the camera sees the next cell north"
     assert "move W: BLOCKED" in out, "the west border is in front of it"
     assert "moves since boot 2, servo trim 0" in out, "no straight squaring yet, no trim"
+    assert "servo trim 0, control period not timed" in out, "the twin steps once a period"
     assert "unknown command 'fly'" in out
 
 

@@ -104,8 +104,8 @@ def test_a_robot_that_never_sees_the_tape_stops_at_the_to_line_limit() -> None:
 def test_a_snapshot_keeps_the_trim_and_one_from_before_the_trim_loads_with_none() -> None:
     """The core's snapshot carries the trim; 0.18.0's snapshot, without the squaring side,
     turn flag and trim (and the 9 ints ALIGN added after them in 0.26.0, and the 103 of its
-    kept readings and sector fit in 0.29.0, and the 12 of the fit's sector sums in 0.30.0),
-    loads with the trim at 0 and the rest as saved."""
+    kept readings and sector fit in 0.29.0, and in 0.30.0 the 12 of the fit's sector sums and
+    the 6 of the control periods' timing), loads with the trim at 0 and the rest as saved."""
     maze = load_maze("lab-15x15")
     world = TwinWorld(maze, TwinConfig(seed=1, drift=0.03))
     firmware = CoreFirmware(world, np.random.default_rng(0))
@@ -119,7 +119,7 @@ def test_a_snapshot_keeps_the_trim_and_one_from_before_the_trim_loads_with_none(
         fresh = CoreFirmware(world, np.random.default_rng(0))
         fresh.load_state_dict(state)
         assert fresh.trim_per_mille == trim, "the snapshot lost the trim"
-        since_0_18 = 3 + 9 + 103 + 12
+        since_0_18 = 3 + 9 + 103 + 12 + 6
         older = dict(state, core=state["core"][:-since_0_18])
         fresh.load_state_dict(older)
         assert fresh.trim_per_mille == 0, "a snapshot without the trim must load with none"

@@ -148,7 +148,21 @@ int execute()
         payload_out[2] = (n >> 8) & 0xFF;
         payload_out[3] = n & 0xFF;
         payload_out[4] = trim & 0xFF;   /* a signed byte: per mille, > 0 the left servo slowed */
-        return reply(frame_seq, MSG_STATUS, payload_out, 5);
+        n = period_longest_ms;
+        if (n > 255) {
+            n = 255;
+        }
+        payload_out[5] = n;             /* the longest control period of a job [ms], */
+        n = 0;                          /* and their mean [1/10 ms] (0: not timed) */
+        if (period_count > 0L) {
+            n = (int)(period_total_ms * 10L / period_count);
+        }
+        if (period_total_ms > 3276L * period_count) {
+            n = 32767;
+        }
+        payload_out[6] = (n >> 8) & 0xFF;
+        payload_out[7] = n & 0xFF;
+        return reply(frame_seq, MSG_STATUS, payload_out, 8);
     }
     if (frame_type == MSG_TRIM) {
         /* set the servo trim (a signed byte, per mille; 0 forgets what the squarings taught,

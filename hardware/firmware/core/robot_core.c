@@ -142,6 +142,11 @@ int turn_carry[2];      /* quarter turn, half turn: the fraction of a tick left 
 int left_cmd;
 int right_cmd;
 long progress;          /* forward travel in percent-ticks, for backing off */
+long period_total_ms;   /* the control periods that began with a job running, as the
+                           platform timed them: their summed length [ms], */
+long period_count;      /* their count */
+int period_longest_ms;  /* and the longest (0 from a platform that does not time them) */
+int period_busy;        /* the period under way began with a job running */
 int drive_ticks;
 int square_tick;        /* drive tick at which squaring began, -1 before */
 int streak[3];
@@ -263,6 +268,10 @@ void core_boot(int id, int platform_letter)
     heading = 0;
     last_command_id = 0;
     move_count = 0L;
+    period_total_ms = 0L;
+    period_count = 0L;
+    period_longest_ms = 0;
+    period_busy = 0;
     cache_valid = 0;
     cache_reply_len = 0;
     phase = PH_IDLE;

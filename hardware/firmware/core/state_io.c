@@ -4,7 +4,7 @@
  * longs travel as two 16-bit halves. CORE_STATE_INTS bounds the array.
  */
 
-#define CORE_STATE_INTS 352
+#define CORE_STATE_INTS 360
 
 /* A long at buf[n], buf[n + 1] as two 16-bit halves: `value` saved there (and returned), or
    the long loaded from there. A host whose int is wider keeps the halves as 0 to 65535:
@@ -193,6 +193,14 @@ int core_state_io(int buf[], int save)
         if (save) { buf[n] = fit_count[i]; } else { fit_count[i] = buf[n]; }
         n++;
     }
+    period_total_ms = long_io(buf, n, period_total_ms, save);
+    n = n + 2;
+    period_count = long_io(buf, n, period_count, save);
+    n = n + 2;
+    if (save) { buf[n] = period_longest_ms; } else { period_longest_ms = buf[n]; }
+    n++;
+    if (save) { buf[n] = period_busy; } else { period_busy = buf[n]; }
+    n++;
     return n;
 }
 

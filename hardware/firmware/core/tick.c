@@ -29,6 +29,21 @@ void plan_needs()
     }
 }
 
+/* The platform's clock, told as a control period begins: `gap_ms` since the one before
+   began. The length of a period that began with a job running is kept for STATUS (timed
+   turns and sweeps count periods: longer ones turn the robot further). */
+void core_period_began(int gap_ms)
+{
+    if (period_busy) {
+        period_total_ms = period_total_ms + (long)gap_ms;
+        period_count = period_count + 1L;
+        if (gap_ms > period_longest_ms) {
+            period_longest_ms = gap_ms;
+        }
+    }
+    period_busy = phase != PH_IDLE;
+}
+
 int core_tick()
 {
     int have;

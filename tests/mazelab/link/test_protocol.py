@@ -19,6 +19,7 @@ from mazelab.link.frames import (
     MAX_LEN,
     MAX_PAYLOAD,
     MIN_LEN,
+    SOURCE_ROBOT,
     Frame,
     MsgType,
     encode,
@@ -33,6 +34,7 @@ from mazelab.link.messages import (
     decode_readings,
     decode_status_reply,
     decode_trim,
+    describe_periods,
     encode_status_reply,
     trim_payload,
 )
@@ -143,6 +145,26 @@ def test_a_status_reply_carries_the_signed_trim_and_an_older_one_none(trim: int 
     assert decode_status_reply(payload) == reply, payload.hex()
 
 
+@pytest.mark.parametrize(("mean_ms", "longest_ms"), [(10.0, 10), (10.4, 23), (3276.7, 255)])
+def test_a_status_reply_carries_the_control_periods(mean_ms: float, longest_ms: int) -> None:
+    reply = StatusReply(False, 7, 300, -3, period_mean_ms=mean_ms, period_longest_ms=longest_ms)
+    payload = encode_status_reply(reply)
+    assert len(payload) == 8, payload.hex()
+    assert decode_status_reply(payload) == reply, payload.hex()
+    frame = Frame(make_flags(ack=True, source=SOURCE_ROBOT), 1, MsgType.STATUS, payload)
+    assert plausible(frame, "reply"), "today's STATUS reply must be vouched for"
+
+
+def test_a_status_reply_with_a_mean_of_0_was_not_timed() -> None:
+    status = decode_status_reply(bytes([0, 7, 1, 44, 0, 0, 0, 0]))
+    assert (status.period_mean_ms, status.period_longest_ms) == (None, None), status
+    assert describe_periods(status) == "control period not timed"
+    timed = StatusReply(False, 7, 300, 0, period_mean_ms=10.4, period_longest_ms=23)
+    assert describe_periods(timed) == (
+        "control period 10.4 ms on average, at most 23 ms (the firmware counts on 10)"
+    )
+
+
 def test_trim_vectors_decode_to_the_signed_trim() -> None:
     frames = {n: f for n, _, f in vectors()}
     assert decode_trim(frames["trim request -25"].payload) == -25
@@ -165,9 +187,11 @@ def test_a_trim_past_the_firmwares_limit_is_refused_before_it_is_sent(trim: int)
         trim_payload(trim)
 
 
-@pytest.mark.parametrize("size", [0, 3, 6])
+@pytest.mark.parametrize("size", [0, 3, 6, 7, 9])
 def test_a_status_reply_of_another_length_is_refused(size: int) -> None:
-    with pytest.raises(ValueError, match=f"STATUS reply payload has {size} bytes, expected 4 or 5"):
+    with pytest.raises(
+        ValueError, match=f"STATUS reply payload has {size} bytes, expected 4, 5 or 8"
+    ):
         decode_status_reply(bytes(size))
 
 
