@@ -10,7 +10,11 @@ A robot whose heading belief is a quarter turn off drives a back-out and its way
 the other axis: it comes back where it was, as far off its centre, and the camera, seeing it
 in the cell it left, finds nothing astray. Backing out again does the same; two such tries
 give way to the move itself, which shows the heading: the camera sees it go astray, or the
-robot refuses it and its IR is matched against the map."""
+robot refuses it and its IR is matched against the map.
+
+A robot wedged on a cube's corner, its line sensors already over the tape ahead, answers
+MOVED and stays where it was: the look after such a move, seeing it in the cell it left,
+counts the move as refused."""
 
 from __future__ import annotations
 
@@ -19,6 +23,7 @@ from dataclasses import dataclass, field
 
 from mazelab.directions import Cell, Direction
 from mazelab.interface.routes import Edge, first_step, route_step
+from mazelab.link.results import Readings
 
 TRIES_PER_EDGE = 2  # a move refused, or a back-out futile, this often is not tried again
 FUTILE_GAIN_CELLS = 0.03  # a back-out that brought the robot less than this nearer: futile
@@ -29,12 +34,15 @@ class Attempts:
     """Counts per edge (the cell the robot was seen in, the way it was sent) of one
     correction's refusals and futile back-outs, the back-out whose effect the next look
     shows (the edge, and how far past its tape the robot stood before it [cells]), and
-    whether the last step was a step aside (every route used a refused edge)."""
+    whether the last step was a step aside (every route used a refused edge), and the move
+    answered MOVED whose effect the next look shows (its edge, the readings it answered
+    with, and the loop's refusals in a row and ALIGNs since a move before it)."""
 
     refused: dict[Edge, int] = field(default_factory=dict)
     futile: dict[Edge, int] = field(default_factory=dict)
     backed_out: tuple[Edge, float] | None = None
     stepped_aside: bool = False
+    moved: tuple[Edge, Readings, int, int] | None = None
 
     def first_step(self, start: Cell, target: Cell, free: Set[Cell]) -> Direction:
         """The next correction's move from `start` toward `target` over `free` cells, round
@@ -83,3 +91,13 @@ class Attempts:
         return (
             self.refused.get(edge, 0) < TRIES_PER_EDGE and self.futile.get(edge, 0) < TRIES_PER_EDGE
         )
+
+    def judge_move(self, seen: Cell | None) -> tuple[Edge, Readings, int, int] | None:
+        """Judge the last move answered MOVED by the look after it, the robot now seen in
+        `seen`: still in the cell it left, it went nowhere, a refusal of its edge (returned,
+        with what `moved` holds); else None."""
+        last, self.moved = self.moved, None
+        if last is None or seen != last[0][0]:
+            return None
+        self.refuse(last[0])
+        return last

@@ -3,8 +3,9 @@ the moves that bring it to the cell the learner believes it is in.
 
 A correction routes over cells the camera has seen the robot in, around moves refused twice;
 a robot past a line's reach backs out the far side first; one off its cell centre drives out
-and back across the tape on that axis; one that refuses every way squares itself. When that
-fails, a lab hand (the twin's, or a person asked) may lift the robot where it belongs."""
+and back across the tape on that axis (`recentring`); one that refuses every way, or runs
+out of moves, squares itself. When that fails, a lab hand (the twin's, or a person asked)
+may lift the robot where it belongs."""
 
 from __future__ import annotations
 
@@ -18,8 +19,9 @@ from mazelab.errors import MazelabError
 from mazelab.interface.attempts import TRIES_PER_EDGE, Attempts
 from mazelab.interface.heading import HeadingBelief
 from mazelab.interface.lab_hand import LabHand, Place
+from mazelab.interface.recentring import recentre
 from mazelab.interface.records import RecordKind
-from mazelab.interface.routes import off_border
+from mazelab.interface.routes import Edge, off_border
 from mazelab.interface.sight import Sight
 from mazelab.interface.squaring import SelfSquaring
 from mazelab.interface.state import LoopState
@@ -28,7 +30,6 @@ from mazelab.link.port import Link
 from mazelab.link.results import REFUSALS, MoveOutcome, MoveResult, Readings
 
 log = logging.getLogger(__name__)
-RECENTRE_CELLS = 0.07  # 0.42 in of a 6-in cell: beyond this the robot drives out and back
 SKIP_LINE_CELLS = 0.15  # this far toward a side, the line sensors are at its tape already
 REFUSALS_BEFORE_A_HAND = 8  # refusals in a row toward cells stood in: askew, or wedged
 
@@ -113,47 +114,11 @@ class Corrector:
             self.record(record)
 
     def recentre(self, cell: Cell) -> None:
-        """Out to a neighbour and back across the tape, for each axis on which the robot
-        stands off its cell centre by more than RECENTRE_CELLS (each a `recentre_needed`
-        record): crossing the tape resets the firmware's position along the axis it drives.
-        It leaves on the side away from the offset where it can (toward it, the line sensors
-        may be past the tape already: the drive overshoots a cell). With no known-free way
-        on an axis, a way the IR sees free will do (the record's `ir_way`, None if none).
-        Each axis's offset is read from the latest look."""
-        for axis, (east_or_south, west_or_north) in enumerate(
-            ((Direction.E, Direction.W), (Direction.S, Direction.N))
-        ):
-            off = self.sight.offset_in_cell()[axis]
-            if abs(off) < RECENTRE_CELLS:
-                continue
-            away, toward = (
-                (west_or_north, east_or_south) if off > 0 else (east_or_south, west_or_north)
-            )
-            needed = {
-                "kind": RecordKind.RECENTRE_NEEDED,
-                "cell": list(cell),
-                "offset": round(off, 3),
-            }
-            out = next((d for d in (away, toward) if d.step(cell) in self.state.known_free), None)
-            if out is None:  # no cell on this axis seen: the IR, asked, may see a way
-                ir_free = self._ir_free(cell)
-                out = next((d for d in (away, toward) if d in ir_free), None)
-                needed["ir_way"] = None if out is None else out.name
-            self.record(needed)
-            if out is None:
-                continue
-            self.state.recentres += 1
-            self._out_and_back(cell, out)
-            self.bring_to(cell, recentre=False)
+        """The robot off `cell`'s centre driven out and back across the tape on that axis
+        (`recentring.recentre`)."""
+        recentre(self, cell)
 
-    def _ir_free(self, cell: Cell) -> set[Direction]:
-        """The ways out of `cell` onto the maze that the IR, asked now, sees free (a SENSE)."""
-        readings: Readings = self.timed("sense", self.client.sense)
-        blocked = readings.blocked(self.state.heading_offset)
-        on_maze = self.in_bounds or (lambda _: True)
-        return {d for d in Direction if not blocked[d] and on_maze(d.step(cell))}
-
-    def _out_and_back(self, cell: Cell, out: Direction) -> bool:
+    def out_and_back(self, cell: Cell, out: Direction) -> bool:
         """Drive from `cell` to its neighbour `out` and back (recentres); not back if the
         robot did not go (False; a time-out in the neighbour, `timed_out_in`, went)."""
         result = self.timed("correction", partial(self.drive, cell, out, RecordKind.RECENTRE))
@@ -178,28 +143,25 @@ class Corrector:
 
     def bring_to(self, target: Cell, recentre: bool = True) -> int:
         """Command the robot until vision sees it on `target`, near its centre; returns the
-        corrections made. A move the robot refuses twice is routed around (or, with no way
-        round, the robot steps aside to a known-free cell and tries again)."""
+        corrections made. A move the robot refuses twice (or answers MOVED to and stays) is
+        routed around (or, with no way round, the robot steps aside to a known-free cell and
+        tries again). When the moves run out, the robot squares itself for one more round,
+        then a hand lifts it or the correction stops (`_hand_or_stop`)."""
         made = 0
         attempts = Attempts()
+        squared = False  # the robot squared itself once its corrections ran out
         while True:
             seen = self._looked_in()
+            self._went_nowhere(attempts.judge_move(seen))
             if seen == target:
                 if recentre:
                     self.recentre(target)
                 return made
             if made >= self.max_corrections:
-                if not self._lend_a_hand(target, seen, "corrections ran out"):
-                    if target not in self.state.known_free:  # a claim the camera never saw
-                        raise UnconfirmedCellError(
-                            f"the robot cannot be brought to cell {list(target)}, where the "
-                            f"camera has never seen it, in {made} corrections"
-                        )
-                    raise CorrectionError(
-                        f"the robot cannot be brought to cell {list(target)}: the camera sees "
-                        f"it in {'no cell' if seen is None else list(seen)} after {made} "
-                        "corrections"
-                    )
+                if not squared and seen is not None and self._square(seen):
+                    squared, made = True, 0  # one more round, square
+                    continue
+                self._hand_or_stop(target, seen, made)
                 made = 0
                 continue
             made += 1
@@ -207,6 +169,25 @@ class Corrector:
                 self._off_border(target)
             else:
                 self._step_toward(seen, target, attempts)
+
+    def _square(self, cell: Cell) -> bool:
+        """The robot on `cell` squares itself (`SelfSquaring.square`): False if it may not."""
+        return self.squaring.square(self.state, cell, self.heading)
+
+    def _hand_or_stop(self, target: Cell, seen: Cell | None, made: int) -> None:
+        """A correction's `made` moves ran out: a hand lifts the robot onto `target`, else
+        UnconfirmedCellError (the camera never saw it there) or CorrectionError."""
+        if self._lend_a_hand(target, seen, "corrections ran out"):
+            return
+        if target not in self.state.known_free:  # a claim the camera never saw
+            raise UnconfirmedCellError(
+                f"the robot cannot be brought to cell {list(target)}, where the camera has "
+                f"never seen it, in {made} corrections"
+            )
+        raise CorrectionError(
+            f"the robot cannot be brought to cell {list(target)}: the camera sees it in "
+            f"{'no cell' if seen is None else list(seen)} after {made} corrections"
+        )
 
     def _step_toward(self, seen: Cell, target: Cell, attempts: Attempts) -> None:
         """One correction from `seen` toward `target`, over known-free cells and around moves
@@ -220,14 +201,16 @@ class Corrector:
         worth = attempts.worth_backing_out((seen, back))
         if past_cells > SKIP_LINE_CELLS and worth and back.step(seen) in self.state.known_free:
             self.state.recentres += 1  # out the far side and in again
-            went = self._out_and_back(seen, back)
+            went = self.out_and_back(seen, back)
             attempts.backed_out_along((seen, back), went, past_cells)
             return
+        before = self.state.refusals_in_a_row, self.state.aligns_since_moved
         result = self.timed(
             "correction", partial(self.drive, seen, direction, RecordKind.CORRECTION, target)
         )
         self.state.corrections += 1
         if result.outcome is MoveOutcome.MOVED:
+            attempts.moved = ((seen, direction), result.readings, *before)
             return
         refusals = attempts.refuse((seen, direction))
         if (
@@ -238,6 +221,18 @@ class Corrector:
             raise UnconfirmedCellError(
                 f"cell {list(target)} refuses the robot and the camera has never seen it there"
             )
+
+    def _went_nowhere(self, judged: tuple[Edge, Readings, int, int] | None) -> None:
+        """A correction answered MOVED, yet the look after it sees the robot in the cell it
+        left (`Attempts.judge_move`; None: it went): logged, and toward a cell stood in, a
+        refusal, counted on from before the move (a robot wedged answers MOVED each time)."""
+        if judged is None:
+            return
+        (cell, direction), readings, refusals, aligns = judged
+        self.record({"kind": RecordKind.WENT_NOWHERE, "cell": list(cell), "move": direction.name})
+        if direction.step(cell) in self.state.known_free:
+            self.state.refusals_in_a_row, self.state.aligns_since_moved = refusals, aligns
+            self._refused_toward_free(cell, readings)
 
     def _off_border(self, target: Cell) -> None:
         """A disc the camera saw on a cell border but would not place (a robot stopped on
@@ -290,7 +285,7 @@ class Corrector:
         if st.refusals_in_a_row < REFUSALS_BEFORE_A_HAND:
             return
         st.refusals_in_a_row = 0
-        if self.squaring.square(st, cell, self.heading):
+        if self._square(cell):
             return
         if not self._lend_a_hand(cell, cell, f"{REFUSALS_BEFORE_A_HAND} refusals in a row"):
             raise CorrectionError(

@@ -32,6 +32,7 @@ class RecordKind(StrEnum):
     HEADING = "heading"  # the robot's heading belief found off
     ALIGN = "align"  # before an ALIGN: the robot squares itself on the grid
     ALIGN_RESULT = "align_result"
+    WENT_NOWHERE = "went_nowhere"  # a correction answered MOVED, and the camera saw it stay
 
     @property
     def result(self) -> RecordKind:

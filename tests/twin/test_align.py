@@ -126,3 +126,71 @@ def test_a_robot_refusing_every_way_squares_itself_and_goes_on_without_a_hand(
         assert squared["outcome"] == "SQUARED", squared
     finally:
         run.close()
+
+
+@pytest.mark.parametrize("firmware_aligns", [True, False])
+def test_a_robot_whose_corrections_run_out_squares_itself_for_one_more_round(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, firmware_aligns: bool
+) -> None:
+    """The same askew robot with only 3 corrections, fewer than the 8 refusals in a row
+    that square it: when they run out, it squares itself and gets one more round, and
+    drives to the cell asked for. Firmware without ALIGN stops there, as before."""
+    config = RunConfig(
+        maze="lab-6x6-6", learner="env-dyna", trials=1, seed=0, fsync=False, interventions=0,
+        max_corrections=3,
+    )  # fmt: skip
+    run = open_run(config, tmp_path / "run")
+    try:
+        twin, corrector, st = run.backend.twin, run.loop.corrector, run.loop.state
+        st.known_free |= {(1, 5), (2, 5), (3, 5)}
+        twin.world.place_robot((2, 5), twin.firmware.heading, yaw_error_rad=math.radians(45.0))
+        corrector.sight.moved()
+        if not firmware_aligns:
+            monkeypatch.setattr(squaring, "knows_align", lambda firmware: False)
+            with pytest.raises(CorrectionError, match="after 3 corrections"):
+                corrector.bring_to((1, 5))
+            return
+        corrector.bring_to((1, 5))
+        assert twin.world.true_cell() == (1, 5), "the robot should be on the cell asked for"
+        assert st.aligns == 1, f"one ALIGN, when the corrections ran out: {st.aligns}"
+    finally:
+        run.close()
+
+
+def test_a_wedged_robot_answering_moved_where_it_stands_is_taken_for_refusing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Set in lab-6x6-6's cell (1, 5) 1.2 in west and 1.5 in north of its centre, the robot
+    wedges on the corner of the cube at (0, 4) when it drives west: its line sensors are
+    over the tape already, it answers MOVED, and stays (the physics says so). Each such
+    move, seen by the camera in the cell it left, is taken for a refusal
+    (`went_nowhere`), so the robot squares itself after 8, where it used to answer MOVED
+    until its corrections ran out."""
+    config = RunConfig(
+        maze="lab-6x6-6", learner="env-dyna", trials=1, seed=0, fsync=False, interventions=0
+    )
+    run = open_run(config, tmp_path / "run")
+    try:
+        twin, corrector, st = run.backend.twin, run.loop.corrector, run.loop.state
+        records: list[dict[str, Any]] = []
+        write = corrector.record
+
+        def keep(record: dict[str, Any]) -> None:
+            records.append(record)
+            write(record)
+
+        monkeypatch.setattr(corrector, "record", keep)
+        st.known_free |= {(0, 5), (1, 4), (1, 5), (2, 5)}
+        offset_m = (-1.2 * 0.0254, 1.5 * 0.0254)
+        twin.world.place_robot((1, 5), twin.firmware.heading, offset_m)
+        corrector.sight.moved()
+        with pytest.raises(CorrectionError, match="cannot be brought to cell \\[1, 4\\]"):
+            corrector.bring_to((1, 4))
+        assert twin.world.true_cell() == (1, 5), "the physics: the robot never left (1, 5)"
+        kinds = [r["kind"] for r in records]
+        nowhere = [r for r in records if r["kind"] == "went_nowhere"]
+        assert len(nowhere) >= 8, f"MOVED yet seen where it was, each a refusal: {kinds}"
+        assert all(r["cell"] == [1, 5] for r in nowhere), nowhere
+        assert "align" in kinds, f"8 of them: the robot should square itself: {kinds}"
+    finally:
+        run.close()

@@ -1,12 +1,14 @@
 """One correction's attempts: an edge refused twice is avoided; a back-out is given up after
 two refusals, or after two that left the robot as far past its tape, judged by the look after
-each; one that brought it nearer counts for nothing."""
+each; one that brought it nearer counts for nothing; a move answered MOVED that left the
+robot in the cell it left counts as refused."""
 
 from __future__ import annotations
 
 from mazelab.directions import Direction
 from mazelab.interface.attempts import Attempts
 from mazelab.interface.routes import Edge
+from mazelab.link.results import Readings
 
 EDGE = ((4, 4), Direction.W)
 OTHER = ((4, 4), Direction.N)
@@ -89,3 +91,27 @@ def test_a_refused_move_with_a_way_round_is_routed_round_and_not_forgotten() -> 
     assert attempts.first_step((0, 0), (0, 1), free) is Direction.S, "round by (1, 0)"
     assert attempts.first_step((1, 0), (0, 1), free) is Direction.E
     assert attempts.avoid() == {east}, "no step aside: the refusal stands"
+
+
+READINGS = Readings((20, 8, 200, 10), (False, False, True, False), (30, 35, 28),
+                    (False, False, False), False, Direction.N)  # fmt: skip
+
+
+def test_a_move_answered_moved_that_left_the_robot_where_it_was_counts_as_refused() -> None:
+    attempts = Attempts()
+    attempts.moved = (EDGE, READINGS, 3, 0)
+    judged = attempts.judge_move((4, 4))
+    assert judged == (EDGE, READINGS, 3, 0), "seen in the cell it left: it went nowhere"
+    assert attempts.moved is None, "a move is judged once, by the look right after it"
+    assert attempts.judge_move((4, 4)) is None, "no move since: nothing to judge"
+    attempts.moved = (EDGE, READINGS, 0, 0)
+    assert attempts.judge_move((4, 4)) is not None
+    assert attempts.avoid() == {EDGE}, "twice nowhere along an edge: routes go round it"
+
+
+def test_a_move_answered_moved_and_seen_elsewhere_went() -> None:
+    attempts = Attempts()
+    for seen in ((4, 3), None):  # in the cell it was sent to, or in no cell
+        attempts.moved = (EDGE, READINGS, 0, 0)
+        assert attempts.judge_move(seen) is None, f"seen in {seen}: not nowhere"
+    assert attempts.refused == {}, "a move that went is no refusal"

@@ -349,15 +349,15 @@ def test_a_recentre_reads_each_axis_from_the_latest_look(
         twin.world.place_robot(ABOVE, twin.firmware.heading, offset_m=(0.02, 0.0))
         corrector.sight.moved()
         assert corrector.look() == ABOVE
-        real_out_and_back = corrector._out_and_back
+        realout_and_back = corrector.out_and_back
 
         def leaves_it_north(cell: Cell, out: Direction) -> bool:
-            monkeypatch.setattr(corrector, "_out_and_back", real_out_and_back)  # once
+            monkeypatch.setattr(corrector, "out_and_back", realout_and_back)  # once
             twin.world.place_robot(ABOVE, twin.firmware.heading, offset_m=(0.0, 0.02))
             corrector.sight.moved()
             return True
 
-        monkeypatch.setattr(corrector, "_out_and_back", leaves_it_north)
+        monkeypatch.setattr(corrector, "out_and_back", leaves_it_north)
         records = _records(run, monkeypatch)
         corrector.recentre(ABOVE)
         needed = [r["offset"] for r in records if r["kind"] == "recentre_needed"]

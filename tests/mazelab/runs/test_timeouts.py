@@ -13,7 +13,7 @@ from typing import Any
 import pytest
 
 from mazelab.directions import Direction
-from mazelab.interface.correction import RECENTRE_CELLS
+from mazelab.interface.recentring import RECENTRE_CELLS
 from mazelab.interface.return_walk import walk_to_start
 from mazelab.interface.state import LoopState
 from mazelab.link.results import MoveOutcome, MoveResult
