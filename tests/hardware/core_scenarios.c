@@ -182,6 +182,26 @@ static void move(int seq, int direction, int id)
     request(0, seq, MSG_MOVE, direction, id, 2);
 }
 
+/* Scenario 18's ALIGN sweep with a third of the readings the other verdict (rough cubes). */
+static void rough_align(int n)
+{
+    begin(n);
+    arc_shift = (long)TURN_QUARTER_CENTITICKS - 2000L;
+    arc_noise = 1;
+    request(0, 2, MSG_ALIGN, 96, 0, 1);
+}
+
+/* A trace line of its own: "<scenario> <what> <value>". */
+static void out_note(const char *what, long value)
+{
+    out_int(scenario);
+    out_char(' ');
+    out_text(what);
+    out_char(' ');
+    out_int(value);
+    out_char('\n');
+}
+
 int main(void)
 {
     int garbage[12];
@@ -301,10 +321,7 @@ int main(void)
     n = core_save(saved);
     core_boot(0x7777, 'T');
     core_load(saved);
-    out_int(13);
-    out_text(" restored ");
-    out_int(n);
-    out_char('\n');
+    out_note("restored", n);
     run_move(1000, -1, 0, 0);
     /* 14: the same move as 13, never interrupted */
     begin(14);
@@ -381,17 +398,11 @@ int main(void)
     run_move(2000, -1, 0, 0);
     request(0, 3, MSG_ALIGN, 95, 0, 2);
     /* 21: scenario 18's sweep with a third of the readings the other verdict */
-    begin(21);
-    arc_shift = (long)TURN_QUARTER_CENTITICKS - 2000L;
-    arc_noise = 1;
-    request(0, 2, MSG_ALIGN, 96, 0, 1);
+    rough_align(21);
     run_move(2000, -1, 0, 0);
     /* 22: scenario 21's ALIGN, saved in the settle while the sector fit runs and restored
        into a core whose fit holds another robot's sums */
-    begin(22);
-    arc_shift = (long)TURN_QUARTER_CENTITICKS - 2000L;
-    arc_noise = 1;
-    request(0, 2, MSG_ALIGN, 96, 0, 1);
+    rough_align(22);
     run_move(295, -1, 0, 0);
     n = core_save(saved);
     core_boot(0x7777, 'T');
@@ -401,20 +412,14 @@ int main(void)
     }
     fit_next = 3;
     core_load(saved);
-    out_int(22);
-    out_text(" restored ");
-    out_int(fit_next);
-    out_char('\n');
+    out_note("restored", fit_next);
     run_move(2000, -1, 0, 0);
     /* 23: a platform that times its control periods, through a move; then STATUS */
     begin(23);
     timed = 1;
     move(2, 1, 61);
     run_move(1000, -1, 0, 0);
-    out_int(23);
-    out_text(" timed ");
-    out_int(timed_calls);
-    out_char('\n');
+    out_note("timed", timed_calls);
     request(0, 3, MSG_STATUS, 0, 0, 0);
     out_text("end\n");
     out_stop();

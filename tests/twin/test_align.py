@@ -9,6 +9,8 @@ camera-free truth of the twin puts it in.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -22,6 +24,7 @@ from mazelab.link.results import AlignOutcome
 from mazelab.maze.io import load_maze
 from mazelab.runs.config import RunConfig
 from mazelab.runs.opening import open_run
+from mazelab.runs.run import Run
 from twin.core_firmware import CoreFirmware
 from twin.world import TwinConfig, TwinWorld
 
@@ -86,6 +89,43 @@ def test_with_nothing_in_reach_align_reports_no_edge_and_ends_where_it_began() -
         world.close()
 
 
+@contextmanager
+def _lab_run_without_a_hand(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, max_corrections: int = 12
+) -> Iterator[tuple[Run, list[dict[str, Any]]]]:
+    """A lab-6x6-6 run on the twin with no hand to lend, and the records its corrector
+    writes to the step log, kept for the test too."""
+    config = RunConfig(
+        maze="lab-6x6-6", learner="env-dyna", trials=1, seed=0, fsync=False, interventions=0,
+        max_corrections=max_corrections,
+    )  # fmt: skip
+    run = open_run(config, tmp_path / "run")
+    corrector, records = run.loop.corrector, []
+    write = corrector.record
+
+    def keep(record: dict[str, Any]) -> None:
+        records.append(record)
+        write(record)
+
+    monkeypatch.setattr(corrector, "record", keep)
+    try:
+        yield run, records
+    finally:
+        run.close()
+
+
+def _askew_in_the_corridor(run: Run, monkeypatch: pytest.MonkeyPatch, aligns: bool) -> None:
+    """The robot set 45° askew on lab-6x6-6's (2, 5), in the one-cell corridor by the east
+    border, the cells north and south of it known free; its firmware taken for one without
+    ALIGN unless `aligns`."""
+    twin = run.backend.twin
+    run.loop.state.known_free |= {(1, 5), (2, 5), (3, 5)}
+    twin.world.place_robot((2, 5), twin.firmware.heading, yaw_error_rad=math.radians(45.0))
+    run.loop.corrector.sight.moved()
+    if not aligns:
+        monkeypatch.setattr(squaring, "knows_align", lambda firmware: False)
+
+
 @pytest.mark.parametrize("firmware_aligns", [True, False])
 def test_a_robot_refusing_every_way_squares_itself_and_goes_on_without_a_hand(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, firmware_aligns: bool
@@ -94,25 +134,10 @@ def test_a_robot_refusing_every_way_squares_itself_and_goes_on_without_a_hand(
     sweep's robots stopped, and with no hand to lend: the corrections toward the cell to
     the north are refused until the robot squares itself, then it drives there. Taken for
     firmware without ALIGN, the same robot stops the run."""
-    config = RunConfig(
-        maze="lab-6x6-6", learner="env-dyna", trials=1, seed=0, fsync=False, interventions=0
-    )
-    run = open_run(config, tmp_path / "run")
-    try:
+    with _lab_run_without_a_hand(tmp_path, monkeypatch) as (run, records):
         twin, corrector, st = run.backend.twin, run.loop.corrector, run.loop.state
-        records: list[dict[str, Any]] = []
-        write = corrector.record
-
-        def keep(record: dict[str, Any]) -> None:
-            records.append(record)
-            write(record)
-
-        monkeypatch.setattr(corrector, "record", keep)
-        st.known_free |= {(1, 5), (2, 5), (3, 5)}
-        twin.world.place_robot((2, 5), twin.firmware.heading, yaw_error_rad=math.radians(45.0))
-        corrector.sight.moved()
+        _askew_in_the_corridor(run, monkeypatch, firmware_aligns)
         if not firmware_aligns:
-            monkeypatch.setattr(squaring, "knows_align", lambda firmware: False)
             with pytest.raises(CorrectionError, match="refused 8 moves in a row"):
                 corrector.bring_to((1, 5))
             return
@@ -124,8 +149,6 @@ def test_a_robot_refusing_every_way_squares_itself_and_goes_on_without_a_hand(
         assert st.aligns == 1, st.aligns
         squared = next(r for r in records if r["kind"] == "align_result")
         assert squared["outcome"] == "SQUARED", squared
-    finally:
-        run.close()
 
 
 @pytest.mark.parametrize("firmware_aligns", [True, False])
@@ -135,26 +158,16 @@ def test_a_robot_whose_corrections_run_out_squares_itself_for_one_more_round(
     """The same askew robot with only 3 corrections, fewer than the 8 refusals in a row
     that square it: when they run out, it squares itself and gets one more round, and
     drives to the cell asked for. Firmware without ALIGN stops there, as before."""
-    config = RunConfig(
-        maze="lab-6x6-6", learner="env-dyna", trials=1, seed=0, fsync=False, interventions=0,
-        max_corrections=3,
-    )  # fmt: skip
-    run = open_run(config, tmp_path / "run")
-    try:
+    with _lab_run_without_a_hand(tmp_path, monkeypatch, max_corrections=3) as (run, _):
         twin, corrector, st = run.backend.twin, run.loop.corrector, run.loop.state
-        st.known_free |= {(1, 5), (2, 5), (3, 5)}
-        twin.world.place_robot((2, 5), twin.firmware.heading, yaw_error_rad=math.radians(45.0))
-        corrector.sight.moved()
+        _askew_in_the_corridor(run, monkeypatch, firmware_aligns)
         if not firmware_aligns:
-            monkeypatch.setattr(squaring, "knows_align", lambda firmware: False)
             with pytest.raises(CorrectionError, match="after 3 corrections"):
                 corrector.bring_to((1, 5))
             return
         corrector.bring_to((1, 5))
         assert twin.world.true_cell() == (1, 5), "the robot should be on the cell asked for"
         assert st.aligns == 1, f"one ALIGN, when the corrections ran out: {st.aligns}"
-    finally:
-        run.close()
 
 
 def test_a_wedged_robot_answering_moved_where_it_stands_is_taken_for_refusing(
@@ -166,20 +179,8 @@ def test_a_wedged_robot_answering_moved_where_it_stands_is_taken_for_refusing(
     move, seen by the camera in the cell it left, is taken for a refusal
     (`went_nowhere`), so the robot squares itself after 8, where it used to answer MOVED
     until its corrections ran out."""
-    config = RunConfig(
-        maze="lab-6x6-6", learner="env-dyna", trials=1, seed=0, fsync=False, interventions=0
-    )
-    run = open_run(config, tmp_path / "run")
-    try:
+    with _lab_run_without_a_hand(tmp_path, monkeypatch) as (run, records):
         twin, corrector, st = run.backend.twin, run.loop.corrector, run.loop.state
-        records: list[dict[str, Any]] = []
-        write = corrector.record
-
-        def keep(record: dict[str, Any]) -> None:
-            records.append(record)
-            write(record)
-
-        monkeypatch.setattr(corrector, "record", keep)
         st.known_free |= {(0, 5), (1, 4), (1, 5), (2, 5)}
         offset_m = (-1.2 * 0.0254, 1.5 * 0.0254)
         twin.world.place_robot((1, 5), twin.firmware.heading, offset_m)
@@ -192,5 +193,3 @@ def test_a_wedged_robot_answering_moved_where_it_stands_is_taken_for_refusing(
         assert len(nowhere) >= 8, f"MOVED yet seen where it was, each a refusal: {kinds}"
         assert all(r["cell"] == [1, 5] for r in nowhere), nowhere
         assert "align" in kinds, f"8 of them: the robot should square itself: {kinds}"
-    finally:
-        run.close()
