@@ -17,9 +17,7 @@
 #include "requests.c"
 #include "state_io.c"
 
-#include <avr/interrupt.h>
-#include <avr/io.h>
-#include <avr/sleep.h>
+#include "harness_out.h" /* tests/hardware/: text and numbers out of USART0, the stop */
 
 #define PHASES 16
 
@@ -49,33 +47,6 @@ static unsigned long cycles_now(void)
     }
     SREG = flags;
     return (high << 16) | low;
-}
-
-static void out_char(char c)
-{
-    while (!(UCSR0A & (1 << UDRE0))) {
-    }
-    UDR0 = c;
-}
-
-static void out_text(const char *s)
-{
-    while (*s) {
-        out_char(*s++);
-    }
-}
-
-static void out_long(unsigned long v)
-{
-    char digits[12];
-    int n = 0;
-    do {
-        digits[n++] = (char)('0' + (int)(v % 10));
-        v /= 10;
-    } while (v > 0);
-    while (n > 0) {
-        out_char(digits[--n]);
-    }
 }
 
 static void sensors(void)
@@ -150,13 +121,13 @@ static void time_job(const char *job)
         if (ticks[k] > 0) {
             out_text(job);
             out_char(' ');
-            out_long((unsigned long)k);
+            out_int(k);
             out_char(' ');
-            out_long((unsigned long)ticks[k]);
+            out_int(ticks[k]);
             out_char(' ');
-            out_long(most[k]);
+            out_int((long)most[k]);
             out_char(' ');
-            out_long(spent[k]);
+            out_int((long)spent[k]);
             out_char('\n');
         }
     }
@@ -178,7 +149,6 @@ int main(void)
     request(3, MSG_ALIGN, 96, 0, 1);
     time_job("align");
     out_text("end\n");
-    cli();
-    sleep_cpu();
+    out_stop();
     return 0;
 }

@@ -21,6 +21,7 @@ from bench.common import machine
 REPO = Path(__file__).resolve().parent.parent
 CORE = REPO / "hardware" / "firmware" / "core"
 PROGRAM = Path(__file__).resolve().parent / "core_ticks.c"
+HARNESS = REPO / "tests" / "hardware"  # harness_out.h: the programs' output over USART0
 BASELINE_COMMIT = "a2f2945"  # 0.29.0: firmware core c7
 CLOCK_HZ = 16_000_000
 PERIOD_CYCLES = CLOCK_HZ // 100  # the control period, 10 ms
@@ -48,7 +49,7 @@ def tick_cycles(core: Path, work: Path) -> dict[tuple[str, int], Row]:
     elf = work / f"{core.name}.elf"
     subprocess.run(
         ["avr-gcc", "-mmcu=atmega1284p", "-Os", "-fwrapv", "-std=gnu99", f"-I{core}",
-         "-o", str(elf), str(PROGRAM)],
+         f"-I{HARNESS}", "-o", str(elf), str(PROGRAM)],
         check=True,
     )  # fmt: skip
     done = subprocess.run(

@@ -61,6 +61,7 @@ int main(void)
     long best_differs = 0L;
     long candidates = 0L;
     long best;
+    long full;
     int best_c;
     int s;
     int c;
@@ -82,11 +83,12 @@ int main(void)
         best = -1L;
         best_c = 0;
         for (c = 0; c < FIT_CANDIDATES; c++) {
-            if (full_score(c) > best) {
-                best = full_score(c);
+            full = full_score(c);
+            if (full > best) {
+                best = full;
                 best_c = c;
             }
-            if (fit_sums_score() != full_score(c)) {
+            if (fit_sums_score() != full) {
                 mismatches++;
             }
             candidates++;

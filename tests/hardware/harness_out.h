@@ -1,6 +1,7 @@
-/* Output for the C programs over the firmware core (core_scenarios.c, fit_check.c): text and
- * numbers to stdout on the host, to USART0 on the AVR (simavr prints what it is sent), and
- * the program's end (the AVR sleeps with interrupts off: simavr stops there).
+/* Output for the C programs over the firmware core (core_scenarios.c, fit_check.c and
+ * bench/core_ticks.c): text and numbers to stdout on the host, to USART0 on the AVR (simavr
+ * prints what it is sent), and the program's end (the AVR sleeps with interrupts off:
+ * simavr stops there).
  */
 
 #ifdef __AVR__
